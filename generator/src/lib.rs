@@ -12,6 +12,7 @@
 //! assert!((p.cdf(r) - 0.5).abs() < 1e-13);
 //! ```
 
+pub mod cli;
 pub mod coefficients;
 pub mod fresnel;
 pub mod models;

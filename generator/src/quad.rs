@@ -104,7 +104,7 @@ pub fn integrate(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, rel_tol: f64, ab
         panels.push((m, pb, v2, e2));
         total += v1 + v2 - pv;
         err += e1 + e2 - pe;
-        if panels.len() % 64 == 0 {
+        if panels.len().is_multiple_of(64) {
             // Re-sum now and then so cancellation in the running totals cannot drift.
             total = panels.iter().map(|p| p.2).sum();
             err = panels.iter().map(|p| p.3).sum();

@@ -2,7 +2,8 @@
 //! cancellation-free forms the dipole-type models share.
 //!
 //! For a source at depth |z| and a surface point at distance r, d = √(r² + z²):
-//! - the fluence shape φ(r) = e^{−σd}/(4πd), and
+//! - the fluence shape φ(r) = e^{−σd}/(4πd) (only ever needed as a difference of two sources,
+//!   see [`phi_difference`]), and
 //! - the flux shape E(r) = |z|(1 + σd)e^{−σd}/(4πd³),
 //!
 //! with `∫₀^r 2πr′ φ dr′ = ½(e^{−σ|z|} − e^{−σd})/σ` and
@@ -31,13 +32,6 @@ impl Source {
             0.0
         };
         (d, delta)
-    }
-
-    /// φ(r) = e^{−σd}/(4πd).
-    #[inline]
-    pub fn phi(&self, r: f64) -> f64 {
-        let (d, _) = self.dist(r);
-        (-self.sigma * d).exp() / (4.0 * PI * d)
     }
 
     /// E(r) = |z|(1 + σd)e^{−σd}/(4πd³).

@@ -1,0 +1,193 @@
+//! The `bssrdf-bake` command line.
+
+pub mod answer;
+pub mod args;
+pub mod exact;
+
+use clap::{Args, Parser, Subcommand};
+use std::io::Write;
+
+use crate::models::{BurleyFit, ModelKind, ModelSpec};
+use answer::Query;
+use args::{check_eta, check_g, finite};
+
+/// Errors that end a command: bad input (exit 2) or I/O failure (exit 1).
+#[derive(Debug)]
+pub enum CliError {
+    /// The user gave a bad value; the message names it.
+    Usage(String),
+    /// Reading or writing failed.
+    Io(String),
+}
+
+impl CliError {
+    /// Wraps an I/O error.
+    pub fn io(e: std::io::Error) -> CliError {
+        CliError::Io(e.to_string())
+    }
+
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Usage(_) => 2,
+            CliError::Io(_) => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Usage(m) | CliError::Io(m) => f.write_str(m),
+        }
+    }
+}
+
+/// Bakes and queries BSSRDF lookup tables; evaluates the exact diffusion models.
+#[derive(Parser, Debug)]
+#[command(name = "bssrdf-bake", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print the exact model's values (f64) for one query or a JSON Lines batch.
+    Exact(ExactArgs),
+}
+
+/// The model and its parameters.
+#[derive(Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// Model: dipole, better-dipole, pbd or burley.
+    #[arg(long, value_parser = parse_model)]
+    pub model: ModelKind,
+    /// Relative index of refraction η = n_inside/n_outside.
+    #[arg(long, default_value_t = 1.33, value_parser = finite, allow_negative_numbers = true)]
+    pub eta: f64,
+    /// Henyey–Greenstein anisotropy (PBD single scattering).
+    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    pub g: f64,
+    /// Normalized-diffusion s(A) fit: searchlight, transmission or mfp.
+    #[arg(long, default_value = "transmission", value_parser = parse_fit)]
+    pub burley_fit: BurleyFit,
+}
+
+impl ModelArgs {
+    /// The validated model spec.
+    pub fn spec(&self) -> Result<ModelSpec, CliError> {
+        check_eta(self.eta).map_err(CliError::Usage)?;
+        check_g(self.g).map_err(CliError::Usage)?;
+        Ok(ModelSpec {
+            kind: self.model,
+            eta: self.eta,
+            g: self.g,
+            burley_fit: self.burley_fit,
+        })
+    }
+}
+
+/// One query's values from the command line, or `--stdin` for a batch.
+#[derive(Args, Debug, Clone)]
+pub struct QueryArgs {
+    /// Reduced albedo α' ∈ [0, 1] (required unless --stdin).
+    #[arg(long, value_parser = finite, required_unless_present = "stdin", allow_negative_numbers = true)]
+    pub albedo: Option<f64>,
+    /// Optical radius r·σ't for profile, pdf and cdf.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+    /// Random number u ∈ [0, 1] for sample.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    pub u: Option<f64>,
+    /// Effective albedo to invert (albedo_from_rho_eff).
+    #[arg(long = "rho-eff", value_parser = finite, allow_negative_numbers = true)]
+    pub rho_eff: Option<f64>,
+    /// Print one JSON object instead of `key value` lines.
+    #[arg(long)]
+    pub json: bool,
+    /// Read JSON Lines queries ({"albedo":0.9,"radius":1.5,"u":0.3}) from stdin, write one JSON
+    /// object per line.
+    #[arg(long, conflicts_with_all = ["albedo", "radius", "u", "rho_eff"])]
+    pub stdin: bool,
+}
+
+impl QueryArgs {
+    /// Runs the query (or batch) against `a`.
+    pub fn run(&self, a: &mut dyn answer::Answerer) -> Result<(), CliError> {
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        if self.stdin {
+            let stdin = std::io::stdin();
+            answer::batch(a, &mut stdin.lock(), &mut out)?;
+        } else {
+            let q = Query {
+                albedo: self.albedo.unwrap_or(f64::NAN),
+                radius: self.radius,
+                u: self.u,
+                rho_eff: self.rho_eff,
+            };
+            answer::single(a, &q, self.json, &mut out)?;
+        }
+        out.flush().map_err(CliError::io)
+    }
+}
+
+/// `exact` arguments.
+#[derive(Args, Debug)]
+pub struct ExactArgs {
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// The query.
+    #[command(flatten)]
+    pub query: QueryArgs,
+}
+
+fn parse_model(s: &str) -> Result<ModelKind, String> {
+    ModelKind::from_name(s).ok_or_else(|| {
+        let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
+        format!("unknown model (expected one of {})", names.join(", "))
+    })
+}
+
+fn parse_fit(s: &str) -> Result<BurleyFit, String> {
+    BurleyFit::from_name(s)
+        .ok_or_else(|| "unknown fit (expected searchlight, transmission or mfp)".into())
+}
+
+/// Parses arguments and runs; returns the process exit code.
+pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return 0;
+            }
+            // One line: clap's first line names the argument and the bad value.
+            let msg = e.render().to_string();
+            eprintln!("{}", msg.lines().next().unwrap_or("error: bad arguments"));
+            return 2;
+        }
+    };
+    match run(cli) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Exact(a) => {
+            let model = a.model.spec()?.build();
+            a.query.run(&mut exact::ExactAnswerer::new(model.as_ref()))
+        }
+    }
+}

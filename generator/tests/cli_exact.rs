@@ -1,0 +1,203 @@
+//! The `exact` command end to end: values, keys, batch mode and bad input.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn bake(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn bssrdf-bake");
+    let mut input = child.stdin.take().expect("stdin");
+    if let Some(s) = stdin {
+        input.write_all(s.as_bytes()).expect("write stdin");
+    }
+    drop(input);
+    let out = child.wait_with_output().expect("wait");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(s: &str) -> serde_json::Value {
+    serde_json::from_str(s.trim()).expect("valid JSON")
+}
+
+#[test]
+fn json_has_exactly_the_asked_keys() {
+    let (rc, out, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--eta",
+            "1.3",
+            "--albedo",
+            "0.9",
+            "--radius",
+            "1",
+            "--u",
+            "0.5",
+            "--rho-eff",
+            "0.3",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0);
+    let v = json(&out);
+    let mut keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "albedo",
+            "albedo_from_rho_eff",
+            "cdf",
+            "pdf",
+            "profile",
+            "r_max",
+            "rho_eff",
+            "sample"
+        ]
+    );
+    // The published value (Jensen et al. 2001 dipole, η = 1.3, α' = 0.9).
+    assert!((v["rho_eff"].as_f64().unwrap() - 0.299129).abs() < 5e-7);
+    // Without --radius/--u/--rho-eff only the three row values appear.
+    let (_, out, _) = bake(
+        &["exact", "--model", "burley", "--albedo", "0.5", "--json"],
+        None,
+    );
+    let v = json(&out);
+    assert_eq!(v.as_object().unwrap().len(), 3);
+}
+
+#[test]
+fn text_output_is_key_value_lines() {
+    let (rc, out, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "better-dipole",
+            "--eta",
+            "1.3",
+            "--albedo",
+            "0.9",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0);
+    let rho: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("rho_eff "))
+        .expect("rho_eff line")
+        .parse()
+        .unwrap();
+    assert!((rho - 0.270317).abs() < 5e-7);
+}
+
+#[test]
+fn batch_answers_each_line_and_names_the_bad_one() {
+    let input = "{\"albedo\":0.9,\"radius\":1.5,\"u\":0.3}\n\n{\"albedo\":0.5}\n{\"albedo\":1.5}\n";
+    let (rc, out, err) = bake(&["exact", "--model", "burley", "--stdin"], Some(input));
+    assert_eq!(rc, 2);
+    assert_eq!(out.lines().count(), 2);
+    let first = json(out.lines().next().unwrap());
+    let u = first["cdf"].as_f64().unwrap();
+    assert!(u > 0.0 && u < 1.0);
+    assert!(err.contains("line 4") && err.contains("1.5"), "{err}");
+    let (rc, _, err) = bake(
+        &["exact", "--model", "dipole", "--stdin"],
+        Some("{albedo\n"),
+    );
+    assert_eq!(rc, 2);
+    assert!(err.contains("line 1"), "{err}");
+    let (rc, _, err) = bake(
+        &["exact", "--model", "dipole", "--stdin"],
+        Some("{\"albedo\":0.5,\"radiu\":1}\n"),
+    );
+    assert_eq!(rc, 2, "unknown field must be rejected");
+    assert!(err.contains("radiu"), "{err}");
+}
+
+#[test]
+fn bad_values_exit_2_with_one_line_naming_them() {
+    for (args, needle) in [
+        (vec!["--model", "dipole", "--albedo", "1.5"], "1.5"),
+        (vec!["--model", "dipole", "--albedo", "-0.1"], "-0.1"),
+        (vec!["--model", "dipole", "--albedo", "nan"], "nan"),
+        (vec!["--model", "dipole", "--albedo", "inf"], "inf"),
+        (
+            vec!["--model", "dipole", "--albedo", "0.5", "--eta", "0"],
+            "eta",
+        ),
+        (
+            vec!["--model", "dipole", "--albedo", "0.5", "--eta", "-2"],
+            "-2",
+        ),
+        (vec!["--model", "pbd", "--albedo", "0.5", "--g", "1"], "g"),
+        (
+            vec!["--model", "dipole", "--albedo", "0.5", "--radius", "-1"],
+            "-1",
+        ),
+        (
+            vec!["--model", "dipole", "--albedo", "0.5", "--u", "1.01"],
+            "1.01",
+        ),
+        (
+            vec!["--model", "dipole", "--albedo", "0.5", "--rho-eff", "2"],
+            "2",
+        ),
+        (vec!["--model", "wax", "--albedo", "0.5"], "wax"),
+        (
+            vec![
+                "--model",
+                "burley",
+                "--burley-fit",
+                "best",
+                "--albedo",
+                "0.5",
+            ],
+            "best",
+        ),
+    ] {
+        let mut full = vec!["exact"];
+        full.extend(args.iter().copied());
+        let (rc, out, err) = bake(&full, None);
+        assert_eq!(rc, 2, "{args:?}");
+        assert!(out.is_empty(), "{args:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn sample_and_cdf_agree() {
+    let (_, out, _) = bake(
+        &[
+            "exact", "--model", "pbd", "--albedo", "0.95", "--u", "0.7", "--json",
+        ],
+        None,
+    );
+    let r = json(&out)["sample"].as_f64().unwrap();
+    let (_, out, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "pbd",
+            "--albedo",
+            "0.95",
+            "--radius",
+            &r.to_string(),
+            "--json",
+        ],
+        None,
+    );
+    let u = json(&out)["cdf"].as_f64().unwrap();
+    assert!((u - 0.7).abs() < 1e-12, "{u}");
+}
