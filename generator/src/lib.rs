@@ -12,6 +12,8 @@
 //! assert!((p.cdf(r) - 0.5).abs() < 1e-13);
 //! ```
 
+pub mod accuracy;
+pub mod bake;
 pub mod cli;
 pub mod coefficients;
 pub mod fresnel;

@@ -1,6 +1,30 @@
 //! Reader and sampler for baked BSSRDF tables: `no_std`, no allocation, no panics.
+//!
+//! A table (see `FORMAT.md`) holds, for one diffusion model, the normalised radial profile,
+//! its CDF and inverse CDF over reduced albedo α' and optical radius r·σ't, plus the effective
+//! albedo per row. [`Table::from_bytes`] validates the bytes in place (any alignment, so
+//! `include_bytes!` works as is); every query is then a handful of multiply-adds.
+//!
+//! ```no_run
+//! static BYTES: &[u8] = include_bytes!("../../tables/pbd-eta1.33.bssrdf");
+//! let t = bssrdf_runtime::Table::from_bytes(BYTES).expect("valid table");
+//! let albedo = t.albedo_from_rho_eff(0.8);     // artist colour → α'
+//! let r = t.sample(albedo, 0.37);              // importance-sample a radius
+//! let weight = t.profile(albedo, r) / t.pdf(albedo, r);
+//! # let _ = weight;
+//! ```
 #![no_std]
 #![forbid(unsafe_code)]
 
 #[cfg(feature = "std")]
 extern crate std;
+
+pub mod axis;
+pub mod checksum;
+pub mod format;
+pub mod interp;
+mod math;
+mod table;
+
+pub use format::{FormatError, Header, ModelKind, Precision};
+pub use table::{MIN_PROFILE_RADIUS, Table};

@@ -1,0 +1,305 @@
+//! Tabulating an exact model: the f64 master grid (archivable) and its encoding through the
+//! runtime's own format types.
+//!
+//! Each albedo row is independent and computed sequentially inside, so the rayon map over
+//! rows (collected in order) is bit-identical for any thread count.
+
+use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
+use bssrdf_runtime::format::{Header, ModelKind as FileModel, Precision, ROW_FIELDS, Sections, write_table};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::models::{BurleyFit, Model, ModelKind, ModelSpec, Profile};
+use crate::quad::solve_increasing;
+
+/// Grid sizes and warps.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridSpec {
+    /// Albedo rows (uniform in x = (1 − α')^p).
+    pub n_albedo: u16,
+    /// Radial nodes per row.
+    pub n_radius: u16,
+    /// Inverse-CDF nodes per row.
+    pub n_u: u16,
+    /// Entries of the ρ_eff → albedo inverse.
+    pub n_rho: u16,
+    /// Albedo warp exponent p.
+    pub albedo_power: f32,
+    /// Radial warp: log/linear crossover r₀ (mean free paths).
+    pub r0: f32,
+    /// Radial warp: weight k of the linear far-tail term.
+    pub k: f32,
+    /// Energy beyond each row's last radius (the tail the table does not resolve).
+    pub tail_mass: f64,
+    /// Cap on a row's last radius, in multiples of r_max(0.999) (bounds power-law tails).
+    pub tail_cap: f64,
+}
+
+impl Default for GridSpec {
+    fn default() -> Self {
+        GridSpec {
+            n_albedo: 64,
+            n_radius: 64,
+            n_u: 64,
+            n_rho: 256,
+            albedo_power: 0.5,
+            r0: 0.1,
+            k: 4.0,
+            tail_mass: 1e-6,
+            tail_cap: 4.0,
+        }
+    }
+}
+
+/// What to bake.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BakeSpec {
+    /// The model.
+    pub model: ModelSpec,
+    /// The grid.
+    pub grid: GridSpec,
+}
+
+/// The full-precision tabulation, before rounding to the file's precision.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Master {
+    /// What was baked.
+    pub spec: BakeSpec,
+    /// ρ_eff(α' = 1).
+    pub rho_max: f64,
+    /// Row records (ln r_end, t_end, ρ_eff/α', r_max(0.999)) × n_albedo.
+    pub rows: Vec<f64>,
+    /// x(α') at ρ_eff = ρ_max·k/(n_rho − 1).
+    pub inverse_albedo: Vec<f64>,
+    /// Density in the normalised radial coordinate ŵ, n_albedo × n_radius.
+    pub profile: Vec<f64>,
+    /// −ln(1 − cdf) at the radial nodes, n_albedo × n_radius.
+    pub forward: Vec<f64>,
+    /// r/r_end at the inverse-CDF nodes, n_albedo × n_u.
+    pub inverse: Vec<f64>,
+}
+
+/// One tabulated row.
+struct Row {
+    record: [f64; ROW_FIELDS],
+    profile: Vec<f64>,
+    forward: Vec<f64>,
+    inverse: Vec<f64>,
+}
+
+impl GridSpec {
+    /// The runtime's albedo axis for this grid.
+    pub fn albedo_axis(&self) -> AlbedoAxis {
+        AlbedoAxis { power: self.albedo_power }
+    }
+    /// The runtime's radial warp for this grid.
+    pub fn radius_warp(&self) -> RadiusWarp {
+        RadiusWarp { r0: self.r0, k: self.k }
+    }
+    /// α' of row i.
+    pub fn row_albedo(&self, i: usize) -> f64 {
+        let x = i as f64 / f64::from(self.n_albedo - 1);
+        self.albedo_axis().albedo_f64(x)
+    }
+}
+
+/// The origin order m of a model (see [`Header::origin_order`]).
+pub fn origin_order(kind: ModelKind) -> u8 {
+    match kind {
+        ModelKind::Dipole | ModelKind::BetterDipole => 1,
+        ModelKind::Pbd | ModelKind::Burley => 0,
+    }
+}
+
+fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
+    let warp = g.radius_warp();
+    let r999 = p.r_max(0.999);
+    let r_end = p.sample(1.0 - g.tail_mass).min(g.tail_cap * r999);
+    let t_end = -p.ccdf(r_end).ln();
+    let total_w = warp.w_f64(r_end, r_end);
+    let nr = usize::from(g.n_radius);
+    let mut profile = Vec::with_capacity(nr);
+    let mut forward = Vec::with_capacity(nr);
+    for j in 0..nr {
+        let target = j as f64 / (nr - 1) as f64 * total_w;
+        let r = if j + 1 == nr {
+            r_end
+        } else {
+            solve_increasing(
+                |r| warp.w_f64(r, r_end) - target,
+                |r| warp.dw_dr_f64(r, r_end),
+                0.0,
+                r_end,
+                0.5 * r_end,
+                1e-15,
+                1e-300,
+            )
+        };
+        let density_w = p.pdf(r) * total_w / warp.dw_dr_f64(r, r_end);
+        profile.push(if m == 1 {
+            // ((r + r₀)/r) × density, its limit at r = 0 from the (exactly linear) pdf there.
+            let r0 = f64::from(g.r0);
+            let rr = r.max(1e-12);
+            p.pdf(rr) / rr * (r + r0) * total_w / warp.dw_dr_f64(r, r_end)
+        } else {
+            density_w
+        });
+        let c = p.cdf(r);
+        forward.push(if c < 0.5 { -(-c).ln_1p() } else { -p.ccdf(r).ln() });
+    }
+    let nu = usize::from(g.n_u);
+    let inverse = (0..nu)
+        .map(|j| {
+            if j + 1 == nu {
+                return 1.0;
+            }
+            let nu_j = j as f64 / (nu - 1) as f64;
+            let u = -(-(nu_j * nu_j * t_end)).exp_m1();
+            (p.sample(u) / r_end).min(1.0)
+        })
+        .collect();
+    Row { record: [r_end.ln(), t_end, p.rho_eff_per_albedo(), r999], profile, forward, inverse }
+}
+
+/// Tabulates `spec`; `tick` is called once per finished unit of work (rows, then inverse
+/// entries), from any thread.
+pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
+    let g = spec.grid;
+    let model = spec.model.build();
+    let rows: Vec<Row> = (0..usize::from(g.n_albedo))
+        .into_par_iter()
+        .map(|i| {
+            let row = bake_row(model.at(g.row_albedo(i)).as_ref(), &g, origin_order(spec.model.kind));
+            tick();
+            row
+        })
+        .collect();
+    let rho_max = model.rho_eff(1.0);
+    let inverse_albedo = inverse_albedo(model.as_ref(), &g, &rows, rho_max, tick);
+    let mut m = Master {
+        spec: *spec,
+        rho_max,
+        rows: Vec::new(),
+        inverse_albedo,
+        profile: Vec::new(),
+        forward: Vec::new(),
+        inverse: Vec::new(),
+    };
+    for r in rows {
+        m.rows.extend_from_slice(&r.record);
+        m.profile.extend(r.profile);
+        m.forward.extend(r.forward);
+        m.inverse.extend(r.inverse);
+    }
+    m
+}
+
+/// x(α') at evenly spaced ρ_eff, by secant iteration on the exact ρ_eff started from the
+/// tabulated rows (a few model evaluations per entry even for photon beam diffusion).
+fn inverse_albedo(model: &dyn Model, g: &GridSpec, rows: &[Row], rho_max: f64, tick: &(dyn Fn() + Sync)) -> Vec<f64> {
+    let axis = g.albedo_axis();
+    let na = rows.len();
+    // ρ at rows, as a function of x (decreasing in x).
+    let row_rho: Vec<(f64, f64)> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let x = i as f64 / (na - 1) as f64;
+            (x, axis.albedo_f64(x) * r.record[2])
+        })
+        .collect();
+    let n = usize::from(g.n_rho);
+    (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let target = rho_max * k as f64 / (n - 1) as f64;
+            let x = if k == 0 {
+                1.0
+            } else if k + 1 == n {
+                0.0
+            } else {
+                // Bracket between rows, then secant/bisection on the exact model.
+                let j = row_rho.iter().position(|&(_, rho)| rho <= target).unwrap_or(na - 1).max(1);
+                let (mut lo, mut hi) = (row_rho[j - 1].0, row_rho[j].0); // ρ(lo) ≥ target ≥ ρ(hi)
+                let (mut f_lo, mut f_hi) = (row_rho[j - 1].1 - target, row_rho[j].1 - target);
+                let mut x = lo;
+                for _ in 0..60 {
+                    let secant = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+                    x = if secant > lo && secant < hi { secant } else { 0.5 * (lo + hi) };
+                    let f = model.rho_eff(axis.albedo_f64(x)) - target;
+                    if f == 0.0 || (hi - lo) < 1e-13 {
+                        break;
+                    }
+                    if f > 0.0 {
+                        lo = x;
+                        f_lo = f;
+                    } else {
+                        hi = x;
+                        f_hi = f;
+                    }
+                    if (secant - x).abs() < 1e-14 && f.abs() < 1e-14 {
+                        break;
+                    }
+                }
+                x
+            };
+            tick();
+            x
+        })
+        .collect()
+}
+
+impl Master {
+    /// Units of work [`bake`] reports through `tick`.
+    pub fn work(spec: &BakeSpec) -> u64 {
+        u64::from(spec.grid.n_albedo) + u64::from(spec.grid.n_rho)
+    }
+
+    /// The file header for `precision`.
+    pub fn header(&self, precision: Precision) -> Header {
+        let s = &self.spec;
+        let (model, variant) = match s.model.kind {
+            ModelKind::Dipole => (FileModel::Dipole, 0),
+            ModelKind::BetterDipole => (FileModel::BetterDipole, 0),
+            ModelKind::Pbd => (FileModel::PhotonBeam, 0),
+            ModelKind::Burley => (
+                FileModel::Burley,
+                match s.model.burley_fit {
+                    BurleyFit::Searchlight => 1,
+                    BurleyFit::Transmission => 2,
+                    BurleyFit::Mfp => 3,
+                },
+            ),
+        };
+        Header {
+            model,
+            variant,
+            precision,
+            eta: s.model.eta as f32,
+            g: s.model.g as f32,
+            origin_order: origin_order(s.model.kind),
+            n_albedo: s.grid.n_albedo,
+            n_radius: s.grid.n_radius,
+            n_u: s.grid.n_u,
+            n_rho: s.grid.n_rho,
+            albedo_axis: s.grid.albedo_axis(),
+            radius_warp: s.grid.radius_warp(),
+            rho_max: self.rho_max as f32,
+            tail_mass: s.grid.tail_mass as f32,
+        }
+    }
+
+    /// The table file for `precision`.
+    pub fn encode(&self, precision: Precision) -> Vec<u8> {
+        write_table(
+            &self.header(precision),
+            &Sections {
+                rows: &self.rows,
+                inverse_albedo: &self.inverse_albedo,
+                profile: &self.profile,
+                forward: &self.forward,
+                inverse: &self.inverse,
+            },
+        )
+    }
+}

@@ -1,0 +1,242 @@
+//! One baked table and its queries, all in optical units (radius × σ't).
+
+use crate::axis::UAxis;
+use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
+use crate::interp::{F32s, Grid, taps};
+use crate::math::{clamp_or, exp, exp_m1, sqrt};
+use core::f32::consts::PI;
+
+/// Smallest radius `profile` evaluates at (its value at r = 0 is the value here: finite for
+/// the dipoles, large for the 1/r models).
+pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
+
+/// A validated table borrowed from its bytes.
+///
+/// ```
+/// # fn demo(bytes: &[u8]) -> Result<(), bssrdf_runtime::FormatError> {
+/// let t = bssrdf_runtime::Table::from_bytes(bytes)?;
+/// let r = t.sample(0.99, 0.5); // radius, in mean free paths
+/// let weight = t.profile(0.99, r) / t.pdf(0.99, r);
+/// # let _ = weight; Ok(()) }
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Table<'a> {
+    header: Header,
+    rows: F32s<'a>,
+    inverse_albedo: F32s<'a>,
+    profile: Grid<'a>,
+    forward: Grid<'a>,
+    inverse: Grid<'a>,
+}
+
+/// Per-albedo quantities interpolated across rows (what every query needs first).
+#[derive(Clone, Copy, Debug)]
+struct RowParams {
+    taps: ([usize; 4], [f32; 4]),
+    r_end: f32,
+}
+
+impl<'a> Table<'a> {
+    /// Parses and validates `bytes` (any alignment) without copying or allocating.
+    ///
+    /// Checks, in order: length, magic, version, header fields, section offsets, total length,
+    /// checksum, then every value (finite; non-negative where it must be) and the monotonicity
+    /// of the CDF data. Never panics.
+    pub fn from_bytes(bytes: &'a [u8]) -> Result<Table<'a>, FormatError> {
+        let header = format::parse_header(bytes)?;
+        let l = header.layout();
+        if bytes.len() != l.len {
+            return Err(FormatError::BadLength { expected: l.len, found: bytes.len() });
+        }
+        let stored = format::stored_checksum(bytes);
+        let computed = format::checksum(bytes);
+        if stored != computed {
+            return Err(FormatError::ChecksumMismatch { stored, computed });
+        }
+        let (nr, nu) = (usize::from(header.n_radius), usize::from(header.n_u));
+        let p = header.precision;
+        let t = Table {
+            header,
+            rows: F32s(&bytes[l.rows..l.inverse_albedo]),
+            inverse_albedo: F32s(&bytes[l.inverse_albedo..l.profile]),
+            profile: Grid::new(&bytes[l.profile..l.forward], nr, p),
+            forward: Grid::new(&bytes[l.forward..l.inverse], nr, p),
+            inverse: Grid::new(&bytes[l.inverse..l.len], nu, p),
+        };
+        t.validate()?;
+        Ok(t)
+    }
+
+    fn validate(&self) -> Result<(), FormatError> {
+        let na = usize::from(self.header.n_albedo);
+        for i in 0..na {
+            let [ln_r_end, t_end, rho, r999] = core::array::from_fn(|f| self.rows.get(i * ROW_FIELDS + f));
+            let ok = ln_r_end.is_finite()
+                && ln_r_end < 80.0
+                && t_end.is_finite()
+                && t_end > 0.0
+                && rho.is_finite()
+                && rho >= 0.0
+                && r999.is_finite()
+                && r999 >= 0.0;
+            if !ok {
+                return Err(FormatError::BadValue { section: "rows", index: i });
+            }
+        }
+        let mut prev = f32::INFINITY;
+        for i in 0..self.inverse_albedo.len() {
+            let x = self.inverse_albedo.get(i);
+            if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
+                return Err(FormatError::BadValue { section: "inverse_albedo", index: i });
+            }
+            if x > prev {
+                return Err(FormatError::NotMonotone { section: "inverse_albedo", row: 0 });
+            }
+            prev = x;
+        }
+        for (grid, name, monotone) in
+            [(&self.profile, "profile", false), (&self.forward, "forward", true), (&self.inverse, "inverse", true)]
+        {
+            let cols = grid.len() / na.max(1);
+            for row in 0..na {
+                let mut prev = 0.0f32;
+                for col in 0..cols {
+                    let v = grid.at(row, col);
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(FormatError::BadValue { section: name, index: row * cols + col });
+                    }
+                    if monotone && v < prev {
+                        return Err(FormatError::NotMonotone { section: name, row });
+                    }
+                    prev = v;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The header.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// Payload precision.
+    pub fn precision(&self) -> Precision {
+        self.header.precision
+    }
+
+    #[inline]
+    fn row_taps(&self, albedo: f32) -> ([usize; 4], [f32; 4]) {
+        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        let x = self.header.albedo_axis.coord(a);
+        let n = usize::from(self.header.n_albedo);
+        taps(x * (n - 1) as f32, n)
+    }
+
+    #[inline]
+    fn row_params(&self, albedo: f32) -> RowParams {
+        let taps = self.row_taps(albedo);
+        let ln_r_end = self.rows.weighted(&taps, ROW_FIELDS, 0);
+        RowParams { taps, r_end: exp(ln_r_end) }
+    }
+
+    /// Normalised radial coordinate ŵ ∈ [0, 1] of radius `r` (already sanitised, < r_end), and
+    /// dŵ/dr.
+    #[inline]
+    fn radial(&self, r: f32, p: &RowParams) -> (f32, f32) {
+        let warp = self.header.radius_warp;
+        let total = warp.w(p.r_end, p.r_end);
+        (warp.w(r, p.r_end) / total, warp.dw_dr(r, p.r_end) / total)
+    }
+
+    /// Effective albedo ρ_eff(α'). NaN or out-of-range albedo is clamped into [0, 1] (NaN → 0).
+    pub fn rho_eff(&self, albedo: f32) -> f32 {
+        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        let taps = self.row_taps(a);
+        (a * self.rows.weighted(&taps, ROW_FIELDS, 2)).max(0.0)
+    }
+
+    /// Radial density of [`sample`](Self::sample) at optical radius `r`: 2πr R(r)/ρ_eff.
+    ///
+    /// 0 for r < 0, r ≥ r_end (the row's last radius), NaN or infinite r. Albedo as in
+    /// [`rho_eff`](Self::rho_eff).
+    pub fn pdf(&self, albedo: f32, r: f32) -> f32 {
+        let p = self.row_params(albedo);
+        if !(r >= 0.0 && r < p.r_end) {
+            return 0.0;
+        }
+        let (w, dw) = self.radial(r, &p);
+        let n = usize::from(self.header.n_radius);
+        let stored = self.profile.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
+        let density_w = if self.header.origin_order == 1 { stored * r / (r + self.header.radius_warp.r0) } else { stored };
+        density_w * dw
+    }
+
+    /// Diffuse reflectance R(r) per unit area (optical units): ρ_eff · pdf / (2πr).
+    ///
+    /// Radii below [`MIN_PROFILE_RADIUS`] (and NaN) evaluate there; 0 beyond r_end.
+    pub fn profile(&self, albedo: f32, r: f32) -> f32 {
+        let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
+        self.rho_eff(albedo) * self.pdf(albedo, r) / (2.0 * PI * r)
+    }
+
+    /// ∫₀^r pdf. 0 for r ≤ 0 or NaN; 1 for r ≥ r_end (where the last 1e-6 of the energy, which
+    /// the table does not resolve, is lumped).
+    pub fn cdf(&self, albedo: f32, r: f32) -> f32 {
+        let p = self.row_params(albedo);
+        if !(r > 0.0) {
+            return 0.0;
+        }
+        if r >= p.r_end {
+            return 1.0;
+        }
+        let (w, _) = self.radial(r, &p);
+        let n = usize::from(self.header.n_radius);
+        let t = self.forward.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
+        -exp_m1(-t)
+    }
+
+    /// The radius r with cdf(r) = u (inverse CDF), in optical units.
+    ///
+    /// u is clamped into [0, 1] (NaN → 0); u at or above the row's last tabulated quantile
+    /// (1 − 1e-6 of the energy) returns r_end.
+    pub fn sample(&self, albedo: f32, u: f32) -> f32 {
+        let p = self.row_params(albedo);
+        let u = clamp_or(u, 0.0, 1.0, 0.0);
+        let t_end = self.rows.weighted(&p.taps, ROW_FIELDS, 1);
+        let t = UAxis::t(u);
+        if !(t < t_end) {
+            return p.r_end;
+        }
+        let nu = sqrt(t / t_end);
+        let n = usize::from(self.header.n_u);
+        let rho = self.inverse.bicubic(&p.taps, nu * (n - 1) as f32).clamp(0.0, 1.0);
+        rho * p.r_end
+    }
+
+    /// The radius holding fraction `q` of the energy (probe-ray length, kernel size): the
+    /// inverse CDF at q.
+    pub fn r_max(&self, albedo: f32, q: f32) -> f32 {
+        self.sample(albedo, q)
+    }
+
+    /// The albedo α' whose ρ_eff is `rho` (how an artist's colour becomes coefficients).
+    /// ρ ≤ 0 or NaN gives 0; ρ at or above ρ_eff(1) gives 1.
+    pub fn albedo_from_rho_eff(&self, rho: f32) -> f32 {
+        if !(rho > 0.0) {
+            return 0.0;
+        }
+        let n = usize::from(self.header.n_rho);
+        let s = rho / self.header.rho_max * (n - 1) as f32;
+        if !(s < (n - 1) as f32) {
+            return 1.0;
+        }
+        let x = self.inverse_albedo.weighted(&taps(s, n), 1, 0);
+        self.header.albedo_axis.albedo(x)
+    }
+
+    /// The last tabulated radius r_end(α').
+    pub fn r_end(&self, albedo: f32) -> f32 {
+        self.row_params(albedo).r_end
+    }
+}
