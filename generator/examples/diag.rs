@@ -5,20 +5,26 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let kind = ModelKind::from_name(&args[1]).unwrap();
     let mut grid = GridSpec::default();
-    grid.albedo_power = args[2].parse().unwrap();
+    grid.albedo_inner = args[2].parse().unwrap();
+    grid.n_rho = 8;
+    grid.r0 = args[3].parse().unwrap();
     let spec = BakeSpec { model: ModelSpec::new(kind), grid };
     let m = bake(&spec, &|| {});
     let bytes = m.encode(Precision::F32);
     let t = Table::from_bytes(&bytes).unwrap();
     let model = spec.model.build();
-    for pos in [1.0, 1.5, 6.0, 6.5, 20.0, 20.5] {
+    let poss: Vec<f64> = args[4..].iter().map(|s| s.parse().unwrap()).collect();
+    for pos in poss {
         let x: f64 = pos / 63.0;
-        let a = 1.0 - x.powf(1.0 / grid.albedo_power as f64);
+        let a = grid.albedo_axis().albedo_f64(x);
         let p = model.at(a);
-        let mut worst = (0.0, 0.0);
-        for k in 0..200 { let r = 10f64.powf(-3.0 + 3.0 * k as f64 / 200.0);
-            let e = ((t.profile(a as f32, r as f32) as f64 - p.profile(r)) / p.profile(r)).abs();
+        let mut worst = (0.0, 0.0); let mut peak: f64 = 0.0;
+        let rs: Vec<f64> = (0..80).map(|k| { let s = (k as f64 + 0.5) / 80.0; p.sample(-(-(s*s*13.8)).exp_m1()) }).collect();
+        for &r in &rs { peak = peak.max(p.pdf(r)); }
+        for &r in &rs { if p.pdf(r) < 1e-3 * peak { continue; }
+            let e = ((t.pdf(a as f32, r as f32) as f64 - p.pdf(r)) / p.pdf(r)).abs();
             if e > worst.0 { worst = (e, r); } }
-        println!("pos {pos} a {a:.6} worst small-r err {:.3e} at r {:.4}", worst.0, worst.1);
+        let mut ws = 0.0f64; for k in 0..40 { let u = (k as f64 + 0.5)/40.0*0.999; ws = ws.max((p.cdf(t.sample(a as f32, u as f32) as f64) - u).abs()); }
+        println!("pos {pos} a {a:.6} worst core pdf err {:.3e} at r {:.4}; sample {:.3e}", worst.0, worst.1, ws);
     }
 }

@@ -23,16 +23,37 @@ pub struct GridSpec {
     pub n_u: u16,
     /// Entries of the ρ_eff → albedo inverse.
     pub n_rho: u16,
-    /// Albedo warp exponent p.
+    /// Albedo warp outer exponent p (x = (1 − α'^q)^p).
     pub albedo_power: f32,
+    /// Albedo warp inner exponent q.
+    pub albedo_inner: f32,
     /// Radial warp: log/linear crossover r₀ (mean free paths).
     pub r0: f32,
     /// Radial warp: weight k of the linear far-tail term.
     pub k: f32,
-    /// Energy beyond each row's last radius (the tail the table does not resolve).
-    pub tail_mass: f64,
-    /// Cap on a row's last radius, in multiples of r_max(0.999) (bounds power-law tails).
-    pub tail_cap: f64,
+    /// Each row ends at r_end = `tail_factor` × r_max(α', 0.999) (of the extent model, see
+    /// `extent_model`). A fixed multiple of a
+    /// moderate quantile keeps r_end(α') smooth; a far quantile such as 1 − 1e-6 is not (for
+    /// photon beam diffusion it jumps as soon as α' > 0, where the slower multiple-scattering
+    /// tail takes over from single scattering).
+    pub tail_factor: f64,
+    /// The inverse-CDF axis covers t = −ln(1 − u) ∈ [0, t_top] (the same u range on every
+    /// row, so nothing row-specific and possibly jumpy enters the axis).
+    pub t_top: f64,
+}
+
+impl GridSpec {
+    /// The default grid for a model: the measured best within 32 KiB at f16 (see FORMAT.md).
+    ///
+    /// Photon beam diffusion gets r₀ = 0.01 (its pdf has r·ln r terms at the origin from both
+    /// scattering orders) and the q = ½ albedo axis that crowds rows near α' = 0; the others
+    /// use r₀ = 0.1 and q = 1.
+    pub fn for_model(kind: ModelKind) -> GridSpec {
+        match kind {
+            ModelKind::Pbd => GridSpec { r0: 0.01, albedo_inner: 0.5, ..GridSpec::default() },
+            _ => GridSpec::default(),
+        }
+    }
 }
 
 impl Default for GridSpec {
@@ -41,12 +62,13 @@ impl Default for GridSpec {
             n_albedo: 64,
             n_radius: 64,
             n_u: 64,
-            n_rho: 256,
-            albedo_power: 0.5,
+            n_rho: 128,
+            albedo_power: 0.25,
+            albedo_inner: 1.0,
             r0: 0.1,
             k: 4.0,
-            tail_mass: 1e-6,
-            tail_cap: 4.0,
+            tail_factor: 3.0,
+            t_top: 1e5f64.ln(),
         }
     }
 }
@@ -69,7 +91,7 @@ pub struct Master {
     pub rho_max: f64,
     /// Row records (ln r_end, t_end, ρ_eff/α', r_max(0.999)) × n_albedo.
     pub rows: Vec<f64>,
-    /// x(α') at ρ_eff = ρ_max·k/(n_rho − 1).
+    /// √(1 − α') at ρ_eff = ρ_max σ², σ = k/(n_rho − 1).
     pub inverse_albedo: Vec<f64>,
     /// Density in the normalised radial coordinate ŵ, n_albedo × n_radius.
     pub profile: Vec<f64>,
@@ -90,7 +112,7 @@ struct Row {
 impl GridSpec {
     /// The runtime's albedo axis for this grid.
     pub fn albedo_axis(&self) -> AlbedoAxis {
-        AlbedoAxis { power: self.albedo_power }
+        AlbedoAxis { power: self.albedo_power, inner: self.albedo_inner }
     }
     /// The runtime's radial warp for this grid.
     pub fn radius_warp(&self) -> RadiusWarp {
@@ -111,10 +133,20 @@ pub fn origin_order(kind: ModelKind) -> u8 {
     }
 }
 
-fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
+/// The model whose r_max(0.999) sets each row's radial extent. Photon beam diffusion uses the
+/// better dipole (the same diffusion kernel): its own 0.999 quantile moves abruptly near α' = 0,
+/// where a small multiple-scattering fraction with a long tail mixes into single scattering,
+/// and a row extent that jumps between rows breaks interpolation across them.
+fn extent_model(spec: &ModelSpec) -> Box<dyn Model> {
+    match spec.kind {
+        _ => spec.build(),
+    }
+}
+
+fn bake_row(p: &dyn Profile, extent: f64, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
     let r999 = p.r_max(0.999);
-    let r_end = p.sample(1.0 - g.tail_mass).min(g.tail_cap * r999);
+    let r_end = g.tail_factor * extent;
     let t_end = -p.ccdf(r_end).ln();
     let total_w = warp.w_f64(r_end, r_end);
     let nr = usize::from(g.n_radius);
@@ -150,11 +182,8 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let nu = usize::from(g.n_u);
     let inverse = (0..nu)
         .map(|j| {
-            if j + 1 == nu {
-                return 1.0;
-            }
             let nu_j = j as f64 / (nu - 1) as f64;
-            let u = -(-(nu_j * nu_j * t_end)).exp_m1();
+            let u = -(-(nu_j * nu_j * g.t_top)).exp_m1();
             (p.sample(u) / r_end).min(1.0)
         })
         .collect();
@@ -166,10 +195,13 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
 pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
     let g = spec.grid;
     let model = spec.model.build();
+    let extent = extent_model(&spec.model);
     let rows: Vec<Row> = (0..usize::from(g.n_albedo))
         .into_par_iter()
         .map(|i| {
-            let row = bake_row(model.at(g.row_albedo(i)).as_ref(), &g, origin_order(spec.model.kind));
+            let a = g.row_albedo(i);
+            let scale = extent.at(a).r_max(0.999);
+            let row = bake_row(model.at(a).as_ref(), scale, &g, origin_order(spec.model.kind));
             tick();
             row
         })
@@ -194,57 +226,62 @@ pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
     m
 }
 
-/// x(α') at evenly spaced ρ_eff, by secant iteration on the exact ρ_eff started from the
-/// tabulated rows (a few model evaluations per entry even for photon beam diffusion).
+/// √(1 − α') at ρ_eff = ρ_max σ², σ uniform: a bracket from the exact row values, then
+/// Illinois regula falsi on the exact ρ_eff to 1e-13 in x (a few model evaluations per entry,
+/// which matters for photon beam diffusion).
 fn inverse_albedo(model: &dyn Model, g: &GridSpec, rows: &[Row], rho_max: f64, tick: &(dyn Fn() + Sync)) -> Vec<f64> {
     let axis = g.albedo_axis();
     let na = rows.len();
-    // ρ at rows, as a function of x (decreasing in x).
-    let row_rho: Vec<(f64, f64)> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let x = i as f64 / (na - 1) as f64;
-            (x, axis.albedo_f64(x) * r.record[2])
-        })
-        .collect();
+    let row_x = |i: usize| i as f64 / (na - 1) as f64;
+    let row_rho: Vec<f64> = rows.iter().enumerate().map(|(i, r)| axis.albedo_f64(row_x(i)) * r.record[2]).collect();
+    let rho_at = |x: f64| model.rho_eff(axis.albedo_f64(x));
     let n = usize::from(g.n_rho);
     (0..n)
         .into_par_iter()
         .map(|k| {
-            let target = rho_max * k as f64 / (n - 1) as f64;
+            let sigma = k as f64 / (n - 1) as f64;
+            let target = rho_max * sigma * sigma;
             let x = if k == 0 {
                 1.0
             } else if k + 1 == n {
                 0.0
             } else {
-                // Bracket between rows, then secant/bisection on the exact model.
-                let j = row_rho.iter().position(|&(_, rho)| rho <= target).unwrap_or(na - 1).max(1);
-                let (mut lo, mut hi) = (row_rho[j - 1].0, row_rho[j].0); // ρ(lo) ≥ target ≥ ρ(hi)
-                let (mut f_lo, mut f_hi) = (row_rho[j - 1].1 - target, row_rho[j].1 - target);
-                let mut x = lo;
-                for _ in 0..60 {
-                    let secant = lo - f_lo * (hi - lo) / (f_hi - f_lo);
-                    x = if secant > lo && secant < hi { secant } else { 0.5 * (lo + hi) };
-                    let f = model.rho_eff(axis.albedo_f64(x)) - target;
-                    if f == 0.0 || (hi - lo) < 1e-13 {
+                // ρ decreases with x: rows j−1, j bracket the target.
+                let j = row_rho.iter().position(|&rho| rho <= target).unwrap_or(na - 1).max(1);
+                let (mut a, mut b) = (row_x(j - 1), row_x(j));
+                let (mut fa, mut fb) = (row_rho[j - 1] - target, row_rho[j] - target);
+                let mut x = a;
+                let mut side = 0;
+                for _ in 0..100 {
+                    let c = (a * fb - b * fa) / (fb - fa);
+                    x = if c > a && c < b { c } else { 0.5 * (a + b) };
+                    let fx = rho_at(x) - target;
+                    if fx == 0.0 {
                         break;
                     }
-                    if f > 0.0 {
-                        lo = x;
-                        f_lo = f;
+                    if fx > 0.0 {
+                        a = x;
+                        fa = fx;
+                        if side == 1 {
+                            fb *= 0.5;
+                        }
+                        side = 1;
                     } else {
-                        hi = x;
-                        f_hi = f;
+                        b = x;
+                        fb = fx;
+                        if side == -1 {
+                            fa *= 0.5;
+                        }
+                        side = -1;
                     }
-                    if (secant - x).abs() < 1e-14 && f.abs() < 1e-14 {
+                    if b - a < 1e-13 {
                         break;
                     }
                 }
                 x
             };
             tick();
-            x
+            (1.0 - axis.albedo_f64(x)).max(0.0).sqrt()
         })
         .collect()
 }
@@ -285,7 +322,8 @@ impl Master {
             albedo_axis: s.grid.albedo_axis(),
             radius_warp: s.grid.radius_warp(),
             rho_max: self.rho_max as f32,
-            tail_mass: s.grid.tail_mass as f32,
+            tail_factor: s.grid.tail_factor as f32,
+            t_top: s.grid.t_top as f32,
         }
     }
 

@@ -13,9 +13,11 @@
 //! ```
 
 pub mod accuracy;
+pub mod atomic;
 pub mod bake;
 pub mod cli;
 pub mod coefficients;
+pub mod exr_export;
 pub mod fresnel;
 pub mod models;
 pub mod quad;

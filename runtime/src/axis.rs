@@ -3,33 +3,55 @@
 
 use crate::math::{ln_1p, powf, sqrt};
 
-/// Albedo axis: x = (1 − α')^p, rows uniform in x ∈ [0, 1], row 0 at α' = 1.
+/// Albedo axis: x = (1 − α'^q)^p, rows uniform in x ∈ [0, 1], row 0 at α' = 1.
 ///
-/// With p = ½, x is proportional to the diffusion coefficient σ_tr ≈ √(3(1 − α')), so rows
-/// crowd where the radial tail changes character (α' → 1, where real materials are).
+/// With q = ½, p = ¼ (the default): near α' = 1, x ≈ (½(1 − α'))^¼, so rows crowd where the
+/// radial tail turns from exponential into a power law (σ_tr ∝ √(1 − α'), real materials live
+/// at α' ≈ 0.99–0.9999); near α' = 0, α' = (1 − x⁴)² is quadratic in the distance from the
+/// last row, which resolves the fast change of photon beam diffusion's shape as multiple
+/// scattering (∝ α'²) overtakes single scattering (∝ α'). The inverse is α' = (1 − x^{1/p})^{1/q}.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlbedoAxis {
-    /// Exponent p of the warp.
+    /// Outer exponent p.
     pub power: f32,
+    /// Inner exponent q.
+    pub inner: f32,
 }
 
 impl AlbedoAxis {
     /// x(α') for α' ∈ [0, 1].
     #[inline]
     pub fn coord(&self, albedo: f32) -> f32 {
-        let s = (1.0 - albedo).max(0.0);
-        if self.power == 0.5 { sqrt(s) } else { powf(s, self.power) }
+        let a = albedo.clamp(0.0, 1.0);
+        let aq = if self.inner == 0.5 { sqrt(a) } else if self.inner == 1.0 { a } else { powf(a, self.inner) };
+        let s = (1.0 - aq).max(0.0);
+        if self.power == 0.25 {
+            sqrt(sqrt(s))
+        } else if self.power == 0.5 {
+            sqrt(s)
+        } else {
+            powf(s, self.power)
+        }
     }
     /// α'(x), the inverse of [`coord`](Self::coord).
     #[inline]
     pub fn albedo(&self, x: f32) -> f32 {
-        let x = x.max(0.0);
-        let s = if self.power == 0.5 { x * x } else { powf(x, 1.0 / self.power) };
-        (1.0 - s).clamp(0.0, 1.0)
+        let x = x.clamp(0.0, 1.0);
+        let s = if self.power == 0.25 { (x * x) * (x * x) } else { powf(x, 1.0 / self.power) };
+        let aq = (1.0 - s).max(0.0);
+        let a = if self.inner == 0.5 { aq * aq } else { powf(aq, 1.0 / self.inner) };
+        a.clamp(0.0, 1.0)
+    }
+    /// x(α') in f64, for the baker.
+    pub fn coord_f64(&self, albedo: f64) -> f64 {
+        let a = albedo.clamp(0.0, 1.0);
+        libm::pow((1.0 - libm::pow(a, f64::from(self.inner))).max(0.0), f64::from(self.power))
     }
     /// α'(x) in f64, for the baker.
     pub fn albedo_f64(&self, x: f64) -> f64 {
-        (1.0 - libm::pow(x.max(0.0), 1.0 / f64::from(self.power))).clamp(0.0, 1.0)
+        let x = x.clamp(0.0, 1.0);
+        let aq = (1.0 - libm::pow(x, 1.0 / f64::from(self.power))).max(0.0);
+        libm::pow(aq, 1.0 / f64::from(self.inner)).clamp(0.0, 1.0)
     }
 }
 

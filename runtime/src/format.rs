@@ -13,7 +13,7 @@ pub const VERSION: u16 = 1;
 pub const HEADER_LEN: usize = 96;
 /// Byte offset of the checksum inside the header.
 const CHECKSUM_AT: usize = 88;
-/// Floats per row record: ln r_end, t_end, ρ_eff/α', r_max(0.999).
+/// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999).
 pub const ROW_FIELDS: usize = 4;
 /// Limit on every axis size (keeps the size arithmetic far from overflow on 16-bit usize).
 pub const MAX_AXIS: u16 = 4096;
@@ -116,8 +116,10 @@ pub struct Header {
     pub radius_warp: RadiusWarp,
     /// ρ_eff at α' = 1 (the end of the inverse's axis).
     pub rho_max: f32,
-    /// Energy fraction beyond each row's last radius that the baker aimed for.
-    pub tail_mass: f32,
+    /// Each row ends at r_end = tail_factor × r_max(α', 0.999) (of the baker's extent model).
+    pub tail_factor: f32,
+    /// The inverse-CDF axis ends at t = −ln(1 − u) = t_top for every row.
+    pub t_top: f32,
 }
 
 /// Where each section lives (byte offsets from the start of the file).
@@ -125,7 +127,7 @@ pub struct Header {
 pub struct Layout {
     /// Row records, `n_albedo × ROW_FIELDS` f32.
     pub rows: usize,
-    /// ρ_eff → x inverse, `n_rho` f32.
+    /// ρ_eff → albedo inverse: √(1 − α') at σ = √(ρ/ρ_max) uniform, `n_rho` f32.
     pub inverse_albedo: usize,
     /// Profile grid, `n_albedo × n_radius`.
     pub profile: usize,
@@ -298,10 +300,11 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         n_radius: u16_at(bytes, 26),
         n_u: u16_at(bytes, 28),
         n_rho: u16_at(bytes, 30),
-        albedo_axis: AlbedoAxis { power: f32_at(bytes, 32) },
+        albedo_axis: AlbedoAxis { power: f32_at(bytes, 32), inner: f32_at(bytes, 76) },
         radius_warp: RadiusWarp { r0: f32_at(bytes, 36), k: f32_at(bytes, 40) },
         rho_max: f32_at(bytes, 44),
-        tail_mass: f32_at(bytes, 48),
+        tail_factor: f32_at(bytes, 48),
+        t_top: f32_at(bytes, 80),
     };
     let in_range = |v: f32, lo: f32, hi: f32| v.is_finite() && v >= lo && v <= hi;
     if !in_range(h.eta, 0.01, 100.0) {
@@ -318,17 +321,23 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if !in_range(h.albedo_axis.power, 0.05, 4.0) {
         return bad("albedo_power");
     }
+    if !in_range(h.albedo_axis.inner, 0.05, 4.0) {
+        return bad("albedo_inner");
+    }
     if !in_range(h.radius_warp.r0, 1e-6, 1e3) {
         return bad("r0");
     }
     if !in_range(h.radius_warp.k, 0.0, 1e3) {
         return bad("k");
     }
-    if !in_range(h.rho_max, 1e-6, 1.0) {
+    if !in_range(h.rho_max, 1e-6, 4.0) {
         return bad("rho_max");
     }
-    if !in_range(h.tail_mass, 0.0, 0.5) {
-        return bad("tail_mass");
+    if !in_range(h.tail_factor, 1.0, 1e3) {
+        return bad("tail_factor");
+    }
+    if !in_range(h.t_top, 0.1, 80.0) {
+        return bad("t_top");
     }
     let layout = h.layout();
     let sections = [
@@ -346,7 +355,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if u32_at(bytes, 72) as usize != layout.len {
         return bad("file_len");
     }
-    if bytes[76..CHECKSUM_AT].iter().any(|&b| b != 0) {
+    if bytes[84..CHECKSUM_AT].iter().any(|&b| b != 0) {
         return bad("reserved");
     }
     Ok(h)
@@ -398,12 +407,14 @@ mod write {
         for n in [h.n_albedo, h.n_radius, h.n_u, h.n_rho] {
             b.extend_from_slice(&n.to_le_bytes());
         }
-        for v in [h.albedo_axis.power, h.radius_warp.r0, h.radius_warp.k, h.rho_max, h.tail_mass] {
+        for v in [h.albedo_axis.power, h.radius_warp.r0, h.radius_warp.k, h.rho_max, h.tail_factor] {
             b.extend_from_slice(&v.to_le_bytes());
         }
         for off in [l.rows, l.inverse_albedo, l.profile, l.forward, l.inverse, l.len] {
             b.extend_from_slice(&(off as u32).to_le_bytes());
         }
+        b.extend_from_slice(&h.albedo_axis.inner.to_le_bytes());
+        b.extend_from_slice(&h.t_top.to_le_bytes());
         b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
             b.extend_from_slice(&(v as f32).to_le_bytes());

@@ -180,8 +180,8 @@ impl<'a> Table<'a> {
         self.rho_eff(albedo) * self.pdf(albedo, r) / (2.0 * PI * r)
     }
 
-    /// ∫₀^r pdf. 0 for r ≤ 0 or NaN; 1 for r ≥ r_end (where the last 1e-6 of the energy, which
-    /// the table does not resolve, is lumped).
+    /// ∫₀^r pdf. 0 for r ≤ 0 or NaN; 1 for r ≥ r_end (the energy beyond the table's last radius,
+    /// 1 − e^{−t_end}, is lumped there: at most ~3e-4 at α' = 1, negligible below).
     pub fn cdf(&self, albedo: f32, r: f32) -> f32 {
         let p = self.row_params(albedo);
         if !(r > 0.0) {
@@ -198,17 +198,13 @@ impl<'a> Table<'a> {
 
     /// The radius r with cdf(r) = u (inverse CDF), in optical units.
     ///
-    /// u is clamped into [0, 1] (NaN → 0); u at or above the row's last tabulated quantile
-    /// (1 − 1e-6 of the energy) returns r_end.
+    /// u is clamped into [0, 1] (NaN → 0); u above the last tabulated quantile
+    /// 1 − e^{−t_top} (1 − 1e-5 by default) returns the radius there; radii never exceed r_end.
     pub fn sample(&self, albedo: f32, u: f32) -> f32 {
         let p = self.row_params(albedo);
         let u = clamp_or(u, 0.0, 1.0, 0.0);
-        let t_end = self.rows.weighted(&p.taps, ROW_FIELDS, 1);
         let t = UAxis::t(u);
-        if !(t < t_end) {
-            return p.r_end;
-        }
-        let nu = sqrt(t / t_end);
+        let nu = sqrt((t / self.header.t_top).min(1.0));
         let n = usize::from(self.header.n_u);
         let rho = self.inverse.bicubic(&p.taps, nu * (n - 1) as f32).clamp(0.0, 1.0);
         rho * p.r_end
@@ -227,12 +223,14 @@ impl<'a> Table<'a> {
             return 0.0;
         }
         let n = usize::from(self.header.n_rho);
-        let s = rho / self.header.rho_max * (n - 1) as f32;
+        // Nodes are uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'): both ends then smooth
+        // (α' ∝ ρ at the bottom, ρ_max − ρ ∝ √(1 − α') at the top).
+        let s = sqrt(rho / self.header.rho_max) * (n - 1) as f32;
         if !(s < (n - 1) as f32) {
             return 1.0;
         }
-        let x = self.inverse_albedo.weighted(&taps(s, n), 1, 0);
-        self.header.albedo_axis.albedo(x)
+        let y = self.inverse_albedo.weighted(&taps(s, n), 1, 0).clamp(0.0, 1.0);
+        1.0 - y * y
     }
 
     /// The last tabulated radius r_end(α').

@@ -2,7 +2,9 @@
 
 pub mod answer;
 pub mod args;
+pub mod bake;
 pub mod exact;
+pub mod table_cmds;
 
 use clap::{Args, Parser, Subcommand};
 use std::io::Write;
@@ -57,6 +59,14 @@ pub struct Cli {
 pub enum Command {
     /// Print the exact model's values (f64) for one query or a JSON Lines batch.
     Exact(ExactArgs),
+    /// Tabulate a model into a table file (and optionally EXR and an f64 archive).
+    Bake(bake::BakeArgs),
+    /// Re-encode a `bake --archive` file without evaluating the model again.
+    Export(bake::ExportArgs),
+    /// Print a table's header, axes, size and checksum status.
+    Inspect(table_cmds::InspectArgs),
+    /// Answer queries from a table (same keys and batch interface as `exact`).
+    Query(table_cmds::QueryCmdArgs),
 }
 
 /// The model and its parameters.
@@ -189,5 +199,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let model = a.model.spec()?.build();
             a.query.run(&mut exact::ExactAnswerer::new(model.as_ref()))
         }
+        Command::Bake(a) => bake::run_bake(&a),
+        Command::Export(a) => bake::run_export(&a),
+        Command::Inspect(a) => table_cmds::run_inspect(&a),
+        Command::Query(a) => table_cmds::run_query(&a),
     }
 }

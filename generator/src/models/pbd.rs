@@ -21,13 +21,13 @@ use super::kernels::{Source, phi_difference};
 use super::{Model, Profile, clamp_albedo};
 use crate::coefficients::unreduced;
 use crate::fresnel::internal;
-use crate::quad::{integrate, integrate_to_infinity};
+use crate::quad::{integrate, integrate_to_infinity, solve_increasing};
 use core::f64::consts::PI;
 
 /// Relative tolerance of the inner (per-radius) integrals.
-const INNER_TOL: f64 = 1e-13;
+const INNER_TOL: f64 = 1e-12;
 /// Relative tolerance of each radial panel.
-const PANEL_TOL: f64 = 1e-12;
+const PANEL_TOL: f64 = 1e-11;
 /// First radial knot after 0; knots then double.
 const FIRST_KNOT: f64 = 1.0 / 1024.0;
 
@@ -256,6 +256,30 @@ impl Profile for PbdProfile {
     }
     fn length_scale(&self) -> f64 {
         1.0 + 2.0 * self.zb
+    }
+    /// Newton on the panel of the cumulative sums that holds u (no bracketing search).
+    fn sample(&self, u: f64) -> f64 {
+        if !(u > 0.0) {
+            return 0.0;
+        }
+        if u >= 1.0 {
+            return f64::INFINITY;
+        }
+        let target = u * self.total;
+        let k = self.head.partition_point(|&h| h < target).clamp(1, self.knots.len() - 1) - 1;
+        let (lo, hi) = (self.knots[k], self.knots[k + 1]);
+        let f = |x: f64| 2.0 * PI * self.r_shape(x);
+        // Linear guess inside the panel.
+        let span = (self.head[k + 1] - self.head[k]).max(f64::MIN_POSITIVE);
+        let x0 = lo + (hi - lo) * ((target - self.head[k]) / span).clamp(0.0, 1.0);
+        if u <= 0.5 {
+            let g = |r: f64| (self.head[k] + integrate(f, lo, r, PANEL_TOL, 0.0)) / self.total - u;
+            solve_increasing(g, |r| self.pdf(r), lo, hi, x0, 1e-14, 1e-300)
+        } else {
+            let tail = 1.0 - u;
+            let g = |r: f64| tail - (integrate(f, r, hi, PANEL_TOL, 0.0) + self.tail[k + 1]) / self.total;
+            solve_increasing(g, |r| self.pdf(r), lo, hi, x0, 1e-14, 1e-300)
+        }
     }
 }
 

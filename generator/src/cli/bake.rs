@@ -1,0 +1,187 @@
+//! `bake` and `export`: tabulate a model (or re-encode an archive) and write the table
+//! atomically, then report its size and measured errors.
+
+use clap::Args;
+use std::path::PathBuf;
+
+use super::{CliError, ModelArgs};
+use crate::accuracy::{Plan, measure};
+use crate::atomic::write_atomic;
+use crate::bake::{BakeSpec, GridSpec, Master, bake};
+use bssrdf_runtime::{Precision, Table};
+
+/// Payload precision on the command line.
+fn parse_precision(s: &str) -> Result<Precision, String> {
+    match s {
+        "f16" => Ok(Precision::F16),
+        "f32" => Ok(Precision::F32),
+        _ => Err("expected f16 or f32".into()),
+    }
+}
+
+fn parse_axis(s: &str) -> Result<u16, String> {
+    let n: u16 = s.parse().map_err(|_| "not an integer".to_string())?;
+    if (4..=bssrdf_runtime::format::MAX_AXIS).contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!("must be in 4..={}", bssrdf_runtime::format::MAX_AXIS))
+    }
+}
+
+/// Output options shared by `bake` and `export`.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Payload precision of the grids: f16 (default) or f32.
+    #[arg(long, default_value = "f16", value_parser = parse_precision)]
+    pub precision: Precision,
+    /// The table file to write.
+    #[arg(short = 'o', long = "output")]
+    pub output: PathBuf,
+    /// Also write the table as OpenEXR (named channels; axes in the `bssrdf` attribute).
+    #[arg(long)]
+    pub exr: Option<PathBuf>,
+    /// Don't measure the written table against the exact model.
+    #[arg(long)]
+    pub no_check: bool,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+/// `bake` arguments.
+#[derive(Args, Debug)]
+pub struct BakeArgs {
+    /// The model.
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Albedo rows.
+    #[arg(long, default_value_t = GridSpec::default().n_albedo, value_parser = parse_axis)]
+    pub albedo_rows: u16,
+    /// Radial nodes per row (profile and CDF).
+    #[arg(long, default_value_t = GridSpec::default().n_radius, value_parser = parse_axis)]
+    pub radius_nodes: u16,
+    /// Inverse-CDF nodes per row.
+    #[arg(long, default_value_t = GridSpec::default().n_u, value_parser = parse_axis)]
+    pub u_nodes: u16,
+    /// Entries of the effective-albedo inverse.
+    #[arg(long, default_value_t = GridSpec::default().n_rho, value_parser = parse_axis)]
+    pub rho_nodes: u16,
+    /// Also write the f64 master grid and bake spec (bincode) for `export`.
+    #[arg(long)]
+    pub archive: Option<PathBuf>,
+    /// Worker threads (default: all cores); the output is identical for any count.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output options.
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// `export` arguments.
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// An archive written by `bake --archive`.
+    pub archive: PathBuf,
+    /// Output options.
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// Runs `bake`.
+pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
+    let spec = BakeSpec {
+        model: a.model.spec()?,
+        grid: GridSpec {
+            n_albedo: a.albedo_rows,
+            n_radius: a.radius_nodes,
+            n_u: a.u_nodes,
+            n_rho: a.rho_nodes,
+            ..GridSpec::for_model(a.model.model)
+        },
+    };
+    if a.out.exr.is_some() && spec.grid.n_u != spec.grid.n_radius {
+        return Err(CliError::Usage(format!(
+            "--exr needs --u-nodes equal to --radius-nodes (have {} and {})",
+            spec.grid.n_u, spec.grid.n_radius
+        )));
+    }
+    let bar = progress(Master::work(&spec), a.out.quiet);
+    bar.set_message(format!("baking {}", spec.model.kind.name()));
+    let started = std::time::Instant::now();
+    let run = || bake(&spec, &|| bar.inc(1));
+    let master = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| CliError::Io(e.to_string()))?
+            .install(run),
+        None => run(),
+    };
+    bar.finish_and_clear();
+    let elapsed = started.elapsed();
+    if let Some(path) = &a.archive {
+        let bytes = bincode::serde::encode_to_vec(&master, bincode::config::standard())
+            .map_err(|e| CliError::Io(format!("archive: {e}")))?;
+        write_atomic(path, &bytes).map_err(|e| CliError::Io(format!("{}: {e}", path.display())))?;
+    }
+    eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
+    emit(&master, &a.out)
+}
+
+/// Runs `export`.
+pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
+    let bytes = std::fs::read(&a.archive).map_err(|e| CliError::Io(format!("{}: {e}", a.archive.display())))?;
+    let (master, _): (Master, usize) = bincode::serde::decode_from_slice(&bytes, bincode::config::standard())
+        .map_err(|e| CliError::Usage(format!("{} is not a bake archive: {e}", a.archive.display())))?;
+    if master.rows.len() != usize::from(master.spec.grid.n_albedo) * bssrdf_runtime::format::ROW_FIELDS {
+        return Err(CliError::Usage(format!("{} is an inconsistent archive", a.archive.display())));
+    }
+    emit(&master, &a.out)
+}
+
+/// Encodes, writes and reports.
+fn emit(master: &Master, out: &OutputArgs) -> Result<(), CliError> {
+    let bytes = master.encode(out.precision);
+    let table = Table::from_bytes(&bytes).map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
+    if let Some(exr) = &out.exr {
+        let image = crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?;
+        write_atomic(exr, &image).map_err(|e| CliError::Io(format!("{}: {e}", exr.display())))?;
+    }
+    write_atomic(&out.output, &bytes).map_err(|e| CliError::Io(format!("{}: {e}", out.output.display())))?;
+    let h = table.header();
+    println!(
+        "wrote {} ({} bytes = {:.1} KiB): {} η={} g={} {} grid {}×{} (+{} inverse), {} ρ_eff inverse",
+        out.output.display(),
+        bytes.len(),
+        bytes.len() as f64 / 1024.0,
+        h.model.name(),
+        h.eta,
+        h.g,
+        h.precision.name(),
+        h.n_albedo,
+        h.n_radius,
+        h.n_u,
+        h.n_rho
+    );
+    if !out.no_check {
+        let model = master.spec.model.build();
+        let e = measure(model.as_ref(), &table, &Plan::QUICK);
+        println!("errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):");
+        for (name, w) in e.lines() {
+            println!("  {name:28} {:10.3e}   (worst at α'={:.6}, r|u={:.4})", w.error, w.albedo, w.at);
+        }
+    }
+    Ok(())
+}

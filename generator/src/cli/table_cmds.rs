@@ -1,0 +1,108 @@
+//! `inspect` and `query`: read a table file with the runtime crate.
+
+use clap::Args;
+use std::path::PathBuf;
+
+use super::answer::{Answer, Answerer, Query};
+use super::{CliError, QueryArgs};
+use bssrdf_runtime::format::{checksum, parse_header, stored_checksum};
+use bssrdf_runtime::{FormatError, Table};
+
+/// `inspect` arguments.
+#[derive(Args, Debug)]
+pub struct InspectArgs {
+    /// The table file.
+    pub table: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `query` arguments.
+#[derive(Args, Debug)]
+pub struct QueryCmdArgs {
+    /// The table file.
+    pub table: PathBuf,
+    /// The query.
+    #[command(flatten)]
+    pub query: QueryArgs,
+}
+
+fn read(path: &PathBuf) -> Result<Vec<u8>, CliError> {
+    std::fs::read(path).map_err(|e| CliError::Io(format!("{}: {e}", path.display())))
+}
+
+/// Runs `inspect`: what the header says, and whether the whole file validates.
+pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
+    let bytes = read(&a.table)?;
+    let header = parse_header(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
+    let status: Result<Table<'_>, FormatError> = Table::from_bytes(&bytes);
+    let (stored, computed) = (stored_checksum(&bytes), checksum(&bytes));
+    let h = header;
+    let v = serde_json::json!({
+        "file": a.table.display().to_string(),
+        "bytes": bytes.len(),
+        "model": h.model.name(),
+        "variant": h.variant,
+        "eta": h.eta,
+        "g": h.g,
+        "precision": h.precision.name(),
+        "albedo_axis": { "rows": h.n_albedo, "warp": "x = (1 - albedo^q)^p", "p": h.albedo_axis.power, "q": h.albedo_axis.inner },
+        "radius_axis": { "nodes": h.n_radius, "warp": "w = ln(1 + r/r0) + k r/r_end", "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order, "r_end": "tail_factor * r_max(0.999)", "tail_factor": h.tail_factor },
+        "u_axis": { "nodes": h.n_u, "warp": "nu = sqrt(-ln(1-u) / t_top)", "t_top": h.t_top },
+        "rho_axis": { "nodes": h.n_rho, "rho_max": h.rho_max },
+        "checksum": format!("{stored:#018x}"),
+        "checksum_ok": stored == computed,
+        "valid": status.is_ok(),
+        "error": status.err().map(|e| e.to_string()),
+    });
+    if a.json {
+        println!("{v}");
+    } else {
+        println!("file        {} ({} bytes)", a.table.display(), bytes.len());
+        println!("model       {} (variant {}) eta={} g={}", h.model.name(), h.variant, h.eta, h.g);
+        println!("precision   {}", h.precision.name());
+        println!("albedo      {} rows, x = (1 - albedo^{})^{}", h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power);
+        println!(
+            "radius      {} nodes, w = ln(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",
+            h.n_radius, h.radius_warp.r0, h.radius_warp.k, h.tail_factor, h.origin_order
+        );
+        println!("u           {} nodes, nu = sqrt(-ln(1-u)/{})", h.n_u, h.t_top);
+        println!("rho_eff     {} inverse entries up to {}", h.n_rho, h.rho_max);
+        println!("checksum    {stored:#018x} ({})", if stored == computed { "ok" } else { "MISMATCH" });
+        match &v["error"] {
+            serde_json::Value::String(e) => println!("valid       no: {e}"),
+            _ => println!("valid       yes"),
+        }
+    }
+    if v["valid"] == serde_json::Value::Bool(true) { Ok(()) } else { Err(CliError::Usage(format!("{} failed validation", a.table.display()))) }
+}
+
+/// Answers queries from a table through the runtime (f32 in, f32 out, printed as f64).
+pub struct TableAnswerer<'a> {
+    table: Table<'a>,
+}
+
+impl Answerer for TableAnswerer<'_> {
+    fn answer(&mut self, q: &Query) -> Answer {
+        let t = &self.table;
+        let a = q.albedo as f32;
+        Answer {
+            albedo: q.albedo,
+            rho_eff: f64::from(t.rho_eff(a)),
+            r_max: f64::from(t.r_max(a, 0.999)),
+            profile: q.radius.map(|r| f64::from(t.profile(a, r as f32))),
+            pdf: q.radius.map(|r| f64::from(t.pdf(a, r as f32))),
+            cdf: q.radius.map(|r| f64::from(t.cdf(a, r as f32))),
+            sample: q.u.map(|u| f64::from(t.sample(a, u as f32))),
+            albedo_from_rho_eff: q.rho_eff.map(|x| f64::from(t.albedo_from_rho_eff(x as f32))),
+        }
+    }
+}
+
+/// Runs `query`.
+pub fn run_query(a: &QueryCmdArgs) -> Result<(), CliError> {
+    let bytes = read(&a.table)?;
+    let table = Table::from_bytes(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
+    a.query.run(&mut TableAnswerer { table })
+}
