@@ -103,11 +103,21 @@ pub struct Plan {
 
 impl Plan {
     /// What `bake` prints: quick enough for photon beam diffusion.
-    pub const QUICK: Plan = Plan { albedos: 24, high_albedos: 8, radii: 96, us: 48 };
+    pub const QUICK: Plan = Plan {
+        albedos: 24,
+        high_albedos: 8,
+        radii: 96,
+        us: 48,
+    };
     /// The accuracy suite.
-    pub const THOROUGH: Plan = Plan { albedos: 64, high_albedos: 24, radii: 160, us: 128 };
+    pub const THOROUGH: Plan = Plan {
+        albedos: 64,
+        high_albedos: 24,
+        radii: 160,
+        us: 128,
+    };
 
-    /// The albedos measured (off the rows of a 64-row table, low-discrepancy).
+    /// The albedos measured (low-discrepancy, so off any regular row grid).
     pub fn albedo_points(&self) -> Vec<f64> {
         let golden = 0.618_033_988_749_895;
         let mut v = Vec::new();
@@ -151,7 +161,11 @@ fn measure_albedo(model: &dyn Model, table: &Table<'_>, plan: &Plan, a: f64) -> 
     for (&r, &pe) in radii.iter().zip(&exact_pdf) {
         let rel = |t: f64, x: f64| ((t - x) / x).abs();
         let pdf_err = rel(f64::from(table.pdf(af, r as f32)), pe);
-        let prof_err = if a > 0.0 { rel(f64::from(table.profile(af, r as f32)), p.profile(r)) } else { 0.0 };
+        let prof_err = if a > 0.0 {
+            rel(f64::from(table.profile(af, r as f32)), p.profile(r))
+        } else {
+            0.0
+        };
         if pe >= 1e-3 * peak {
             e.pdf_core.see(pdf_err, a, r);
             e.profile_core.see(prof_err, a, r);
@@ -160,16 +174,26 @@ fn measure_albedo(model: &dyn Model, table: &Table<'_>, plan: &Plan, a: f64) -> 
             e.pdf_tail.see(pdf_err, a, r);
             e.profile_tail.see(prof_err, a, r);
         }
-        e.cdf.see((f64::from(table.cdf(af, r as f32)) - p.cdf(r)).abs(), a, r);
+        e.cdf
+            .see((f64::from(table.cdf(af, r as f32)) - p.cdf(r)).abs(), a, r);
     }
     for k in 0..plan.us {
         let u = (k as f64 + 0.5) / plan.us as f64 * 0.999;
         let r = f64::from(table.sample(af, u as f32));
         e.sample.see((p.cdf(r) - u).abs(), a, u);
     }
-    e.rho_eff.see((f64::from(table.rho_eff(af)) - rho).abs(), a, 0.0);
-    e.albedo_roundtrip.see((f64::from(table.albedo_from_rho_eff(rho as f32)) - a).abs(), a, rho);
+    e.rho_eff
+        .see((f64::from(table.rho_eff(af)) - rho).abs(), a, 0.0);
+    e.albedo_roundtrip.see(
+        (f64::from(table.albedo_from_rho_eff(rho as f32)) - a).abs(),
+        a,
+        rho,
+    );
     let rm = p.r_max(0.999);
-    e.r_max.see(((f64::from(table.r_max(af, 0.999)) - rm) / rm).abs(), a, 0.999);
+    e.r_max.see(
+        ((f64::from(table.r_max(af, 0.999)) - rm) / rm).abs(),
+        a,
+        0.999,
+    );
     e
 }

@@ -5,7 +5,9 @@
 //! rows (collected in order) is bit-identical for any thread count.
 
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
-use bssrdf_runtime::format::{Header, ModelKind as FileModel, Precision, ROW_FIELDS, Sections, write_table};
+use bssrdf_runtime::format::{
+    Header, ModelKind as FileModel, Precision, ROW_FIELDS, Sections, write_table,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -31,8 +33,7 @@ pub struct GridSpec {
     pub r0: f32,
     /// Radial warp: weight k of the linear far-tail term.
     pub k: f32,
-    /// Each row ends at r_end = `tail_factor` × r_max(α', 0.999) (of the extent model, see
-    /// `extent_model`). A fixed multiple of a
+    /// Each row ends at r_end = `tail_factor` × r_max(α', 0.999). A fixed multiple of a
     /// moderate quantile keeps r_end(α') smooth; a far quantile such as 1 − 1e-6 is not (for
     /// photon beam diffusion it jumps as soon as α' > 0, where the slower multiple-scattering
     /// tail takes over from single scattering).
@@ -50,7 +51,11 @@ impl GridSpec {
     /// use r₀ = 0.1 and q = 1.
     pub fn for_model(kind: ModelKind) -> GridSpec {
         match kind {
-            ModelKind::Pbd => GridSpec { r0: 0.01, albedo_inner: 0.5, ..GridSpec::default() },
+            ModelKind::Pbd => GridSpec {
+                r0: 0.01,
+                albedo_inner: 0.5,
+                ..GridSpec::default()
+            },
             _ => GridSpec::default(),
         }
     }
@@ -59,9 +64,9 @@ impl GridSpec {
 impl Default for GridSpec {
     fn default() -> Self {
         GridSpec {
-            n_albedo: 64,
-            n_radius: 64,
-            n_u: 64,
+            n_albedo: 70,
+            n_radius: 72,
+            n_u: 72,
             n_rho: 128,
             albedo_power: 0.25,
             albedo_inner: 1.0,
@@ -97,7 +102,7 @@ pub struct Master {
     pub profile: Vec<f64>,
     /// −ln(1 − cdf) at the radial nodes, n_albedo × n_radius.
     pub forward: Vec<f64>,
-    /// r/r_end at the inverse-CDF nodes, n_albedo × n_u.
+    /// (r/r_end)² at the inverse-CDF nodes, n_albedo × n_u.
     pub inverse: Vec<f64>,
 }
 
@@ -112,11 +117,17 @@ struct Row {
 impl GridSpec {
     /// The runtime's albedo axis for this grid.
     pub fn albedo_axis(&self) -> AlbedoAxis {
-        AlbedoAxis { power: self.albedo_power, inner: self.albedo_inner }
+        AlbedoAxis {
+            power: self.albedo_power,
+            inner: self.albedo_inner,
+        }
     }
     /// The runtime's radial warp for this grid.
     pub fn radius_warp(&self) -> RadiusWarp {
-        RadiusWarp { r0: self.r0, k: self.k }
+        RadiusWarp {
+            r0: self.r0,
+            k: self.k,
+        }
     }
     /// α' of row i.
     pub fn row_albedo(&self, i: usize) -> f64 {
@@ -133,20 +144,10 @@ pub fn origin_order(kind: ModelKind) -> u8 {
     }
 }
 
-/// The model whose r_max(0.999) sets each row's radial extent. Photon beam diffusion uses the
-/// better dipole (the same diffusion kernel): its own 0.999 quantile moves abruptly near α' = 0,
-/// where a small multiple-scattering fraction with a long tail mixes into single scattering,
-/// and a row extent that jumps between rows breaks interpolation across them.
-fn extent_model(spec: &ModelSpec) -> Box<dyn Model> {
-    match spec.kind {
-        _ => spec.build(),
-    }
-}
-
-fn bake_row(p: &dyn Profile, extent: f64, g: &GridSpec, m: u8) -> Row {
+fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
     let r999 = p.r_max(0.999);
-    let r_end = g.tail_factor * extent;
+    let r_end = g.tail_factor * r999;
     let t_end = -p.ccdf(r_end).ln();
     let total_w = warp.w_f64(r_end, r_end);
     let nr = usize::from(g.n_radius);
@@ -177,17 +178,27 @@ fn bake_row(p: &dyn Profile, extent: f64, g: &GridSpec, m: u8) -> Row {
             density_w
         });
         let c = p.cdf(r);
-        forward.push(if c < 0.5 { -(-c).ln_1p() } else { -p.ccdf(r).ln() });
+        forward.push(if c < 0.5 {
+            -(-c).ln_1p()
+        } else {
+            -p.ccdf(r).ln()
+        });
     }
     let nu = usize::from(g.n_u);
     let inverse = (0..nu)
         .map(|j| {
             let nu_j = j as f64 / (nu - 1) as f64;
             let u = -(-(nu_j * nu_j * g.t_top)).exp_m1();
-            (p.sample(u) / r_end).min(1.0)
+            let rho = (p.sample(u) / r_end).min(1.0);
+            rho * rho
         })
         .collect();
-    Row { record: [r_end.ln(), t_end, p.rho_eff_per_albedo(), r999], profile, forward, inverse }
+    Row {
+        record: [r_end.ln(), t_end, p.rho_eff_per_albedo(), r999],
+        profile,
+        forward,
+        inverse,
+    }
 }
 
 /// Tabulates `spec`; `tick` is called once per finished unit of work (rows, then inverse
@@ -195,13 +206,14 @@ fn bake_row(p: &dyn Profile, extent: f64, g: &GridSpec, m: u8) -> Row {
 pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
     let g = spec.grid;
     let model = spec.model.build();
-    let extent = extent_model(&spec.model);
     let rows: Vec<Row> = (0..usize::from(g.n_albedo))
         .into_par_iter()
         .map(|i| {
-            let a = g.row_albedo(i);
-            let scale = extent.at(a).r_max(0.999);
-            let row = bake_row(model.at(a).as_ref(), scale, &g, origin_order(spec.model.kind));
+            let row = bake_row(
+                model.at(g.row_albedo(i)).as_ref(),
+                &g,
+                origin_order(spec.model.kind),
+            );
             tick();
             row
         })
@@ -229,11 +241,21 @@ pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
 /// √(1 − α') at ρ_eff = ρ_max σ², σ uniform: a bracket from the exact row values, then
 /// Illinois regula falsi on the exact ρ_eff to 1e-13 in x (a few model evaluations per entry,
 /// which matters for photon beam diffusion).
-fn inverse_albedo(model: &dyn Model, g: &GridSpec, rows: &[Row], rho_max: f64, tick: &(dyn Fn() + Sync)) -> Vec<f64> {
+fn inverse_albedo(
+    model: &dyn Model,
+    g: &GridSpec,
+    rows: &[Row],
+    rho_max: f64,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<f64> {
     let axis = g.albedo_axis();
     let na = rows.len();
     let row_x = |i: usize| i as f64 / (na - 1) as f64;
-    let row_rho: Vec<f64> = rows.iter().enumerate().map(|(i, r)| axis.albedo_f64(row_x(i)) * r.record[2]).collect();
+    let row_rho: Vec<f64> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| axis.albedo_f64(row_x(i)) * r.record[2])
+        .collect();
     let rho_at = |x: f64| model.rho_eff(axis.albedo_f64(x));
     let n = usize::from(g.n_rho);
     (0..n)
@@ -247,7 +269,11 @@ fn inverse_albedo(model: &dyn Model, g: &GridSpec, rows: &[Row], rho_max: f64, t
                 0.0
             } else {
                 // ρ decreases with x: rows j−1, j bracket the target.
-                let j = row_rho.iter().position(|&rho| rho <= target).unwrap_or(na - 1).max(1);
+                let j = row_rho
+                    .iter()
+                    .position(|&rho| rho <= target)
+                    .unwrap_or(na - 1)
+                    .max(1);
                 let (mut a, mut b) = (row_x(j - 1), row_x(j));
                 let (mut fa, mut fb) = (row_rho[j - 1] - target, row_rho[j] - target);
                 let mut x = a;
@@ -284,6 +310,28 @@ fn inverse_albedo(model: &dyn Model, g: &GridSpec, rows: &[Row], rho_max: f64, t
             (1.0 - axis.albedo_f64(x)).max(0.0).sqrt()
         })
         .collect()
+}
+
+/// The exact model a table header describes (η and g as stored, in f32).
+pub fn spec_from_header(h: &Header) -> Option<ModelSpec> {
+    let kind = match h.model {
+        FileModel::Dipole => ModelKind::Dipole,
+        FileModel::BetterDipole => ModelKind::BetterDipole,
+        FileModel::PhotonBeam => ModelKind::Pbd,
+        FileModel::Burley => ModelKind::Burley,
+        FileModel::MonteCarlo => return None,
+    };
+    let burley_fit = match h.variant {
+        1 => BurleyFit::Searchlight,
+        3 => BurleyFit::Mfp,
+        _ => BurleyFit::Transmission,
+    };
+    Some(ModelSpec {
+        kind,
+        eta: f64::from(h.eta),
+        g: f64::from(h.g),
+        burley_fit,
+    })
 }
 
 impl Master {

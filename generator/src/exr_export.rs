@@ -2,7 +2,8 @@
 //! everything needed to reproduce the runtime's lookups in one header attribute.
 //!
 //! Channels `profile`, `cdf` and `inverse_cdf` hold exactly the values of the table file's
-//! profile, forward-CDF and inverse-CDF grids (f16 or f32 like the table). The attribute
+//! profile, forward-CDF and inverse-CDF grids (f16 or f32 like the table; `inverse_cdf` is
+//! (r/r_end)²). The attribute
 //! `bssrdf` is a JSON text with the axes, warps and per-row values (ln r_end, −ln(1−cdf(r_end)),
 //! ρ_eff/α', r_max(0.999)); see runtime/FORMAT.md for the formulas. It is a single attribute on
 //! purpose: the exr crate writes extra attributes in hash-map order, and one attribute keeps the
@@ -16,7 +17,11 @@ use std::io::Cursor;
 /// Encodes `table` as an EXR image in memory.
 pub fn encode(table: &Table<'_>, bytes: &[u8]) -> std::result::Result<Vec<u8>, String> {
     let h = *table.header();
-    let (na, nr, nu) = (usize::from(h.n_albedo), usize::from(h.n_radius), usize::from(h.n_u));
+    let (na, nr, nu) = (
+        usize::from(h.n_albedo),
+        usize::from(h.n_radius),
+        usize::from(h.n_u),
+    );
     if nr != nu {
         return Err(format!(
             "EXR export needs as many inverse-CDF nodes as radial nodes (have {nu} and {nr})"
@@ -24,11 +29,18 @@ pub fn encode(table: &Table<'_>, bytes: &[u8]) -> std::result::Result<Vec<u8>, S
     }
     let l = h.layout();
     let grid = |from: usize| -> Vec<f32> {
-        let g = bssrdf_runtime::interp::Grid::new(&bytes[from..from + na * nr * h.precision.size()], nr, h.precision);
+        let g = bssrdf_runtime::interp::Grid::new(
+            &bytes[from..from + na * nr * h.precision.size()],
+            nr,
+            h.precision,
+        );
         (0..na * nr).map(|i| g.get(i)).collect()
     };
     let channel = |name: &str, v: Vec<f32>| match h.precision {
-        Precision::F16 => AnyChannel::new(name, FlatSamples::F16(v.into_iter().map(f16::from_f32).collect())),
+        Precision::F16 => AnyChannel::new(
+            name,
+            FlatSamples::F16(v.into_iter().map(f16::from_f32).collect()),
+        ),
         Precision::F32 => AnyChannel::new(name, FlatSamples::F32(v)),
     };
     let channels = AnyChannels::sort(smallvec::smallvec![
@@ -38,12 +50,23 @@ pub fn encode(table: &Table<'_>, bytes: &[u8]) -> std::result::Result<Vec<u8>, S
     ]);
     let mut attrs = LayerAttributes::named("bssrdf");
     attrs.software_name = Some(Text::from("bssrdf-bake"));
-    attrs.other.insert(Text::from("bssrdf"), AttributeValue::Text(Text::from(metadata(&h, bytes).as_str())));
-    let encoding = Encoding { compression: Compression::ZIP16, blocks: Blocks::ScanLines, line_order: LineOrder::Increasing };
+    attrs.other.insert(
+        Text::from("bssrdf"),
+        AttributeValue::Text(Text::from(metadata(&h, bytes).as_str())),
+    );
+    let encoding = Encoding {
+        compression: Compression::ZIP16,
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
     let layer = Layer::new((nr, na), attrs, encoding, channels);
     let image = Image::from_layer(layer);
     let mut out = Cursor::new(Vec::new());
-    image.write().non_parallel().to_buffered(&mut out).map_err(|e| e.to_string())?;
+    image
+        .write()
+        .non_parallel()
+        .to_buffered(&mut out)
+        .map_err(|e| e.to_string())?;
     Ok(out.into_inner())
 }
 

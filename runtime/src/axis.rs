@@ -23,7 +23,13 @@ impl AlbedoAxis {
     #[inline]
     pub fn coord(&self, albedo: f32) -> f32 {
         let a = albedo.clamp(0.0, 1.0);
-        let aq = if self.inner == 0.5 { sqrt(a) } else if self.inner == 1.0 { a } else { powf(a, self.inner) };
+        let aq = if self.inner == 0.5 {
+            sqrt(a)
+        } else if self.inner == 1.0 {
+            a
+        } else {
+            powf(a, self.inner)
+        };
         let s = (1.0 - aq).max(0.0);
         if self.power == 0.25 {
             sqrt(sqrt(s))
@@ -37,15 +43,26 @@ impl AlbedoAxis {
     #[inline]
     pub fn albedo(&self, x: f32) -> f32 {
         let x = x.clamp(0.0, 1.0);
-        let s = if self.power == 0.25 { (x * x) * (x * x) } else { powf(x, 1.0 / self.power) };
+        let s = if self.power == 0.25 {
+            (x * x) * (x * x)
+        } else {
+            powf(x, 1.0 / self.power)
+        };
         let aq = (1.0 - s).max(0.0);
-        let a = if self.inner == 0.5 { aq * aq } else { powf(aq, 1.0 / self.inner) };
+        let a = if self.inner == 0.5 {
+            aq * aq
+        } else {
+            powf(aq, 1.0 / self.inner)
+        };
         a.clamp(0.0, 1.0)
     }
     /// x(α') in f64, for the baker.
     pub fn coord_f64(&self, albedo: f64) -> f64 {
         let a = albedo.clamp(0.0, 1.0);
-        libm::pow((1.0 - libm::pow(a, f64::from(self.inner))).max(0.0), f64::from(self.power))
+        libm::pow(
+            (1.0 - libm::pow(a, f64::from(self.inner))).max(0.0),
+            f64::from(self.power),
+        )
     }
     /// α'(x) in f64, for the baker.
     pub fn albedo_f64(&self, x: f64) -> f64 {

@@ -116,7 +116,7 @@ pub struct Header {
     pub radius_warp: RadiusWarp,
     /// ρ_eff at α' = 1 (the end of the inverse's axis).
     pub rho_max: f32,
-    /// Each row ends at r_end = tail_factor × r_max(α', 0.999) (of the baker's extent model).
+    /// Each row ends at r_end = tail_factor × r_max(α', 0.999).
     pub tail_factor: f32,
     /// The inverse-CDF axis ends at t = −ln(1 − u) = t_top for every row.
     pub t_top: f32,
@@ -143,13 +143,24 @@ impl Header {
     /// The section layout this header implies.
     pub fn layout(&self) -> Layout {
         let p = self.precision.size();
-        let (na, nr, nu) = (usize::from(self.n_albedo), usize::from(self.n_radius), usize::from(self.n_u));
+        let (na, nr, nu) = (
+            usize::from(self.n_albedo),
+            usize::from(self.n_radius),
+            usize::from(self.n_u),
+        );
         let rows = HEADER_LEN;
         let inverse_albedo = rows + na * ROW_FIELDS * 4;
         let profile = inverse_albedo + usize::from(self.n_rho) * 4;
         let forward = profile + na * nr * p;
         let inverse = forward + na * nr * p;
-        Layout { rows, inverse_albedo, profile, forward, inverse, len: inverse + na * nu * p }
+        Layout {
+            rows,
+            inverse_albedo,
+            profile,
+            forward,
+            inverse,
+            len: inverse + na * nu * p,
+        }
     }
 }
 
@@ -211,21 +222,38 @@ pub enum FormatError {
 impl fmt::Display for FormatError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            FormatError::TooShort { len } => write!(f, "{len} bytes is shorter than the {HEADER_LEN}-byte header"),
+            FormatError::TooShort { len } => write!(
+                f,
+                "{len} bytes is shorter than the {HEADER_LEN}-byte header"
+            ),
             FormatError::BadMagic => write!(f, "not a BSSRDF table (bad magic)"),
             FormatError::UnsupportedVersion { found } => {
-                write!(f, "format version {found} is not supported (this reader knows {VERSION})")
+                write!(
+                    f,
+                    "format version {found} is not supported (this reader knows {VERSION})"
+                )
             }
-            FormatError::BadHeaderField { field } => write!(f, "header field `{field}` is out of range"),
-            FormatError::BadOffset { section } => write!(f, "section `{section}` is not where the header says"),
+            FormatError::BadHeaderField { field } => {
+                write!(f, "header field `{field}` is out of range")
+            }
+            FormatError::BadOffset { section } => {
+                write!(f, "section `{section}` is not where the header says")
+            }
             FormatError::BadLength { expected, found } => {
                 write!(f, "length {found} bytes, header implies {expected}")
             }
             FormatError::ChecksumMismatch { stored, computed } => {
-                write!(f, "checksum mismatch (stored {stored:#018x}, computed {computed:#018x})")
+                write!(
+                    f,
+                    "checksum mismatch (stored {stored:#018x}, computed {computed:#018x})"
+                )
             }
-            FormatError::BadValue { section, index } => write!(f, "non-finite or invalid value in `{section}` at {index}"),
-            FormatError::NotMonotone { section, row } => write!(f, "`{section}` row {row} is not non-decreasing"),
+            FormatError::BadValue { section, index } => {
+                write!(f, "non-finite or invalid value in `{section}` at {index}")
+            }
+            FormatError::NotMonotone { section, row } => {
+                write!(f, "`{section}` row {row} is not non-decreasing")
+            }
         }
     }
 }
@@ -278,7 +306,9 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if usize::from(u16_at(bytes, 10)) != HEADER_LEN {
         return bad("header_len");
     }
-    let Some(model) = ModelKind::from_u8(bytes[12]) else { return bad("model") };
+    let Some(model) = ModelKind::from_u8(bytes[12]) else {
+        return bad("model");
+    };
     let variant = bytes[13];
     let precision = match bytes[14] {
         1 => Precision::F16,
@@ -300,8 +330,14 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         n_radius: u16_at(bytes, 26),
         n_u: u16_at(bytes, 28),
         n_rho: u16_at(bytes, 30),
-        albedo_axis: AlbedoAxis { power: f32_at(bytes, 32), inner: f32_at(bytes, 76) },
-        radius_warp: RadiusWarp { r0: f32_at(bytes, 36), k: f32_at(bytes, 40) },
+        albedo_axis: AlbedoAxis {
+            power: f32_at(bytes, 32),
+            inner: f32_at(bytes, 76),
+        },
+        radius_warp: RadiusWarp {
+            r0: f32_at(bytes, 36),
+            k: f32_at(bytes, 40),
+        },
         rho_max: f32_at(bytes, 44),
         tail_factor: f32_at(bytes, 48),
         t_top: f32_at(bytes, 80),
@@ -313,7 +349,12 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if !in_range(h.g, -0.9999, 0.9999) {
         return bad("g");
     }
-    for (n, field) in [(h.n_albedo, "n_albedo"), (h.n_radius, "n_radius"), (h.n_u, "n_u"), (h.n_rho, "n_rho")] {
+    for (n, field) in [
+        (h.n_albedo, "n_albedo"),
+        (h.n_radius, "n_radius"),
+        (h.n_u, "n_u"),
+        (h.n_rho, "n_rho"),
+    ] {
         if !(4..=MAX_AXIS).contains(&n) {
             return bad(field);
         }
@@ -390,9 +431,17 @@ mod write {
     /// the caller, not bad input).
     pub fn write_table(h: &Header, s: &Sections<'_>) -> Vec<u8> {
         let l = h.layout();
-        let (na, nr, nu) = (usize::from(h.n_albedo), usize::from(h.n_radius), usize::from(h.n_u));
+        let (na, nr, nu) = (
+            usize::from(h.n_albedo),
+            usize::from(h.n_radius),
+            usize::from(h.n_u),
+        );
         assert_eq!(s.rows.len(), na * ROW_FIELDS, "rows");
-        assert_eq!(s.inverse_albedo.len(), usize::from(h.n_rho), "inverse_albedo");
+        assert_eq!(
+            s.inverse_albedo.len(),
+            usize::from(h.n_rho),
+            "inverse_albedo"
+        );
         assert_eq!(s.profile.len(), na * nr, "profile");
         assert_eq!(s.forward.len(), na * nr, "forward");
         assert_eq!(s.inverse.len(), na * nu, "inverse");
@@ -407,10 +456,23 @@ mod write {
         for n in [h.n_albedo, h.n_radius, h.n_u, h.n_rho] {
             b.extend_from_slice(&n.to_le_bytes());
         }
-        for v in [h.albedo_axis.power, h.radius_warp.r0, h.radius_warp.k, h.rho_max, h.tail_factor] {
+        for v in [
+            h.albedo_axis.power,
+            h.radius_warp.r0,
+            h.radius_warp.k,
+            h.rho_max,
+            h.tail_factor,
+        ] {
             b.extend_from_slice(&v.to_le_bytes());
         }
-        for off in [l.rows, l.inverse_albedo, l.profile, l.forward, l.inverse, l.len] {
+        for off in [
+            l.rows,
+            l.inverse_albedo,
+            l.profile,
+            l.forward,
+            l.inverse,
+            l.len,
+        ] {
             b.extend_from_slice(&(off as u32).to_le_bytes());
         }
         b.extend_from_slice(&h.albedo_axis.inner.to_le_bytes());

@@ -11,7 +11,11 @@ use crate::format::{Precision, f32_at};
 #[inline]
 pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     let last = n.saturating_sub(1);
-    let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, last as f32) };
+    let s = if s.is_nan() {
+        0.0
+    } else {
+        s.clamp(0.0, last as f32)
+    };
     let i = (s as usize).min(last.saturating_sub(1));
     let t = s - i as f32;
     let (t2, t3) = (t * t, t * t * t);
@@ -50,7 +54,11 @@ pub struct Grid<'a> {
 impl<'a> Grid<'a> {
     /// A view of `bytes` (exactly the section).
     pub fn new(bytes: &'a [u8], cols: usize, precision: Precision) -> Self {
-        Grid { bytes, cols, precision }
+        Grid {
+            bytes,
+            cols,
+            precision,
+        }
     }
 
     /// Value at flat index `i` (0 when out of range, which validation rules out).

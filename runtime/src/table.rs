@@ -46,7 +46,10 @@ impl<'a> Table<'a> {
         let header = format::parse_header(bytes)?;
         let l = header.layout();
         if bytes.len() != l.len {
-            return Err(FormatError::BadLength { expected: l.len, found: bytes.len() });
+            return Err(FormatError::BadLength {
+                expected: l.len,
+                found: bytes.len(),
+            });
         }
         let stored = format::stored_checksum(bytes);
         let computed = format::checksum(bytes);
@@ -70,7 +73,8 @@ impl<'a> Table<'a> {
     fn validate(&self) -> Result<(), FormatError> {
         let na = usize::from(self.header.n_albedo);
         for i in 0..na {
-            let [ln_r_end, t_end, rho, r999] = core::array::from_fn(|f| self.rows.get(i * ROW_FIELDS + f));
+            let [ln_r_end, t_end, rho, r999] =
+                core::array::from_fn(|f| self.rows.get(i * ROW_FIELDS + f));
             let ok = ln_r_end.is_finite()
                 && ln_r_end < 80.0
                 && t_end.is_finite()
@@ -80,30 +84,44 @@ impl<'a> Table<'a> {
                 && r999.is_finite()
                 && r999 >= 0.0;
             if !ok {
-                return Err(FormatError::BadValue { section: "rows", index: i });
+                return Err(FormatError::BadValue {
+                    section: "rows",
+                    index: i,
+                });
             }
         }
         let mut prev = f32::INFINITY;
         for i in 0..self.inverse_albedo.len() {
             let x = self.inverse_albedo.get(i);
             if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
-                return Err(FormatError::BadValue { section: "inverse_albedo", index: i });
+                return Err(FormatError::BadValue {
+                    section: "inverse_albedo",
+                    index: i,
+                });
             }
             if x > prev {
-                return Err(FormatError::NotMonotone { section: "inverse_albedo", row: 0 });
+                return Err(FormatError::NotMonotone {
+                    section: "inverse_albedo",
+                    row: 0,
+                });
             }
             prev = x;
         }
-        for (grid, name, monotone) in
-            [(&self.profile, "profile", false), (&self.forward, "forward", true), (&self.inverse, "inverse", true)]
-        {
+        for (grid, name, monotone) in [
+            (&self.profile, "profile", false),
+            (&self.forward, "forward", true),
+            (&self.inverse, "inverse", true),
+        ] {
             let cols = grid.len() / na.max(1);
             for row in 0..na {
                 let mut prev = 0.0f32;
                 for col in 0..cols {
                     let v = grid.at(row, col);
                     if !(v.is_finite() && v >= 0.0) {
-                        return Err(FormatError::BadValue { section: name, index: row * cols + col });
+                        return Err(FormatError::BadValue {
+                            section: name,
+                            index: row * cols + col,
+                        });
                     }
                     if monotone && v < prev {
                         return Err(FormatError::NotMonotone { section: name, row });
@@ -137,7 +155,10 @@ impl<'a> Table<'a> {
     fn row_params(&self, albedo: f32) -> RowParams {
         let taps = self.row_taps(albedo);
         let ln_r_end = self.rows.weighted(&taps, ROW_FIELDS, 0);
-        RowParams { taps, r_end: exp(ln_r_end) }
+        RowParams {
+            taps,
+            r_end: exp(ln_r_end),
+        }
     }
 
     /// Normalised radial coordinate ŵ ∈ [0, 1] of radius `r` (already sanitised, < r_end), and
@@ -168,7 +189,11 @@ impl<'a> Table<'a> {
         let (w, dw) = self.radial(r, &p);
         let n = usize::from(self.header.n_radius);
         let stored = self.profile.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
-        let density_w = if self.header.origin_order == 1 { stored * r / (r + self.header.radius_warp.r0) } else { stored };
+        let density_w = if self.header.origin_order == 1 {
+            stored * r / (r + self.header.radius_warp.r0)
+        } else {
+            stored
+        };
         density_w * dw
     }
 
@@ -206,8 +231,13 @@ impl<'a> Table<'a> {
         let t = UAxis::t(u);
         let nu = sqrt((t / self.header.t_top).min(1.0));
         let n = usize::from(self.header.n_u);
-        let rho = self.inverse.bicubic(&p.taps, nu * (n - 1) as f32).clamp(0.0, 1.0);
-        rho * p.r_end
+        // The grid holds (r/r_end)²: f16 keeps the same relative precision on the square,
+        // which halves the relative error of r.
+        let rho2 = self
+            .inverse
+            .bicubic(&p.taps, nu * (n - 1) as f32)
+            .clamp(0.0, 1.0);
+        sqrt(rho2) * p.r_end
     }
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size): the
@@ -229,7 +259,10 @@ impl<'a> Table<'a> {
         if !(s < (n - 1) as f32) {
             return 1.0;
         }
-        let y = self.inverse_albedo.weighted(&taps(s, n), 1, 0).clamp(0.0, 1.0);
+        let y = self
+            .inverse_albedo
+            .weighted(&taps(s, n), 1, 0)
+            .clamp(0.0, 1.0);
         1.0 - y * y
     }
 

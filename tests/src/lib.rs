@@ -1,1 +1,78 @@
-//! End-to-end accuracy suite (see `tests/`).
+//! End-to-end accuracy suite: the baked tables in `tables/` against the exact f64 models.
+//!
+//! The tests live in `tests/tests/`; this library holds what they share: where the tables
+//! are, how to rebuild each table's exact model from its header, and the accuracy targets.
+
+use bssrdf_generator::accuracy::Errors;
+use std::path::PathBuf;
+
+/// The repository's `tables/` folder.
+pub fn tables_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tables")
+}
+
+/// Reads `tables/NAME`.
+pub fn read_table(name: &str) -> Vec<u8> {
+    let p = tables_dir().join(name);
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e} (run tables/regenerate.sh)", p.display()))
+}
+
+/// The default tables (file names in `tables/`).
+pub const DEFAULT_TABLES: [&str; 8] = [
+    "dipole-eta1.33.bssrdf",
+    "better-dipole-eta1.33.bssrdf",
+    "pbd-eta1.33.bssrdf",
+    "burley.bssrdf",
+    "dipole-eta1.3.bssrdf",
+    "dipole-eta1.5.bssrdf",
+    "pbd-eta1.3.bssrdf",
+    "pbd-eta1.5.bssrdf",
+];
+
+/// The accuracy targets of a default f16 table (issue 3), as (line, bound) pairs checked
+/// against the measured [`Errors`].
+pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 9] {
+    [
+        (
+            "profile where 2πrR ≥ 1e-3 peak (rel)",
+            e.profile_core.error,
+            2e-3,
+        ),
+        (
+            "profile where 2πrR ≥ 1e-6 peak (rel)",
+            e.profile_tail.error,
+            2e-2,
+        ),
+        ("pdf where ≥ 1e-3 peak (rel)", e.pdf_core.error, 2e-3),
+        ("pdf where ≥ 1e-6 peak (rel)", e.pdf_tail.error, 2e-2),
+        ("sample |cdf_exact(sample(u)) − u|", e.sample.error, 3e-4),
+        ("rho_eff (abs)", e.rho_eff.error, 2e-4),
+        (
+            "albedo_from_rho_eff round trip (abs)",
+            e.albedo_roundtrip.error,
+            2e-4,
+        ),
+        ("r_max(0.999) (rel)", e.r_max.error, 2e-3),
+        ("cdf (abs)", e.cdf.error, 5e-4),
+    ]
+}
+
+/// Asserts every target, listing all misses (not just the first) with where they occur.
+pub fn assert_targets(name: &str, e: &Errors) {
+    let misses: Vec<String> = targets(e)
+        .iter()
+        .filter(|(_, v, bound)| !(v <= bound))
+        .map(|(line, v, bound)| format!("{line}: {v:.3e} > {bound:.0e}"))
+        .collect();
+    for (line, w) in e.lines() {
+        eprintln!(
+            "{name}: {line:28} {:.3e} (α'={:.6}, at {:.4})",
+            w.error, w.albedo, w.at
+        );
+    }
+    assert!(
+        misses.is_empty(),
+        "{name} misses its targets:\n{}",
+        misses.join("\n")
+    );
+}

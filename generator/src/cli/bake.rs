@@ -24,7 +24,10 @@ fn parse_axis(s: &str) -> Result<u16, String> {
     if (4..=bssrdf_runtime::format::MAX_AXIS).contains(&n) {
         Ok(n)
     } else {
-        Err(format!("must be in 4..={}", bssrdf_runtime::format::MAX_AXIS))
+        Err(format!(
+            "must be in 4..={}",
+            bssrdf_runtime::format::MAX_AXIS
+        ))
     }
 }
 
@@ -93,7 +96,9 @@ fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(total);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+    ) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar
@@ -142,11 +147,22 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
 
 /// Runs `export`.
 pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
-    let bytes = std::fs::read(&a.archive).map_err(|e| CliError::Io(format!("{}: {e}", a.archive.display())))?;
-    let (master, _): (Master, usize) = bincode::serde::decode_from_slice(&bytes, bincode::config::standard())
-        .map_err(|e| CliError::Usage(format!("{} is not a bake archive: {e}", a.archive.display())))?;
-    if master.rows.len() != usize::from(master.spec.grid.n_albedo) * bssrdf_runtime::format::ROW_FIELDS {
-        return Err(CliError::Usage(format!("{} is an inconsistent archive", a.archive.display())));
+    let bytes = std::fs::read(&a.archive)
+        .map_err(|e| CliError::Io(format!("{}: {e}", a.archive.display())))?;
+    let (master, _): (Master, usize) =
+        bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).map_err(|e| {
+            CliError::Usage(format!(
+                "{} is not a bake archive: {e}",
+                a.archive.display()
+            ))
+        })?;
+    if master.rows.len()
+        != usize::from(master.spec.grid.n_albedo) * bssrdf_runtime::format::ROW_FIELDS
+    {
+        return Err(CliError::Usage(format!(
+            "{} is an inconsistent archive",
+            a.archive.display()
+        )));
     }
     emit(&master, &a.out)
 }
@@ -154,12 +170,14 @@ pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
 /// Encodes, writes and reports.
 fn emit(master: &Master, out: &OutputArgs) -> Result<(), CliError> {
     let bytes = master.encode(out.precision);
-    let table = Table::from_bytes(&bytes).map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
+    let table = Table::from_bytes(&bytes)
+        .map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
     if let Some(exr) = &out.exr {
         let image = crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?;
         write_atomic(exr, &image).map_err(|e| CliError::Io(format!("{}: {e}", exr.display())))?;
     }
-    write_atomic(&out.output, &bytes).map_err(|e| CliError::Io(format!("{}: {e}", out.output.display())))?;
+    write_atomic(&out.output, &bytes)
+        .map_err(|e| CliError::Io(format!("{}: {e}", out.output.display())))?;
     let h = table.header();
     println!(
         "wrote {} ({} bytes = {:.1} KiB): {} η={} g={} {} grid {}×{} (+{} inverse), {} ρ_eff inverse",
@@ -180,7 +198,10 @@ fn emit(master: &Master, out: &OutputArgs) -> Result<(), CliError> {
         let e = measure(model.as_ref(), &table, &Plan::QUICK);
         println!("errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):");
         for (name, w) in e.lines() {
-            println!("  {name:28} {:10.3e}   (worst at α'={:.6}, r|u={:.4})", w.error, w.albedo, w.at);
+            println!(
+                "  {name:28} {:10.3e}   (worst at α'={:.6}, r|u={:.4})",
+                w.error, w.albedo, w.at
+            );
         }
     }
     Ok(())

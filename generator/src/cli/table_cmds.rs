@@ -35,7 +35,8 @@ fn read(path: &PathBuf) -> Result<Vec<u8>, CliError> {
 /// Runs `inspect`: what the header says, and whether the whole file validates.
 pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
     let bytes = read(&a.table)?;
-    let header = parse_header(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
+    let header =
+        parse_header(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
     let status: Result<Table<'_>, FormatError> = Table::from_bytes(&bytes);
     let (stored, computed) = (stored_checksum(&bytes), checksum(&bytes));
     let h = header;
@@ -60,22 +61,47 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
         println!("{v}");
     } else {
         println!("file        {} ({} bytes)", a.table.display(), bytes.len());
-        println!("model       {} (variant {}) eta={} g={}", h.model.name(), h.variant, h.eta, h.g);
+        println!(
+            "model       {} (variant {}) eta={} g={}",
+            h.model.name(),
+            h.variant,
+            h.eta,
+            h.g
+        );
         println!("precision   {}", h.precision.name());
-        println!("albedo      {} rows, x = (1 - albedo^{})^{}", h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power);
+        println!(
+            "albedo      {} rows, x = (1 - albedo^{})^{}",
+            h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power
+        );
         println!(
             "radius      {} nodes, w = ln(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",
             h.n_radius, h.radius_warp.r0, h.radius_warp.k, h.tail_factor, h.origin_order
         );
-        println!("u           {} nodes, nu = sqrt(-ln(1-u)/{})", h.n_u, h.t_top);
-        println!("rho_eff     {} inverse entries up to {}", h.n_rho, h.rho_max);
-        println!("checksum    {stored:#018x} ({})", if stored == computed { "ok" } else { "MISMATCH" });
+        println!(
+            "u           {} nodes, nu = sqrt(-ln(1-u)/{})",
+            h.n_u, h.t_top
+        );
+        println!(
+            "rho_eff     {} inverse entries up to {}",
+            h.n_rho, h.rho_max
+        );
+        println!(
+            "checksum    {stored:#018x} ({})",
+            if stored == computed { "ok" } else { "MISMATCH" }
+        );
         match &v["error"] {
             serde_json::Value::String(e) => println!("valid       no: {e}"),
             _ => println!("valid       yes"),
         }
     }
-    if v["valid"] == serde_json::Value::Bool(true) { Ok(()) } else { Err(CliError::Usage(format!("{} failed validation", a.table.display()))) }
+    if v["valid"] == serde_json::Value::Bool(true) {
+        Ok(())
+    } else {
+        Err(CliError::Usage(format!(
+            "{} failed validation",
+            a.table.display()
+        )))
+    }
 }
 
 /// Answers queries from a table through the runtime (f32 in, f32 out, printed as f64).
@@ -95,7 +121,9 @@ impl Answerer for TableAnswerer<'_> {
             pdf: q.radius.map(|r| f64::from(t.pdf(a, r as f32))),
             cdf: q.radius.map(|r| f64::from(t.cdf(a, r as f32))),
             sample: q.u.map(|u| f64::from(t.sample(a, u as f32))),
-            albedo_from_rho_eff: q.rho_eff.map(|x| f64::from(t.albedo_from_rho_eff(x as f32))),
+            albedo_from_rho_eff: q
+                .rho_eff
+                .map(|x| f64::from(t.albedo_from_rho_eff(x as f32))),
         }
     }
 }
@@ -103,6 +131,7 @@ impl Answerer for TableAnswerer<'_> {
 /// Runs `query`.
 pub fn run_query(a: &QueryCmdArgs) -> Result<(), CliError> {
     let bytes = read(&a.table)?;
-    let table = Table::from_bytes(&bytes).map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
+    let table = Table::from_bytes(&bytes)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
     a.query.run(&mut TableAnswerer { table })
 }

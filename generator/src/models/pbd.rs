@@ -266,7 +266,11 @@ impl Profile for PbdProfile {
             return f64::INFINITY;
         }
         let target = u * self.total;
-        let k = self.head.partition_point(|&h| h < target).clamp(1, self.knots.len() - 1) - 1;
+        let k = self
+            .head
+            .partition_point(|&h| h < target)
+            .clamp(1, self.knots.len() - 1)
+            - 1;
         let (lo, hi) = (self.knots[k], self.knots[k + 1]);
         let f = |x: f64| 2.0 * PI * self.r_shape(x);
         // Linear guess inside the panel.
@@ -277,7 +281,9 @@ impl Profile for PbdProfile {
             solve_increasing(g, |r| self.pdf(r), lo, hi, x0, 1e-14, 1e-300)
         } else {
             let tail = 1.0 - u;
-            let g = |r: f64| tail - (integrate(f, r, hi, PANEL_TOL, 0.0) + self.tail[k + 1]) / self.total;
+            let g = |r: f64| {
+                tail - (integrate(f, r, hi, PANEL_TOL, 0.0) + self.tail[k + 1]) / self.total
+            };
             solve_increasing(g, |r| self.pdf(r), lo, hi, x0, 1e-14, 1e-300)
         }
     }

@@ -1,0 +1,213 @@
+//! `bake`, `export`, `inspect` and `query` end to end on small, fast tables.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bake_cmd(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
+        .args(args)
+        .output()
+        .expect("run bssrdf-bake");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bssrdf-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn bake_export_inspect_query_round_trip() {
+    let d = scratch("roundtrip");
+    let (t, exr, arch, t2) = (
+        d.join("b.bssrdf"),
+        d.join("b.exr"),
+        d.join("b.arch"),
+        d.join("b2.bssrdf"),
+    );
+    let (rc, out, err) = bake_cmd(&[
+        "bake",
+        "--model",
+        "burley",
+        "--albedo-rows",
+        "24",
+        "--radius-nodes",
+        "32",
+        "--u-nodes",
+        "32",
+        "-o",
+        s(&t),
+        "--exr",
+        s(&exr),
+        "--archive",
+        s(&arch),
+        "--quiet",
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(out.contains("bytes") && out.contains("sample"), "{out}");
+    // Atomic writes leave nothing else behind.
+    let mut names: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["b.arch", "b.bssrdf", "b.exr"]);
+    // EXR starts with the OpenEXR magic number.
+    assert_eq!(
+        &std::fs::read(&exr).unwrap()[..4],
+        &[0x76, 0x2f, 0x31, 0x01]
+    );
+    // export re-encodes the archive to the same bytes without the model.
+    let (rc, _, err) = bake_cmd(&["export", s(&arch), "-o", s(&t2), "--no-check"]);
+    assert_eq!(rc, 0, "{err}");
+    assert_eq!(std::fs::read(&t).unwrap(), std::fs::read(&t2).unwrap());
+    let (rc, _, _) = bake_cmd(&[
+        "export",
+        s(&arch),
+        "--precision",
+        "f32",
+        "-o",
+        s(&t2),
+        "--no-check",
+    ]);
+    assert_eq!(rc, 0);
+    assert!(std::fs::read(&t2).unwrap().len() > std::fs::read(&t).unwrap().len());
+    // inspect
+    let (rc, out, _) = bake_cmd(&["inspect", s(&t), "--json"]);
+    assert_eq!(rc, 0);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["model"], "burley");
+    assert_eq!(v["checksum_ok"], true);
+    assert_eq!(v["valid"], true);
+    // query has the same keys as exact, and agrees with it to table accuracy.
+    let q = [
+        "--albedo",
+        "0.95",
+        "--radius",
+        "1.5",
+        "--u",
+        "0.5",
+        "--rho-eff",
+        "0.6",
+        "--json",
+    ];
+    let (rc, tq, _) = bake_cmd(&[&["query", s(&t)][..], &q[..]].concat());
+    assert_eq!(rc, 0);
+    let (_, eq, _) = bake_cmd(&[&["exact", "--model", "burley"][..], &q[..]].concat());
+    let (tq, eq): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(tq.trim()).unwrap(),
+        serde_json::from_str(eq.trim()).unwrap(),
+    );
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(keys(&tq), keys(&eq));
+    for k in ["rho_eff", "pdf", "cdf", "albedo_from_rho_eff"] {
+        let (a, b) = (tq[k].as_f64().unwrap(), eq[k].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 5e-3 * b.abs().max(1e-3),
+            "{k}: table {a} vs exact {b}"
+        );
+    }
+    // Batch mode through the table.
+    let out = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
+        .args(["query", s(&t), "--stdin"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .and_then(|mut c| {
+            use std::io::Write;
+            c.stdin
+                .take()
+                .unwrap()
+                .write_all(b"{\"albedo\":0.5,\"u\":0.25}\n{\"albedo\":0.99}\n")?;
+            c.wait_with_output()
+        })
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn corrupt_or_missing_tables_fail_cleanly() {
+    let d = scratch("corrupt");
+    let t = d.join("c.bssrdf");
+    let (rc, _, _) = bake_cmd(&[
+        "bake",
+        "--model",
+        "dipole",
+        "--albedo-rows",
+        "16",
+        "-o",
+        s(&t),
+        "--no-check",
+        "-q",
+    ]);
+    assert_eq!(rc, 0);
+    let mut b = std::fs::read(&t).unwrap();
+    let n = b.len();
+    b[n - 7] ^= 0x55;
+    std::fs::write(&t, &b).unwrap();
+    let (rc, out, _) = bake_cmd(&["inspect", s(&t)]);
+    assert_eq!(rc, 2);
+    assert!(out.contains("MISMATCH"), "{out}");
+    let (rc, _, err) = bake_cmd(&["query", s(&t), "--albedo", "0.5"]);
+    assert_eq!(rc, 2);
+    assert!(err.contains("checksum"), "{err}");
+    let (rc, _, err) = bake_cmd(&["query", s(&d.join("nope.bssrdf")), "--albedo", "0.5"]);
+    assert_eq!(rc, 1);
+    assert!(err.contains("nope.bssrdf"), "{err}");
+    std::fs::write(&t, b"short").unwrap();
+    let (rc, _, err) = bake_cmd(&["inspect", s(&t)]);
+    assert_eq!(rc, 2);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bad_bake_arguments_name_the_value() {
+    for (args, needle) in [
+        (vec!["--precision", "f8"], "f8"),
+        (vec!["--albedo-rows", "2"], "2"),
+        (vec!["--radius-nodes", "x"], "x"),
+        (vec!["--eta", "0"], "eta"),
+    ] {
+        let mut full = vec![
+            "bake",
+            "--model",
+            "dipole",
+            "-o",
+            "/nonexistent-dir/t.bssrdf",
+        ];
+        full.extend(args.iter().copied());
+        let (rc, _, err) = bake_cmd(&full);
+        assert_eq!(rc, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // An unwritable output is an I/O error (exit 1) and names the path.
+    let (rc, _, err) = bake_cmd(&[
+        "bake",
+        "--model",
+        "dipole",
+        "--albedo-rows",
+        "8",
+        "-o",
+        "/nonexistent-dir/t.bssrdf",
+        "--no-check",
+    ]);
+    assert_eq!(rc, 1);
+    assert!(err.contains("/nonexistent-dir/t.bssrdf"), "{err}");
+}

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Re-bakes every default table (and its .exr) into DIR (default: this folder).
+# CI runs this into a temporary folder and requires byte-identical output.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+out="${1:-$here}"
+mkdir -p "$out"
+cd "$here/.."
+cargo build --release -q -p bssrdf-generator --bin bssrdf-bake
+bake=target/release/bssrdf-bake
+run() { # name, then bake arguments
+  local name=$1; shift
+  "$bake" bake "$@" --quiet --no-check -o "$out/$name.bssrdf" --exr "$out/$name.exr" >/dev/null
+  echo "baked $name"
+}
+run dipole-eta1.33        --model dipole --eta 1.33
+run better-dipole-eta1.33 --model better-dipole --eta 1.33
+run pbd-eta1.33           --model pbd --eta 1.33
+run burley                --model burley
+run dipole-eta1.3         --model dipole --eta 1.3
+run dipole-eta1.5         --model dipole --eta 1.5
+run pbd-eta1.3            --model pbd --eta 1.3
+run pbd-eta1.5            --model pbd --eta 1.5
