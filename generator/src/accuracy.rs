@@ -134,9 +134,14 @@ impl Plan {
     }
 }
 
-/// Measures `table` against `model`.
+/// Measures `table` against `model` at the plan's albedos.
 pub fn measure(model: &dyn Model, table: &Table<'_>, plan: &Plan) -> Errors {
-    plan.albedo_points()
+    measure_at(model, table, plan, &plan.albedo_points())
+}
+
+/// Measures `table` against `model` at the given albedos (radii and u as in the plan).
+pub fn measure_at(model: &dyn Model, table: &Table<'_>, plan: &Plan, albedos: &[f64]) -> Errors {
+    albedos
         .par_iter()
         .map(|&a| measure_albedo(model, table, plan, a))
         .reduce(Errors::default, Errors::merge)

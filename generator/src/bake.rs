@@ -102,7 +102,7 @@ pub struct Master {
     pub profile: Vec<f64>,
     /// −ln(1 − cdf) at the radial nodes, n_albedo × n_radius.
     pub forward: Vec<f64>,
-    /// (r/r_end)² at the inverse-CDF nodes, n_albedo × n_u.
+    /// 2¹⁵ (r/r_end)² at the inverse-CDF nodes, n_albedo × n_u.
     pub inverse: Vec<f64>,
 }
 
@@ -190,7 +190,7 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             let nu_j = j as f64 / (nu - 1) as f64;
             let u = -(-(nu_j * nu_j * g.t_top)).exp_m1();
             let rho = (p.sample(u) / r_end).min(1.0);
-            rho * rho
+            rho * rho * f64::from(bssrdf_runtime::INVERSE_SCALE)
         })
         .collect();
     Row {

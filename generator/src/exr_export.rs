@@ -3,7 +3,7 @@
 //!
 //! Channels `profile`, `cdf` and `inverse_cdf` hold exactly the values of the table file's
 //! profile, forward-CDF and inverse-CDF grids (f16 or f32 like the table; `inverse_cdf` is
-//! (r/r_end)²). The attribute
+//! 2¹⁵ (r/r_end)²). The attribute
 //! `bssrdf` is a JSON text with the axes, warps and per-row values (ln r_end, −ln(1−cdf(r_end)),
 //! ρ_eff/α', r_max(0.999)); see runtime/FORMAT.md for the formulas. It is a single attribute on
 //! purpose: the exr crate writes extra attributes in hash-map order, and one attribute keeps the

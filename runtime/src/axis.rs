@@ -5,11 +5,12 @@ use crate::math::{ln_1p, powf, sqrt};
 
 /// Albedo axis: x = (1 − α'^q)^p, rows uniform in x ∈ [0, 1], row 0 at α' = 1.
 ///
-/// With q = ½, p = ¼ (the default): near α' = 1, x ≈ (½(1 − α'))^¼, so rows crowd where the
-/// radial tail turns from exponential into a power law (σ_tr ∝ √(1 − α'), real materials live
-/// at α' ≈ 0.99–0.9999); near α' = 0, α' = (1 − x⁴)² is quadratic in the distance from the
-/// last row, which resolves the fast change of photon beam diffusion's shape as multiple
-/// scattering (∝ α'²) overtakes single scattering (∝ α'). The inverse is α' = (1 − x^{1/p})^{1/q}.
+/// p = ¼ crowds rows near α' = 1 (x ≈ (q(1 − α'))^¼), where the radial tail turns from
+/// exponential into a power law (σ_tr ∝ √(1 − α')) and real materials live (α' ≈ 0.99–0.9999).
+/// q = 1 for the dipoles and Burley; q = ¼ for photon beam diffusion makes α' = (1 − x⁴)⁴
+/// quartic in the distance from the last row, which resolves how fast its shape changes as
+/// multiple scattering (∝ α'²) overtakes single scattering (∝ α') near α' = 0. The inverse is
+/// α' = (1 − x^{1/p})^{1/q}.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlbedoAxis {
     /// Outer exponent p.

@@ -27,4 +27,4 @@ mod math;
 mod table;
 
 pub use format::{FormatError, Header, ModelKind, Precision};
-pub use table::{MIN_PROFILE_RADIUS, Table};
+pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};

@@ -10,6 +10,9 @@ use core::f32::consts::PI;
 /// the dipoles, large for the 1/r models).
 pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 
+/// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (a power of two, so exact in f16).
+pub const INVERSE_SCALE: f32 = 32768.0;
+
 /// A validated table borrowed from its bytes.
 ///
 /// ```
@@ -231,13 +234,14 @@ impl<'a> Table<'a> {
         let t = UAxis::t(u);
         let nu = sqrt((t / self.header.t_top).min(1.0));
         let n = usize::from(self.header.n_u);
-        // The grid holds (r/r_end)²: f16 keeps the same relative precision on the square,
-        // which halves the relative error of r.
-        let rho2 = self
+        // The grid holds 2¹⁵ (r/r_end)². f16 rounding is relative, so on the square it costs
+        // half the relative error in r (sampling accuracy was bounded by exactly that); the
+        // scale keeps the square of radii down to ~5e-5 r_end in f16's normal range.
+        let scaled = self
             .inverse
             .bicubic(&p.taps, nu * (n - 1) as f32)
-            .clamp(0.0, 1.0);
-        sqrt(rho2) * p.r_end
+            .clamp(0.0, INVERSE_SCALE);
+        sqrt(scaled / INVERSE_SCALE) * p.r_end
     }
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size): the
