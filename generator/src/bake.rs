@@ -47,13 +47,14 @@ impl GridSpec {
     /// The default grid for a model: the measured best within 32 KiB at f16 (see FORMAT.md).
     ///
     /// Photon beam diffusion gets r₀ = 0.01 (its pdf has r·ln r terms at the origin from both
-    /// scattering orders) and the q = ½ albedo axis that crowds rows near α' = 0; the others
+    /// scattering orders) and the q = ¼ albedo axis that crowds rows near α' = 0 (measured tail
+    /// error at α' ≈ 0.002: 0.11 with q = ½, 0.016 with q = ⅓, 0.005 with q = ¼); the others
     /// use r₀ = 0.1 and q = 1.
     pub fn for_model(kind: ModelKind) -> GridSpec {
         match kind {
             ModelKind::Pbd => GridSpec {
                 r0: 0.01,
-                albedo_inner: 0.5,
+                albedo_inner: 0.25,
                 ..GridSpec::default()
             },
             _ => GridSpec::default(),
