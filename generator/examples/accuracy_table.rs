@@ -47,7 +47,7 @@ fn main() {
         } else {
             format!("{:.0e}", targets[i])
         };
-        let mut l = format!("| {name} | {target} |");
+        let mut l = format!("| {} | {target} |", name.replace('|', "\\|"));
         for c in &cols {
             l.push_str(&format!(" {:.2e} |", c[i]));
         }
