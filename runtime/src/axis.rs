@@ -107,7 +107,8 @@ impl RadiusWarp {
     }
 }
 
-/// Inverse-CDF axis: ν = √(t / t_end) with t = −ln(1 − u), nodes uniform in ν ∈ [0, 1].
+/// Inverse-CDF axis: ν = √(t / t_top) with t = −ln(1 − u) and a fixed t_top (header), nodes
+/// uniform in ν ∈ [0, 1].
 ///
 /// Near u = 0, t ≈ u and ν ∝ √u, so r(ν) is smooth whether the CDF starts like r² (dipoles) or
 /// like r (1/r profiles); far out t grows linearly with r for an exponential tail and like ln r

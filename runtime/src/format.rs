@@ -15,7 +15,7 @@ pub const HEADER_LEN: usize = 96;
 const CHECKSUM_AT: usize = 88;
 /// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999).
 pub const ROW_FIELDS: usize = 4;
-/// Limit on every axis size (keeps the size arithmetic far from overflow on 16-bit usize).
+/// Limit on every axis size (keeps the layout arithmetic far from overflow on 32-bit targets).
 pub const MAX_AXIS: u16 = 4096;
 
 /// Which diffusion model a table was baked from.
