@@ -97,6 +97,9 @@ mod tests {
 
     #[test]
     fn consistency_and_limits() {
+        for eta in [1.0, 1.5] {
+            checks::all_checks(&Dipole::new(eta), 1e-10);
+        }
         let m = Dipole::new(1.3);
         checks::all_checks(&m, 1e-10);
         // α' = 1: no absorption, everything comes back.
