@@ -175,9 +175,13 @@ impl<'a> Table<'a> {
 
     /// Effective albedo ρ_eff(α'). NaN or out-of-range albedo is clamped into [0, 1] (NaN → 0).
     pub fn rho_eff(&self, albedo: f32) -> f32 {
+        self.rho_eff_at(albedo, &self.row_taps(albedo))
+    }
+
+    #[inline]
+    fn rho_eff_at(&self, albedo: f32, taps: &([usize; 4], [f32; 4])) -> f32 {
         let a = clamp_or(albedo, 0.0, 1.0, 0.0);
-        let taps = self.row_taps(a);
-        (a * self.rows.weighted(&taps, ROW_FIELDS, 2)).max(0.0)
+        (a * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
     }
 
     /// Radial density of [`sample`](Self::sample) at optical radius `r`: 2πr R(r)/ρ_eff.
@@ -185,11 +189,15 @@ impl<'a> Table<'a> {
     /// 0 for r < 0, r ≥ r_end (the row's last radius), NaN or infinite r. Albedo as in
     /// [`rho_eff`](Self::rho_eff).
     pub fn pdf(&self, albedo: f32, r: f32) -> f32 {
-        let p = self.row_params(albedo);
+        self.pdf_at(&self.row_params(albedo), r)
+    }
+
+    #[inline]
+    fn pdf_at(&self, p: &RowParams, r: f32) -> f32 {
         if !(r >= 0.0 && r < p.r_end) {
             return 0.0;
         }
-        let (w, dw) = self.radial(r, &p);
+        let (w, dw) = self.radial(r, p);
         let n = usize::from(self.header.n_radius);
         let stored = self.profile.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
         let density_w = if self.header.origin_order == 1 {
@@ -205,7 +213,9 @@ impl<'a> Table<'a> {
     /// Radii below [`MIN_PROFILE_RADIUS`] (and NaN) evaluate there; 0 beyond r_end.
     pub fn profile(&self, albedo: f32, r: f32) -> f32 {
         let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
-        self.rho_eff(albedo) * self.pdf(albedo, r) / (2.0 * PI * r)
+        // One set of row taps serves both factors.
+        let p = self.row_params(albedo);
+        self.rho_eff_at(albedo, &p.taps) * self.pdf_at(&p, r) / (2.0 * PI * r)
     }
 
     /// ∫₀^r pdf. 0 for r ≤ 0 or NaN; 1 for r ≥ r_end (the energy beyond the table's last radius,
