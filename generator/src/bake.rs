@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::models::{BurleyFit, Model, ModelKind, ModelSpec, Profile};
-use crate::quad::solve_increasing;
+use crate::quad::{illinois, solve_increasing};
 
 /// Grid sizes and warps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -275,37 +275,15 @@ fn inverse_albedo(
                     .position(|&rho| rho <= target)
                     .unwrap_or(na - 1)
                     .max(1);
-                let (mut a, mut b) = (row_x(j - 1), row_x(j));
-                let (mut fa, mut fb) = (row_rho[j - 1] - target, row_rho[j] - target);
-                let mut x = a;
-                let mut side = 0;
-                for _ in 0..100 {
-                    let c = (a * fb - b * fa) / (fb - fa);
-                    x = if c > a && c < b { c } else { 0.5 * (a + b) };
-                    let fx = rho_at(x) - target;
-                    if fx == 0.0 {
-                        break;
-                    }
-                    if fx > 0.0 {
-                        a = x;
-                        fa = fx;
-                        if side == 1 {
-                            fb *= 0.5;
-                        }
-                        side = 1;
-                    } else {
-                        b = x;
-                        fb = fx;
-                        if side == -1 {
-                            fa *= 0.5;
-                        }
-                        side = -1;
-                    }
-                    if b - a < 1e-13 {
-                        break;
-                    }
-                }
-                x
+                // Increasing in x as target − ρ(x).
+                illinois(
+                    |x| target - rho_at(x),
+                    row_x(j - 1),
+                    row_x(j),
+                    target - row_rho[j - 1],
+                    target - row_rho[j],
+                    1e-13,
+                )
             };
             tick();
             (1.0 - axis.albedo_f64(x)).max(0.0).sqrt()

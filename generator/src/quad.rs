@@ -191,6 +191,49 @@ pub fn solve_increasing(
     x
 }
 
+/// Root of an increasing `g` on `[a, b]` from the bracket values `ga = g(a) ≤ 0 ≤ g(b) = gb`,
+/// by Illinois regula falsi (superlinear, no derivative; for the expensive monotone ρ_eff).
+/// Returns the last evaluated point once the bracket is narrower than `tol` (or an exact zero).
+pub fn illinois(
+    mut g: impl FnMut(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    mut ga: f64,
+    mut gb: f64,
+    tol: f64,
+) -> f64 {
+    let mut x = a;
+    let mut side = 0;
+    for _ in 0..200 {
+        let c = (a * gb - b * ga) / (gb - ga);
+        x = if c > a && c < b { c } else { 0.5 * (a + b) };
+        let gx = g(x);
+        if gx == 0.0 {
+            break;
+        }
+        // Halve the stale end's value when the same end moves twice (the Illinois step).
+        if gx < 0.0 {
+            a = x;
+            ga = gx;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = x;
+            gb = gx;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        }
+        if b - a < tol {
+            break;
+        }
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -234,5 +277,8 @@ mod tests {
         // A derivative that lies still converges through bisection.
         let x = solve_increasing(|x| x - 0.3, |_| -1.0, 0.0, 1.0, 0.9, 1e-14, 0.0);
         assert!((x - 0.3).abs() < 1e-13);
+        let g = |x: f64| x.exp() - 2.0;
+        let x = illinois(g, 0.0, 1.0, g(0.0), g(1.0), 1e-14);
+        assert!((x - 2f64.ln()).abs() < 1e-13, "{x}");
     }
 }

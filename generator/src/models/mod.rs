@@ -16,7 +16,7 @@ pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
 pub use pbd::PhotonBeamDiffusion;
 
-use crate::quad::solve_increasing;
+use crate::quad::{illinois, solve_increasing};
 
 /// Which model, with its parameters: everything needed to rebuild it exactly.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -104,42 +104,14 @@ pub trait Model: Send + Sync {
     /// The albedo α' whose ρ_eff is `rho`, clamped to [0, 1] when `rho` is outside
     /// [ρ_eff(0), ρ_eff(1)]. Illinois regula falsi on the monotone ρ_eff, to 1e-14 in α'.
     fn albedo_from_rho_eff(&self, rho: f64) -> f64 {
-        let (mut a, mut b) = (0.0, 1.0);
-        let (mut fa, mut fb) = (self.rho_eff(a) - rho, self.rho_eff(b) - rho);
+        let (fa, fb) = (self.rho_eff(0.0) - rho, self.rho_eff(1.0) - rho);
         if !(fa < 0.0) {
             return 0.0;
         }
         if !(fb > 0.0) {
             return 1.0;
         }
-        let mut side = 0;
-        for _ in 0..200 {
-            let c = ((a * fb - b * fa) / (fb - fa)).clamp(a, b);
-            let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
-            let fc = self.rho_eff(c) - rho;
-            if fc == 0.0 {
-                return c;
-            }
-            if fc < 0.0 {
-                a = c;
-                fa = fc;
-                if side == -1 {
-                    fb *= 0.5;
-                }
-                side = -1;
-            } else {
-                b = c;
-                fb = fc;
-                if side == 1 {
-                    fa *= 0.5;
-                }
-                side = 1;
-            }
-            if b - a < 1e-14 {
-                break;
-            }
-        }
-        0.5 * (a + b)
+        illinois(|a| self.rho_eff(a) - rho, 0.0, 1.0, fa, fb, 1e-14)
     }
 }
 
