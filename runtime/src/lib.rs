@@ -22,9 +22,21 @@ extern crate std;
 pub mod axis;
 pub mod checksum;
 pub mod format;
+pub mod fresnel;
 pub mod interp;
+pub mod kernel;
+pub mod material;
 mod math;
+pub mod presets;
+pub mod probe;
 mod table;
 
+/// The `glam` this crate's vectors come from (so callers can match its version).
+pub use glam;
+
 pub use format::{FormatError, Header, ModelKind, Precision};
-pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};
+pub use kernel::KernelTap;
+pub use material::Material;
+pub use presets::{PRESET_UNIT, PRESETS, Preset};
+pub use probe::{Frame, Probe};
+pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};

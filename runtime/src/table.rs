@@ -13,6 +13,9 @@ pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 /// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (a power of two, so exact in f16).
 pub const INVERSE_SCALE: f32 = 32768.0;
 
+/// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
+pub const R_MAX_QUANTILE: f32 = 0.999;
+
 /// A validated table borrowed from its bytes.
 ///
 /// ```
@@ -247,17 +250,42 @@ impl<'a> Table<'a> {
         // The grid holds 2¹⁵ (r/r_end)². f16 rounding is relative, so on the square it costs
         // half the relative error in r (sampling accuracy was bounded by exactly that); the
         // scale keeps the square of radii down to ~5e-5 r_end in f16's normal range.
-        let scaled = self
-            .inverse
-            .bicubic(&p.taps, nu * (n - 1) as f32)
-            .clamp(0.0, INVERSE_SCALE);
+        let s = nu * (n - 1) as f32;
+        let scaled = if s >= 1.0 {
+            self.inverse.bicubic(&p.taps, s)
+        } else {
+            // First interval: the power law the origin order implies (y ∝ ν² when the CDF
+            // starts like r², ν⁴ when it starts like r). A cubic through 0 can dip below 0
+            // there and return r = 0, where the dipoles' pdf is 0; the power law keeps every
+            // u > 0 at a radius with pdf > 0.
+            let s2 = s * s;
+            let power = if self.header.origin_order == 1 {
+                s2
+            } else {
+                s2 * s2
+            };
+            self.inverse.bicubic(&p.taps, 1.0) * power
+        }
+        .clamp(0.0, INVERSE_SCALE);
         sqrt(scaled / INVERSE_SCALE) * p.r_end
     }
 
-    /// The radius holding fraction `q` of the energy (probe-ray length, kernel size): the
-    /// inverse CDF at q.
+    /// The radius holding fraction `q` of the energy (probe-ray length, kernel size).
+    ///
+    /// At `q` = [`R_MAX_QUANTILE`] (0.999) this reads the exact value every row stores
+    /// (interpolated across rows: four loads, no inversion); any other `q` is the inverse CDF,
+    /// [`sample`](Self::sample)`(albedo, q)`.
     pub fn r_max(&self, albedo: f32, q: f32) -> f32 {
-        self.sample(albedo, q)
+        if q == R_MAX_QUANTILE {
+            self.r_max_stored(&self.row_taps(albedo))
+        } else {
+            self.sample(albedo, q)
+        }
+    }
+
+    #[inline]
+    fn r_max_stored(&self, taps: &([usize; 4], [f32; 4])) -> f32 {
+        self.rows.weighted(taps, ROW_FIELDS, 3).max(0.0)
     }
 
     /// The albedo α' whose ρ_eff is `rho` (how an artist's colour becomes coefficients).

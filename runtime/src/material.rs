@@ -1,0 +1,334 @@
+//! RGB materials in physical units on top of one [`Table`].
+//!
+//! A table is baked in optical units (σ't = 1). A material gives each colour channel its own
+//! reduced extinction σ't (per unit of whatever length the caller uses) and reduced albedo α';
+//! the physical queries are then exact scalings of the table's:
+//!
+//! | query | physical | from the table |
+//! |---|---|---|
+//! | profile R(r) (per unit area) | `profile(r)` | σ't² · R(α', r σ't) |
+//! | radial pdf (per unit radius) | `pdf(r)` | σ't · pdf(α', r σ't) |
+//! | area pdf (per unit area) | `pdf_area(r)` | pdf(r) / (2π r) |
+//! | cdf | `cdf(r)` | cdf(α', r σ't) |
+//! | sample | `sample(c, u)` | sample(α', u) / σ't |
+//! | r_max | `r_max()` | r_max(α', 0.999) / σ't |
+//!
+//! ```
+//! # fn demo(bytes: &[u8]) -> Result<(), bssrdf_runtime::FormatError> {
+//! use bssrdf_runtime::{Material, Preset, Table};
+//! use glam::Vec3;
+//! let table = Table::from_bytes(bytes)?;
+//! // Measured skin, in mm:
+//! let skin = Material::from_preset(table, Preset::by_name("skin1").unwrap());
+//! // Or an artist's colour with a 1 mm mean free path in every channel:
+//! let paint = Material::from_color(table, Vec3::new(0.8, 0.5, 0.3), Vec3::splat(1.0), 1.3);
+//! let (channel, r) = skin.sample_radius(0.42); // MIS over channels
+//! let weight = skin.profile(r) / skin.pdf_radius(r); // per channel, for a radial estimator
+//! # let _ = (paint, channel, weight); Ok(()) }
+//! ```
+
+use crate::fresnel::Directional;
+use crate::math::clamp_or;
+use crate::presets::Preset;
+use crate::table::{MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
+use core::f32::consts::PI;
+use glam::Vec3;
+
+/// Smallest reduced extinction a material keeps (per length unit); smaller (or zero) is raised
+/// to this, so every radius stays finite.
+pub const SIGMA_T_MIN: f32 = 1e-10;
+/// Largest reduced extinction a material keeps (per length unit); larger (or +∞) is lowered
+/// to this, so σ't² · R stays finite in f32.
+pub const SIGMA_T_MAX: f32 = 1e10;
+
+/// The three channels' component `c` (0, 1, 2; anything larger reads channel 2).
+#[inline]
+pub(crate) fn component(v: Vec3, c: usize) -> f32 {
+    match c {
+        0 => v.x,
+        1 => v.y,
+        _ => v.z,
+    }
+}
+
+/// A coefficient: NaN and negatives become 0, +∞ becomes `SIGMA_T_MAX`.
+#[inline]
+fn coefficient(x: f32) -> f32 {
+    clamp_or(x, 0.0, SIGMA_T_MAX, 0.0)
+}
+
+/// One material: per-channel σ't and α' bound to the table that answers its queries, with the
+/// per-channel values every sampler needs precomputed (ρ_eff, r_max, the exit Fresnel lobe).
+///
+/// Lengths are in the unit the coefficients were given in (presets: mm); see
+/// [`with_length_scale`](Self::with_length_scale) to change it.
+#[derive(Clone, Copy, Debug)]
+pub struct Material<'a> {
+    table: Table<'a>,
+    sigma_t: Vec3,
+    albedo: Vec3,
+    rho_eff: Vec3,
+    r_max: Vec3,
+    /// Table cdf at r_max per channel (≈ 0.999): the mass of the truncated distributions that
+    /// probe and kernel sampling draw from, so their pdfs integrate to exactly 1.
+    kept: Vec3,
+    lobe: Directional,
+}
+
+impl<'a> Material<'a> {
+    /// From reduced albedo α' (clamped into [0, 1], NaN → 0) and reduced extinction σ't per
+    /// channel (clamped into [`SIGMA_T_MIN`], [`SIGMA_T_MAX`], NaN → 1), with relative index `eta`
+    /// for the Fresnel terms (sanitised as in [`fresnel::reflectance`](crate::fresnel::reflectance)).
+    ///
+    /// The profile shape comes from `table`, which was baked at one η (`table.header().eta`):
+    /// pick the table baked at the material's η.
+    pub fn from_albedo(table: Table<'a>, albedo: Vec3, sigma_t_prime: Vec3, eta: f32) -> Self {
+        let albedo = Vec3::from_array(albedo.to_array().map(|a| clamp_or(a, 0.0, 1.0, 0.0)));
+        let sigma_t = Vec3::from_array(
+            sigma_t_prime
+                .to_array()
+                .map(|s| clamp_or(s, SIGMA_T_MIN, SIGMA_T_MAX, 1.0)),
+        );
+        let mut rho_eff = [0.0; 3];
+        let mut r_max = [0.0; 3];
+        let mut kept = [0.0; 3];
+        for c in 0..3 {
+            let (a, s) = (component(albedo, c), component(sigma_t, c));
+            rho_eff[c] = table.rho_eff(a);
+            let r_opt = table.r_max(a, R_MAX_QUANTILE);
+            r_max[c] = r_opt / s;
+            // Never 0: a table's cdf at its own 0.999 radius is ≈ 0.999.
+            kept[c] = table.cdf(a, r_opt).max(0.5);
+        }
+        Material {
+            table,
+            sigma_t,
+            albedo,
+            rho_eff: Vec3::from_array(rho_eff),
+            r_max: Vec3::from_array(r_max),
+            kept: Vec3::from_array(kept),
+            lobe: Directional::new(eta),
+        }
+    }
+
+    /// From absorption σa, reduced scattering σ's = (1 − g) σs (per unit length; NaN and
+    /// negatives count as 0) and `eta`: σ't = σa + σ's, α' = σ's / σ't. A medium with no
+    /// extinction at all gets σ't = [`SIGMA_T_MIN`] and α' = 0 (a black, nearly empty medium).
+    pub fn from_reduced(table: Table<'a>, sigma_a: Vec3, sigma_s_prime: Vec3, eta: f32) -> Self {
+        let mut albedo = [0.0; 3];
+        let mut sigma_t = [0.0; 3];
+        for c in 0..3 {
+            let sa = coefficient(component(sigma_a, c));
+            let ss = coefficient(component(sigma_s_prime, c));
+            let st = (sa + ss).clamp(SIGMA_T_MIN, SIGMA_T_MAX);
+            sigma_t[c] = st;
+            albedo[c] = (ss / st).clamp(0.0, 1.0);
+        }
+        Self::from_albedo(
+            table,
+            Vec3::from_array(albedo),
+            Vec3::from_array(sigma_t),
+            eta,
+        )
+    }
+
+    /// From absorption σa, scattering σs, Henyey–Greenstein anisotropy `g` (clamped into
+    /// [−1, 1], NaN → 0) and `eta`: uses σ's = (1 − g) σs.
+    pub fn from_coefficients(
+        table: Table<'a>,
+        sigma_a: Vec3,
+        sigma_s: Vec3,
+        g: f32,
+        eta: f32,
+    ) -> Self {
+        let g = clamp_or(g, -1.0, 1.0, 0.0);
+        let ss = Vec3::from_array(sigma_s.to_array().map(|s| coefficient(s) * (1.0 - g)));
+        Self::from_reduced(table, sigma_a, ss, eta)
+    }
+
+    /// From an artist's colour — the target effective albedo ρ_eff per channel (clamped into
+    /// [0, 1], NaN → 0) — and the reduced mean free path ℓ = 1/σ't per channel (NaN → 1).
+    ///
+    /// α' comes from the table's own [`Table::albedo_from_rho_eff`], so the material's
+    /// [`rho_eff`](Self::rho_eff) returns the colour back to within the table's inversion error
+    /// (≤ 2e-4 on the default tables).
+    pub fn from_color(table: Table<'a>, rho_eff: Vec3, mean_free_path: Vec3, eta: f32) -> Self {
+        let albedo = Vec3::from_array(
+            rho_eff
+                .to_array()
+                .map(|r| table.albedo_from_rho_eff(clamp_or(r, 0.0, 1.0, 0.0))),
+        );
+        let sigma_t = Vec3::from_array(mean_free_path.to_array().map(|l| {
+            if l.is_nan() {
+                1.0
+            } else if l > 0.0 {
+                1.0 / l
+            } else {
+                SIGMA_T_MAX
+            }
+        }));
+        Self::from_albedo(table, albedo, sigma_t, eta)
+    }
+
+    /// A measured [`Preset`], with its η; lengths in mm ([`PRESET_UNIT`](crate::PRESET_UNIT)).
+    pub fn from_preset(table: Table<'a>, preset: &Preset) -> Self {
+        Self::from_reduced(
+            table,
+            Vec3::from_array(preset.sigma_a),
+            Vec3::from_array(preset.sigma_s_prime),
+            preset.eta,
+        )
+    }
+
+    /// The same medium with every length multiplied by `s` (σ't divided by `s`): a preset in mm
+    /// used in a scene in metres takes `s = 0.001`. NaN, ≤ 0 or infinite `s` changes nothing.
+    pub fn with_length_scale(self, s: f32) -> Self {
+        if !(s.is_finite() && s > 0.0) {
+            return self;
+        }
+        Self::from_albedo(self.table, self.albedo, self.sigma_t / s, self.lobe.eta())
+    }
+
+    /// The table answering the queries.
+    pub fn table(&self) -> &Table<'a> {
+        &self.table
+    }
+
+    /// Reduced extinction σ't per channel (per length unit).
+    pub fn sigma_t_prime(&self) -> Vec3 {
+        self.sigma_t
+    }
+
+    /// Reduced albedo α' per channel.
+    pub fn albedo(&self) -> Vec3 {
+        self.albedo
+    }
+
+    /// Absorption σa = (1 − α') σ't per channel.
+    pub fn sigma_a(&self) -> Vec3 {
+        (Vec3::ONE - self.albedo) * self.sigma_t
+    }
+
+    /// Reduced scattering σ's = α' σ't per channel.
+    pub fn sigma_s_prime(&self) -> Vec3 {
+        self.albedo * self.sigma_t
+    }
+
+    /// Relative index η used by the Fresnel terms.
+    pub fn eta(&self) -> f32 {
+        self.lobe.eta()
+    }
+
+    /// Effective albedo ρ_eff per channel (the colour of a flat, uniformly lit slab).
+    pub fn rho_eff(&self) -> Vec3 {
+        self.rho_eff
+    }
+
+    /// Radius holding 0.999 of each channel's energy, in length units: the probe and kernel
+    /// support. Precomputed (read from the table's row records, never a second sample).
+    pub fn r_max(&self) -> Vec3 {
+        self.r_max
+    }
+
+    /// The exit Fresnel lobe Sw (normalised with the first Fresnel moment).
+    pub fn directional(&self) -> &Directional {
+        &self.lobe
+    }
+
+    /// Per-channel closure over the table: `f(α', σ't)`.
+    #[inline]
+    pub(crate) fn per_channel(&self, mut f: impl FnMut(f32, f32) -> f32) -> Vec3 {
+        Vec3::new(
+            f(self.albedo.x, self.sigma_t.x),
+            f(self.albedo.y, self.sigma_t.y),
+            f(self.albedo.z, self.sigma_t.z),
+        )
+    }
+
+    /// Diffuse reflectance R(r) per unit area at physical distance `r`: σ't² · R(α', r σ't).
+    /// Same clamps as [`Table::profile`] (r below [`MIN_PROFILE_RADIUS`]/σ't, negative or NaN
+    /// evaluates there; 0 beyond the table's last radius).
+    pub fn profile(&self, r: f32) -> Vec3 {
+        self.per_channel(|a, s| s * s * self.table.profile(a, r * s))
+    }
+
+    /// Radial density of [`sample`](Self::sample) per channel (per unit length):
+    /// σ't · pdf(α', r σ't). 0 for r < 0, NaN, or beyond the last radius.
+    pub fn pdf(&self, r: f32) -> Vec3 {
+        self.per_channel(|a, s| s * self.table.pdf(a, r * s))
+    }
+
+    /// Area density per channel: [`pdf`](Self::pdf) / (2π r) = R(r)/ρ_eff, with r raised to
+    /// [`MIN_PROFILE_RADIUS`]/σ't (the 1/r models diverge at the origin).
+    pub fn pdf_area(&self, r: f32) -> Vec3 {
+        self.per_channel(|a, s| {
+            let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
+            s * s * self.table.pdf(a, r) / (2.0 * PI * r)
+        })
+    }
+
+    /// CDF per channel at physical radius `r`: cdf(α', r σ't).
+    pub fn cdf(&self, r: f32) -> Vec3 {
+        self.per_channel(|a, s| self.table.cdf(a, r * s))
+    }
+
+    /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
+    pub fn sample(&self, channel: usize, u: f32) -> f32 {
+        let (a, s) = (
+            component(self.albedo, channel),
+            component(self.sigma_t, channel),
+        );
+        self.table.sample(a, u) / s
+    }
+
+    /// Picks a channel uniformly with `u` and returns it with `u` rescaled to [0, 1) for reuse
+    /// (u ∈ [c/3, (c+1)/3) → channel c, 3u − c). NaN counts as 0; u is clamped into [0, 1].
+    #[inline]
+    pub fn select_channel(u: f32) -> (usize, f32) {
+        let u3 = clamp_or(u, 0.0, 1.0, 0.0) * 3.0;
+        let c = if u3 < 1.0 {
+            0
+        } else if u3 < 2.0 {
+            1
+        } else {
+            2
+        };
+        (c, (u3 - c as f32).clamp(0.0, 1.0))
+    }
+
+    /// One-sample MIS over channels: picks a channel with `u`, then samples its radius with the
+    /// same number rescaled. The density of the returned radius is
+    /// [`pdf_radius`](Self::pdf_radius), the average of the three channels' pdfs.
+    pub fn sample_radius(&self, u: f32) -> (usize, f32) {
+        let (c, u) = Self::select_channel(u);
+        (c, self.sample(c, u))
+    }
+
+    /// Density of [`sample_radius`](Self::sample_radius): the mean over channels of
+    /// [`pdf`](Self::pdf). Divide a per-channel radial integrand by this (balance heuristic).
+    pub fn pdf_radius(&self, r: f32) -> f32 {
+        let p = self.pdf(r);
+        (p.x + p.y + p.z) / 3.0
+    }
+
+    /// Table cdf at r_max per channel: the mass kept by the truncated distributions.
+    #[inline]
+    pub(crate) fn kept(&self) -> Vec3 {
+        self.kept
+    }
+
+    /// Truncated radial sampling used by probes and kernels: cdf mass `kept` below r_max.
+    #[inline]
+    pub(crate) fn sample_truncated(&self, channel: usize, u: f32) -> f32 {
+        let u = clamp_or(u, 0.0, 1.0, 0.0) * component(self.kept, channel);
+        self.sample(channel, u).min(component(self.r_max, channel))
+    }
+
+    /// Density (per unit radius) of `sample_truncated` per channel: pdf/kept below r_max.
+    #[inline]
+    pub(crate) fn pdf_truncated(&self, r: f32) -> Vec3 {
+        // NaN r compares false: density 0.
+        let inside = Vec3::splat(r).cmplt(self.r_max);
+        Vec3::select(inside, self.pdf(r) / self.kept, Vec3::ZERO)
+    }
+}
