@@ -201,3 +201,167 @@ fn sample_and_cdf_agree() {
     let u = json(&out)["cdf"].as_f64().unwrap();
     assert!((u - 0.7).abs() < 1e-12, "{u}");
 }
+
+/// The classical dipole's ρ_eff in physical units (Jensen et al. 2001), written out here.
+fn dipole_rho_eff(sigma_a: f64, sigma_s_prime: f64, eta: f64) -> f64 {
+    let st = sigma_a + sigma_s_prime;
+    let fdr = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
+    let a = (1.0 + fdr) / (1.0 - fdr);
+    let s_tr = (3.0 * sigma_a * st).sqrt();
+    let zr = 1.0 / st;
+    let zv = zr * (1.0 + 4.0 * a / 3.0);
+    0.5 * (sigma_s_prime / st) * ((-s_tr * zr).exp() + (-s_tr * zv).exp())
+}
+
+#[test]
+fn material_presets_answer_per_channel_in_mm() {
+    let (rc, out, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--material",
+            "skin1",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["material"], "skin1");
+    assert_eq!(v["unit"], "mm");
+    assert_eq!(v["eta"], 1.3); // the preset's
+    // skin1 (CSV): σ's = 0.74 0.88 1.01, σa = 0.032 0.17 0.48 per mm.
+    let ss = [0.74, 0.88, 1.01];
+    let sa = [0.032, 0.17, 0.48];
+    for c in 0..3 {
+        let st = ss[c] + sa[c];
+        assert!((v["sigma_t_prime"][c].as_f64().unwrap() - st).abs() < 1e-12);
+        assert!((v["albedo"][c].as_f64().unwrap() - ss[c] / st).abs() < 1e-12);
+        let rho = v["rho_eff"][c].as_f64().unwrap();
+        assert!(
+            (rho - dipole_rho_eff(sa[c], ss[c], 1.3)).abs() < 1e-12,
+            "{rho}"
+        );
+        assert!(v["r_max"][c].as_f64().unwrap() > 0.0);
+    }
+    // r_max in mm is the optical r_max over σ't: compare with the optical query.
+    let (_, opt, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--eta",
+            "1.3",
+            "--albedo",
+            &format!("{}", 0.74 / 0.772),
+            "--json",
+        ],
+        None,
+    );
+    let r_opt = json(&opt)["r_max"].as_f64().unwrap();
+    assert!((v["r_max"][0].as_f64().unwrap() * 0.772 - r_opt).abs() < 1e-9 * r_opt);
+    // --eta overrides the preset's.
+    let (_, out2, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--material",
+            "skin1",
+            "--eta",
+            "1.5",
+            "--json",
+        ],
+        None,
+    );
+    let v2 = json(&out2);
+    assert_eq!(v2["eta"], 1.5);
+    assert!((v2["rho_eff"][1].as_f64().unwrap() - dipole_rho_eff(0.17, 0.88, 1.5)).abs() < 1e-12);
+}
+
+#[test]
+fn material_radius_and_u_are_physical() {
+    let (rc, out, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "burley",
+            "--material",
+            "marble",
+            "--radius",
+            "2",
+            "--u",
+            "0.5",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0, "{err}");
+    let v = json(&out);
+    for c in 0..3 {
+        let st = v["sigma_t_prime"][c].as_f64().unwrap();
+        let a = v["albedo"][c].as_f64().unwrap();
+        let (_, opt, _) = bake(
+            &[
+                "exact",
+                "--model",
+                "burley",
+                "--albedo",
+                &a.to_string(),
+                "--radius",
+                &(2.0 * st).to_string(),
+                "--u",
+                "0.5",
+                "--json",
+            ],
+            None,
+        );
+        let o = json(&opt);
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+        assert!(
+            rel(
+                v["profile"][c].as_f64().unwrap(),
+                o["profile"].as_f64().unwrap() * st * st
+            ) < 1e-12
+        );
+        assert!(
+            rel(
+                v["pdf"][c].as_f64().unwrap(),
+                o["pdf"].as_f64().unwrap() * st
+            ) < 1e-12
+        );
+        assert!(
+            rel(
+                v["sample"][c].as_f64().unwrap(),
+                o["sample"].as_f64().unwrap() / st
+            ) < 1e-12
+        );
+    }
+}
+
+#[test]
+fn unknown_material_is_named() {
+    let (rc, _, err) = bake(
+        &["exact", "--model", "dipole", "--material", "unobtainium"],
+        None,
+    );
+    assert_eq!(rc, 2);
+    assert!(
+        err.contains("unobtainium") && err.contains("skin1"),
+        "{err}"
+    );
+    let (rc, _, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--material",
+            "skin1",
+            "--albedo",
+            "0.5",
+        ],
+        None,
+    );
+    assert_eq!(rc, 2, "{err}");
+}

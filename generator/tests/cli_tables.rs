@@ -211,3 +211,39 @@ fn bad_bake_arguments_name_the_value() {
     assert_eq!(rc, 1);
     assert!(err.contains("/nonexistent-dir/t.bssrdf"), "{err}");
 }
+
+#[test]
+fn query_with_a_material_answers_per_channel() {
+    let table = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tables/dipole-eta1.3.bssrdf");
+    let (rc, out, err) = bake_cmd(&["query", s(&table), "--material", "skin1", "--json"]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(err.is_empty(), "same η, no note: {err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let (_, ex, _) = bake_cmd(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--material",
+        "skin1",
+        "--json",
+    ]);
+    let e: serde_json::Value = serde_json::from_str(ex.trim()).unwrap();
+    for c in 0..3 {
+        let (a, b) = (
+            v["rho_eff"][c].as_f64().unwrap(),
+            e["rho_eff"][c].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 2e-4, "table {a} vs exact {b}");
+        let (a, b) = (
+            v["r_max"][c].as_f64().unwrap(),
+            e["r_max"][c].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 2e-3 * b, "r_max table {a} vs exact {b}");
+        assert_eq!(v["sigma_t_prime"][c], e["sigma_t_prime"][c]);
+    }
+    // A table at another η answers with its own, and says so.
+    let other = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tables/dipole-eta1.5.bssrdf");
+    let (rc, _, err) = bake_cmd(&["query", s(&other), "--material", "skin1"]);
+    assert_eq!(rc, 0);
+    assert!(err.contains("eta 1.5") && err.contains("skin1"), "{err}");
+}

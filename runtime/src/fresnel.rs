@@ -34,13 +34,18 @@ fn sane_eta(eta: f32) -> f32 {
 /// ```
 pub fn reflectance(cos_theta: f32, eta: f32) -> f32 {
     let eta = sane_eta(eta);
+    if eta == 1.0 {
+        return 0.0; // no interface (the formula below is 0/0 at grazing incidence)
+    }
     let ci = clamp_or(cos_theta.abs(), 0.0, 1.0, 1.0);
-    let sin_t2 = (1.0 - ci * ci) / (eta * eta);
-    if sin_t2 >= 1.0 {
+    // cos²θt = 1 − (1 − cos²θi)/η², written as ((η − 1)(η + 1) + cos²θi)/η² so that near the
+    // critical angle (where F has infinite slope) no 1 − x cancellation amplifies rounding.
+    let ct2 = ((eta - 1.0) * (eta + 1.0) + ci * ci) / (eta * eta);
+    if !(ct2 > 0.0) {
         return 1.0;
     }
-    let ct = sqrt(1.0 - sin_t2);
-    // Both denominators are > 0 here: ct > 0 whenever ci = 0 (sin_t2 < 1).
+    let ct = sqrt(ct2.min(1.0));
+    // Both denominators are > 0 here: ct > 0.
     let rs = (ci - eta * ct) / (ci + eta * ct);
     let rp = (eta * ci - ct) / (eta * ci + ct);
     (0.5 * (rs * rs + rp * rp)).clamp(0.0, 1.0)

@@ -125,7 +125,9 @@ mod tests {
     #[test]
     fn presets_match_the_csv() {
         let csv = include_str!("../data/jensen2001-materials.csv");
-        let mut lines = csv.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+        let mut lines = csv
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
         assert_eq!(
             header,

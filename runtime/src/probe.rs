@@ -55,8 +55,7 @@ impl Frame {
     /// A frame around `normal` (normalised; zero, NaN or infinite normals give +Z), tangents
     /// from Duff et al.'s branchless construction.
     pub fn from_normal(normal: Vec3) -> Frame {
-        let n = normal.normalize_or_zero();
-        let n = if n == Vec3::ZERO { Vec3::Z } else { n };
+        let n = unit_or(normal, Vec3::Z);
         let (tangent, bitangent) = n.any_orthonormal_pair();
         Frame {
             tangent,
@@ -76,13 +75,29 @@ impl Frame {
 
     /// World vector `v` in frame coordinates (tangent, bitangent, normal).
     pub fn to_local(&self, v: Vec3) -> Vec3 {
-        Vec3::new(v.dot(self.tangent), v.dot(self.bitangent), v.dot(self.normal))
+        Vec3::new(
+            v.dot(self.tangent),
+            v.dot(self.bitangent),
+            v.dot(self.normal),
+        )
     }
 
     /// Frame coordinates back to world.
     pub fn to_world(&self, v: Vec3) -> Vec3 {
         v.x * self.tangent + v.y * self.bitangent + v.z * self.normal
     }
+}
+
+/// `v` normalised, or `fallback` when it has no direction (zero, NaN, infinite). Rescales by
+/// the largest component first, so tiny and huge vectors normalise without under/overflow.
+#[inline]
+pub(crate) fn unit_or(v: Vec3, fallback: Vec3) -> Vec3 {
+    let big = v.abs().max_element();
+    if !(big > 0.0 && big.is_finite()) {
+        return fallback;
+    }
+    let n = (v / big).normalize_or_zero();
+    if n == Vec3::ZERO { fallback } else { n }
 }
 
 /// Probability of choosing axis `i` (0 tangent, 1 bitangent, 2 normal).
@@ -165,7 +180,7 @@ impl Material<'_> {
             return 0.0;
         }
         let d = frame.to_local(offset);
-        let n = frame.to_local(normal.normalize_or_zero());
+        let n = frame.to_local(unit_or(normal, Vec3::ZERO));
         let projected = [
             Vec2::new(d.y, d.z).length(),
             Vec2::new(d.z, d.x).length(),

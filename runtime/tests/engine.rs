@@ -83,7 +83,10 @@ fn physical_queries_are_the_optical_ones_scaled() {
                     assert!((r * s - r_opt).abs() <= 2e-6 * r_opt, "{name} sample");
                     let p = m.profile(r)[c];
                     let p_opt = t.profile(a, r_opt) * s * s;
-                    assert!((p - p_opt).abs() <= 1e-5 * p_opt, "{name} profile {p} {p_opt}");
+                    assert!(
+                        (p - p_opt).abs() <= 1e-5 * p_opt,
+                        "{name} profile {p} {p_opt}"
+                    );
                     assert!((m.cdf(r)[c] - t.cdf(a, r_opt)).abs() < 1e-5);
                 }
                 let rm = m.r_max()[c] * s;
@@ -119,7 +122,11 @@ fn mis_radius_estimator_recovers_each_channel_energy() {
         for _ in 0..n {
             let u = rng.next();
             let (_, r) = m.sample_radius(u);
-            assert!(m.pdf_radius(r) > 0.0, "{name}: u={u} r={r} {:?}", m.sample_radius(u));
+            assert!(
+                m.pdf_radius(r) > 0.0,
+                "{name}: u={u} r={r} {:?}",
+                m.sample_radius(u)
+            );
             let f = m.profile(r) * (2.0 * std::f32::consts::PI * r) / m.pdf_radius(r);
             for c in 0..3 {
                 sum[c] += f64::from(f[c]);
@@ -152,7 +159,12 @@ fn plane_integral(mat: &Material<'_>, frame: &Frame, m: Vec3) -> f64 {
     let e2 = m.cross(e1);
     // The plane point whose projection reaches r_max on the most oblique axis is r_max/|m·a|
     // away.
-    let tilt = m.abs().to_array().into_iter().filter(|&c| c > 1e-6).fold(1.0f32, f32::min);
+    let tilt = m
+        .abs()
+        .to_array()
+        .into_iter()
+        .filter(|&c| c > 1e-6)
+        .fold(1.0f32, f32::min);
     let r_hi = f64::from(mat.r_max().max_element() / tilt) * 1.01;
     let n_theta = 192;
     let mut total = 0.0;
@@ -252,7 +264,10 @@ fn probe_segments_are_chords_of_the_r_max_sphere() {
     for _ in 0..10_000 {
         let probe = mat.sample_probe(&frame, p, rng.next(), Vec2::new(rng.next(), rng.next()));
         let r_max = mat.r_max()[probe.channel];
-        let (a, b) = (probe.origin - p, probe.origin + probe.length * probe.direction - p);
+        let (a, b) = (
+            probe.origin - p,
+            probe.origin + probe.length * probe.direction - p,
+        );
         assert!((a.length() - r_max).abs() < 1e-4 * r_max);
         assert!((b.length() - r_max).abs() < 1e-4 * r_max);
         assert!((probe.direction - frame.axis(probe.axis)).length() < 1e-6);
@@ -295,7 +310,12 @@ fn colour_in_is_colour_out() {
                 (back - colour).abs().max_element() < 4e-4,
                 "{name}: {colour} → {back}"
             );
-            assert!((m.sigma_t_prime() - Vec3::new(1.0, 2.0, 0.5)).abs().max_element() < 1e-6);
+            assert!(
+                (m.sigma_t_prime() - Vec3::new(1.0, 2.0, 0.5))
+                    .abs()
+                    .max_element()
+                    < 1e-6
+            );
         }
     }
 }
@@ -311,7 +331,12 @@ fn presets_round_trip_through_their_colour() {
         let m = Material::from_preset(t, p);
         let st = Vec3::from_array(p.sigma_t_prime());
         assert!((m.sigma_t_prime() - st).abs().max_element() <= 1e-6 * st.max_element());
-        assert!((m.albedo() - Vec3::from_array(p.albedo())).abs().max_element() < 1e-6);
+        assert!(
+            (m.albedo() - Vec3::from_array(p.albedo()))
+                .abs()
+                .max_element()
+                < 1e-6
+        );
         assert_eq!(m.eta(), p.eta);
         let colour = m.rho_eff();
         let again = Material::from_color(t, colour, Vec3::ONE / st, p.eta);
@@ -339,7 +364,10 @@ fn length_scale_moves_radii_not_colour() {
     let m = mm.with_length_scale(1e-3); // mm → m
     assert!((m.r_max() - mm.r_max() * 1e-3).abs().max_element() < 1e-6 * mm.r_max().max_element());
     assert_eq!(m.rho_eff(), mm.rho_eff());
-    assert_eq!(mm.with_length_scale(f32::NAN).sigma_t_prime(), mm.sigma_t_prime());
+    assert_eq!(
+        mm.with_length_scale(f32::NAN).sigma_t_prime(),
+        mm.sigma_t_prime()
+    );
 }
 
 /// ∫₀^{r_max} f(r) p_c(r) dr / ∫₀^{r_max} p_c(r) dr by quadrature of the table pdf.
@@ -359,7 +387,10 @@ fn kernel_taps_integrate_smooth_functions() {
             let mut taps = vec![KernelTap::default(); n];
             m.kernel_taps(&mut taps);
             let total: Vec3 = taps.iter().map(|t| t.weight).sum();
-            assert!((total - Vec3::ONE).abs().max_element() < 1e-5, "{name} n={n}");
+            assert!(
+                (total - Vec3::ONE).abs().max_element() < 1e-5,
+                "{name} n={n}"
+            );
             assert!(taps.iter().all(|t| t.weight.min_element() >= 0.0));
             let mut worst = 0.0f64;
             for c in 0..3 {

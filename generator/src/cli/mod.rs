@@ -4,6 +4,7 @@ pub mod answer;
 pub mod args;
 pub mod bake;
 pub mod exact;
+pub mod material;
 pub mod table_cmds;
 
 use clap::{Args, Parser, Subcommand};
@@ -69,15 +70,18 @@ pub enum Command {
     Query(table_cmds::QueryCmdArgs),
 }
 
+/// η when neither `--eta` nor a material gives one.
+pub const DEFAULT_ETA: f64 = 1.33;
+
 /// The model and its parameters.
 #[derive(Args, Debug, Clone)]
 pub struct ModelArgs {
     /// Model: dipole, better-dipole, pbd or burley.
     #[arg(long, value_parser = parse_model)]
     pub model: ModelKind,
-    /// Relative index of refraction η = n_inside/n_outside.
-    #[arg(long, default_value_t = 1.33, value_parser = finite, allow_negative_numbers = true)]
-    pub eta: f64,
+    /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    pub eta: Option<f64>,
     /// Henyey–Greenstein anisotropy (PBD single scattering).
     #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
     pub g: f64,
@@ -89,11 +93,17 @@ pub struct ModelArgs {
 impl ModelArgs {
     /// The validated model spec.
     pub fn spec(&self) -> Result<ModelSpec, CliError> {
-        check_eta(self.eta).map_err(CliError::Usage)?;
+        self.spec_with_default_eta(DEFAULT_ETA)
+    }
+
+    /// The validated model spec, with `eta` where `--eta` was not given.
+    pub fn spec_with_default_eta(&self, eta: f64) -> Result<ModelSpec, CliError> {
+        let eta = self.eta.unwrap_or(eta);
+        check_eta(eta).map_err(CliError::Usage)?;
         check_g(self.g).map_err(CliError::Usage)?;
         Ok(ModelSpec {
             kind: self.model,
-            eta: self.eta,
+            eta,
             g: self.g,
             burley_fit: self.burley_fit,
         })
@@ -103,10 +113,14 @@ impl ModelArgs {
 /// One query's values from the command line, or `--stdin` for a batch.
 #[derive(Args, Debug, Clone)]
 pub struct QueryArgs {
-    /// Reduced albedo α' ∈ [0, 1] (required unless --stdin).
-    #[arg(long, value_parser = finite, required_unless_present = "stdin", allow_negative_numbers = true)]
+    /// Reduced albedo α' ∈ [0, 1] (required unless --stdin or --material).
+    #[arg(long, value_parser = finite, required_unless_present_any = ["stdin", "material"], allow_negative_numbers = true)]
     pub albedo: Option<f64>,
-    /// Optical radius r·σ't for profile, pdf and cdf.
+    /// A measured material (skin1, marble, ...): answers per R, G, B channel in mm, with the
+    /// material's η unless --eta is given.
+    #[arg(long, conflicts_with_all = ["albedo", "rho_eff", "stdin"])]
+    pub material: Option<String>,
+    /// Optical radius r·σ't for profile, pdf and cdf (with --material: physical radius, mm).
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     pub radius: Option<f64>,
     /// Random number u ∈ [0, 1] for sample.
@@ -127,6 +141,11 @@ pub struct QueryArgs {
 impl QueryArgs {
     /// Runs the query (or batch) against `a`.
     pub fn run(&self, a: &mut dyn answer::Answerer) -> Result<(), CliError> {
+        if let Some(name) = &self.material {
+            // Callers with a material go through `run_material`.
+            let p = material::preset(name)?;
+            return self.run_material(p, material::decimal(p.eta), a);
+        }
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         if self.stdin {
@@ -142,6 +161,19 @@ impl QueryArgs {
             answer::single(a, &q, self.json, &mut out)?;
         }
         out.flush().map_err(CliError::io)
+    }
+}
+
+impl QueryArgs {
+    /// Answers for a preset per channel, `eta` being the η of the model that answers.
+    pub fn run_material(
+        &self,
+        p: &'static bssrdf_runtime::Preset,
+        eta: f64,
+        a: &mut dyn answer::Answerer,
+    ) -> Result<(), CliError> {
+        let ans = material::answer(p, eta, a, self.radius, self.u)?;
+        material::print(&ans, self.json)
     }
 }
 
@@ -196,6 +228,13 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Exact(a) => {
+            if let Some(name) = &a.query.material {
+                let p = material::preset(name)?;
+                let spec = a.model.spec_with_default_eta(material::decimal(p.eta))?;
+                let model = spec.build();
+                let mut ans = exact::ExactAnswerer::new(model.as_ref());
+                return a.query.run_material(p, spec.eta, &mut ans);
+            }
             let model = a.model.spec()?.build();
             a.query.run(&mut exact::ExactAnswerer::new(model.as_ref()))
         }

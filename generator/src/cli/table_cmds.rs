@@ -133,5 +133,22 @@ pub fn run_query(a: &QueryCmdArgs) -> Result<(), CliError> {
     let bytes = read(&a.table)?;
     let table = Table::from_bytes(&bytes)
         .map_err(|e| CliError::Usage(format!("{}: {e}", a.table.display())))?;
+    if let Some(name) = &a.query.material {
+        let p = super::material::preset(name)?;
+        let eta = table.header().eta;
+        if (eta - p.eta).abs() > 1e-6 {
+            eprintln!(
+                "note: {} was baked at eta {eta}; {} has eta {} (answers use the table's)",
+                a.table.display(),
+                p.name,
+                p.eta
+            );
+        }
+        return a.query.run_material(
+            p,
+            super::material::decimal(eta),
+            &mut TableAnswerer { table },
+        );
+    }
     a.query.run(&mut TableAnswerer { table })
 }
