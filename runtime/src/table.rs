@@ -272,20 +272,18 @@ impl<'a> Table<'a> {
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size).
     ///
-    /// At `q` = [`R_MAX_QUANTILE`] (0.999) this reads the exact value every row stores
-    /// (interpolated across rows: four loads, no inversion); any other `q` is the inverse CDF,
+    /// At `q` = [`R_MAX_QUANTILE`] (0.999) this is r_end / tail factor: every row's exact value,
+    /// interpolated across rows in log space (four loads and an exp, no inversion); any other
+    /// `q` is the inverse CDF,
     /// [`sample`](Self::sample)`(albedo, q)`.
     pub fn r_max(&self, albedo: f32, q: f32) -> f32 {
         if q == R_MAX_QUANTILE {
-            self.r_max_stored(&self.row_taps(albedo))
+            // r_end = tail_factor · r_max(0.999) on every row, and ln r_end interpolates far
+            // better across rows than r_max itself (which grows like (1 − α')^(−½)).
+            self.row_params(albedo).r_end / self.header.tail_factor
         } else {
             self.sample(albedo, q)
         }
-    }
-
-    #[inline]
-    fn r_max_stored(&self, taps: &([usize; 4], [f32; 4])) -> f32 {
-        self.rows.weighted(taps, ROW_FIELDS, 3).max(0.0)
     }
 
     /// The albedo α' whose ρ_eff is `rho` (how an artist's colour becomes coefficients).
