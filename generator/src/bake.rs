@@ -103,7 +103,8 @@ pub struct Master {
     pub profile: Vec<f64>,
     /// −ln(1 − cdf) at the radial nodes, n_albedo × n_radius.
     pub forward: Vec<f64>,
-    /// 2¹⁵ (r/r_end)² at the inverse-CDF nodes, n_albedo × n_u.
+    /// 2¹⁵ (r/r_end)² at the inverse-CDF nodes (divided by ν² when the origin order is 0),
+    /// n_albedo × n_u.
     pub inverse: Vec<f64>,
 }
 
@@ -191,7 +192,16 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             let nu_j = j as f64 / (nu - 1) as f64;
             let u = -(-(nu_j * nu_j * g.t_top)).exp_m1();
             let rho = (p.sample(u) / r_end).min(1.0);
-            rho * rho * f64::from(bssrdf_runtime::INVERSE_SCALE)
+            let y = rho * rho * f64::from(bssrdf_runtime::INVERSE_SCALE);
+            if m == 1 {
+                y
+            } else if j == 0 {
+                0.0
+            } else {
+                // 1/r models: (r/r_end)² ∝ ν⁴ at the origin; stored over ν² it starts like ν²,
+                // as the dipoles' does, which Catmull-Rom reproduces.
+                y / (nu_j * nu_j)
+            }
         })
         .collect();
     Row {

@@ -19,5 +19,7 @@ pub mod cli;
 pub mod coefficients;
 pub mod exr_export;
 pub mod fresnel;
+pub mod goodness;
 pub mod models;
 pub mod quad;
+pub mod report;

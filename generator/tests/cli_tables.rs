@@ -247,3 +247,44 @@ fn query_with_a_material_answers_per_channel() {
     assert_eq!(rc, 0);
     assert!(err.contains("eta 1.5") && err.contains("skin1"), "{err}");
 }
+
+#[test]
+fn report_writes_markdown_and_pngs() {
+    let table = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tables/burley.bssrdf");
+    let d = scratch("report");
+    let (rc, out, err) = bake_cmd(&["report", s(&table), "-o", s(&d), "--quick"]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(out.contains("| [burley.bssrdf]"), "{out}");
+    let md = std::fs::read_to_string(d.join("report.md")).unwrap();
+    for needle in [
+        "profile (≥1e-3 peak)",
+        "χ²",
+        "profile.png",
+        "error_map.png",
+        "histogram.png",
+        "rho_eff.png",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle}");
+    }
+    for png in [
+        "profile.png",
+        "error_map.png",
+        "histogram.png",
+        "rho_eff.png",
+    ] {
+        let bytes = std::fs::read(d.join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png} is not a PNG");
+        // IHDR: width and height as drawn.
+        let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+        let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+        assert!(w >= 900 && h >= 400, "{png}: {w}×{h}");
+    }
+    // A table that is not a table is named, exit 2, nothing written.
+    let bad = d.join("bad.bssrdf");
+    std::fs::write(&bad, b"not a table").unwrap();
+    let out_dir = d.join("bad-out");
+    let (rc, _, err) = bake_cmd(&["report", s(&bad), "-o", s(&out_dir)]);
+    assert_eq!(rc, 2, "{err}");
+    assert!(err.contains("bad.bssrdf"), "{err}");
+    assert!(!out_dir.join("report.md").exists());
+}

@@ -1,4 +1,4 @@
-//! The table file format (version 1): header, sections, validation, and (with `std`) the
+//! The table file format (version 2): header, sections, validation, and (with `std`) the
 //! writer. `FORMAT.md` is the normative description; this module is its implementation.
 
 use crate::axis::{AlbedoAxis, RadiusWarp};
@@ -8,7 +8,7 @@ use core::fmt;
 /// The eight bytes every table starts with.
 pub const MAGIC: [u8; 8] = *b"BSSRDFtb";
 /// The format version this crate reads and writes.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 /// Header length in bytes.
 pub const HEADER_LEN: usize = 96;
 /// Byte offset of the checksum inside the header.

@@ -10,7 +10,8 @@ use core::f32::consts::PI;
 /// the dipoles, large for the 1/r models).
 pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 
-/// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (a power of two, so exact in f16).
+/// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (over ν² for origin order 0; a
+/// power of two, so exact in f16).
 pub const INVERSE_SCALE: f32 = 32768.0;
 
 /// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
@@ -113,10 +114,12 @@ impl<'a> Table<'a> {
             }
             prev = x;
         }
-        for (grid, name, monotone) in [
-            (&self.profile, "profile", false),
-            (&self.forward, "forward", true),
-            (&self.inverse, "inverse", true),
+        // The inverse grid holds Y/ν² for origin order 0: Y itself must be monotone.
+        let over_nu2 = self.header.origin_order == 0;
+        for (grid, name, monotone, times_nu2) in [
+            (&self.profile, "profile", false, false),
+            (&self.forward, "forward", true, false),
+            (&self.inverse, "inverse", true, over_nu2),
         ] {
             let cols = grid.len() / na.max(1);
             for row in 0..na {
@@ -129,10 +132,18 @@ impl<'a> Table<'a> {
                             index: row * cols + col,
                         });
                     }
-                    if monotone && v < prev {
+                    let nu = col as f32 / (cols.max(2) - 1) as f32;
+                    // Y = G·ν² from rounded G may step back by a rounding unit where Y is flat
+                    // (clamped at r_end in the α' = 1 tail): allow that much, no more.
+                    let (y, slack) = if times_nu2 {
+                        (v * nu * nu, 1.0 - 1.0 / 512.0)
+                    } else {
+                        (v, 1.0)
+                    };
+                    if monotone && y < prev * slack {
                         return Err(FormatError::NotMonotone { section: name, row });
                     }
-                    prev = v;
+                    prev = y;
                 }
             }
         }
@@ -251,20 +262,21 @@ impl<'a> Table<'a> {
         // half the relative error in r (sampling accuracy was bounded by exactly that); the
         // scale keeps the square of radii down to ~5e-5 r_end in f16's normal range.
         let s = nu * (n - 1) as f32;
-        let scaled = if s >= 1.0 {
+        let stored = if s >= 1.0 {
             self.inverse.bicubic(&p.taps, s)
         } else {
-            // First interval: the power law the origin order implies (y ∝ ν² when the CDF
-            // starts like r², ν⁴ when it starts like r). A cubic through 0 can dip below 0
-            // there and return r = 0, where the dipoles' pdf is 0; the power law keeps every
-            // u > 0 at a radius with pdf > 0.
-            let s2 = s * s;
-            let power = if self.header.origin_order == 1 {
-                s2
-            } else {
-                s2 * s2
-            };
-            self.inverse.bicubic(&p.taps, 1.0) * power
+            // First interval: the stored function starts like s² (both origin orders, see
+            // below); use that power law, since a cubic through Y(0) = 0 can dip below 0 and
+            // return r = 0, where the dipoles' pdf vanishes.
+            self.inverse.bicubic(&p.taps, 1.0) * (s * s)
+        };
+        // Origin order 1 (cdf ∝ r²) stores Y = 2¹⁵ (r/r_end)², which starts like ν²; order 0
+        // (cdf ∝ r, where Y ∝ ν⁴) stores Y/ν², which starts like ν² too. Catmull-Rom
+        // reproduces quadratics; a ν⁴ start cost 5 % relative error in u below u ≈ 0.01.
+        let scaled = if self.header.origin_order == 1 {
+            stored
+        } else {
+            stored * (nu * nu)
         }
         .clamp(0.0, INVERSE_SCALE);
         sqrt(scaled / INVERSE_SCALE) * p.r_end

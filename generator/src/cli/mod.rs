@@ -5,6 +5,7 @@ pub mod args;
 pub mod bake;
 pub mod exact;
 pub mod material;
+pub mod report_cmd;
 pub mod table_cmds;
 
 use clap::{Args, Parser, Subcommand};
@@ -68,6 +69,8 @@ pub enum Command {
     Inspect(table_cmds::InspectArgs),
     /// Answer queries from a table (same keys and batch interface as `exact`).
     Query(table_cmds::QueryCmdArgs),
+    /// Write accuracy reports (Markdown + PNG plots) of tables against their exact models.
+    Report(report_cmd::ReportArgs),
 }
 
 /// η when neither `--eta` nor a material gives one.
@@ -242,5 +245,6 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Export(a) => bake::run_export(&a),
         Command::Inspect(a) => table_cmds::run_inspect(&a),
         Command::Query(a) => table_cmds::run_query(&a),
+        Command::Report(a) => report_cmd::run_report(&a),
     }
 }

@@ -1,0 +1,648 @@
+//! `bssrdf-bake report`: how far a table is from its exact model, as Markdown and PNG plots.
+//!
+//! For one table it writes `report.md` with the worst errors (and where they occur), a
+//! chi-square goodness-of-fit table of `sample` against `pdf`, and four plots:
+//! `profile.png` (table vs exact, log-log, relative error beneath), `error_map.png` (relative
+//! profile error over albedo × radius), `histogram.png` (10⁶ samples against pdf) and
+//! `rho_eff.png` (ρ_eff table vs exact, and the albedo inversion round trip).
+
+pub mod plot;
+
+use plotters::prelude::*;
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::accuracy::{Errors, Plan, measure};
+use crate::atomic::write_atomic;
+use crate::bake::spec_from_header;
+use crate::goodness::{ChiSquare, SplitMix, chi_square};
+use crate::models::Model;
+use bssrdf_runtime::Table;
+use plot::{Canvas, FAMILY, PALETTE, err, ramp, sci};
+
+/// How much work a report does.
+#[derive(Clone, Copy, Debug)]
+pub struct Effort {
+    /// Accuracy plan for the summary table.
+    pub plan: Plan,
+    /// Samples per albedo in the chi-square table.
+    pub chi_samples: u64,
+    /// Samples per histogram panel.
+    pub histogram_samples: u64,
+    /// Albedo columns × radius rows of the error map.
+    pub map: (usize, usize),
+    /// Albedos in the ρ_eff plot.
+    pub rho_points: usize,
+}
+
+impl Effort {
+    /// What the issue asks for: thorough plan, 10⁷ chi-square samples, 10⁶ histogram samples.
+    pub const FULL: Effort = Effort {
+        plan: Plan::THOROUGH,
+        chi_samples: 10_000_000,
+        histogram_samples: 1_000_000,
+        map: (140, 120),
+        rho_points: 160,
+    };
+    /// A fast smoke run (tests).
+    pub const QUICK: Effort = Effort {
+        plan: Plan::QUICK,
+        chi_samples: 200_000,
+        histogram_samples: 200_000,
+        map: (24, 20),
+        rho_points: 24,
+    };
+}
+
+/// Albedos of the chi-square table and the profile plot.
+pub const ALBEDOS: [f64; 5] = [0.3, 0.9, 0.99, 0.999, 0.9999];
+
+/// Chi-square bins.
+pub const CHI_BINS: usize = 100;
+
+/// What one report found (for summaries across tables).
+#[derive(Clone, Debug)]
+pub struct Findings {
+    /// Table file name.
+    pub name: String,
+    /// Model name, η and precision, for the summary line.
+    pub describe: String,
+    /// Worst errors.
+    pub errors: Errors,
+    /// Chi-square results at [`ALBEDOS`].
+    pub chi: Vec<ChiSquare>,
+}
+
+/// Writes the report for `bytes` (named `name`) into `dir`.
+pub fn write_report(
+    name: &str,
+    bytes: &[u8],
+    dir: &Path,
+    effort: &Effort,
+) -> Result<Findings, String> {
+    let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
+    let spec = spec_from_header(t.header())
+        .ok_or_else(|| format!("{name}: no exact model for this table's model"))?;
+    let model = spec.build();
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let save = |file: &str, c: Canvas| -> Result<(), String> {
+        let path = dir.join(file);
+        write_atomic(&path, &c.png()?).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    save("profile.png", profile_plot(&t, model.as_ref())?)?;
+    save("error_map.png", error_map(&t, model.as_ref(), effort.map)?)?;
+    save(
+        "histogram.png",
+        histogram(&t, model.as_ref(), effort.histogram_samples)?,
+    )?;
+    save(
+        "rho_eff.png",
+        rho_plot(&t, model.as_ref(), effort.rho_points)?,
+    )?;
+    let errors = measure(model.as_ref(), &t, &effort.plan);
+    let chi: Vec<ChiSquare> = ALBEDOS
+        .iter()
+        .map(|&a| chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, 0x5EED_2026))
+        .collect();
+    let h = t.header();
+    let describe = format!(
+        "{} η={} g={} {}",
+        h.model.name(),
+        h.eta,
+        h.g,
+        h.precision.name()
+    );
+    let findings = Findings {
+        name: name.to_string(),
+        describe,
+        errors,
+        chi,
+    };
+    let md = markdown(&findings, &t, bytes.len(), effort);
+    write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(|e| e.to_string())?;
+    Ok(findings)
+}
+
+fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String {
+    let h = t.header();
+    let mut s = String::new();
+    let _ = writeln!(s, "# Accuracy report: `{}`\n", f.name);
+    let _ = writeln!(
+        s,
+        "{} — {} albedo rows × {} radial nodes (+{} inverse-CDF nodes), {} ρ_eff inverse entries, {} bytes.\n",
+        f.describe, h.n_albedo, h.n_radius, h.n_u, h.n_rho, size
+    );
+    let _ = writeln!(
+        s,
+        "Errors against the exact f64 model at off-grid points ({} + {} albedos in [0, 0.9999], {} quantile radii to u = 1 − 1e-6, {} u values):\n",
+        effort.plan.albedos, effort.plan.high_albedos, effort.plan.radii, effort.plan.us
+    );
+    let _ = writeln!(s, "| quantity | worst error | at α' | at r (or u, ρ) |");
+    let _ = writeln!(s, "|---|---|---|---|");
+    for (line, w) in f.errors.lines() {
+        let _ = writeln!(
+            s,
+            "| {line} | {:.3e} | {:.6} | {:.4} |",
+            w.error, w.albedo, w.at
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nGoodness of fit of `sample` against the table's own `pdf`: {} samples per albedo, {} equal-probability bins (edges from quadrature of pdf), fixed seed. The rms discrepancy is √(max(0, χ² − dof)/N), the rms relative error of the bins' sampled mass that the χ² excess implies.\n",
+        effort.chi_samples, CHI_BINS
+    );
+    let _ = writeln!(
+        s,
+        "| α' | χ² (dof {}) | p-value | rms discrepancy | worst bin z |",
+        CHI_BINS - 1
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    for c in &f.chi {
+        let _ = writeln!(
+            s,
+            "| {} | {:.1} | {:.2e} | {:.2e} | {:+.1} (bin {}) |",
+            c.albedo, c.statistic, c.p_value, c.rms_relative_discrepancy, c.worst.0, c.worst.1
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n![profile](profile.png)\n\n![error map](error_map.png)\n\n![histogram](histogram.png)\n\n![rho_eff](rho_eff.png)"
+    );
+    s
+}
+
+/// `n` log-spaced values over [lo, hi].
+fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1).max(1) as f64))
+        .collect()
+}
+
+/// (r, table, exact, whether 2πrR ≥ 1e-6 of its peak there).
+type CurvePoint = (f64, f64, f64, bool);
+
+fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
+    let mut c = Canvas::new(960, 760);
+    let curves: Vec<(f64, Vec<CurvePoint>)> = ALBEDOS
+        .par_iter()
+        .map(|&a| {
+            let p = model.at(a);
+            let hi = 3.0 * p.r_max(0.999);
+            let rs = logspace(1e-3, hi, 240);
+            let peak = rs.iter().map(|&r| p.pdf(r)).fold(0.0, f64::max);
+            let pts = rs
+                .iter()
+                .map(|&r| {
+                    let tab = f64::from(t.profile(a as f32, r as f32));
+                    (r, tab, p.profile(r), p.pdf(r) >= 1e-6 * peak)
+                })
+                .collect();
+            (a, pts)
+        })
+        .collect();
+    let r_hi = curves
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|p| p.0))
+        .fold(1.0, f64::max);
+    let vals = curves
+        .iter()
+        .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| p.2));
+    let (lo, hi) = vals.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let (lo, hi) = (lo.max(1e-14) * 0.5, hi * 2.0);
+    {
+        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
+        let (upper, lower) = root.split_vertically(470);
+        let mut ch = ChartBuilder::on(&upper)
+            .caption("profile R(r): table (lines) vs exact (dots)", (FAMILY, 22))
+            .margin(12)
+            .x_label_area_size(34)
+            .y_label_area_size(70)
+            .build_cartesian_2d((1e-3..r_hi).log_scale(), (lo..hi).log_scale())
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc("optical radius r·σ't")
+            .y_desc("R(r)")
+            .x_label_formatter(&sci)
+            .y_label_formatter(&sci)
+            .label_style((FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        for (i, (a, pts)) in curves.iter().enumerate() {
+            let col = PALETTE[i % PALETTE.len()];
+            ch.draw_series(
+                pts.iter()
+                    .filter(|p| p.3)
+                    .step_by(6)
+                    .map(|p| Circle::new((p.0, p.2), 3, BLACK.filled())),
+            )
+            .map_err(err)?;
+            ch.draw_series(LineSeries::new(
+                pts.iter().filter(|p| p.3 && p.1 > 0.0).map(|p| (p.0, p.1)),
+                col.stroke_width(2),
+            ))
+            .map_err(err)?
+            .label(format!("α' = {a}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        }
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .label_font((FAMILY, 15))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        let worst = curves
+            .iter()
+            .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| (p.1 / p.2 - 1.0).abs()))
+            .fold(1e-4, f64::max)
+            .min(0.05);
+        let mut ch = ChartBuilder::on(&lower)
+            .caption(
+                "relative error (table − exact)/exact, where 2πrR ≥ 1e-6 of its peak",
+                (FAMILY, 18),
+            )
+            .margin(12)
+            .x_label_area_size(34)
+            .y_label_area_size(70)
+            .build_cartesian_2d((1e-3..r_hi).log_scale(), -worst * 1.1..worst * 1.1)
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc("optical radius r·σ't")
+            .x_label_formatter(&sci)
+            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .label_style((FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        for (i, (_, pts)) in curves.iter().enumerate() {
+            let col = PALETTE[i % PALETTE.len()];
+            ch.draw_series(LineSeries::new(
+                pts.iter()
+                    .filter(|p| p.3)
+                    .map(|p| (p.0, (p.1 / p.2 - 1.0).clamp(-worst * 1.1, worst * 1.1))),
+                col.stroke_width(1),
+            ))
+            .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(c)
+}
+
+/// Radius r ∈ [0, r_end] at normalised warped coordinate ŵ (bisection on the monotone warp).
+fn radius_at(t: &Table<'_>, r_end: f64, w_hat: f64) -> f64 {
+    let warp = t.header().radius_warp;
+    let total = warp.w_f64(r_end, r_end);
+    let (mut lo, mut hi) = (0.0, r_end);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if warp.w_f64(mid, r_end) / total < w_hat {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Result<Canvas, String> {
+    let axis = t.header().albedo_axis;
+    // Cell centres: off the table's rows and nodes.
+    let cols: Vec<Vec<Option<f64>>> = (0..nx)
+        .into_par_iter()
+        .map(|i| {
+            let x = (i as f64 + 0.5) / nx as f64;
+            let a = axis.albedo_f64(x);
+            let p = model.at(a);
+            let r_end = f64::from(t.r_end(a as f32));
+            let cells: Vec<(f64, f64)> = (0..ny)
+                .map(|j| {
+                    let r = radius_at(t, r_end, (j as f64 + 0.5) / ny as f64);
+                    (r, p.pdf(r))
+                })
+                .collect();
+            let peak = cells.iter().map(|c| c.1).fold(0.0, f64::max);
+            cells
+                .iter()
+                .map(|&(r, pdf)| {
+                    (pdf >= 1e-6 * peak && a > 0.0).then(|| {
+                        let exact = p.profile(r);
+                        let tab = f64::from(t.profile(a as f32, r as f32));
+                        ((tab - exact) / exact).abs().max(1e-12).log10()
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let (vmin, vmax) = (-6.0, -1.5);
+    let mut c = Canvas::new(960, 560);
+    {
+        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
+        let (main, bar) = root.split_horizontally(840);
+        let fmt_a = |x: &f64| {
+            let a = axis.albedo_f64(*x);
+            if a > 0.999 {
+                format!("{a:.5}")
+            } else {
+                format!("{a:.3}")
+            }
+        };
+        let mut ch = ChartBuilder::on(&main)
+            .caption(
+                "log10 |relative profile error| over albedo × radius (grey: 2πrR < 1e-6 peak)",
+                (FAMILY, 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..1.0f64, 0.0..1.0f64)
+            .map_err(err)?;
+        ch.configure_mesh()
+            .disable_mesh()
+            .x_desc("albedo α' (table axis x = (1 − α'^q)^p)")
+            .y_desc("normalised warped radius ŵ")
+            .x_label_formatter(&fmt_a)
+            .x_labels(8)
+            .label_style((FAMILY, 13))
+            .draw()
+            .map_err(err)?;
+        let (dx, dy) = (1.0 / nx as f64, 1.0 / ny as f64);
+        ch.draw_series(cols.iter().enumerate().flat_map(|(i, col)| {
+            col.iter().enumerate().map(move |(j, v)| {
+                let colour = match v {
+                    Some(v) => ramp((v - vmin) / (vmax - vmin)),
+                    None => RGBColor(200, 200, 200),
+                };
+                let (x0, y0) = (i as f64 * dx, j as f64 * dy);
+                Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], colour.filled())
+            })
+        }))
+        .map_err(err)?;
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(40)
+            .margin_bottom(52)
+            .margin_right(10)
+            .y_label_area_size(46)
+            .build_cartesian_2d(0.0..1.0f64, vmin..vmax)
+            .map_err(err)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_label_formatter(&|v| format!("10^{v:.1}"))
+            .label_style((FAMILY, 12))
+            .draw()
+            .map_err(err)?;
+        let steps = 100;
+        cb.draw_series((0..steps).map(|k| {
+            let v0 = vmin + (vmax - vmin) * k as f64 / steps as f64;
+            let v1 = vmin + (vmax - vmin) * (k + 1) as f64 / steps as f64;
+            Rectangle::new(
+                [(0.0, v0), (1.0, v1)],
+                ramp(k as f64 / steps as f64).filled(),
+            )
+        }))
+        .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(c)
+}
+
+fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, String> {
+    let albedos = [0.5f64, 0.99, 0.9999];
+    let mut c = Canvas::new(1260, 440);
+    let panels: Vec<_> = albedos
+        .par_iter()
+        .map(|&a| {
+            let af = a as f32;
+            let p = model.at(a);
+            let (lo, hi) = (
+                f64::from(t.sample(af, 1e-4)).max(1e-6),
+                f64::from(t.sample(af, 0.9999)),
+            );
+            let bins = 60;
+            let (llo, lhi) = (lo.ln(), hi.ln());
+            let width = (lhi - llo) / bins as f64;
+            let mut counts = vec![0u64; bins];
+            let mut rng = SplitMix(0xB1A5 ^ a.to_bits());
+            for _ in 0..samples {
+                let r = f64::from(t.sample(af, rng.next_f32()));
+                let k = ((r.ln() - llo) / width).floor();
+                if k >= 0.0 && (k as usize) < bins {
+                    counts[k as usize] += 1;
+                }
+            }
+            // Density per unit ln r: r·pdf(r).
+            let hist: Vec<(f64, f64, f64)> = counts
+                .iter()
+                .enumerate()
+                .map(|(k, &n)| {
+                    let x0 = llo + k as f64 * width;
+                    (
+                        x0.exp(),
+                        (x0 + width).exp(),
+                        n as f64 / (samples as f64 * width),
+                    )
+                })
+                .collect();
+            let curve: Vec<(f64, f64, f64)> = logspace(lo, hi, 200)
+                .into_iter()
+                .map(|r| (r, r * f64::from(t.pdf(af, r as f32)), r * p.pdf(r)))
+                .collect();
+            (a, lo, hi, hist, curve)
+        })
+        .collect();
+    {
+        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
+        let areas = root.split_evenly((1, 3));
+        for (area, (a, lo, hi, hist, curve)) in areas.iter().zip(&panels) {
+            let top = hist.iter().map(|h| h.2).fold(0.0, f64::max) * 1.15;
+            let mut ch = ChartBuilder::on(area)
+                .caption(format!("α' = {a}: {samples} samples"), (FAMILY, 18))
+                .margin(10)
+                .x_label_area_size(34)
+                .y_label_area_size(56)
+                .build_cartesian_2d((*lo..*hi).log_scale(), 0.0..top)
+                .map_err(err)?;
+            ch.configure_mesh()
+                .x_desc("r·σ't")
+                .y_desc("density per ln r")
+                .x_label_formatter(&sci)
+                .y_label_formatter(&|v| format!("{v:.2}"))
+                .label_style((FAMILY, 12))
+                .draw()
+                .map_err(err)?;
+            ch.draw_series(hist.iter().map(|&(x0, x1, v)| {
+                Rectangle::new([(x0, 0.0), (x1, v)], RGBColor(160, 190, 230).filled())
+            }))
+            .map_err(err)?
+            .label("table sample (histogram)")
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 18, y + 5)],
+                    RGBColor(160, 190, 230).filled(),
+                )
+            });
+            ch.draw_series(LineSeries::new(
+                curve.iter().map(|c| (c.0, c.1)),
+                PALETTE[1].stroke_width(2),
+            ))
+            .map_err(err)?
+            .label("table pdf")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[1].stroke_width(2))
+            });
+            ch.draw_series(LineSeries::new(
+                curve.iter().map(|c| (c.0, c.2)),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?
+            .label("exact pdf")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1)));
+            ch.configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .label_font((FAMILY, 12))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(c)
+}
+
+fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String> {
+    // x = 1 − α' from 1e-5 to 1 (log), i.e. α' from 0.99999 down to 0.
+    let pts: Vec<(f64, f64, f64, f64)> = logspace(1e-5, 1.0, n)
+        .into_par_iter()
+        .map(|x| {
+            let a = 1.0 - x;
+            let exact = model.rho_eff(a);
+            let tab = f64::from(t.rho_eff(a as f32));
+            let back = f64::from(t.albedo_from_rho_eff(exact as f32));
+            (x, exact, tab, (back - a).abs())
+        })
+        .collect();
+    let mut c = Canvas::new(960, 720);
+    {
+        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
+        let (upper, lower) = root.split_vertically(380);
+        let top = pts.iter().map(|p| p.1.max(p.2)).fold(0.0, f64::max) * 1.05;
+        let mut ch = ChartBuilder::on(&upper)
+            .caption(
+                "effective albedo ρ_eff(α'): table (line) vs exact (dots)",
+                (FAMILY, 20),
+            )
+            .margin(12)
+            .x_label_area_size(34)
+            .y_label_area_size(60)
+            .build_cartesian_2d((1e-5..1.0f64).log_scale(), 0.0..top)
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc("1 − α'")
+            .y_desc("ρ_eff")
+            .x_label_formatter(&sci)
+            .label_style((FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        ch.draw_series(LineSeries::new(
+            pts.iter().map(|p| (p.0, p.2)),
+            PALETTE[0].stroke_width(2),
+        ))
+        .map_err(err)?;
+        ch.draw_series(
+            pts.iter()
+                .step_by(4)
+                .map(|p| Circle::new((p.0, p.1), 3, BLACK.filled())),
+        )
+        .map_err(err)?;
+        let errs = pts.iter().flat_map(|p| [(p.2 - p.1).abs(), p.3]);
+        let lo = errs
+            .clone()
+            .filter(|&e| e > 0.0)
+            .fold(1e-5, f64::min)
+            .max(1e-10)
+            * 0.5;
+        let hi = errs.fold(3e-4, f64::max) * 2.0;
+        let mut ch = ChartBuilder::on(&lower)
+            .caption("absolute errors (target 2e-4, dashed)", (FAMILY, 18))
+            .margin(12)
+            .x_label_area_size(34)
+            .y_label_area_size(60)
+            .build_cartesian_2d((1e-5..1.0f64).log_scale(), (lo..hi).log_scale())
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc("1 − α'")
+            .x_label_formatter(&sci)
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style((FAMILY, 14))
+            .draw()
+            .map_err(err)?;
+        ch.draw_series(LineSeries::new(
+            pts.iter().map(|p| (p.0, (p.2 - p.1).abs().max(lo))),
+            PALETTE[0].stroke_width(2),
+        ))
+        .map_err(err)?
+        .label("|ρ_eff table − exact|")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2)));
+        ch.draw_series(LineSeries::new(
+            pts.iter().map(|p| (p.0, p.3.max(lo))),
+            PALETTE[1].stroke_width(2),
+        ))
+        .map_err(err)?
+        .label("|albedo_from_rho_eff(ρ_exact(α')) − α'|")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
+        ch.draw_series(DashedLineSeries::new(
+            [(1e-5, 2e-4), (1.0, 2e-4)],
+            8,
+            6,
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(c)
+}
+
+/// One line per table for a cross-table summary (Markdown table rows).
+pub fn summary(findings: &[Findings]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| table | model | profile ≥1e-3 peak | profile ≥1e-6 peak | pdf ≥1e-3 peak | sample | ρ_eff | inversion | r_max | χ² rms discrepancy (worst α') |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for f in findings {
+        let e = &f.errors;
+        let worst_chi = f.chi.iter().max_by(|a, b| {
+            a.rms_relative_discrepancy
+                .total_cmp(&b.rms_relative_discrepancy)
+        });
+        let chi = worst_chi.map_or("–".into(), |c| {
+            format!("{:.1e} (α'={})", c.rms_relative_discrepancy, c.albedo)
+        });
+        let _ = writeln!(
+            s,
+            "| [{}]({}/report.md) | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.1e} | {:.1e} | {:.1e} | {} |",
+            f.name,
+            f.name.trim_end_matches(".bssrdf"),
+            f.describe,
+            e.profile_core.error,
+            e.profile_tail.error,
+            e.pdf_core.error,
+            e.sample.error,
+            e.rho_eff.error,
+            e.albedo_roundtrip.error,
+            e.r_max.error,
+            chi
+        );
+    }
+    s
+}

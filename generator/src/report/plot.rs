@@ -1,0 +1,102 @@
+//! Drawing the report's PNGs with plotters into memory, with the font shipped in
+//! `generator/assets` (so a plot renders the same on any machine), then encoding PNG.
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::sync::Once;
+
+/// DejaVu Sans, subset (see `assets/DejaVuSans-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans-subset.ttf");
+
+/// The family name plots use.
+pub const FAMILY: &str = "sans-serif";
+
+/// Registers the shipped font once per process.
+pub fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in and known to parse; an error here would be a build defect.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+/// An RGB canvas of `w × h` pixels that plotters draws into.
+pub struct Canvas {
+    /// Width in pixels.
+    pub w: u32,
+    /// Height in pixels.
+    pub h: u32,
+    /// RGB8 pixels, row-major.
+    pub rgb: Vec<u8>,
+}
+
+impl Canvas {
+    /// A white canvas.
+    pub fn new(w: u32, h: u32) -> Canvas {
+        register_font();
+        Canvas {
+            w,
+            h,
+            rgb: vec![255; (w * h * 3) as usize],
+        }
+    }
+
+    /// PNG bytes (8-bit RGB, deterministic: fixed compression, no timestamps).
+    pub fn png(&self) -> Result<Vec<u8>, String> {
+        let mut out = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut out, self.w, self.h);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+            writer
+                .write_image_data(&self.rgb)
+                .map_err(|e| e.to_string())?;
+        }
+        Ok(out)
+    }
+}
+
+/// Line colours for successive series (colour-blind-safe Okabe–Ito palette).
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+];
+
+/// A perceptual colour ramp for v ∈ [0, 1] (viridis, 5 stops, linear between).
+pub fn ramp(v: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) } * 4.0;
+    let i = (v as usize).min(3);
+    let f = v - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// A plotters error as a string.
+pub fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("plot: {e:?}")
+}
+
+/// Shortest readable label for a log axis value.
+pub fn sci(v: &f64) -> String {
+    if *v == 0.0 {
+        "0".into()
+    } else if (1e-2..1e3).contains(&v.abs()) {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.0e}")
+    }
+}
