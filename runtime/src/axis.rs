@@ -21,13 +21,17 @@ pub struct AlbedoAxis {
 
 impl AlbedoAxis {
     /// x(α') for α' ∈ [0, 1].
-    #[inline]
+    #[inline(always)]
     pub fn coord(&self, albedo: f32) -> f32 {
         let a = albedo.clamp(0.0, 1.0);
-        let aq = if self.inner == 0.5 {
-            sqrt(a)
-        } else if self.inner == 1.0 {
+        // The exponents the baker uses get exact-enough fast paths (two square roots are ~10×
+        // cheaper than powf); any other value takes powf.
+        let aq = if self.inner == 1.0 {
             a
+        } else if self.inner == 0.5 {
+            sqrt(a)
+        } else if self.inner == 0.25 {
+            sqrt(sqrt(a))
         } else {
             powf(a, self.inner)
         };
@@ -41,7 +45,7 @@ impl AlbedoAxis {
         }
     }
     /// α'(x), the inverse of [`coord`](Self::coord).
-    #[inline]
+    #[inline(always)]
     pub fn albedo(&self, x: f32) -> f32 {
         let x = x.clamp(0.0, 1.0);
         let s = if self.power == 0.25 {
@@ -88,12 +92,12 @@ pub struct RadiusWarp {
 
 impl RadiusWarp {
     /// w(r) for a row ending at `r_end` (unnormalised).
-    #[inline]
+    #[inline(always)]
     pub fn w(&self, r: f32, r_end: f32) -> f32 {
         ln_1p(r / self.r0) + self.k * r / r_end
     }
     /// dw/dr.
-    #[inline]
+    #[inline(always)]
     pub fn dw_dr(&self, r: f32, r_end: f32) -> f32 {
         1.0 / (r + self.r0) + self.k / r_end
     }
@@ -118,7 +122,7 @@ pub struct UAxis;
 
 impl UAxis {
     /// t(u) = −ln(1 − u).
-    #[inline]
+    #[inline(always)]
     pub fn t(u: f32) -> f32 {
         -ln_1p(-u)
     }

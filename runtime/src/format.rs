@@ -260,21 +260,21 @@ impl fmt::Display for FormatError {
 
 impl core::error::Error for FormatError {}
 
-#[inline]
+#[inline(always)]
 pub(crate) fn u16_at(b: &[u8], at: usize) -> u16 {
     match b.get(at..at + 2) {
         Some(s) => u16::from_le_bytes([s[0], s[1]]),
         None => 0,
     }
 }
-#[inline]
+#[inline(always)]
 pub(crate) fn u32_at(b: &[u8], at: usize) -> u32 {
     match b.get(at..at + 4) {
         Some(s) => u32::from_le_bytes([s[0], s[1], s[2], s[3]]),
         None => 0,
     }
 }
-#[inline]
+#[inline(always)]
 pub(crate) fn f32_at(b: &[u8], at: usize) -> f32 {
     f32::from_bits(u32_at(b, at))
 }

@@ -8,7 +8,7 @@ use crate::format::{Precision, f32_at};
 /// keep second-order slopes (a linear ghost makes the slope at the end first-order, which is
 /// what limits relative accuracy of a profile that starts like r). `s` is clamped into
 /// [0, n − 1].
-#[inline]
+#[inline(always)]
 pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     let last = n.saturating_sub(1);
     let s = if s.is_nan() {
@@ -43,6 +43,33 @@ pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     (idx, w)
 }
 
+/// The same taps as [`taps`], as four *consecutive* columns starting at the returned index
+/// (zero weight on the one that falls outside at either end), so a lookup reads one contiguous
+/// run of four values. Needs `n ≥ 4`.
+#[inline(always)]
+pub fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
+    let (idx, w) = taps(s, n);
+    if idx[0] == idx[1] {
+        // First interval: columns 0, 1, 2 (the ghost folded into them), then a zero.
+        (0, [w[1], w[2], w[3], 0.0])
+    } else if idx[3] == idx[2] {
+        // Last interval: columns last − 2 … last, then a zero; start one earlier.
+        (idx[0].saturating_sub(1), [0.0, w[0], w[1], w[2]])
+    } else {
+        (idx[0], w)
+    }
+}
+
+/// f16 bits to f32, exact for zero, subnormal and normal values (validation rules out ∞ and
+/// NaN): the bits move to f32 position and the exponent bias is fixed by one multiply by 2¹¹²
+/// (about twice as fast as a general conversion, which must branch on the class).
+#[inline(always)]
+pub fn f16_bits_to_f32(h: u16) -> f32 {
+    let h = u32::from(h);
+    let magnitude = f32::from_bits((h & 0x7fff) << 13) * f32::from_bits(0x7780_0000);
+    if h & 0x8000 != 0 { -magnitude } else { magnitude }
+}
+
 /// A row-major `rows × cols` grid of f16 or f32 values inside the table bytes.
 #[derive(Clone, Copy, Debug)]
 pub struct Grid<'a> {
@@ -62,11 +89,11 @@ impl<'a> Grid<'a> {
     }
 
     /// Value at flat index `i` (0 when out of range, which validation rules out).
-    #[inline]
+    #[inline(always)]
     pub fn get(&self, i: usize) -> f32 {
         match self.precision {
             Precision::F16 => match self.bytes.get(2 * i..2 * i + 2) {
-                Some(b) => half::f16::from_le_bytes([b[0], b[1]]).to_f32(),
+                Some(b) => f16_bits_to_f32(u16::from_le_bytes([b[0], b[1]])),
                 None => 0.0,
             },
             Precision::F32 => f32_at(self.bytes, 4 * i),
@@ -74,7 +101,7 @@ impl<'a> Grid<'a> {
     }
 
     /// Value at (row, col).
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, row: usize, col: usize) -> f32 {
         self.get(row * self.cols + col)
     }
@@ -90,20 +117,35 @@ impl<'a> Grid<'a> {
     }
 
     /// Bicubic value: albedo taps across rows, Catmull-Rom along the row at column position `s`.
-    #[inline]
+    ///
+    /// Reads one run of four consecutive values per row (one bounds check each); the sum runs
+    /// in the same order as over [`taps`], so the result is the same to the bit.
+    #[inline(always)]
     pub fn bicubic(&self, rows: &([usize; 4], [f32; 4]), s: f32) -> f32 {
-        let (ci, cw) = taps(s, self.cols);
+        let (c0, cw) = taps_run(s, self.cols);
         let mut acc = 0.0;
         for k in 0..4 {
             let wr = rows.1[k];
             if wr == 0.0 {
                 continue;
             }
-            let base = rows.0[k] * self.cols;
-            let mut v = 0.0;
-            for j in 0..4 {
-                v += cw[j] * self.get(base + ci[j]);
-            }
+            let first = rows.0[k] * self.cols + c0;
+            let v = match self.precision {
+                Precision::F16 => match self.bytes.get(2 * first..2 * first + 8) {
+                    Some(b) => {
+                        let h = |j: usize| f16_bits_to_f32(u16::from_le_bytes([b[2 * j], b[2 * j + 1]]));
+                        cw[0] * h(0) + cw[1] * h(1) + cw[2] * h(2) + cw[3] * h(3)
+                    }
+                    None => 0.0,
+                },
+                Precision::F32 => match self.bytes.get(4 * first..4 * first + 16) {
+                    Some(b) => {
+                        let f = |j: usize| f32_at(b, 4 * j);
+                        cw[0] * f(0) + cw[1] * f(1) + cw[2] * f(2) + cw[3] * f(3)
+                    }
+                    None => 0.0,
+                },
+            };
             acc += wr * v;
         }
         acc
@@ -116,7 +158,7 @@ pub struct F32s<'a>(pub &'a [u8]);
 
 impl F32s<'_> {
     /// Value `i` (0 when out of range).
-    #[inline]
+    #[inline(always)]
     pub fn get(&self, i: usize) -> f32 {
         f32_at(self.0, 4 * i)
     }
@@ -129,7 +171,7 @@ impl F32s<'_> {
         self.0.is_empty()
     }
     /// Σ wₖ·v[idx_k · stride + offset].
-    #[inline]
+    #[inline(always)]
     pub fn weighted(&self, taps: &([usize; 4], [f32; 4]), stride: usize, offset: usize) -> f32 {
         let mut acc = 0.0;
         for k in 0..4 {
@@ -169,6 +211,35 @@ mod tests {
         for s in [f32::NAN, -5.0, 0.2, 8.7, 9.0, 1e30] {
             let (_, w) = taps(s, n);
             assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6, "{s}");
+        }
+    }
+
+    #[test]
+    fn f16_fast_conversion_is_exact_for_every_finite_value() {
+        for h in 0..=u16::MAX {
+            let x = half::f16::from_bits(h);
+            if x.is_finite() {
+                assert_eq!(f16_bits_to_f32(h).to_bits(), x.to_f32().to_bits(), "{h:#06x}");
+            }
+        }
+    }
+
+    #[test]
+    fn run_taps_are_the_same_sum_as_index_taps() {
+        // The contiguous-run form must give the same bits as summing over `taps` in order.
+        for n in [4usize, 5, 10, 72] {
+            let vals: [f32; 72] = core::array::from_fn(|i| 1.0 + libm::sinf(i as f32 * 0.37));
+            for k in 0..=400 {
+                let s = (n - 1) as f32 * k as f32 / 400.0;
+                let (i, w) = taps(s, n);
+                let mut a = 0.0f32;
+                for j in 0..4 {
+                    a += w[j] * vals[i[j]];
+                }
+                let (c0, wr) = taps_run(s, n);
+                let b = wr[0] * vals[c0] + wr[1] * vals[c0 + 1] + wr[2] * vals[c0 + 2] + wr[3] * vals[c0 + 3];
+                assert_eq!(a.to_bits(), b.to_bits(), "n={n} s={s}");
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::axis::UAxis;
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
-use crate::interp::{F32s, Grid, taps};
+use crate::interp::{F32s, Grid, taps, taps_run};
 use crate::math::{clamp_or, exp, exp_m1, sqrt};
 use core::f32::consts::PI;
 
@@ -13,6 +13,9 @@ pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 /// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (over ν² for origin order 0; a
 /// power of two, so exact in f16).
 pub const INVERSE_SCALE: f32 = 32768.0;
+
+/// Largest inverse-CDF row [`Table::sample_many`] blends on the stack.
+const BLEND_MAX: usize = 256;
 
 /// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
 pub const R_MAX_QUANTILE: f32 = 0.999;
@@ -160,7 +163,7 @@ impl<'a> Table<'a> {
         self.header.precision
     }
 
-    #[inline]
+    #[inline(always)]
     fn row_taps(&self, albedo: f32) -> ([usize; 4], [f32; 4]) {
         let a = clamp_or(albedo, 0.0, 1.0, 0.0);
         let x = self.header.albedo_axis.coord(a);
@@ -168,7 +171,7 @@ impl<'a> Table<'a> {
         taps(x * (n - 1) as f32, n)
     }
 
-    #[inline]
+    #[inline(always)]
     fn row_params(&self, albedo: f32) -> RowParams {
         let taps = self.row_taps(albedo);
         let ln_r_end = self.rows.weighted(&taps, ROW_FIELDS, 0);
@@ -180,7 +183,7 @@ impl<'a> Table<'a> {
 
     /// Normalised radial coordinate ŵ ∈ [0, 1] of radius `r` (already sanitised, < r_end), and
     /// dŵ/dr.
-    #[inline]
+    #[inline(always)]
     fn radial(&self, r: f32, p: &RowParams) -> (f32, f32) {
         let warp = self.header.radius_warp;
         let total = warp.w(p.r_end, p.r_end);
@@ -192,7 +195,7 @@ impl<'a> Table<'a> {
         self.rho_eff_at(albedo, &self.row_taps(albedo))
     }
 
-    #[inline]
+    #[inline(always)]
     fn rho_eff_at(&self, albedo: f32, taps: &([usize; 4], [f32; 4])) -> f32 {
         let a = clamp_or(albedo, 0.0, 1.0, 0.0);
         (a * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
@@ -206,7 +209,7 @@ impl<'a> Table<'a> {
         self.pdf_at(&self.row_params(albedo), r)
     }
 
-    #[inline]
+    #[inline(always)]
     fn pdf_at(&self, p: &RowParams, r: f32) -> f32 {
         if !(r >= 0.0 && r < p.r_end) {
             return 0.0;
@@ -280,6 +283,71 @@ impl<'a> Table<'a> {
         }
         .clamp(0.0, INVERSE_SCALE);
         sqrt(scaled / INVERSE_SCALE) * p.r_end
+    }
+
+    /// [`sample`](Self::sample) over slices: `out[i] = sample(albedo[i], u[i])` for every i below
+    /// the shortest of the three lengths (the rest of `out` is left as is). Same results as the
+    /// scalar call, bit for bit; one loop the compiler can unroll and pipeline.
+    ///
+    /// ```
+    /// # fn demo(t: &bssrdf_runtime::Table<'_>) {
+    /// let (albedo, u) = ([0.9f32, 0.99, 0.999], [0.1f32, 0.5, 0.9]);
+    /// let mut r = [0.0f32; 3];
+    /// t.sample_into(&albedo, &u, &mut r);
+    /// assert_eq!(r[1], t.sample(0.99, 0.5));
+    /// # }
+    /// ```
+    pub fn sample_into(&self, albedo: &[f32], u: &[f32], out: &mut [f32]) {
+        for ((o, &a), &u) in out.iter_mut().zip(albedo).zip(u) {
+            *o = self.sample(a, u);
+        }
+    }
+
+    /// Many radii for one albedo (a kernel, a batch of probe rays for one material):
+    /// `out[i] = sample(albedo, u[i])` for i below the shorter length.
+    ///
+    /// The four albedo rows of the inverse grid are blended once into one f32 row (when it has
+    /// at most 256 nodes, as every default table does; otherwise this is the scalar call in a
+    /// loop), so each radius is then a 1-D Catmull-Rom lookup. Blending rows before columns
+    /// rounds differently: results equal [`sample`](Self::sample) to a few f32 ulps, not bits.
+    pub fn sample_many(&self, albedo: f32, u: &[f32], out: &mut [f32]) {
+        let n = usize::from(self.header.n_u);
+        if n > BLEND_MAX {
+            for (o, &u) in out.iter_mut().zip(u) {
+                *o = self.sample(albedo, u);
+            }
+            return;
+        }
+        let p = self.row_params(albedo);
+        let mut row = [0.0f32; BLEND_MAX];
+        for (k, &w) in p.taps.0.iter().zip(&p.taps.1) {
+            if w != 0.0 {
+                for (j, v) in row[..n].iter_mut().enumerate() {
+                    *v += w * self.inverse.at(*k, j);
+                }
+            }
+        }
+        let row = &row[..n];
+        let t_top = self.header.t_top;
+        let over_nu2 = self.header.origin_order == 0;
+        let last = (n - 1) as f32;
+        for (o, &u) in out.iter_mut().zip(u) {
+            let u = clamp_or(u, 0.0, 1.0, 0.0);
+            let nu2 = (UAxis::t(u) / t_top).min(1.0);
+            let nu = sqrt(nu2);
+            let s = nu * last;
+            let stored = if s >= 1.0 {
+                let (c0, w) = taps_run(s, n);
+                match row.get(c0..c0 + 4) {
+                    Some(v) => w[0] * v[0] + w[1] * v[1] + w[2] * v[2] + w[3] * v[3],
+                    None => 0.0,
+                }
+            } else {
+                row[1] * (s * s)
+            };
+            let scaled = if over_nu2 { stored * nu2 } else { stored }.clamp(0.0, INVERSE_SCALE);
+            *o = sqrt(scaled / INVERSE_SCALE) * p.r_end;
+        }
     }
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size).

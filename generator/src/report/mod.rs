@@ -141,6 +141,7 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
     let _ = writeln!(s, "| quantity | worst error | at α' | at r (or u, ρ) |");
     let _ = writeln!(s, "|---|---|---|---|");
     for (line, w) in f.errors.lines() {
+        let line = line.replace('|', "\\|");
         let _ = writeln!(
             s,
             "| {line} | {:.3e} | {:.6} | {:.4} |",

@@ -48,6 +48,10 @@ impl Canvas {
             let mut enc = png::Encoder::new(&mut out, self.w, self.h);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
+            // Plots are flat colour: per-line adaptive filters and the strongest deflate level
+            // make them about 3× smaller than the defaults.
+            enc.set_compression(png::Compression::Best);
+            enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
             let mut writer = enc.write_header().map_err(|e| e.to_string())?;
             writer
                 .write_image_data(&self.rgb)
