@@ -10,7 +10,11 @@ fn bakes(c: &mut Criterion) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut g = c.benchmark_group("bake");
     g.sample_size(20);
-    for kind in [ModelKind::Dipole, ModelKind::BetterDipole, ModelKind::Burley] {
+    for kind in [
+        ModelKind::Dipole,
+        ModelKind::BetterDipole,
+        ModelKind::Burley,
+    ] {
         let spec = BakeSpec {
             model: ModelSpec::new(kind),
             grid: GridSpec::for_model(kind),
@@ -20,9 +24,10 @@ fn bakes(c: &mut Criterion) {
                 .num_threads(threads)
                 .build()
                 .expect("thread pool");
-            g.bench_function(BenchmarkId::new(kind.name(), format!("{threads} threads")), |b| {
-                b.iter(|| pool.install(|| bake(&spec, &|| {})))
-            });
+            g.bench_function(
+                BenchmarkId::new(kind.name(), format!("{threads} threads")),
+                |b| b.iter(|| pool.install(|| bake(&spec, &|| {}))),
+            );
         }
     }
     g.finish();

@@ -8,8 +8,8 @@ use bssrdf_generator::models::{Burley, BurleyFit, Model, PhotonBeamDiffusion};
 use bssrdf_runtime::probe::Frame;
 use bssrdf_runtime::{Material, Preset, Table};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use std::hint::black_box;
 use glam::{Vec2, Vec3};
+use std::hint::black_box;
 
 static PBD: &[u8] = include_bytes!("../../tables/pbd-eta1.33.bssrdf");
 static DIPOLE: &[u8] = include_bytes!("../../tables/dipole-eta1.33.bssrdf");
@@ -138,7 +138,10 @@ fn exact_baselines(c: &mut Criterion) {
     g.throughput(Throughput::Elements(m as u64));
     let pbd = PhotonBeamDiffusion::new(1.33, 0.0);
     // One profile per albedo is how a renderer would have to use the exact model.
-    let profiles: Vec<_> = x.albedo[..8].iter().map(|&a| pbd.at(f64::from(a))).collect();
+    let profiles: Vec<_> = x.albedo[..8]
+        .iter()
+        .map(|&a| pbd.at(f64::from(a)))
+        .collect();
     g.bench_function(BenchmarkId::new("pbd", "sample (inverse CDF, f64)"), |b| {
         b.iter(|| {
             let mut acc = 0.0;
@@ -158,26 +161,35 @@ fn exact_baselines(c: &mut Criterion) {
         })
     });
     let burley = Burley::new(BurleyFit::Transmission);
-    let bp: Vec<_> = x.albedo[..8].iter().map(|&a| burley.at(f64::from(a))).collect();
+    let bp: Vec<_> = x.albedo[..8]
+        .iter()
+        .map(|&a| burley.at(f64::from(a)))
+        .collect();
     g.throughput(Throughput::Elements(N as u64));
-    g.bench_function(BenchmarkId::new("burley", "sample (f64, closed form + Newton)"), |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for i in 0..N {
-                acc += bp[i % 8].sample(black_box(f64::from(x.u[i])));
-            }
-            acc
-        })
-    });
-    g.bench_function(BenchmarkId::new("burley", "sample (f32 closed form)"), |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for i in 0..N {
-                acc += burley_sample_f32(black_box(1.0), black_box(x.u[i]));
-            }
-            acc
-        })
-    });
+    g.bench_function(
+        BenchmarkId::new("burley", "sample (f64, closed form + Newton)"),
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for i in 0..N {
+                    acc += bp[i % 8].sample(black_box(f64::from(x.u[i])));
+                }
+                acc
+            })
+        },
+    );
+    g.bench_function(
+        BenchmarkId::new("burley", "sample (f32 closed form)"),
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for i in 0..N {
+                    acc += burley_sample_f32(black_box(1.0), black_box(x.u[i]));
+                }
+                acc
+            })
+        },
+    );
     g.finish();
 }
 
@@ -221,7 +233,12 @@ fn engine(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = 0.0;
             for i in 0..N {
-                let p = m.sample_probe(&frame, Vec3::ZERO, x.u[i], Vec2::new(x.u[(i + 7) % N], x.u[(i + 3) % N]));
+                let p = m.sample_probe(
+                    &frame,
+                    Vec3::ZERO,
+                    x.u[i],
+                    Vec2::new(x.u[(i + 7) % N], x.u[(i + 3) % N]),
+                );
                 acc += p.length;
             }
             acc

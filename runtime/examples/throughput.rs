@@ -47,17 +47,26 @@ fn main() {
     let r: Vec<f32> = (0..n).map(|i| t.sample(albedo[i], u[i])).collect();
     let rho: Vec<f32> = (0..n).map(|_| 0.9 * next()).collect();
 
-    let sample = ns_per_call(n, |i| f64::from(t.sample(black_box(albedo[i]), black_box(u[i]))));
-    let profile = ns_per_call(n, |i| f64::from(t.profile(black_box(albedo[i]), black_box(r[i]))));
+    let sample = ns_per_call(n, |i| {
+        f64::from(t.sample(black_box(albedo[i]), black_box(u[i])))
+    });
+    let profile = ns_per_call(n, |i| {
+        f64::from(t.profile(black_box(albedo[i]), black_box(r[i])))
+    });
     let invert = ns_per_call(n, |i| f64::from(t.albedo_from_rho_eff(black_box(rho[i]))));
 
     // The exact model: 8 albedos, profiles built beforehand; far fewer calls (it is slow).
     let model = PhotonBeamDiffusion::new(1.33, 0.0);
-    let profiles: Vec<_> = albedo[..8].iter().map(|&a| model.at(f64::from(a))).collect();
+    let profiles: Vec<_> = albedo[..8]
+        .iter()
+        .map(|&a| model.at(f64::from(a)))
+        .collect();
     let m = 512;
     let exact_sample = ns_per_call(m, |i| profiles[i % 8].sample(black_box(f64::from(u[i]))));
     let exact_profile = ns_per_call(m, |i| profiles[i % 8].profile(black_box(f64::from(r[i]))));
-    let exact_invert = ns_per_call(8, |i| model.albedo_from_rho_eff(black_box(f64::from(rho[i]))));
+    let exact_invert = ns_per_call(8, |i| {
+        model.albedo_from_rho_eff(black_box(f64::from(rho[i])))
+    });
 
     println!("table pbd-eta1.33.bssrdf");
     println!("sample_ns {sample:.2}");

@@ -67,7 +67,11 @@ pub fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
 pub fn f16_bits_to_f32(h: u16) -> f32 {
     let h = u32::from(h);
     let magnitude = f32::from_bits((h & 0x7fff) << 13) * f32::from_bits(0x7780_0000);
-    if h & 0x8000 != 0 { -magnitude } else { magnitude }
+    if h & 0x8000 != 0 {
+        -magnitude
+    } else {
+        magnitude
+    }
 }
 
 /// A row-major `rows × cols` grid of f16 or f32 values inside the table bytes.
@@ -133,7 +137,9 @@ impl<'a> Grid<'a> {
             let v = match self.precision {
                 Precision::F16 => match self.bytes.get(2 * first..2 * first + 8) {
                     Some(b) => {
-                        let h = |j: usize| f16_bits_to_f32(u16::from_le_bytes([b[2 * j], b[2 * j + 1]]));
+                        let h = |j: usize| {
+                            f16_bits_to_f32(u16::from_le_bytes([b[2 * j], b[2 * j + 1]]))
+                        };
                         cw[0] * h(0) + cw[1] * h(1) + cw[2] * h(2) + cw[3] * h(3)
                     }
                     None => 0.0,
@@ -219,7 +225,11 @@ mod tests {
         for h in 0..=u16::MAX {
             let x = half::f16::from_bits(h);
             if x.is_finite() {
-                assert_eq!(f16_bits_to_f32(h).to_bits(), x.to_f32().to_bits(), "{h:#06x}");
+                assert_eq!(
+                    f16_bits_to_f32(h).to_bits(),
+                    x.to_f32().to_bits(),
+                    "{h:#06x}"
+                );
             }
         }
     }
@@ -237,7 +247,10 @@ mod tests {
                     a += w[j] * vals[i[j]];
                 }
                 let (c0, wr) = taps_run(s, n);
-                let b = wr[0] * vals[c0] + wr[1] * vals[c0 + 1] + wr[2] * vals[c0 + 2] + wr[3] * vals[c0 + 3];
+                let b = wr[0] * vals[c0]
+                    + wr[1] * vals[c0 + 1]
+                    + wr[2] * vals[c0 + 2]
+                    + wr[3] * vals[c0 + 3];
                 assert_eq!(a.to_bits(), b.to_bits(), "n={n} s={s}");
             }
         }

@@ -58,11 +58,26 @@ pub(crate) fn exp(x: f32) -> f32 {
     let r = (x - n * LN2_HI) - n * LN2_LO;
     let p = 1.0
         + r * (1.0
-            + r * (0.500_000_0
+            + r * (0.5
                 + r * (0.166_665_16
-                    + r * (0.041_666_263 + r * (0.008_369_152 + r * 0.001_394_644_7)))));
+                    + r * (0.041_666_26 + r * (0.008_369_152 + r * 0.001_394_644_7)))));
     let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
     p * scale
+}
+
+#[inline(always)]
+pub(crate) fn sqrt(x: f32) -> f32 {
+    libm::sqrtf(x)
+}
+#[inline(always)]
+pub(crate) fn powf(x: f32, y: f32) -> f32 {
+    libm::powf(x, y)
+}
+
+/// Maps NaN to `nan_to`, then clamps into `[lo, hi]`.
+#[inline(always)]
+pub(crate) fn clamp_or(x: f32, lo: f32, hi: f32, nan_to: f32) -> f32 {
+    if x.is_nan() { nan_to } else { x.clamp(lo, hi) }
 }
 
 #[cfg(test)]
@@ -75,7 +90,11 @@ mod tests {
         let mut check = |x: f32| {
             let got = f64::from(ln_1p(x));
             let want = libm::log1p(f64::from(x));
-            let rel = if want == 0.0 { got.abs() } else { (got - want).abs() / want.abs() };
+            let rel = if want == 0.0 {
+                got.abs()
+            } else {
+                (got - want).abs() / want.abs()
+            };
             worst = worst.max(rel);
         };
         let n = 1_000_000;
@@ -106,18 +125,4 @@ mod tests {
         assert!(exp(f32::NAN).is_nan());
         assert_eq!(exp(0.0), 1.0);
     }
-}
-#[inline(always)]
-pub(crate) fn sqrt(x: f32) -> f32 {
-    libm::sqrtf(x)
-}
-#[inline(always)]
-pub(crate) fn powf(x: f32, y: f32) -> f32 {
-    libm::powf(x, y)
-}
-
-/// Maps NaN to `nan_to`, then clamps into `[lo, hi]`.
-#[inline(always)]
-pub(crate) fn clamp_or(x: f32, lo: f32, hi: f32, nan_to: f32) -> f32 {
-    if x.is_nan() { nan_to } else { x.clamp(lo, hi) }
 }

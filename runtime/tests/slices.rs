@@ -12,7 +12,9 @@ static TABLES: [&[u8]; 3] = [
 fn sample_into_is_the_scalar_call() {
     for bytes in TABLES {
         let t = Table::from_bytes(bytes).unwrap();
-        let albedo: Vec<f32> = (0..5000).map(|i| 1.0 - (i as f32 / 5000.0).powi(3)).collect();
+        let albedo: Vec<f32> = (0..5000)
+            .map(|i| 1.0 - (i as f32 / 5000.0).powi(3))
+            .collect();
         let u: Vec<f32> = (0..5000).map(|i| (i as f32 * 0.618_034).fract()).collect();
         let mut out = vec![-1.0f32; 5003];
         t.sample_into(&albedo, &u, &mut out);

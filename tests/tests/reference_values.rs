@@ -12,10 +12,16 @@ fn classical_dipole_eta_1_3_effective_albedo() {
     let t = Table::from_bytes(&bytes).unwrap();
     for (a, want) in [(0.9f32, 0.299129), (0.99, 0.644525), (0.999, 0.863916)] {
         let got = f64::from(t.rho_eff(a));
-        assert!((got - want).abs() <= 2e-4, "ρ_eff({a}) = {got}, published {want}");
+        assert!(
+            (got - want).abs() <= 2e-4,
+            "ρ_eff({a}) = {got}, published {want}"
+        );
         // And the inversion returns the albedo.
         let back = t.albedo_from_rho_eff(want as f32);
-        assert!((back - a).abs() <= 2e-4, "albedo_from_rho_eff({want}) = {back}");
+        assert!(
+            (back - a).abs() <= 2e-4,
+            "albedo_from_rho_eff({want}) = {back}"
+        );
     }
 }
 
@@ -54,6 +60,9 @@ fn burley_quantiles_and_cdf() {
             );
         }
         let c = f64::from(t.cdf(a, (16.0 * d) as f32));
-        assert!((c - 0.9963790093708328).abs() <= 3e-4, "α'={a}: cdf(16 d) = {c}");
+        assert!(
+            (c - 0.9963790093708328).abs() <= 3e-4,
+            "α'={a}: cdf(16 d) = {c}"
+        );
     }
 }
