@@ -21,5 +21,6 @@ pub mod exr_export;
 pub mod fresnel;
 pub mod goodness;
 pub mod models;
+pub mod monte_carlo;
 pub mod quad;
 pub mod report;

@@ -3,7 +3,7 @@
 use crate::axis::UAxis;
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
 use crate::interp::{F32s, Grid, taps, taps_run};
-use crate::math::{clamp_or, exp, exp_m1, sqrt};
+use crate::math::{clamp_or, exp, exp_m1, ln_1p, sqrt};
 use core::f32::consts::PI;
 
 /// Smallest radius `profile` evaluates at (its value at r = 0 is the value here: finite for
@@ -37,6 +37,18 @@ pub struct Table<'a> {
     profile: Grid<'a>,
     forward: Grid<'a>,
     inverse: Grid<'a>,
+    /// Reciprocals of header values, so the queries multiply instead of divide.
+    recip: Reciprocals,
+}
+
+/// 1/x of the header values the queries divide by (a division costs ~4× a multiply and sat on
+/// every query's dependency chain).
+#[derive(Clone, Copy, Debug)]
+struct Reciprocals {
+    rho_max: f32,
+    t_top: f32,
+    tail_factor: f32,
+    r0: f32,
 }
 
 /// Per-albedo quantities interpolated across rows (what every query needs first).
@@ -68,7 +80,14 @@ impl<'a> Table<'a> {
         }
         let (nr, nu) = (usize::from(header.n_radius), usize::from(header.n_u));
         let p = header.precision;
+        let recip = Reciprocals {
+            rho_max: 1.0 / header.rho_max,
+            t_top: 1.0 / header.t_top,
+            tail_factor: 1.0 / header.tail_factor,
+            r0: 1.0 / header.radius_warp.r0,
+        };
         let t = Table {
+            recip,
             header,
             rows: F32s(&bytes[l.rows..l.inverse_albedo]),
             inverse_albedo: F32s(&bytes[l.inverse_albedo..l.profile]),
@@ -185,9 +204,14 @@ impl<'a> Table<'a> {
     /// dŵ/dr.
     #[inline(always)]
     fn radial(&self, r: f32, p: &RowParams) -> (f32, f32) {
-        let warp = self.header.radius_warp;
-        let total = warp.w(p.r_end, p.r_end);
-        (warp.w(r, p.r_end) / total, warp.dw_dr(r, p.r_end) / total)
+        // w(r) = ln(1 + r/r0) + k r/r_end (FORMAT.md), with the divisions done once.
+        let k = self.header.radius_warp.k;
+        let inv_r0 = self.recip.r0;
+        let inv_end = 1.0 / p.r_end;
+        let inv_total = 1.0 / (ln_1p(p.r_end * inv_r0) + k);
+        let w = ln_1p(r * inv_r0) + k * r * inv_end;
+        let dw = 1.0 / (r + self.header.radius_warp.r0) + k * inv_end;
+        (w * inv_total, dw * inv_total)
     }
 
     /// Effective albedo ρ_eff(α'). NaN or out-of-range albedo is clamped into [0, 1] (NaN → 0).
@@ -259,7 +283,7 @@ impl<'a> Table<'a> {
         let p = self.row_params(albedo);
         let u = clamp_or(u, 0.0, 1.0, 0.0);
         let t = UAxis::t(u);
-        let nu = sqrt((t / self.header.t_top).min(1.0));
+        let nu = sqrt((t * self.recip.t_top).min(1.0));
         let n = usize::from(self.header.n_u);
         // The grid holds 2¹⁵ (r/r_end)². f16 rounding is relative, so on the square it costs
         // half the relative error in r (sampling accuracy was bounded by exactly that); the
@@ -328,12 +352,12 @@ impl<'a> Table<'a> {
             }
         }
         let row = &row[..n];
-        let t_top = self.header.t_top;
+        let inv_t_top = self.recip.t_top;
         let over_nu2 = self.header.origin_order == 0;
         let last = (n - 1) as f32;
         for (o, &u) in out.iter_mut().zip(u) {
             let u = clamp_or(u, 0.0, 1.0, 0.0);
-            let nu2 = (UAxis::t(u) / t_top).min(1.0);
+            let nu2 = (UAxis::t(u) * inv_t_top).min(1.0);
             let nu = sqrt(nu2);
             let s = nu * last;
             let stored = if s >= 1.0 {
@@ -360,7 +384,7 @@ impl<'a> Table<'a> {
         if q == R_MAX_QUANTILE {
             // r_end = tail_factor · r_max(0.999) on every row, and ln r_end interpolates far
             // better across rows than r_max itself (which grows like (1 − α')^(−½)).
-            self.row_params(albedo).r_end / self.header.tail_factor
+            self.row_params(albedo).r_end * self.recip.tail_factor
         } else {
             self.sample(albedo, q)
         }
@@ -375,7 +399,7 @@ impl<'a> Table<'a> {
         let n = usize::from(self.header.n_rho);
         // Nodes are uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'): both ends then smooth
         // (α' ∝ ρ at the bottom, ρ_max − ρ ∝ √(1 − α') at the top).
-        let s = sqrt(rho / self.header.rho_max) * (n - 1) as f32;
+        let s = sqrt(rho * self.recip.rho_max) * (n - 1) as f32;
         if !(s < (n - 1) as f32) {
             return 1.0;
         }

@@ -5,6 +5,7 @@ pub mod args;
 pub mod bake;
 pub mod exact;
 pub mod material;
+pub mod mc;
 pub mod report_cmd;
 pub mod table_cmds;
 
@@ -73,15 +74,24 @@ pub enum Command {
     Report(report_cmd::ReportArgs),
 }
 
+/// A `--model` value: an exact diffusion model, or the Monte Carlo transport model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ModelChoice {
+    /// One of the diffusion models.
+    Diffusion(ModelKind),
+    /// Monte Carlo radiative transport (`mc`).
+    MonteCarlo,
+}
+
 /// η when neither `--eta` nor a material gives one.
 pub const DEFAULT_ETA: f64 = 1.33;
 
 /// The model and its parameters.
 #[derive(Args, Debug, Clone)]
 pub struct ModelArgs {
-    /// Model: dipole, better-dipole, pbd or burley.
+    /// Model: dipole, better-dipole, pbd, burley, or mc (Monte Carlo; `exact` only so far).
     #[arg(long, value_parser = parse_model)]
-    pub model: ModelKind,
+    pub model: ModelChoice,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     pub eta: Option<f64>,
@@ -94,6 +104,16 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
+    /// The diffusion model, or a usage error for `mc` where only diffusion models work.
+    pub fn kind(&self) -> Result<ModelKind, CliError> {
+        match self.model {
+            ModelChoice::Diffusion(k) => Ok(k),
+            ModelChoice::MonteCarlo => Err(CliError::Usage(
+                "model mc is available in `exact` only (tabulating the Monte Carlo model is not implemented yet)".into(),
+            )),
+        }
+    }
+
     /// The validated model spec.
     pub fn spec(&self) -> Result<ModelSpec, CliError> {
         self.spec_with_default_eta(DEFAULT_ETA)
@@ -105,7 +125,7 @@ impl ModelArgs {
         check_eta(eta).map_err(CliError::Usage)?;
         check_g(self.g).map_err(CliError::Usage)?;
         Ok(ModelSpec {
-            kind: self.model,
+            kind: self.kind()?,
             eta,
             g: self.g,
             burley_fit: self.burley_fit,
@@ -189,13 +209,21 @@ pub struct ExactArgs {
     /// The query.
     #[command(flatten)]
     pub query: QueryArgs,
+    /// Monte Carlo options (`--model mc`).
+    #[command(flatten)]
+    pub mc: mc::McArgs,
 }
 
-fn parse_model(s: &str) -> Result<ModelKind, String> {
-    ModelKind::from_name(s).ok_or_else(|| {
-        let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
-        format!("unknown model (expected one of {})", names.join(", "))
-    })
+fn parse_model(s: &str) -> Result<ModelChoice, String> {
+    if s == "mc" {
+        return Ok(ModelChoice::MonteCarlo);
+    }
+    ModelKind::from_name(s)
+        .map(ModelChoice::Diffusion)
+        .ok_or_else(|| {
+            let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
+            format!("unknown model (expected one of {}, mc)", names.join(", "))
+        })
 }
 
 fn parse_fit(s: &str) -> Result<BurleyFit, String> {
@@ -231,6 +259,14 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Exact(a) => {
+            if a.model.model == ModelChoice::MonteCarlo {
+                return mc::run(&a);
+            }
+            if a.mc.given() {
+                return Err(CliError::Usage(
+                    "--photons, --target-stderr and --seed need --model mc".into(),
+                ));
+            }
             if let Some(name) = &a.query.material {
                 let p = material::preset(name)?;
                 let spec = a.model.spec_with_default_eta(material::decimal(p.eta))?;

@@ -1,0 +1,376 @@
+//! Monte Carlo ground truth: radiative transport in a semi-infinite homogeneous medium, by
+//! random walk, in optical units (σ't = 1).
+//!
+//! The medium fills z < 0 below a smooth dielectric boundary of relative index η
+//! (n_inside/n_outside). A pencil beam arrives along −z at the origin; the specularly reflected
+//! fraction F(1) is excluded, the rest enters with weight 1 − F(1). Photons fly exponential free
+//! paths of the unreduced extinction σt = (1 − α') + α'/(1 − g), scatter with the
+//! Henyey–Greenstein phase function, and lose the factor a = σs/σt of their weight at every
+//! collision (implicit capture; Russian roulette below 1e-4 keeps it unbiased). At every
+//! boundary crossing the Fresnel reflectance of light leaving the medium, including total
+//! internal reflection, decides between reflection (mirror direction, fresh free path) and exit;
+//! exits are tallied by radius.
+//!
+//! Determinism: photons are simulated in fixed chunks, each with its own SplitMix64 stream
+//! seeded from (seed, chunk index); chunk tallies are summed in chunk order, so the result is
+//! bit-identical for any number of threads.
+
+use rayon::prelude::*;
+
+use crate::fresnel::dielectric;
+use crate::goodness::SplitMix;
+
+/// Photons per deterministic chunk.
+pub const CHUNK: u64 = 1 << 14;
+
+/// Walks longer than this many collisions are stopped and counted in `truncated` (reachable
+/// only near α' = 1, where a walk in a non-absorbing half-space has a heavy-tailed length).
+pub const MAX_COLLISIONS: u32 = 1_000_000;
+
+/// What to simulate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setup {
+    /// Reduced albedo α' = σ's/σ't ∈ [0, 1].
+    pub albedo: f64,
+    /// Relative index of refraction η = n_inside/n_outside.
+    pub eta: f64,
+    /// Henyey–Greenstein anisotropy g ∈ (−1, 1).
+    pub g: f64,
+    /// Number of photons entering (before specular reflection is removed).
+    pub photons: u64,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Analog absorption (true) or implicit capture with Russian roulette (false).
+    pub analog: bool,
+}
+
+/// Radial bins: edges r_k (optical radius), tallies are per bin [r_k, r_{k+1}).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bins {
+    /// Increasing edges, starting at 0.
+    pub edges: Vec<f64>,
+}
+
+impl Bins {
+    /// `n` bins with edges uniform in ln(1 + r/r0) up to `r_max`.
+    pub fn log_linear(n: usize, r0: f64, r_max: f64) -> Bins {
+        let top = (r_max / r0).ln_1p();
+        Bins {
+            edges: (0..=n)
+                .map(|k| r0 * (top * k as f64 / n as f64).exp_m1())
+                .collect(),
+        }
+    }
+
+    fn index(&self, r: f64) -> Option<usize> {
+        let k = self.edges.partition_point(|&e| e <= r);
+        (k >= 1 && k < self.edges.len()).then(|| k - 1)
+    }
+}
+
+/// The estimates of one run.
+#[derive(Clone, Debug)]
+pub struct Tally {
+    /// What was simulated.
+    pub setup: Setup,
+    /// Total diffuse reflectance (specular excluded) per incident photon.
+    pub reflectance: f64,
+    /// Its standard error.
+    pub stderr: f64,
+    /// The bins of `radial`.
+    pub bins: Bins,
+    /// Exiting weight per incident photon in each radial bin, and its standard error.
+    pub radial: Vec<(f64, f64)>,
+    /// Weight that left beyond the last bin, per incident photon.
+    pub beyond: f64,
+    /// Photons stopped at [`MAX_COLLISIONS`].
+    pub truncated: u64,
+    /// Collisions simulated in all.
+    pub collisions: u64,
+}
+
+impl Tally {
+    /// Radial profile R(r) per unit area at the centre of bin k: bin weight / bin area.
+    pub fn profile(&self, k: usize) -> (f64, f64) {
+        let (a, b) = (self.bins.edges[k], self.bins.edges[k + 1]);
+        let area = std::f64::consts::PI * (b * b - a * a);
+        (self.radial[k].0 / area, self.radial[k].1 / area)
+    }
+}
+
+/// Per-chunk sums (weights and squared per-photon weights).
+#[derive(Clone, Debug)]
+struct Sums {
+    total: f64,
+    total_sq: f64,
+    bins: Vec<f64>,
+    bins_sq: Vec<f64>,
+    beyond: f64,
+    truncated: u64,
+    collisions: u64,
+}
+
+impl Sums {
+    fn new(n: usize) -> Sums {
+        Sums {
+            total: 0.0,
+            total_sq: 0.0,
+            bins: vec![0.0; n],
+            bins_sq: vec![0.0; n],
+            beyond: 0.0,
+            truncated: 0,
+            collisions: 0,
+        }
+    }
+    fn add(mut self, o: &Sums) -> Sums {
+        self.total += o.total;
+        self.total_sq += o.total_sq;
+        for k in 0..self.bins.len() {
+            self.bins[k] += o.bins[k];
+            self.bins_sq[k] += o.bins_sq[k];
+        }
+        self.beyond += o.beyond;
+        self.truncated += o.truncated;
+        self.collisions += o.collisions;
+        self
+    }
+}
+
+/// Henyey–Greenstein: cos θ for random ξ ∈ [0, 1).
+#[inline]
+fn hg_cos(g: f64, xi: f64) -> f64 {
+    if g.abs() < 1e-6 {
+        return 1.0 - 2.0 * xi;
+    }
+    let s = (1.0 - g * g) / (1.0 - g + 2.0 * g * xi);
+    ((1.0 + g * g - s * s) / (2.0 * g)).clamp(-1.0, 1.0)
+}
+
+/// (cos φ, sin φ) of a uniform azimuth, by rejection from the unit disk (no trigonometry;
+/// 4/π tries on average).
+#[inline]
+fn azimuth(rng: &mut SplitMix) -> (f64, f64) {
+    loop {
+        let x = 2.0 * open01(rng) - 1.0;
+        let y = 2.0 * open01(rng) - 1.0;
+        let r2 = x * x + y * y;
+        if r2 <= 1.0 && r2 > 1e-300 {
+            let inv = 1.0 / r2.sqrt();
+            return (x * inv, y * inv);
+        }
+    }
+}
+
+/// Rotates unit direction `d` by polar cosine `cos_t` and azimuth (cos φ, sin φ).
+#[inline]
+fn scatter(d: [f64; 3], cos_t: f64, (cp, sp): (f64, f64)) -> [f64; 3] {
+    let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+    let [ux, uy, uz] = d;
+    if uz.abs() > 0.99999 {
+        let s = uz.signum();
+        return [sin_t * cp, sin_t * sp, s * cos_t];
+    }
+    let den = (1.0 - uz * uz).sqrt();
+    [
+        sin_t * (ux * uz * cp - uy * sp) / den + ux * cos_t,
+        sin_t * (uy * uz * cp + ux * sp) / den + uy * cos_t,
+        -sin_t * cp * den + uz * cos_t,
+    ]
+}
+
+/// Uniform f64 in (0, 1].
+#[inline]
+fn open01(rng: &mut SplitMix) -> f64 {
+    ((rng.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+}
+
+fn chunk(setup: &Setup, bins: &Bins, index: u64, photons: u64) -> Sums {
+    let mut s = Sums::new(bins.edges.len() - 1);
+    let mut rng = SplitMix(setup.seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F));
+    let alpha = setup.albedo.clamp(0.0, 1.0);
+    let g = setup.g;
+    let sigma_s = alpha / (1.0 - g);
+    let sigma_t = (1.0 - alpha) + sigma_s;
+    let a = if sigma_t > 0.0 {
+        sigma_s / sigma_t
+    } else {
+        0.0
+    };
+    let w0 = 1.0 - dielectric(1.0, setup.eta);
+    let inv_eta = 1.0 / setup.eta;
+    for _ in 0..photons {
+        let mut p = [0.0f64; 3];
+        let mut d = [0.0, 0.0, -1.0];
+        let mut w = w0;
+        let mut n = 0u32;
+        let exit = loop {
+            let step = -open01(&mut rng).ln() / sigma_t;
+            let z = p[2] + step * d[2];
+            if z >= 0.0 {
+                // Reaches the boundary (d[2] > 0): move there, then Fresnel decides.
+                let t = -p[2] / d[2];
+                p = [p[0] + t * d[0], p[1] + t * d[1], 0.0];
+                let f = dielectric(d[2], inv_eta);
+                if open01(&mut rng) > f {
+                    break Some(w);
+                }
+                d[2] = -d[2];
+                continue;
+            }
+            p = [p[0] + step * d[0], p[1] + step * d[1], z];
+            n += 1;
+            if setup.analog {
+                if open01(&mut rng) > a {
+                    break None;
+                }
+            } else {
+                w *= a;
+                if w < 1e-6 * w0 {
+                    // Russian roulette: survive with probability 1/10 at ten times the weight.
+                    if open01(&mut rng) > 0.1 {
+                        break None;
+                    }
+                    w *= 10.0;
+                }
+            }
+            if n >= MAX_COLLISIONS {
+                s.truncated += 1;
+                break None;
+            }
+            let cos_t = hg_cos(g, open01(&mut rng));
+            d = scatter(d, cos_t, azimuth(&mut rng));
+        };
+        s.collisions += u64::from(n);
+        if let Some(w) = exit {
+            s.total += w;
+            s.total_sq += w * w;
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            match bins.index(r) {
+                Some(k) => {
+                    s.bins[k] += w;
+                    s.bins_sq[k] += w * w;
+                }
+                None => s.beyond += w,
+            }
+        }
+    }
+    s
+}
+
+/// Runs `setup` and tallies exits into `bins` (parallel on rayon, deterministic).
+pub fn simulate(setup: &Setup, bins: &Bins, progress: &(dyn Fn(u64) + Sync)) -> Tally {
+    let chunks = setup.photons.div_ceil(CHUNK);
+    let nb = bins.edges.len() - 1;
+    let parts: Vec<Sums> = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let n = CHUNK.min(setup.photons - c * CHUNK);
+            let s = chunk(setup, bins, c, n);
+            progress(n);
+            s
+        })
+        .collect();
+    // Summed in chunk order: the same bits for any thread count.
+    let sums = parts.iter().fold(Sums::new(nb), |acc, s| acc.add(s));
+    let n = setup.photons.max(1) as f64;
+    let mean_se = |sum: f64, sq: f64| {
+        let mean = sum / n;
+        let var = (sq / n - mean * mean).max(0.0);
+        (mean, (var / n).sqrt())
+    };
+    let (reflectance, stderr) = mean_se(sums.total, sums.total_sq);
+    Tally {
+        setup: *setup,
+        reflectance,
+        stderr,
+        bins: bins.clone(),
+        radial: (0..nb)
+            .map(|k| mean_se(sums.bins[k], sums.bins_sq[k]))
+            .collect(),
+        beyond: sums.beyond / n,
+        truncated: sums.truncated,
+        collisions: sums.collisions,
+    }
+}
+
+/// Photons for a target standard error of the reflectance, from a pilot run of 2¹⁶.
+pub fn photons_for_stderr(setup: &Setup, target: f64) -> u64 {
+    let pilot = Setup {
+        photons: 1 << 16,
+        ..*setup
+    };
+    let t = simulate(&pilot, &Bins::log_linear(1, 1.0, 1.0), &|_| {});
+    let per_photon_var = t.stderr * t.stderr * pilot.photons as f64;
+    ((per_photon_var / (target * target)).ceil() as u64).clamp(1 << 16, 1 << 36)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deterministic_for_any_thread_count() {
+        let setup = Setup {
+            albedo: 0.9,
+            eta: 1.33,
+            g: 0.3,
+            photons: 100_000,
+            seed: 7,
+            analog: false,
+        };
+        let bins = Bins::log_linear(32, 0.1, 20.0);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| simulate(&setup, &bins, &|_| {}))
+        };
+        let (a, b) = (run(1), run(3));
+        assert_eq!(a.reflectance.to_bits(), b.reflectance.to_bits());
+        assert_eq!(a.radial, b.radial);
+    }
+
+    #[test]
+    fn no_scattering_means_no_diffuse_reflectance() {
+        let setup = Setup {
+            albedo: 0.0,
+            eta: 1.4,
+            g: 0.0,
+            photons: 10_000,
+            seed: 1,
+            analog: true,
+        };
+        let t = simulate(&setup, &Bins::log_linear(4, 0.1, 1.0), &|_| {});
+        assert_eq!(t.reflectance, 0.0);
+    }
+
+    #[test]
+    fn scatter_keeps_unit_length_and_the_polar_angle() {
+        let mut rng = SplitMix(3);
+        for _ in 0..10_000 {
+            let d0 = {
+                let z = 2.0 * open01(&mut rng) - 1.0;
+                let phi = std::f64::consts::TAU * open01(&mut rng);
+                let s = (1.0 - z * z).sqrt();
+                [s * phi.cos(), s * phi.sin(), z]
+            };
+            let c = 2.0 * open01(&mut rng) - 1.0;
+            let d = scatter(d0, c, azimuth(&mut rng));
+            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            assert!((len - 1.0).abs() < 1e-9);
+            let dot = d[0] * d0[0] + d[1] * d0[1] + d[2] * d0[2];
+            assert!((dot - c).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn hg_sampling_has_mean_cosine_g() {
+        for g in [-0.7, 0.0, 0.3, 0.9] {
+            let n = 200_000;
+            let mut rng = SplitMix(11);
+            let mean: f64 = (0..n).map(|_| hg_cos(g, open01(&mut rng))).sum::<f64>() / n as f64;
+            assert!((mean - g).abs() < 5e-3, "g={g}: {mean}");
+        }
+    }
+}
