@@ -79,7 +79,7 @@ fn h_function_solver_meets_its_moment_identity() {
     for a in [0.3, 0.5, 0.7, 0.9, 0.95, 0.99] {
         let (q, h) = h_function(a);
         let m0: f64 = q.iter().zip(&h).map(|(&(_, w), &hj)| w * hj).sum();
-        let want = 2.0 / a * (1.0 - (1.0 - a as f64).sqrt());
+        let want = 2.0 / a * (1.0 - (1.0 - a).sqrt());
         assert!((m0 - want).abs() < 2e-6, "a={a}: ∫H = {m0} vs {want}");
     }
 }
