@@ -92,7 +92,8 @@ impl<'a> Grid<'a> {
         }
     }
 
-    /// Value at flat index `i` (0 when out of range, which validation rules out).
+    /// Value at flat index `i` (0 when out of range, which validation rules out), by the fast
+    /// conversion that assumes the finite values validation guarantees.
     #[inline(always)]
     pub fn get(&self, i: usize) -> f32 {
         match self.precision {
@@ -101,6 +102,21 @@ impl<'a> Grid<'a> {
                 None => 0.0,
             },
             Precision::F32 => f32_at(self.bytes, 4 * i),
+        }
+    }
+
+    /// Value at flat index `i` with a full conversion that keeps ∞ and NaN (for validation:
+    /// the fast conversion of [`get`](Self::get) assumes finite values).
+    pub fn get_checked(&self, i: usize) -> f32 {
+        match self.precision {
+            Precision::F16 => match self.bytes.get(2 * i..2 * i + 2) {
+                Some(b) => half::f16::from_le_bytes([b[0], b[1]]).to_f32(),
+                None => f32::NAN,
+            },
+            Precision::F32 => match self.bytes.get(4 * i..4 * i + 4) {
+                Some(_) => f32_at(self.bytes, 4 * i),
+                None => f32::NAN,
+            },
         }
     }
 

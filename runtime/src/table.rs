@@ -147,7 +147,7 @@ impl<'a> Table<'a> {
             for row in 0..na {
                 let mut prev = 0.0f32;
                 for col in 0..cols {
-                    let v = grid.at(row, col);
+                    let v = grid.get_checked(row * cols + col);
                     if !(v.is_finite() && v >= 0.0) {
                         return Err(FormatError::BadValue {
                             section: name,
