@@ -109,7 +109,15 @@ impl Plan {
         radii: 96,
         us: 48,
     };
-    /// The accuracy suite.
+    /// What the accuracy suite asserts in CI: dense and off-grid, ~2.5× cheaper than
+    /// [`THOROUGH`](Self::THOROUGH) (photon beam diffusion's exact quantiles dominate).
+    pub const SUITE: Plan = Plan {
+        albedos: 40,
+        high_albedos: 16,
+        radii: 112,
+        us: 96,
+    };
+    /// The full sweep (reports, README figures, the suite's `--ignored` test).
     pub const THOROUGH: Plan = Plan {
         albedos: 64,
         high_albedos: 24,

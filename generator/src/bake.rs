@@ -52,7 +52,8 @@ impl GridSpec {
     /// use r₀ = 0.1 and q = 1.
     pub fn for_model(kind: ModelKind) -> GridSpec {
         match kind {
-            ModelKind::Pbd => GridSpec {
+            // Monte Carlo has the same single-scattering origin and low-albedo shape change.
+            ModelKind::Pbd | ModelKind::MonteCarlo => GridSpec {
                 r0: 0.01,
                 albedo_inner: 0.25,
                 ..GridSpec::default()
@@ -142,7 +143,7 @@ impl GridSpec {
 pub fn origin_order(kind: ModelKind) -> u8 {
     match kind {
         ModelKind::Dipole | ModelKind::BetterDipole => 1,
-        ModelKind::Pbd | ModelKind::Burley => 0,
+        ModelKind::Pbd | ModelKind::Burley | ModelKind::MonteCarlo => 0,
     }
 }
 
@@ -150,7 +151,9 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
     let r999 = p.r_max(0.999);
     let r_end = g.tail_factor * r999;
-    let t_end = -p.ccdf(r_end).ln();
+    // Capped: a tabulated (Monte Carlo) distribution can hold all of its mass inside r_end, and
+    // the format wants a finite t_end (e^-80 is zero at any precision that matters).
+    let t_end = (-p.ccdf(r_end).ln()).min(80.0);
     let total_w = warp.w_f64(r_end, r_end);
     let nr = usize::from(g.n_radius);
     let mut profile = Vec::with_capacity(nr);
@@ -180,11 +183,14 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             density_w
         });
         let c = p.cdf(r);
-        forward.push(if c < 0.5 {
-            -(-c).ln_1p()
-        } else {
-            -p.ccdf(r).ln()
-        });
+        forward.push(
+            if c < 0.5 {
+                -(-c).ln_1p()
+            } else {
+                -p.ccdf(r).ln()
+            }
+            .min(80.0), // as t_end: finite where a tabulated distribution ends inside r_end
+        );
     }
     let nu = usize::from(g.n_u);
     let inverse = (0..nu)
@@ -308,7 +314,7 @@ pub fn spec_from_header(h: &Header) -> Option<ModelSpec> {
         FileModel::BetterDipole => ModelKind::BetterDipole,
         FileModel::PhotonBeam => ModelKind::Pbd,
         FileModel::Burley => ModelKind::Burley,
-        FileModel::MonteCarlo => return None,
+        FileModel::MonteCarlo => ModelKind::MonteCarlo,
     };
     let burley_fit = match h.variant {
         1 => BurleyFit::Searchlight,
@@ -320,6 +326,11 @@ pub fn spec_from_header(h: &Header) -> Option<ModelSpec> {
         eta: f64::from(h.eta),
         g: f64::from(h.g),
         burley_fit,
+        mc_photons_log2: if kind == ModelKind::MonteCarlo {
+            h.variant
+        } else {
+            crate::models::DEFAULT_MC_PHOTONS_LOG2
+        },
     })
 }
 
@@ -336,6 +347,7 @@ impl Master {
             ModelKind::Dipole => (FileModel::Dipole, 0),
             ModelKind::BetterDipole => (FileModel::BetterDipole, 0),
             ModelKind::Pbd => (FileModel::PhotonBeam, 0),
+            ModelKind::MonteCarlo => (FileModel::MonteCarlo, s.model.mc_photons_log2),
             ModelKind::Burley => (
                 FileModel::Burley,
                 match s.model.burley_fit {

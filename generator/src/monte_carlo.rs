@@ -184,67 +184,117 @@ fn open01(rng: &mut SplitMix) -> f64 {
     ((rng.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
 }
 
-fn chunk(setup: &Setup, bins: &Bins, index: u64, photons: u64) -> Sums {
-    let mut s = Sums::new(bins.edges.len() - 1);
-    let mut rng = SplitMix(setup.seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F));
-    let alpha = setup.albedo.clamp(0.0, 1.0);
-    let g = setup.g;
-    let sigma_s = alpha / (1.0 - g);
-    let sigma_t = (1.0 - alpha) + sigma_s;
-    let a = if sigma_t > 0.0 {
-        sigma_s / sigma_t
-    } else {
-        0.0
-    };
-    let w0 = 1.0 - dielectric(1.0, setup.eta);
-    let inv_eta = 1.0 / setup.eta;
-    for _ in 0..photons {
+/// The fixed parameters of one photon walk.
+struct Walker {
+    sigma_t: f64,
+    /// Single-scattering albedo σs/σt.
+    a: f64,
+    g: f64,
+    /// Weight that enters (1 − F(1)).
+    w0: f64,
+    inv_eta: f64,
+    analog: bool,
+}
+
+/// How one photon ended.
+struct Fate {
+    /// Exit radius and weight, if it left through the boundary.
+    exit: Option<(f64, f64)>,
+    /// Collisions.
+    collisions: u32,
+    /// Stopped at [`MAX_COLLISIONS`].
+    truncated: bool,
+}
+
+impl Walker {
+    fn new(setup: &Setup) -> Walker {
+        let alpha = setup.albedo.clamp(0.0, 1.0);
+        let g = setup.g;
+        let sigma_s = alpha / (1.0 - g);
+        let sigma_t = (1.0 - alpha) + sigma_s;
+        Walker {
+            sigma_t,
+            a: if sigma_t > 0.0 {
+                sigma_s / sigma_t
+            } else {
+                0.0
+            },
+            g,
+            w0: 1.0 - dielectric(1.0, setup.eta),
+            inv_eta: 1.0 / setup.eta,
+            analog: setup.analog,
+        }
+    }
+
+    fn walk(&self, rng: &mut SplitMix) -> Fate {
         let mut p = [0.0f64; 3];
         let mut d = [0.0, 0.0, -1.0];
-        let mut w = w0;
+        let mut w = self.w0;
         let mut n = 0u32;
-        let exit = loop {
-            let step = -open01(&mut rng).ln() / sigma_t;
+        loop {
+            let step = -open01(rng).ln() / self.sigma_t;
             let z = p[2] + step * d[2];
             if z >= 0.0 {
                 // Reaches the boundary (d[2] > 0): move there, then Fresnel decides.
                 let t = -p[2] / d[2];
                 p = [p[0] + t * d[0], p[1] + t * d[1], 0.0];
-                let f = dielectric(d[2], inv_eta);
-                if open01(&mut rng) > f {
-                    break Some(w);
+                if open01(rng) > dielectric(d[2], self.inv_eta) {
+                    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+                    return Fate {
+                        exit: Some((r, w)),
+                        collisions: n,
+                        truncated: false,
+                    };
                 }
                 d[2] = -d[2];
                 continue;
             }
             p = [p[0] + step * d[0], p[1] + step * d[1], z];
             n += 1;
-            if setup.analog {
-                if open01(&mut rng) > a {
-                    break None;
-                }
+            let dead = if self.analog {
+                open01(rng) > self.a
             } else {
-                w *= a;
-                if w < 1e-6 * w0 {
-                    // Russian roulette: survive with probability 1/10 at ten times the weight.
-                    if open01(&mut rng) > 0.1 {
-                        break None;
+                w *= self.a;
+                // Russian roulette: survive with probability 1/10 at ten times the weight.
+                if w < 1e-6 * self.w0 {
+                    if open01(rng) <= 0.1 {
+                        w *= 10.0;
+                        false
+                    } else {
+                        true
                     }
-                    w *= 10.0;
+                } else {
+                    false
                 }
+            };
+            if dead || n >= MAX_COLLISIONS {
+                return Fate {
+                    exit: None,
+                    collisions: n,
+                    truncated: !dead,
+                };
             }
-            if n >= MAX_COLLISIONS {
-                s.truncated += 1;
-                break None;
-            }
-            let cos_t = hg_cos(g, open01(&mut rng));
-            d = scatter(d, cos_t, azimuth(&mut rng));
-        };
-        s.collisions += u64::from(n);
-        if let Some(w) = exit {
+            let cos_t = hg_cos(self.g, open01(rng));
+            d = scatter(d, cos_t, azimuth(rng));
+        }
+    }
+}
+
+fn stream(seed: u64, index: u64) -> SplitMix {
+    SplitMix(seed ^ index.wrapping_mul(0xA076_1D64_78BD_642F))
+}
+
+fn chunk(setup: &Setup, bins: &Bins, index: u64, photons: u64) -> Sums {
+    let mut s = Sums::new(bins.edges.len() - 1);
+    let mut rng = stream(setup.seed, index);
+    let walker = Walker::new(setup);
+    for _ in 0..photons {
+        let fate = walker.walk(&mut rng);
+        s.collisions += u64::from(fate.collisions);
+        s.truncated += u64::from(fate.truncated);
+        if let Some((r, w)) = fate.exit {
             s.total += w;
             s.total_sq += w * w;
-            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
             match bins.index(r) {
                 Some(k) => {
                     s.bins[k] += w;
@@ -255,6 +305,43 @@ fn chunk(setup: &Setup, bins: &Bins, index: u64, photons: u64) -> Sums {
         }
     }
     s
+}
+
+/// Collision counts of the exits of `photons` walks without absorption (α' = 1), as sorted
+/// (count, exits) pairs: the "white" run from which ρ_eff(α') = (1 − F(1))/N Σ a^k follows
+/// for every albedo (the walk in units of the unreduced mean free path does not depend on α').
+/// Walks stopped at [`MAX_COLLISIONS`] are left out (they would contribute a^k ≈ 0 below α' = 1).
+pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(u32, u64)> {
+    let setup = Setup {
+        albedo: 1.0,
+        eta,
+        g,
+        photons,
+        seed,
+        analog: true,
+    };
+    let walker = Walker::new(&setup);
+    let parts: Vec<std::collections::BTreeMap<u32, u64>> = (0..photons.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut rng = stream(seed, c);
+            let mut m = std::collections::BTreeMap::new();
+            for _ in 0..CHUNK.min(photons - c * CHUNK) {
+                let fate = walker.walk(&mut rng);
+                if fate.exit.is_some() {
+                    *m.entry(fate.collisions).or_insert(0) += 1;
+                }
+            }
+            m
+        })
+        .collect();
+    let mut all = std::collections::BTreeMap::new();
+    for m in parts {
+        for (k, n) in m {
+            *all.entry(k).or_insert(0u64) += n;
+        }
+    }
+    all.into_iter().collect()
 }
 
 /// Runs `setup` and tallies exits into `bins` (parallel on rayon, deterministic).

@@ -365,3 +365,72 @@ fn unknown_material_is_named() {
     );
     assert_eq!(rc, 2, "{err}");
 }
+
+#[test]
+fn monte_carlo_estimates_with_standard_errors() {
+    let (rc, out, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "mc",
+            "--albedo",
+            "0.9",
+            "--eta",
+            "1.0",
+            "--photons",
+            "200000",
+            "--radius",
+            "1",
+            "--u",
+            "0.5",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0, "{err}");
+    let v = json(&out);
+    for key in [
+        "rho_eff",
+        "rho_eff_stderr",
+        "r_max",
+        "profile",
+        "profile_stderr",
+        "cdf",
+        "sample",
+    ] {
+        assert!(v[key].is_number(), "{key} missing: {out}");
+    }
+    let (rho, se) = (
+        v["rho_eff"].as_f64().unwrap(),
+        v["rho_eff_stderr"].as_f64().unwrap(),
+    );
+    // η = 1, isotropic, a = 0.9: 1 − H(1)√(1 − a) = 0.414947 (Chandrasekhar; tests/monte_carlo.rs).
+    assert!((rho - 0.414947).abs() < 4.0 * se, "{rho} ± {se}");
+    assert!(se > 0.0 && se < 2e-3);
+    // The same seed gives the same bits.
+    let (_, again, _) = bake(
+        &[
+            "exact",
+            "--model",
+            "mc",
+            "--albedo",
+            "0.9",
+            "--eta",
+            "1.0",
+            "--photons",
+            "200000",
+            "--radius",
+            "1",
+            "--u",
+            "0.5",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(out, again);
+    let (rc, _, err) = bake(
+        &["exact", "--model", "mc", "--albedo", "0.9", "--stdin"],
+        None,
+    );
+    assert_eq!(rc, 2, "{err}");
+}

@@ -288,3 +288,42 @@ fn report_writes_markdown_and_pngs() {
     assert!(err.contains("bad.bssrdf"), "{err}");
     assert!(!out_dir.join("report.md").exists());
 }
+
+#[test]
+fn monte_carlo_tables_go_through_the_same_pipeline() {
+    let d = scratch("mc");
+    let t = d.join("mc.bssrdf");
+    let (rc, out, err) = bake_cmd(&[
+        "bake",
+        "--model",
+        "mc",
+        "--mc-photons-log2",
+        "12",
+        "--albedo-rows",
+        "8",
+        "--radius-nodes",
+        "16",
+        "--u-nodes",
+        "16",
+        "--rho-nodes",
+        "16",
+        "--quiet",
+        "--no-check",
+        "-o",
+        s(&t),
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(out.contains("mc"), "{out}");
+    let (rc, out, _) = bake_cmd(&["inspect", s(&t), "--json"]);
+    assert_eq!(rc, 0);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["model"], "mc");
+    assert_eq!(
+        v["variant"], 12,
+        "photons per albedo are recorded as log2 in the variant"
+    );
+    let (rc, out, _) = bake_cmd(&["query", s(&t), "--albedo", "0.9", "--u", "0.5", "--json"]);
+    assert_eq!(rc, 0);
+    let q: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert!(q["sample"].as_f64().unwrap() > 0.0 && q["rho_eff"].as_f64().unwrap() > 0.2);
+}

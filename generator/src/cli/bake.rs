@@ -113,7 +113,7 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             n_radius: a.radius_nodes,
             n_u: a.u_nodes,
             n_rho: a.rho_nodes,
-            ..GridSpec::for_model(a.model.kind()?)
+            ..GridSpec::for_model(a.model.model)
         },
     };
     if a.out.exr.is_some() && spec.grid.n_u != spec.grid.n_radius {

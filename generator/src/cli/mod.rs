@@ -74,24 +74,18 @@ pub enum Command {
     Report(report_cmd::ReportArgs),
 }
 
-/// A `--model` value: an exact diffusion model, or the Monte Carlo transport model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ModelChoice {
-    /// One of the diffusion models.
-    Diffusion(ModelKind),
-    /// Monte Carlo radiative transport (`mc`).
-    MonteCarlo,
-}
-
 /// η when neither `--eta` nor a material gives one.
 pub const DEFAULT_ETA: f64 = 1.33;
 
 /// The model and its parameters.
 #[derive(Args, Debug, Clone)]
 pub struct ModelArgs {
-    /// Model: dipole, better-dipole, pbd, burley, or mc (Monte Carlo; `exact` only so far).
+    /// Model: dipole, better-dipole, pbd, burley, or mc (Monte Carlo transport).
     #[arg(long, value_parser = parse_model)]
-    pub model: ModelChoice,
+    pub model: ModelKind,
+    /// Monte Carlo: log₂ of the photons simulated per albedo when tabulating [default: 18].
+    #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34))]
+    pub mc_photons_log2: Option<u8>,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     pub eta: Option<f64>,
@@ -104,16 +98,6 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
-    /// The diffusion model, or a usage error for `mc` where only diffusion models work.
-    pub fn kind(&self) -> Result<ModelKind, CliError> {
-        match self.model {
-            ModelChoice::Diffusion(k) => Ok(k),
-            ModelChoice::MonteCarlo => Err(CliError::Usage(
-                "model mc is available in `exact` only (tabulating the Monte Carlo model is not implemented yet)".into(),
-            )),
-        }
-    }
-
     /// The validated model spec.
     pub fn spec(&self) -> Result<ModelSpec, CliError> {
         self.spec_with_default_eta(DEFAULT_ETA)
@@ -125,10 +109,13 @@ impl ModelArgs {
         check_eta(eta).map_err(CliError::Usage)?;
         check_g(self.g).map_err(CliError::Usage)?;
         Ok(ModelSpec {
-            kind: self.kind()?,
+            kind: self.model,
             eta,
             g: self.g,
             burley_fit: self.burley_fit,
+            mc_photons_log2: self
+                .mc_photons_log2
+                .unwrap_or(crate::models::DEFAULT_MC_PHOTONS_LOG2),
         })
     }
 }
@@ -214,16 +201,11 @@ pub struct ExactArgs {
     pub mc: mc::McArgs,
 }
 
-fn parse_model(s: &str) -> Result<ModelChoice, String> {
-    if s == "mc" {
-        return Ok(ModelChoice::MonteCarlo);
-    }
-    ModelKind::from_name(s)
-        .map(ModelChoice::Diffusion)
-        .ok_or_else(|| {
-            let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
-            format!("unknown model (expected one of {}, mc)", names.join(", "))
-        })
+fn parse_model(s: &str) -> Result<ModelKind, String> {
+    ModelKind::from_name(s).ok_or_else(|| {
+        let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
+        format!("unknown model (expected one of {})", names.join(", "))
+    })
 }
 
 fn parse_fit(s: &str) -> Result<BurleyFit, String> {
@@ -259,7 +241,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Exact(a) => {
-            if a.model.model == ModelChoice::MonteCarlo {
+            if a.model.model == ModelKind::MonteCarlo {
                 return mc::run(&a);
             }
             if a.mc.given() {

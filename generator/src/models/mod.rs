@@ -9,11 +9,13 @@ mod better_dipole;
 mod burley;
 mod dipole;
 mod kernels;
+mod monte_carlo;
 mod pbd;
 
 pub use better_dipole::BetterDipole;
 pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
+pub use monte_carlo::{McProfile, MonteCarloModel};
 pub use pbd::PhotonBeamDiffusion;
 
 use crate::quad::{illinois, solve_increasing};
@@ -29,6 +31,16 @@ pub struct ModelSpec {
     pub g: f64,
     /// The s(A) fit for normalized diffusion (unused by the others).
     pub burley_fit: BurleyFit,
+    /// log₂ of the photons per albedo of the Monte Carlo model (unused by the others).
+    #[serde(default = "default_mc_photons_log2")]
+    pub mc_photons_log2: u8,
+}
+
+/// 2¹⁸ photons per albedo: ~0.2 % noise in ρ_eff, a few percent per radial bin in the core.
+pub const DEFAULT_MC_PHOTONS_LOG2: u8 = 18;
+
+fn default_mc_photons_log2() -> u8 {
+    DEFAULT_MC_PHOTONS_LOG2
 }
 
 /// The model families.
@@ -42,24 +54,28 @@ pub enum ModelKind {
     Pbd,
     /// Normalized diffusion, Christensen & Burley 2015.
     Burley,
+    /// Monte Carlo radiative transport (the ground truth, with statistical noise).
+    MonteCarlo,
 }
 
 impl ModelKind {
     /// Every model, in CLI order.
-    pub const ALL: [ModelKind; 4] = [
+    pub const ALL: [ModelKind; 5] = [
         ModelKind::Dipole,
         ModelKind::BetterDipole,
         ModelKind::Pbd,
         ModelKind::Burley,
+        ModelKind::MonteCarlo,
     ];
 
-    /// The CLI name (`dipole`, `better-dipole`, `pbd`, `burley`).
+    /// The CLI name (`dipole`, `better-dipole`, `pbd`, `burley`, `mc`).
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Dipole => "dipole",
             ModelKind::BetterDipole => "better-dipole",
             ModelKind::Pbd => "pbd",
             ModelKind::Burley => "burley",
+            ModelKind::MonteCarlo => "mc",
         }
     }
 
@@ -77,6 +93,7 @@ impl ModelSpec {
             eta: 1.33,
             g: 0.0,
             burley_fit: BurleyFit::Transmission,
+            mc_photons_log2: DEFAULT_MC_PHOTONS_LOG2,
         }
     }
 
@@ -87,6 +104,11 @@ impl ModelSpec {
             ModelKind::BetterDipole => Box::new(BetterDipole::new(self.eta)),
             ModelKind::Pbd => Box::new(PhotonBeamDiffusion::new(self.eta, self.g)),
             ModelKind::Burley => Box::new(Burley::new(self.burley_fit)),
+            ModelKind::MonteCarlo => Box::new(MonteCarloModel::new(
+                self.eta,
+                self.g,
+                1u64 << self.mc_photons_log2.min(40),
+            )),
         }
     }
 }
