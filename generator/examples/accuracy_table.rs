@@ -16,7 +16,11 @@ fn main() {
     let targets = [2e-3, 2e-2, 2e-3, 2e-2, f64::NAN, 3e-4, 2e-4, 2e-4, 2e-3];
     let mut cols: Vec<Vec<f64>> = Vec::new();
     let mut names: Vec<&str> = Vec::new();
-    for kind in ModelKind::ALL {
+    // The diffusion models (Monte Carlo has no exact reference to measure a table against).
+    for kind in ModelKind::ALL
+        .into_iter()
+        .filter(|&k| k != ModelKind::MonteCarlo)
+    {
         let spec = BakeSpec {
             model: ModelSpec::new(kind),
             grid: GridSpec::for_model(kind),
