@@ -327,3 +327,25 @@ fn monte_carlo_tables_go_through_the_same_pipeline() {
     let q: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert!(q["sample"].as_f64().unwrap() > 0.0 && q["rho_eff"].as_f64().unwrap() > 0.2);
 }
+
+#[test]
+fn report_model_error_compares_every_model_with_monte_carlo() {
+    let d = scratch("model-error");
+    let (rc, _, err) = bake_cmd(&[
+        "report",
+        "--model-error",
+        "--mc-photons",
+        "20000",
+        "-o",
+        s(&d),
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    let md = std::fs::read_to_string(d.join("model-error/model_error.md")).unwrap();
+    for m in ["dipole", "better-dipole", "pbd", "burley", "MC ρ_eff"] {
+        assert!(md.contains(m), "model_error.md lacks {m}");
+    }
+    for png in ["model_rho_eff.png", "model_profiles.png"] {
+        let bytes = std::fs::read(d.join("model-error").join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    }
+}

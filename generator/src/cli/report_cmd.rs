@@ -12,7 +12,7 @@ use crate::report::{Effort, summary, write_report};
 pub struct ReportArgs {
     /// Table files. With one, the report goes into DIR; with several, into DIR/<name>/ each,
     /// plus DIR/summary.md.
-    #[arg(required = true)]
+    #[arg(required_unless_present = "model_error")]
     pub tables: Vec<PathBuf>,
     /// Output directory (created if missing).
     #[arg(short = 'o', long = "out")]
@@ -20,10 +20,33 @@ pub struct ReportArgs {
     /// A fast, coarse report (smoke tests): QUICK plan, 2e5 samples.
     #[arg(long)]
     pub quick: bool,
+    /// Also (or only) write the model-error section: every diffusion model's ρ_eff and profile
+    /// against Monte Carlo transport, into DIR/model-error/.
+    #[arg(long)]
+    pub model_error: bool,
+    /// η of the model-error section.
+    #[arg(long, default_value_t = 1.33, value_parser = super::args::finite)]
+    pub eta: f64,
+    /// Photons per Monte Carlo run of the model-error section.
+    #[arg(long, default_value_t = 1 << 20)]
+    pub mc_photons: u64,
 }
 
 /// Runs `report`.
 pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
+    if a.model_error {
+        super::args::check_eta(a.eta).map_err(CliError::Usage)?;
+        if a.mc_photons == 0 {
+            return Err(CliError::Usage("mc-photons must be > 0".into()));
+        }
+        let dir = a.out.join("model-error");
+        crate::report::model_error::write_model_error(&dir, a.eta, a.mc_photons)
+            .map_err(CliError::Io)?;
+        eprintln!("wrote {}", dir.join("model_error.md").display());
+    }
+    if a.tables.is_empty() {
+        return Ok(());
+    }
     let effort = if a.quick { Effort::QUICK } else { Effort::FULL };
     let mut all = Vec::new();
     for path in &a.tables {

@@ -6,6 +6,7 @@
 //! profile error over albedo × radius), `histogram.png` (10⁶ samples against pdf) and
 //! `rho_eff.png` (ρ_eff table vs exact, and the albedo inversion round trip).
 
+pub mod model_error;
 pub mod plot;
 
 use plotters::prelude::*;
