@@ -147,13 +147,16 @@ pub fn origin_order(kind: ModelKind) -> u8 {
     }
 }
 
+/// Cap on T = −ln(1 − cdf) (t_end and the forward grid): a tabulated (Monte Carlo)
+/// distribution can hold all of its mass inside r_end, and the format wants finite values
+/// (e^−80 is zero at any precision that matters).
+const T_CAP: f64 = 80.0;
+
 fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
     let r999 = p.r_max(0.999);
     let r_end = g.tail_factor * r999;
-    // Capped: a tabulated (Monte Carlo) distribution can hold all of its mass inside r_end, and
-    // the format wants a finite t_end (e^-80 is zero at any precision that matters).
-    let t_end = (-p.ccdf(r_end).ln()).min(80.0);
+    let t_end = (-p.ccdf(r_end).ln()).min(T_CAP);
     let total_w = warp.w_f64(r_end, r_end);
     let nr = usize::from(g.n_radius);
     let mut profile = Vec::with_capacity(nr);
@@ -189,7 +192,7 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             } else {
                 -p.ccdf(r).ln()
             }
-            .min(80.0), // as t_end: finite where a tabulated distribution ends inside r_end
+            .min(T_CAP),
         );
     }
     let nu = usize::from(g.n_u);

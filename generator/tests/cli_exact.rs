@@ -368,25 +368,23 @@ fn unknown_material_is_named() {
 
 #[test]
 fn monte_carlo_estimates_with_standard_errors() {
-    let (rc, out, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "mc",
-            "--albedo",
-            "0.9",
-            "--eta",
-            "1.0",
-            "--photons",
-            "200000",
-            "--radius",
-            "1",
-            "--u",
-            "0.5",
-            "--json",
-        ],
-        None,
-    );
+    let args = [
+        "exact",
+        "--model",
+        "mc",
+        "--albedo",
+        "0.9",
+        "--eta",
+        "1.0",
+        "--photons",
+        "200000",
+        "--radius",
+        "1",
+        "--u",
+        "0.5",
+        "--json",
+    ];
+    let (rc, out, err) = bake(&args, None);
     assert_eq!(rc, 0, "{err}");
     let v = json(&out);
     for key in [
@@ -408,25 +406,7 @@ fn monte_carlo_estimates_with_standard_errors() {
     assert!((rho - 0.414947).abs() < 4.0 * se, "{rho} ± {se}");
     assert!(se > 0.0 && se < 2e-3);
     // The same seed gives the same bits.
-    let (_, again, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "mc",
-            "--albedo",
-            "0.9",
-            "--eta",
-            "1.0",
-            "--photons",
-            "200000",
-            "--radius",
-            "1",
-            "--u",
-            "0.5",
-            "--json",
-        ],
-        None,
-    );
+    let (_, again, _) = bake(&args, None);
     assert_eq!(out, again);
     let (rc, _, err) = bake(
         &["exact", "--model", "mc", "--albedo", "0.9", "--stdin"],

@@ -237,7 +237,7 @@ impl<'a> Material<'a> {
 
     /// Per-channel closure over the table: `f(α', σ't)`.
     #[inline]
-    pub(crate) fn per_channel(&self, mut f: impl FnMut(f32, f32) -> f32) -> Vec3 {
+    fn per_channel(&self, f: impl Fn(f32, f32) -> f32) -> Vec3 {
         Vec3::new(
             f(self.albedo.x, self.sigma_t.x),
             f(self.albedo.y, self.sigma_t.y),

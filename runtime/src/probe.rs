@@ -33,7 +33,6 @@
 
 use crate::material::{Material, component};
 use crate::math::clamp_or;
-use crate::table::MIN_PROFILE_RADIUS;
 use core::f32::consts::PI;
 use glam::{Vec2, Vec3};
 
@@ -199,22 +198,12 @@ impl Material<'_> {
     }
 
     /// Per-channel density on a probe disk (per unit area) at radius `r`: the truncated radial
-    /// density over 2π r, with r raised to [`MIN_PROFILE_RADIUS`]/σ't (the 1/r models diverge
-    /// at the centre); 0 at and beyond the channel's r_max, and for NaN.
+    /// density over 2π r ([`Material::pdf_area`], r raised to `MIN_PROFILE_RADIUS`/σ't (the 1/r models diverge
+    /// at the centre) over the kept mass; 0 at and beyond the channel's r_max, and for NaN.
     #[inline]
     pub fn disk_pdf(&self, r: f32) -> Vec3 {
-        let kept = self.kept();
-        let r_max = self.r_max();
-        let table = self.table();
-        let mut c = 0;
-        self.per_channel(|a, s| {
-            let (k, limit) = (component(kept, c), component(r_max, c));
-            c += 1;
-            if !(r < limit) {
-                return 0.0;
-            }
-            let r_opt = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
-            s * s * table.pdf(a, r_opt) / (k * 2.0 * PI * r_opt)
-        })
+        // NaN r compares false: density 0.
+        let inside = Vec3::splat(r).cmplt(self.r_max());
+        Vec3::select(inside, self.pdf_area(r) / self.kept(), Vec3::ZERO)
     }
 }

@@ -281,32 +281,43 @@ impl<'a> Table<'a> {
     /// 1 − e^{−t_top} (1 − 1e-5 by default) returns the radius there; radii never exceed r_end.
     pub fn sample(&self, albedo: f32, u: f32) -> f32 {
         let p = self.row_params(albedo);
-        let u = clamp_or(u, 0.0, 1.0, 0.0);
-        let t = UAxis::t(u);
-        let nu = sqrt((t * self.recip.t_top).min(1.0));
-        let n = usize::from(self.header.n_u);
-        // The grid holds 2¹⁵ (r/r_end)². f16 rounding is relative, so on the square it costs
-        // half the relative error in r (sampling accuracy was bounded by exactly that); the
-        // scale keeps the square of radii down to ~5e-5 r_end in f16's normal range.
-        let s = nu * (n - 1) as f32;
+        let (nu2, s) = self.u_position(u);
         let stored = if s >= 1.0 {
             self.inverse.bicubic(&p.taps, s)
         } else {
             // First interval: the stored function starts like s² (both origin orders, see
-            // below); use that power law, since a cubic through Y(0) = 0 can dip below 0 and
-            // return r = 0, where the dipoles' pdf vanishes.
+            // `radius_from_inverse`); use that power law, since a cubic through G(0) = 0 can
+            // dip below 0 and return r = 0, where the dipoles' pdf vanishes.
             self.inverse.bicubic(&p.taps, 1.0) * (s * s)
         };
-        // Origin order 1 (cdf ∝ r²) stores Y = 2¹⁵ (r/r_end)², which starts like ν²; order 0
-        // (cdf ∝ r, where Y ∝ ν⁴) stores Y/ν², which starts like ν² too. Catmull-Rom
-        // reproduces quadratics; a ν⁴ start cost 5 % relative error in u below u ≈ 0.01.
-        let scaled = if self.header.origin_order == 1 {
+        self.radius_from_inverse(stored, nu2, p.r_end)
+    }
+
+    /// u → (ν², column position s = ν (N_u − 1)) on the inverse-CDF axis, u clamped into
+    /// [0, 1] (NaN → 0) and ν into [0, 1].
+    #[inline(always)]
+    fn u_position(&self, u: f32) -> (f32, f32) {
+        let u = clamp_or(u, 0.0, 1.0, 0.0);
+        let nu2 = (UAxis::t(u) * self.recip.t_top).min(1.0);
+        (nu2, sqrt(nu2) * (usize::from(self.header.n_u) - 1) as f32)
+    }
+
+    /// The radius from the stored inverse-CDF value G at ν².
+    ///
+    /// The grid holds 2¹⁵ (r/r_end)²: f16 rounding is relative, so on the square it costs half
+    /// the relative error in r (sampling accuracy was bounded by exactly that); the scale keeps
+    /// the square of radii down to ~5e-5 r_end in f16's normal range. Origin order 1
+    /// (cdf ∝ r²) stores Y = 2¹⁵ (r/r_end)², which starts like ν²; order 0 (cdf ∝ r, where
+    /// Y ∝ ν⁴) stores Y/ν², which starts like ν² too. Catmull-Rom reproduces quadratics; a ν⁴
+    /// start cost 5 % relative error in u below u ≈ 0.01.
+    #[inline(always)]
+    fn radius_from_inverse(&self, stored: f32, nu2: f32, r_end: f32) -> f32 {
+        let y = if self.header.origin_order == 1 {
             stored
         } else {
-            stored * (nu * nu)
-        }
-        .clamp(0.0, INVERSE_SCALE);
-        sqrt(scaled / INVERSE_SCALE) * p.r_end
+            stored * nu2
+        };
+        sqrt(y.clamp(0.0, INVERSE_SCALE) / INVERSE_SCALE) * r_end
     }
 
     /// [`sample`](Self::sample) over slices: `out[i] = sample(albedo[i], u[i])` for every i below
@@ -352,14 +363,8 @@ impl<'a> Table<'a> {
             }
         }
         let row = &row[..n];
-        let inv_t_top = self.recip.t_top;
-        let over_nu2 = self.header.origin_order == 0;
-        let last = (n - 1) as f32;
         for (o, &u) in out.iter_mut().zip(u) {
-            let u = clamp_or(u, 0.0, 1.0, 0.0);
-            let nu2 = (UAxis::t(u) * inv_t_top).min(1.0);
-            let nu = sqrt(nu2);
-            let s = nu * last;
+            let (nu2, s) = self.u_position(u);
             let stored = if s >= 1.0 {
                 let (c0, w) = taps_run(s, n);
                 match row.get(c0..c0 + 4) {
@@ -369,8 +374,7 @@ impl<'a> Table<'a> {
             } else {
                 row[1] * (s * s)
             };
-            let scaled = if over_nu2 { stored * nu2 } else { stored }.clamp(0.0, INVERSE_SCALE);
-            *o = sqrt(scaled / INVERSE_SCALE) * p.r_end;
+            *o = self.radius_from_inverse(stored, nu2, p.r_end);
         }
     }
 

@@ -3,6 +3,7 @@
 //! trips, kernel taps. Each reference is computed independently of the code under test
 //! (quadrature of the table's own pdf, closed-form areas, the colour that went in).
 
+use bssrdf_generator::goodness::SplitMix;
 use bssrdf_runtime::probe::{Frame, axis_probability, select_axis};
 use bssrdf_runtime::{KernelTap, Material, PRESETS, Preset, Table};
 use glam::{Vec2, Vec3};
@@ -18,16 +19,14 @@ fn tables() -> [(&'static str, Table<'static>); 2] {
     ]
 }
 
-/// Small deterministic generator (SplitMix64) so the Monte Carlo tests are reproducible.
-struct Rng(u64);
+/// The generator's SplitMix64 stream, so the Monte Carlo tests are reproducible.
+struct Rng(SplitMix);
 impl Rng {
+    fn new(seed: u64) -> Rng {
+        Rng(SplitMix(seed))
+    }
     fn next(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 40) as f32 / (1u64 << 24) as f32
+        self.0.next_f32()
     }
 }
 
@@ -115,7 +114,7 @@ fn mis_radius_estimator_recovers_each_channel_energy() {
     // the density of sample_radius (one-sample MIS across channels).
     for (name, t) in tables() {
         let m = skin(t);
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         let n = 400_000;
         let mut sum = [0.0f64; 3];
         let mut sq = [0.0f64; 3];
@@ -214,7 +213,7 @@ fn probe_pdf_is_the_density_of_the_probe_hits() {
         let m = Vec3::new(0.5, 0.4, 0.77).normalize();
         let scale = mat.r_max().min_element();
         let regions = [(0.0, 0.3 * scale), (0.3 * scale, 0.9 * scale)];
-        let mut rng = Rng(42);
+        let mut rng = Rng::new(42);
         let n = 600_000;
         let mut sum = [0.0f64; 2];
         let mut sq = [0.0f64; 2];
@@ -260,7 +259,7 @@ fn probe_segments_are_chords_of_the_r_max_sphere() {
     let mat = skin(tables()[1].1);
     let frame = Frame::from_normal(Vec3::new(1.0, 1.0, 1.0));
     let p = Vec3::new(3.0, -2.0, 0.5);
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..10_000 {
         let probe = mat.sample_probe(&frame, p, rng.next(), Vec2::new(rng.next(), rng.next()));
         let r_max = mat.r_max()[probe.channel];
