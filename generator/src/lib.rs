@@ -24,3 +24,4 @@ pub mod models;
 pub mod monte_carlo;
 pub mod quad;
 pub mod report;
+pub mod smoothing;

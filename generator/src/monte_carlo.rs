@@ -194,6 +194,8 @@ struct Walker {
     w0: f64,
     inv_eta: f64,
     analog: bool,
+    /// Walks are stopped here.
+    max_collisions: u32,
 }
 
 /// How one photon ended.
@@ -223,6 +225,7 @@ impl Walker {
             w0: 1.0 - dielectric(1.0, setup.eta),
             inv_eta: 1.0 / setup.eta,
             analog: setup.analog,
+            max_collisions: MAX_COLLISIONS,
         }
     }
 
@@ -267,7 +270,7 @@ impl Walker {
                     false
                 }
             };
-            if dead || n >= MAX_COLLISIONS {
+            if dead || n >= self.max_collisions {
                 return Fate {
                     exit: None,
                     collisions: n,
@@ -307,11 +310,65 @@ fn chunk(setup: &Setup, bins: &Bins, index: u64, photons: u64) -> Sums {
     s
 }
 
-/// Collision counts of the exits of `photons` walks without absorption (α' = 1), as sorted
-/// (count, exits) pairs: the "white" run from which ρ_eff(α') = (1 − F(1))/N Σ a^k follows
-/// for every albedo (the walk in units of the unreduced mean free path does not depend on α').
-/// Walks stopped at [`MAX_COLLISIONS`] are left out (they would contribute a^k ≈ 0 below α' = 1).
-pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(u32, u64)> {
+/// Every exit of a run without absorption (α' = 1), from which any albedo follows by weights:
+/// in units of the unreduced mean free path the walk does not depend on α', only the weight
+/// a^k a path with k collisions keeps does (a = σs/σt). So ρ_eff(α') = (1/N) Σ_exits a^k per
+/// unit power entering, and the radial profile is the same sum binned by radius — one set of
+/// paths for every albedo, smooth and monotone in α' (the noise is shared, not independent per
+/// albedo).
+#[derive(Clone, Debug)]
+pub struct WhiteRun {
+    /// Relative index of refraction η.
+    pub eta: f64,
+    /// Henyey–Greenstein anisotropy g.
+    pub g: f64,
+    /// Photons that entered.
+    pub photons: u64,
+    /// Exits as (collisions, exit radius in unreduced mean free paths), sorted.
+    pub exits: Vec<(u32, f32)>,
+    /// Walks stopped at the collision cap (left out; see [`white_run_capped`]).
+    pub truncated: u64,
+    /// Collisions simulated in all.
+    pub collisions: u64,
+}
+
+impl WhiteRun {
+    /// (collision count, exits with that count), increasing in the count.
+    pub fn counts(&self) -> Vec<(u32, u64)> {
+        let mut out: Vec<(u32, u64)> = Vec::new();
+        for &(k, _) in &self.exits {
+            match out.last_mut() {
+                Some((last, n)) if *last == k => *n += 1,
+                _ => out.push((k, 1)),
+            }
+        }
+        out
+    }
+}
+
+/// Runs `photons` walks without absorption (parallel on rayon; the same bits for any thread
+/// count). `progress` gets the photons of each finished chunk.
+pub fn white_run(
+    eta: f64,
+    g: f64,
+    photons: u64,
+    seed: u64,
+    progress: &(dyn Fn(u64) + Sync),
+) -> WhiteRun {
+    white_run_capped(eta, g, photons, seed, MAX_COLLISIONS, progress)
+}
+
+/// [`white_run`] with walks stopped at `cap` collisions. In a non-absorbing half-space the
+/// number of collisions before exit has a k^(−3/2) tail, so the work per photon grows like
+/// √cap and the walks beyond the cap carry weight ≤ e^(−(1 − a)·cap) at albedo a.
+pub fn white_run_capped(
+    eta: f64,
+    g: f64,
+    photons: u64,
+    seed: u64,
+    cap: u32,
+    progress: &(dyn Fn(u64) + Sync),
+) -> WhiteRun {
     let setup = Setup {
         albedo: 1.0,
         eta,
@@ -320,28 +377,55 @@ pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(
         seed,
         analog: true,
     };
-    let walker = Walker::new(&setup);
-    let parts: Vec<std::collections::BTreeMap<u32, u64>> = (0..photons.div_ceil(CHUNK))
+    let walker = Walker {
+        max_collisions: cap.max(1),
+        ..Walker::new(&setup)
+    };
+    // The walker's radii are in σ't units at α' = 1; σt r is in mean free paths.
+    let mfp = walker.sigma_t;
+    // Per chunk: exits, truncated walks, collisions.
+    type Part = (Vec<(u32, f32)>, u64, u64);
+    let parts: Vec<Part> = (0..photons.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
             let mut rng = stream(seed, c);
-            let mut m = std::collections::BTreeMap::new();
-            for _ in 0..CHUNK.min(photons - c * CHUNK) {
+            let n = CHUNK.min(photons - c * CHUNK);
+            let mut exits = Vec::with_capacity(n as usize);
+            let (mut truncated, mut collisions) = (0, 0);
+            for _ in 0..n {
                 let fate = walker.walk(&mut rng);
-                if fate.exit.is_some() {
-                    *m.entry(fate.collisions).or_insert(0) += 1;
+                collisions += u64::from(fate.collisions);
+                truncated += u64::from(fate.truncated);
+                if let Some((r, _)) = fate.exit {
+                    exits.push((fate.collisions, (r * mfp) as f32));
                 }
             }
-            m
+            progress(n);
+            (exits, truncated, collisions)
         })
         .collect();
-    let mut all = std::collections::BTreeMap::new();
-    for m in parts {
-        for (k, n) in m {
-            *all.entry(k).or_insert(0u64) += n;
-        }
+    let mut run = WhiteRun {
+        eta,
+        g,
+        photons,
+        exits: Vec::with_capacity(parts.iter().map(|p| p.0.len()).sum()),
+        truncated: 0,
+        collisions: 0,
+    };
+    for (e, t, c) in parts {
+        run.exits.extend(e);
+        run.truncated += t;
+        run.collisions += c;
     }
-    all.into_iter().collect()
+    // A total order on the values: the result does not depend on how chunks were scheduled.
+    run.exits
+        .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    run
+}
+
+/// Collision counts of the exits of a white run of `photons` (see [`WhiteRun::counts`]).
+pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(u32, u64)> {
+    white_run(eta, g, photons, seed, &|_| {}).counts()
 }
 
 /// Runs `setup` and tallies exits into `bins` (parallel on rayon, deterministic).

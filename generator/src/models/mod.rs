@@ -11,12 +11,14 @@ mod dipole;
 mod kernels;
 mod monte_carlo;
 mod pbd;
+mod single_scattering;
 
 pub use better_dipole::BetterDipole;
 pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
 pub use monte_carlo::{McProfile, MonteCarloModel};
 pub use pbd::PhotonBeamDiffusion;
+pub use single_scattering::SingleScattering;
 
 use crate::quad::{illinois, solve_increasing};
 
@@ -36,8 +38,8 @@ pub struct ModelSpec {
     pub mc_photons_log2: u8,
 }
 
-/// 2¹⁸ photons per albedo: ~0.2 % noise in ρ_eff, a few percent per radial bin in the core.
-pub const DEFAULT_MC_PHOTONS_LOG2: u8 = 18;
+/// 2²⁰ photons in the white run behind every albedo of a Monte Carlo table (≈ 27 s on 2 cores).
+pub const DEFAULT_MC_PHOTONS_LOG2: u8 = 20;
 
 fn default_mc_photons_log2() -> u8 {
     DEFAULT_MC_PHOTONS_LOG2

@@ -1,59 +1,270 @@
 //! The Monte Carlo transport model behind the same [`Model`] trait as the diffusion models, so
 //! it bakes into tables like any other (`bake --model mc`).
 //!
-//! - ρ_eff(α') for *every* albedo comes from one non-absorbing run ("white" Monte Carlo): in
-//!   units of the unreduced mean free path the walk does not depend on α' at all, only the weight
-//!   a^k that a path with k collisions keeps does (a = σs/σt). Recording the collision count of
-//!   every exit gives ρ_eff(α') = (1 − F(1))/N · Σ_exits a(α')^k exactly for those paths: smooth
-//!   and monotone in α', so the baker's albedo inversion works on it as on a closed form.
-//! - The radial shape at one albedo comes from its own run (implicit capture) tallied on fine
-//!   bins; the profile is the derivative of a monotone C¹ (Fritsch–Carlson) interpolant of the
-//!   cumulative exiting weight at the bin edges, so pdf, cdf and sample are one consistent,
-//!   smooth function. Its noise is the simulation's: ~1/√(photons per bin).
+//! Everything comes from one non-absorbing ("white") run plus exact single scattering:
 //!
-//! Seeds are fixed (per albedo, from the albedo's bits), so the model is deterministic.
+//! - In units of the unreduced mean free path the walk does not depend on α'; only the weight
+//!   a^k a path with k collisions keeps does (a = σs/σt). The white run records every exit's
+//!   (k, radius), so ρ_eff(α') and the radial profile at *any* albedo are weighted sums over the
+//!   same paths: smooth and monotone in α' (the noise is shared between albedos, so rows of a
+//!   table do not jitter against each other, and the model is a deterministic function that
+//!   the table can be measured against like any closed form).
+//! - Paths with one collision are the exact single-scattering term
+//!   ([`SingleScattering`], quadrature), not tallies: that term holds the 1/r peak at the
+//!   origin that no histogram can resolve, and most of the energy at low albedo. The tallies
+//!   supply k ≥ 2 only.
+//! - The multiple-scattering part is tallied on [`BINS`] radial bins (uniform in ln(1 + r/r₀))
+//!   and smoothed (Whittaker–Henderson on the log bin area densities, λ by the discrepancy
+//!   principle: the smoothest curve the tallies cannot reject); its profile is the Catmull–Rom
+//!   interpolant of ln R through the bin centres (C¹), scaled so it integrates to the tallies.
+//!   The raw tallies' noise is ~1/√(exits per bin); [`MonteCarloModel::bin_noise`] reports it.
+//!
+//! Values are per unit power *entering* the medium, the convention of every model here (the
+//! entry Fresnel factor 1 − F(1) of a normally incident beam is the renderer's to apply).
+//! Walks are capped at [`COLLISION_CAP`] collisions: rows with 1 − α' ≥ 1e-4 lose nothing
+//! measurable (weight ≤ e^{−13}); above that the missing mass grows to the truncated fraction
+//! (≈ 0.8 % at η = 1.33) at α' = 1.
+//!
+//! The run is seeded and deterministic; runs are cached per (η, g, photons) in the process, so
+//! a bake and its accuracy check share one.
 
+use std::sync::{Arc, Mutex};
+
+use super::single_scattering::SingleScattering;
 use super::{Model, Profile};
-use crate::fresnel::dielectric;
-use crate::monte_carlo::{Bins, Setup, simulate};
+use crate::coefficients::unreduced;
+use crate::monte_carlo::{WhiteRun, white_run_capped};
+use crate::quad::{integrate, solve_increasing};
 use std::f64::consts::PI;
 
-/// The Monte Carlo model at one (η, g), with the white run for ρ_eff.
+/// Collision cap of the white run (work per photon grows like √cap).
+pub const COLLISION_CAP: u32 = 1 << 17;
+/// Radial bins of the multiple-scattering tallies.
+pub const BINS: usize = 128;
+/// Bins are uniform in ln(1 + r/R0) …
+const R0: f64 = 0.02;
+/// … up to R_TOP (optical radius).
+const R_TOP: f64 = 5000.0;
+/// Seed of the white run.
+const SEED: u64 = 0xC011;
+
+/// The Monte Carlo model at one (η, g): a white run of `photons`.
 pub struct MonteCarloModel {
     eta: f64,
     g: f64,
-    photons: u64,
-    /// (collision count, exits with that count) of the non-absorbing run, and its size.
-    white: Vec<(u32, u64)>,
-    white_photons: u64,
+    run: Arc<WhiteRun>,
+    /// (k, exits) for k ≥ 2.
+    counts: Vec<(u32, u64)>,
 }
 
-/// Radial bins of the per-albedo runs: 160 bins uniform in ln(1 + r/0.01) up to r = 5000
-/// (~0.1 e-fold each; finer bins only buy noise at any affordable photon count).
-fn radial_bins() -> Bins {
-    Bins::log_linear(160, 0.01, 5000.0)
-}
+type Key = (u64, u64, u64);
+static CACHE: Mutex<Vec<(Key, Arc<WhiteRun>)>> = Mutex::new(Vec::new());
 
 impl MonteCarloModel {
-    /// The model with `photons` per albedo (and as many for the white run).
+    /// The model from a white run of `photons` (at least 2¹²).
     pub fn new(eta: f64, g: f64, photons: u64) -> MonteCarloModel {
-        let white_photons = photons.max(1 << 12);
-        let counts = crate::monte_carlo::exit_collision_counts(eta, g, white_photons, 0xC011);
+        Self::with_progress(eta, g, photons, &|_| {})
+    }
+
+    /// [`MonteCarloModel::new`], reporting simulated photons to `progress`.
+    pub fn with_progress(
+        eta: f64,
+        g: f64,
+        photons: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> MonteCarloModel {
+        let photons = photons.max(1 << 12);
+        let key = (eta.to_bits(), g.to_bits(), photons);
+        let cached = CACHE
+            .lock()
+            .ok()
+            .and_then(|c| c.iter().find(|e| e.0 == key).map(|e| e.1.clone()));
+        let run = cached.unwrap_or_else(|| {
+            let run = Arc::new(white_run_capped(
+                eta,
+                g,
+                photons,
+                SEED,
+                COLLISION_CAP,
+                progress,
+            ));
+            if let Ok(mut c) = CACHE.lock() {
+                // Bounded: a process rarely needs more than a couple of runs.
+                if c.len() >= 4 {
+                    c.remove(0);
+                }
+                c.push((key, run.clone()));
+            }
+            run
+        });
+        let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
         MonteCarloModel {
             eta,
             g,
-            photons: photons.max(1 << 12),
-            white: counts,
-            white_photons,
+            run,
+            counts,
         }
     }
 
-    /// Single-scattering albedo a = σs/σt for reduced albedo α'.
-    fn single_albedo(&self, albedo: f64) -> f64 {
-        let ss = albedo / (1.0 - self.g);
-        let st = (1.0 - albedo) + ss;
-        if st > 0.0 { ss / st } else { 0.0 }
+    /// The white run behind the model.
+    pub fn run(&self) -> &WhiteRun {
+        &self.run
     }
+
+    /// Single-scattering albedo a = σs/σt and σt for reduced albedo α'.
+    fn coefficients(&self, albedo: f64) -> (f64, f64) {
+        let (ss, st) = unreduced(albedo, self.g);
+        (if st > 0.0 { ss / st } else { 0.0 }, st)
+    }
+
+    /// The multiple-scattering (k ≥ 2) reflectance at α' and its standard error.
+    pub fn multiple_scattering(&self, albedo: f64) -> (f64, f64) {
+        let (a, _) = self.coefficients(albedo.clamp(0.0, 1.0));
+        let (mut s1, mut s2) = (0.0, 0.0);
+        for &(k, n) in &self.counts {
+            let w = a.powi(k as i32);
+            if w == 0.0 {
+                break;
+            }
+            s1 += n as f64 * w;
+            s2 += n as f64 * w * w;
+        }
+        let n = self.run.photons as f64;
+        let mean = s1 / n;
+        (mean, ((s2 / n - mean * mean).max(0.0) / n).sqrt())
+    }
+
+    /// The standard error of ρ_eff(α') (single scattering is exact; this is the tallies').
+    pub fn rho_eff_stderr(&self, albedo: f64) -> f64 {
+        self.multiple_scattering(albedo).1
+    }
+
+    /// Relative standard errors of the multiple-scattering bins at α', with the bins'
+    /// share of the row's energy: (share, relative error) per bin.
+    pub fn bin_noise(&self, albedo: f64) -> Vec<(f64, f64)> {
+        let t = self.tally(albedo.clamp(0.0, 1.0));
+        let rho = self.rho_eff(albedo).max(f64::MIN_POSITIVE);
+        let n = self.run.photons as f64;
+        t.sum
+            .iter()
+            .zip(&t.sum_sq)
+            .map(|(&s, &q)| {
+                let mean = s / n;
+                let se = ((q / n - mean * mean).max(0.0) / n).sqrt();
+                (mean / rho, if mean > 0.0 { se / mean } else { 0.0 })
+            })
+            .collect()
+    }
+
+    /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
+    fn tally(&self, albedo: f64) -> Tally {
+        let (a, sigma_t) = self.coefficients(albedo);
+        let top = (R_TOP / R0).ln_1p();
+        let edges: Vec<f64> = (0..=BINS)
+            .map(|k| R0 * (top * k as f64 / BINS as f64).exp_m1())
+            .collect();
+        let mut sum = vec![0.0; BINS];
+        let mut sum_sq = vec![0.0; BINS];
+        let mut beyond = 0.0;
+        let mut last_k = 0;
+        let mut w = 0.0;
+        for &(k, r) in &self.run.exits {
+            if k < 2 {
+                continue;
+            }
+            if k != last_k {
+                w = a.powi(k as i32);
+                last_k = k;
+                if w == 0.0 {
+                    break;
+                }
+            }
+            // Mean free paths → σ't units at this albedo.
+            let r = f64::from(r) / sigma_t;
+            let x = (r / R0).ln_1p() / top * BINS as f64;
+            let mut b = x as usize;
+            if b >= BINS {
+                beyond += w;
+                continue;
+            }
+            // The closed form can be one off at an edge; the edges decide.
+            if r < edges[b] && b > 0 {
+                b -= 1;
+            } else if b + 1 < edges.len() && r >= edges[b + 1] {
+                b += 1;
+                if b >= BINS {
+                    beyond += w;
+                    continue;
+                }
+            }
+            sum[b] += w;
+            sum_sq[b] += w * w;
+        }
+        Tally {
+            edges,
+            sum,
+            sum_sq,
+            beyond,
+        }
+    }
+}
+
+/// Bins with fewer effective exits than this keep their raw tallies (too few to say anything
+/// about the shape; they hold a negligible share of the energy).
+const MIN_EXITS: f64 = 4.0;
+
+/// The bins' masses per entering photon after Whittaker–Henderson smoothing of the log bin
+/// area densities (weights = effective exits per bin, the inverse variance of the log) over the
+/// range of bins with at least [`MIN_EXITS`], rescaled so that range keeps its tallied total
+/// (ρ_eff stays the unbiased sum). Bins outside the range keep their raw tallies.
+fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Option<(usize, usize)>) {
+    let mut out: Vec<f64> = t.sum.iter().map(|s| s / n).collect();
+    // Area of bin i: the smoothed quantity is ln R (the area density), which near the origin
+    // behaves like ln ln(1/r) — far smoother in the bin index than the radial density.
+    let width = |i: usize| t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i];
+    let exits: Vec<f64> = (0..out.len())
+        .map(|i| {
+            let mean = out[i];
+            let var = (t.sum_sq[i] / n - mean * mean).max(0.0) / n;
+            if mean > 0.0 && var > 0.0 {
+                mean * mean / var
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let (Some(first), Some(last)) = (
+        exits.iter().position(|&e| e >= MIN_EXITS),
+        exits.iter().rposition(|&e| e >= MIN_EXITS),
+    ) else {
+        return (out, None);
+    };
+    let y: Vec<f64> = (first..=last)
+        .map(|i| {
+            if exits[i] > 0.0 {
+                (out[i] / width(i)).ln()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let w = &exits[first..=last];
+    let z = crate::smoothing::smooth(&y, w);
+    let raw: f64 = out[first..=last].iter().sum();
+    let smooth: f64 = (first..=last).map(|i| z[i - first].exp() * width(i)).sum();
+    if smooth > 0.0 && smooth.is_finite() {
+        for i in first..=last {
+            out[i] = z[i - first].exp() * width(i) * raw / smooth;
+        }
+    }
+    (out, Some((first, last)))
+}
+
+struct Tally {
+    edges: Vec<f64>,
+    sum: Vec<f64>,
+    sum_sq: Vec<f64>,
+    beyond: f64,
 }
 
 impl Model for MonteCarloModel {
@@ -63,106 +274,203 @@ impl Model for MonteCarloModel {
         } else {
             albedo.clamp(0.0, 1.0)
         };
-        // At α' = 0 nothing scatters; the profile there is the α' → 0 limit shape, which a run
-        // at α' = 1e-6 gives (implicit capture keeps every path, only the weights scale).
-        let sim = albedo.max(1e-6);
-        let setup = Setup {
-            albedo: sim,
-            eta: self.eta,
-            g: self.g,
-            photons: self.photons,
-            seed: albedo.to_bits() ^ 0x5EED,
-            analog: false,
-        };
-        let t = simulate(&setup, &radial_bins(), &|_| {});
-        let edges = t.bins.edges.clone();
-        let mut cum = vec![0.0];
-        let mut acc = 0.0;
-        for &(w, _) in &t.radial {
-            acc += w;
-            cum.push(acc);
-        }
-        let total = acc.max(f64::MIN_POSITIVE);
-        for c in &mut cum {
-            *c /= total;
-        }
-        Box::new(McProfile::new(albedo, self.rho_eff(sim) / sim, edges, cum))
+        let ss = SingleScattering::new(albedo, self.eta, self.g);
+        let t = self.tally(albedo);
+        let n = self.run.photons as f64;
+        let (masses, smoothed) = smoothed_masses(&t, n);
+        Box::new(McProfile::new(
+            albedo,
+            ss,
+            t.edges,
+            &masses,
+            smoothed,
+            t.beyond / n,
+        ))
     }
 
     fn rho_eff(&self, albedo: f64) -> f64 {
-        let a = self.single_albedo(albedo.clamp(0.0, 1.0));
-        let w0 = 1.0 - dielectric(1.0, self.eta);
-        let sum: f64 = self
-            .white
-            .iter()
-            .map(|&(k, n)| n as f64 * a.powi(k as i32))
-            .sum();
-        w0 * sum / self.white_photons as f64
+        let albedo = if albedo.is_nan() {
+            0.0
+        } else {
+            albedo.clamp(0.0, 1.0)
+        };
+        albedo * SingleScattering::new(albedo, self.eta, self.g).total_per_albedo()
+            + self.multiple_scattering(albedo).0
     }
 }
 
-/// A radial profile given by its cumulative distribution at bin edges.
+/// One albedo of the Monte Carlo model: exact single scattering plus the tallied rest.
 pub struct McProfile {
     albedo: f64,
+    ss: SingleScattering,
+    /// ρ_eff/α' (the single-scattering limit at α' = 0).
     rho_per_albedo: f64,
     edges: Vec<f64>,
-    cum: Vec<f64>,
-    /// Fritsch–Carlson slopes dC/dr at the edges.
-    slope: Vec<f64>,
+    /// Cumulative single-scattering energy ∫₀^{r_k} 2πr SS at the edges (per α').
+    ss_head: Vec<f64>,
+    /// ln of the multiple-scattering area density R of each bin (−∞ where empty), placed at
+    /// the bin centres of the bin coordinate and interpolated by Catmull–Rom (C¹) across the
+    /// smoothed bins, linearly in R elsewhere (raw, sparse tallies).
+    ln_r: Vec<f64>,
+    /// The smoothed bins, first..=last.
+    smoothed: Option<(usize, usize)>,
+    /// Scale of that density so its integral is the tallied energy.
+    ms_scale: f64,
+    /// Cumulative multiple-scattering energy at the edges (per entering photon).
+    ms_head: Vec<f64>,
+    /// Total energy inside the last edge: α' ss_head[n] + ms_head[n].
+    total: f64,
+}
+
+/// The bin coordinate x(r) = BINS·ln(1 + r/R0)/ln(1 + R_TOP/R0) (bin i is [i, i+1)).
+fn bin_coordinate(r: f64) -> f64 {
+    (r / R0).ln_1p() / (R_TOP / R0).ln_1p() * BINS as f64
 }
 
 impl McProfile {
-    fn new(albedo: f64, rho_per_albedo: f64, edges: Vec<f64>, cum: Vec<f64>) -> McProfile {
+    fn new(
+        albedo: f64,
+        ss: SingleScattering,
+        edges: Vec<f64>,
+        masses: &[f64],
+        smoothed: Option<(usize, usize)>,
+        ms_beyond: f64,
+    ) -> McProfile {
         let n = edges.len();
-        let secant: Vec<f64> = (0..n - 1)
-            .map(|k| (cum[k + 1] - cum[k]) / (edges[k + 1] - edges[k]))
-            .collect();
-        let mut slope = vec![0.0; n];
-        slope[0] = secant[0];
-        slope[n - 1] = secant[n - 2];
-        for k in 1..n - 1 {
-            let (a, b) = (secant[k - 1], secant[k]);
-            slope[k] = if a * b <= 0.0 {
-                0.0
+        // Single scattering by bins until two bins in a row add < 1e-17 of it.
+        let ss_total = ss.total_per_albedo();
+        let mut ss_head = vec![0.0; n];
+        let mut quiet = 0;
+        for k in 0..n - 1 {
+            let part = if quiet < 2 {
+                integrate(
+                    |r| 2.0 * PI * ss.r_ss(r),
+                    edges[k],
+                    edges[k + 1],
+                    1e-10,
+                    1e-18 * ss_total,
+                )
             } else {
-                // Weighted harmonic mean (monotone, C¹).
-                let (h0, h1) = (edges[k] - edges[k - 1], edges[k + 1] - edges[k]);
-                let (w1, w2) = (2.0 * h1 + h0, h1 + 2.0 * h0);
-                (w1 + w2) / (w1 / a + w2 / b)
+                0.0
             };
+            quiet = if part < 1e-17 * ss_total && k > 8 {
+                quiet + 1
+            } else {
+                0
+            };
+            ss_head[k + 1] = ss_head[k] + part;
         }
-        McProfile {
+        let ln_r = (0..n - 1)
+            .map(|k| {
+                let area = PI * (edges[k + 1] * edges[k + 1] - edges[k] * edges[k]);
+                (masses[k] / area).ln()
+            })
+            .collect();
+        let mut p = McProfile {
             albedo,
-            rho_per_albedo,
+            ss,
+            rho_per_albedo: 0.0,
             edges,
-            cum,
-            slope,
+            ss_head,
+            ln_r,
+            smoothed,
+            ms_scale: 1.0,
+            ms_head: vec![0.0; n],
+            total: 0.0,
+        };
+        let tallied: f64 = masses.iter().sum();
+        for k in 0..n - 1 {
+            let part = if masses[k] > 0.0 || (k > 0 && masses[k - 1] > 0.0) {
+                integrate(
+                    |r| p.ms_density(r),
+                    p.edges[k],
+                    p.edges[k + 1],
+                    1e-10,
+                    1e-16 * tallied,
+                )
+            } else {
+                0.0
+            };
+            p.ms_head[k + 1] = p.ms_head[k] + part;
         }
+        if p.ms_head[n - 1] > 0.0 {
+            p.ms_scale = tallied / p.ms_head[n - 1];
+            for h in &mut p.ms_head {
+                *h *= p.ms_scale;
+            }
+        }
+        let ms_all = tallied + ms_beyond;
+        p.rho_per_albedo = if albedo > 0.0 {
+            ss_total + ms_all / albedo
+        } else {
+            ss_total
+        };
+        p.total = albedo * p.ss_head[n - 1] + p.ms_head[n - 1];
+        p
     }
 
+    /// The cell [e_k, e_{k+1}) holding r (None past the last edge).
     fn cell(&self, r: f64) -> Option<usize> {
         let k = self.edges.partition_point(|&e| e <= r);
         (k >= 1 && k < self.edges.len()).then(|| k - 1)
     }
 
-    /// Hermite cubic on cell k at r: (C(r), C'(r)).
-    fn hermite(&self, k: usize, r: f64) -> (f64, f64) {
-        let (x0, x1) = (self.edges[k], self.edges[k + 1]);
-        let h = x1 - x0;
-        let t = (r - x0) / h;
-        let (c0, c1) = (self.cum[k], self.cum[k + 1]);
-        let (m0, m1) = (self.slope[k] * h, self.slope[k + 1] * h);
-        let (t2, t3) = (t * t, t * t * t);
-        let c = (2.0 * t3 - 3.0 * t2 + 1.0) * c0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * c1
-            + (t3 - t2) * m1;
-        let d = ((6.0 * t2 - 6.0 * t) * c0
-            + (3.0 * t2 - 4.0 * t + 1.0) * m0
-            + (-6.0 * t2 + 6.0 * t) * c1
-            + (3.0 * t2 - 2.0 * t) * m1)
-            / h;
-        (c, d.max(0.0))
+    /// Unscaled multiple-scattering density 2πr R_ms(r): Catmull–Rom of ln R through the bin
+    /// centres inside the smoothed range, linear in R outside it; constant before the first
+    /// centre.
+    fn ms_density(&self, r: f64) -> f64 {
+        let nb = self.ln_r.len();
+        let x = (bin_coordinate(r) - 0.5).max(0.0);
+        let i = (x as usize).min(nb - 1);
+        let t = x - i as f64;
+        let at = |j: isize| self.ln_r[j.clamp(0, nb as isize - 1) as usize];
+        let i = i as isize;
+        let (p0, p1, p2, p3) = (at(i - 1), at(i), at(i + 1), at(i + 2));
+        let inside = self
+            .smoothed
+            .is_some_and(|(a, b)| i > a as isize && i + 2 <= b as isize);
+        let ln = if inside {
+            let (t2, t3) = (t * t, t * t * t);
+            0.5 * (2.0 * p1
+                + (p2 - p0) * t
+                + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
+                + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3)
+        } else {
+            ((1.0 - t) * p1.exp() + t * p2.exp()).ln()
+        };
+        2.0 * PI * r * ln.exp()
+    }
+
+    /// Unnormalised energy inside r on cell k.
+    fn head(&self, k: usize, r: f64) -> f64 {
+        let ss = self.ss_head[k]
+            + integrate(|x| 2.0 * PI * self.ss.r_ss(x), self.edges[k], r, 1e-12, 0.0);
+        if self.albedo > 0.0 {
+            let ms = self.ms_head[k]
+                + self.ms_scale * integrate(|x| self.ms_density(x), self.edges[k], r, 1e-12, 0.0);
+            self.albedo * ss + ms
+        } else {
+            ss
+        }
+    }
+
+    /// Unnormalised density 2πr R at r.
+    fn density(&self, r: f64) -> f64 {
+        let ss = 2.0 * PI * self.ss.r_ss(r);
+        if self.albedo > 0.0 {
+            self.albedo * ss + self.ms_scale * self.ms_density(r)
+        } else {
+            ss
+        }
+    }
+
+    /// Normalisation of pdf/cdf (the single-scattering shape at α' = 0).
+    fn norm(&self) -> f64 {
+        if self.albedo > 0.0 {
+            self.total
+        } else {
+            self.ss_head[self.edges.len() - 1]
+        }
     }
 }
 
@@ -172,7 +480,7 @@ impl Profile for McProfile {
     }
     fn profile(&self, r: f64) -> f64 {
         if r <= 0.0 {
-            return self.profile(1e-9);
+            return f64::INFINITY;
         }
         self.albedo * self.rho_per_albedo * self.pdf(r) / (2.0 * PI * r)
     }
@@ -180,46 +488,153 @@ impl Profile for McProfile {
         self.rho_per_albedo
     }
     fn pdf(&self, r: f64) -> f64 {
-        match self.cell(r.max(0.0)) {
-            Some(k) => self.hermite(k, r.max(0.0)).1,
-            None => 0.0,
+        if !(r >= 0.0) || r >= *self.edges.last().unwrap_or(&0.0) {
+            return 0.0;
         }
+        self.density(r) / self.norm()
     }
     fn cdf(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return 0.0;
         }
         match self.cell(r) {
-            Some(k) => self.hermite(k, r).0.clamp(0.0, 1.0),
+            Some(k) => (self.head(k, r) / self.norm()).clamp(0.0, 1.0),
             None => 1.0,
         }
     }
     fn length_scale(&self) -> f64 {
         1.0
     }
+    /// Safeguarded Newton on the cell of the edge sums that holds u.
     fn sample(&self, u: f64) -> f64 {
         if !(u > 0.0) {
             return 0.0;
         }
-        let last = *self.edges.last().unwrap_or(&0.0);
+        let n = self.edges.len();
         if u >= 1.0 {
-            return last;
+            return self.edges[n - 1];
         }
-        let k = self
-            .cum
-            .partition_point(|&c| c < u)
-            .clamp(1, self.cum.len() - 1)
-            - 1;
-        // Bisection on the monotone Hermite cubic of the cell (60 halvings: exact in f64).
-        let (mut lo, mut hi) = (self.edges[k], self.edges[k + 1]);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if self.hermite(k, mid).0 < u {
+        let at_edge = |k: usize| {
+            if self.albedo > 0.0 {
+                (self.albedo * self.ss_head[k] + self.ms_head[k]) / self.norm()
+            } else {
+                self.ss_head[k] / self.norm()
+            }
+        };
+        // First edge whose cumulative reaches u.
+        let (mut lo, mut hi) = (0usize, n - 1);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if at_edge(mid) < u {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        0.5 * (lo + hi)
+        let k = lo;
+        let (c0, c1) = (at_edge(k), at_edge(k + 1));
+        let (a, b) = (self.edges[k], self.edges[k + 1]);
+        let x0 = a + (b - a) * ((u - c0) / (c1 - c0).max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        solve_increasing(
+            |r| self.cdf(r) - u,
+            |r| self.pdf(r),
+            a,
+            b,
+            x0,
+            1e-14,
+            1e-300,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profile_pdf_cdf_sample_are_one_function() {
+        let m = MonteCarloModel::new(1.33, 0.0, 1 << 14);
+        for albedo in [0.0, 0.3, 0.9, 0.999] {
+            let p = m.at(albedo);
+            // ∫ pdf = cdf (Simpson on log-spaced panels), sample inverts cdf.
+            let mut r = 1e-4;
+            let mut acc = p.cdf(r);
+            while r < 200.0 {
+                let r2 = r * 1.02;
+                let mid = 0.5 * (r + r2);
+                acc += (r2 - r) / 6.0 * (p.pdf(r) + 4.0 * p.pdf(mid) + p.pdf(r2));
+                r = r2;
+                assert!(
+                    (acc - p.cdf(r)).abs() < 2e-4,
+                    "α'={albedo} r={r}: {acc} vs {}",
+                    p.cdf(r)
+                );
+            }
+            for u in [1e-4, 0.1, 0.5, 0.9, 0.999] {
+                let s = p.sample(u);
+                assert!((p.cdf(s) - u).abs() < 1e-10, "α'={albedo} u={u}");
+            }
+            // profile = ρ_eff pdf / 2πr, ρ_eff = the model's.
+            let rho = m.rho_eff(albedo);
+            assert!((p.rho_eff() - rho).abs() <= 1e-15 + 1e-12 * rho);
+        }
+    }
+
+    #[test]
+    fn rho_eff_is_monotone_and_deterministic() {
+        let a = MonteCarloModel::new(1.33, 0.3, 1 << 13);
+        let mut last = -1.0;
+        for i in 0..=100 {
+            let al = i as f64 / 100.0;
+            let r = a.rho_eff(al);
+            assert!(r >= last, "{al}");
+            last = r;
+        }
+        let b = MonteCarloModel::new(1.33, 0.3, 1 << 13);
+        assert_eq!(a.rho_eff(0.77).to_bits(), b.rho_eff(0.77).to_bits());
+    }
+
+    #[test]
+    fn smoothing_brings_the_tallies_closer_to_a_larger_run() {
+        // 2¹⁷ photons, smoothed and raw, against an independent run of 2¹⁹ (its own noise is
+        // half the raw tallies'): smoothing must cut the rms bin error where it matters.
+        let m = MonteCarloModel::new(1.33, 0.0, 1 << 17);
+        let reference = MonteCarloModel {
+            eta: 1.33,
+            g: 0.0,
+            counts: Vec::new(),
+            run: Arc::new(white_run_capped(
+                1.33,
+                0.0,
+                1 << 19,
+                77,
+                COLLISION_CAP,
+                &|_| {},
+            )),
+        };
+        for albedo in [0.9, 0.97, 0.99, 0.999] {
+            let (t, tr) = (m.tally(albedo), reference.tally(albedo));
+            let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
+            let sm = smoothed_masses(&t, n).0;
+            let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
+            let (mut raw, mut smooth, mut bins) = (0.0, 0.0, 0.0);
+            for ((&truth, &tallied), &smoothed) in tr.sum.iter().zip(&t.sum).zip(&sm) {
+                let r = truth / nr;
+                if r >= 1e-2 * peak {
+                    raw += (tallied / n / r - 1.0).powi(2);
+                    smooth += (smoothed / r - 1.0).powi(2);
+                    bins += 1.0;
+                }
+            }
+            let (raw, smooth) = ((raw / bins).sqrt(), (smooth / bins).sqrt());
+            assert!(
+                smooth < 0.75 * raw,
+                "α'={albedo}: smoothed {smooth} vs raw {raw}"
+            );
+            // And the smoothed row keeps the tallied energy.
+            let sum: f64 = sm.iter().sum();
+            let tallied: f64 = t.sum.iter().sum::<f64>() / n;
+            assert!((sum / tallied - 1.0).abs() < 1e-12);
+        }
     }
 }

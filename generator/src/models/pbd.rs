@@ -18,9 +18,8 @@
 
 use super::better_dipole::{Boundary, diffusion_constants};
 use super::kernels::{Source, phi_difference};
+use super::single_scattering::SingleScattering;
 use super::{Model, Profile, clamp_albedo};
-use crate::coefficients::unreduced;
-use crate::fresnel::internal;
 use crate::quad::{integrate, integrate_to_infinity, solve_increasing};
 use core::f64::consts::PI;
 
@@ -49,33 +48,10 @@ impl PhotonBeamDiffusion {
         }
     }
 
-    /// Total single-scattering reflectance divided by α', from the 1-D angular form
-    /// 2π (σs/σt)/α' ∫₀^{θc} p(−cos θ)(1 − F(cos θ)) cos θ tan(θ/2) dθ (independent of the
-    /// radial quadrature; used to check it).
+    /// Total single-scattering reflectance divided by α' (see
+    /// [`SingleScattering::total_per_albedo`]; independent of the radial quadrature).
     pub fn single_scattering_total_per_albedo(&self, albedo: f64) -> f64 {
-        let (_, sigma_t) = unreduced(albedo, self.g);
-        let theta_c = critical_angle(self.eta);
-        let phase = |c: f64| hg(-c, self.g);
-        let f = |th: f64| {
-            let c = th.cos();
-            phase(c) * (1.0 - internal(c, self.eta)) * c * (0.5 * th).tan()
-        };
-        2.0 * PI / ((1.0 - self.g) * sigma_t) * integrate(f, 0.0, theta_c, 1e-14, 0.0)
-    }
-}
-
-/// Henyey–Greenstein phase function of the scattering cosine.
-fn hg(cos_theta: f64, g: f64) -> f64 {
-    let denom = 1.0 + g * g - 2.0 * g * cos_theta;
-    (1.0 - g * g) / (4.0 * PI * denom * denom.sqrt())
-}
-
-/// Largest angle from the normal at which light inside can leave (π/2 when η ≤ 1).
-fn critical_angle(eta: f64) -> f64 {
-    if eta > 1.0 {
-        (1.0 / eta).asin()
-    } else {
-        0.5 * PI
+        SingleScattering::new(albedo, self.eta, self.g).total_per_albedo()
     }
 }
 
@@ -83,14 +59,11 @@ fn critical_angle(eta: f64) -> f64 {
 #[derive(Clone, Debug)]
 pub struct PbdProfile {
     albedo: f64,
-    eta: f64,
-    g: f64,
-    sigma_t: f64,
     sigma_tr: f64,
     zb: f64,
     k_phi: f64,
     c_e: f64,
-    theta_c: f64,
+    ss: SingleScattering,
     /// Radial knots 0 = r₀ < r₁ < … (doubling from [`FIRST_KNOT`]).
     knots: Vec<f64>,
     /// ∫₀^{r_k} 2πr R/α' dr.
@@ -112,17 +85,13 @@ impl PbdProfile {
     pub fn new(m: &PhotonBeamDiffusion, albedo: f64) -> PbdProfile {
         let albedo = clamp_albedo(albedo);
         let (d, sigma_tr) = diffusion_constants(albedo);
-        let (_, sigma_t) = unreduced(albedo, m.g);
         let mut p = PbdProfile {
             albedo,
-            eta: m.eta,
-            g: m.g,
-            sigma_t,
             sigma_tr,
             zb: 2.0 * m.boundary.a * d,
             k_phi: m.boundary.c_phi / d,
             c_e: m.boundary.c_e,
-            theta_c: critical_angle(m.eta),
+            ss: SingleScattering::new(albedo, m.eta, m.g),
             knots: vec![0.0],
             head: vec![0.0],
             tail: Vec::new(),
@@ -186,24 +155,9 @@ impl PbdProfile {
         integrate_to_infinity(f, 0.0, 0.25 * r.min(1.0), INNER_TOL)
     }
 
-    /// r·SS(r)/α' = (1/(1−g)) ∫₀^{θc} e^{−σt r cot(θ/2)} p(−cos θ)(1 − F(cos θ)) cos θ dθ.
+    /// r·SS(r)/α'.
     fn r_ss(&self, r: f64) -> f64 {
-        let f = |th: f64| {
-            if th <= 0.0 {
-                return if r > 0.0 { 0.0 } else { self.ss_angular(1.0) };
-            }
-            let decay = (-self.sigma_t * r / (0.5 * th).tan()).exp();
-            if decay == 0.0 {
-                0.0
-            } else {
-                decay * self.ss_angular(th.cos())
-            }
-        };
-        integrate(f, 0.0, self.theta_c, INNER_TOL, 0.0) / (1.0 - self.g)
-    }
-
-    fn ss_angular(&self, c: f64) -> f64 {
-        hg(-c, self.g) * (1.0 - internal(c, self.eta)) * c
+        self.ss.r_ss(r)
     }
 
     /// Index k of the panel [r_k, r_{k+1}) holding r (None past the last knot).
@@ -292,7 +246,9 @@ impl Profile for PbdProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fresnel::internal;
     use crate::models::checks;
+    use crate::models::single_scattering::hg;
 
     #[test]
     fn consistency_and_limits() {
@@ -324,7 +280,8 @@ mod tests {
             let f = |t: f64| {
                 let d = (r * r + t * t).sqrt();
                 let c = t / d;
-                (-p.sigma_t * (t + d)).exp() * hg(-c, 0.4) * (1.0 - internal(c, 1.33)) * c / (d * d)
+                (-p.ss.sigma_t * (t + d)).exp() * hg(-c, 0.4) * (1.0 - internal(c, 1.33)) * c
+                    / (d * d)
             };
             let direct = integrate_to_infinity(f, tc, r, 1e-13) / (1.0 - 0.4);
             let via_theta = p.r_ss(r) / r;
