@@ -21,3 +21,4 @@ run dipole-eta1.3         --model dipole --eta 1.3
 run dipole-eta1.5         --model dipole --eta 1.5
 run pbd-eta1.3            --model pbd --eta 1.3
 run pbd-eta1.5            --model pbd --eta 1.5
+run mc-eta1.33            --model mc --eta 1.33

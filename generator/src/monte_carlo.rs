@@ -90,6 +90,22 @@ pub struct Tally {
 }
 
 impl Tally {
+    /// The same estimates per unit power entering the medium (divided by 1 − F(1)), the
+    /// convention of the models and tables; a [`Tally`] itself is per incident photon.
+    pub fn per_entering(mut self) -> Tally {
+        let w0 = 1.0 - dielectric(1.0, self.setup.eta);
+        if w0 > 0.0 {
+            self.reflectance /= w0;
+            self.stderr /= w0;
+            for b in &mut self.radial {
+                b.0 /= w0;
+                b.1 /= w0;
+            }
+            self.beyond /= w0;
+        }
+        self
+    }
+
     /// Radial profile R(r) per unit area at the centre of bin k: bin weight / bin area.
     pub fn profile(&self, k: usize) -> (f64, f64) {
         let (a, b) = (self.bins.edges[k], self.bins.edges[k + 1]);

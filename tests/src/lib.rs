@@ -29,6 +29,10 @@ pub const DEFAULT_TABLES: [&str; 8] = [
     "pbd-eta1.5.bssrdf",
 ];
 
+/// The Monte Carlo table in `tables/` (tested on its own terms: it tabulates a noisy,
+/// smoothed estimate, see `accuracy.rs`).
+pub const MONTE_CARLO_TABLE: &str = "mc-eta1.33.bssrdf";
+
 /// The accuracy targets of a default f16 table (issue 3), as (line, bound) pairs checked
 /// against the measured [`Errors`].
 pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 9] {

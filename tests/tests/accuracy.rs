@@ -60,6 +60,47 @@ fn pbd_eta_1_5() {
     check("pbd-eta1.5.bssrdf");
 }
 
+/// The Monte Carlo table against its model (the same white run, rebuilt from the header's
+/// photon count and the fixed seed): how well the table reproduces the function it tabulates.
+/// ρ_eff, its inversion and the cdf meet the diffusion tables' targets. The pointwise lines do
+/// not: the smoothed tallies keep bin-scale wiggles of ~0.5 % that 72 radial nodes cannot
+/// follow, and the smoothing range (bins with ≥ 4 effective exits) changes in steps with α', so
+/// the model is not as smooth across albedo as a closed form. Measured with this plan at 2²⁰
+/// photons: profile/pdf core 8.7e-3, tail 0.23, sample 3.2e-4, r_max 4.9e-3 (targets 2e-3,
+/// 2e-2, 3e-4, 2e-3). Those lines are held to the measured level with a margin, as a
+/// regression guard, not as a claim of the targets.
+#[test]
+fn monte_carlo_eta_1_33() {
+    let name = bssrdf_tests::MONTE_CARLO_TABLE;
+    let bytes = read_table(name);
+    assert!(bytes.len() <= 32 * 1024);
+    let t = Table::from_bytes(&bytes).expect("valid table");
+    let model = spec_from_header(t.header()).expect("model").build();
+    let e = measure(model.as_ref(), &t, &Plan::SUITE);
+    for (line, w) in e.lines() {
+        eprintln!(
+            "{name}: {line:28} {:.3e} (α'={:.6}, at {:.4})",
+            w.error, w.albedo, w.at
+        );
+    }
+    let checks = [
+        ("profile core", e.profile_core.error, 1.5e-2),
+        ("profile tail", e.profile_tail.error, 0.35),
+        ("pdf core", e.pdf_core.error, 1.5e-2),
+        ("sample", e.sample.error, 5e-4),
+        ("rho_eff", e.rho_eff.error, 2e-4),
+        ("albedo round trip", e.albedo_roundtrip.error, 2e-4),
+        ("r_max(0.999)", e.r_max.error, 1e-2),
+        ("cdf", e.cdf.error, 5e-4),
+    ];
+    let misses: Vec<String> = checks
+        .iter()
+        .filter(|(_, v, b)| !(v <= b))
+        .map(|(l, v, b)| format!("{l}: {v:.3e} > {b:.0e}"))
+        .collect();
+    assert!(misses.is_empty(), "{name}:\n{}", misses.join("\n"));
+}
+
 #[test]
 #[ignore = "the full sweep, ≈ 6 min: cargo test --release -p bssrdf-tests --test accuracy -- --ignored"]
 fn thorough_every_default_table() {

@@ -18,7 +18,7 @@ use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::goodness::{ChiSquare, chi_square};
 use bssrdf_generator::models::{ModelKind, ModelSpec};
 use bssrdf_runtime::{Precision, Table};
-use bssrdf_tests::{DEFAULT_TABLES, read_table};
+use bssrdf_tests::{DEFAULT_TABLES, MONTE_CARLO_TABLE, read_table};
 
 const SAMPLES: u64 = 10_000_000;
 const BINS: usize = 100;
@@ -29,12 +29,14 @@ const MAX_RMS_DISCREPANCY: f64 = 5e-3;
 /// Strict p-value threshold per test where the test is asserted strictly (20 PBD/Burley tests
 /// and 9 f32 tests: family-wise false alarm ≤ 3e-3).
 const P_MIN: f64 = 1e-4;
-/// Default tables asserted strictly.
-const STRICT: [&str; 4] = [
+/// Default tables asserted strictly (the Monte Carlo table has the same origin order and
+/// inverse-CDF layout as PBD).
+const STRICT: [&str; 5] = [
     "pbd-eta1.33.bssrdf",
     "pbd-eta1.3.bssrdf",
     "pbd-eta1.5.bssrdf",
     "burley.bssrdf",
+    MONTE_CARLO_TABLE,
 ];
 
 fn report(name: &str, c: &ChiSquare) {
@@ -47,7 +49,7 @@ fn report(name: &str, c: &ChiSquare) {
 #[test]
 fn default_tables_sample_their_pdf() {
     let mut failures = Vec::new();
-    for name in DEFAULT_TABLES {
+    for name in DEFAULT_TABLES.into_iter().chain([MONTE_CARLO_TABLE]) {
         let bytes = read_table(name);
         let t = Table::from_bytes(&bytes).unwrap();
         for a in ALBEDOS {

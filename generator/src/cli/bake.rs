@@ -8,6 +8,7 @@ use super::{CliError, ModelArgs};
 use crate::accuracy::{Plan, measure};
 use crate::atomic::write_atomic;
 use crate::bake::{BakeSpec, GridSpec, Master, bake};
+use crate::models::{Model, ModelKind, MonteCarloModel};
 use bssrdf_runtime::{Precision, Table};
 
 /// Payload precision on the command line.
@@ -75,9 +76,47 @@ pub struct BakeArgs {
     /// Worker threads (default: all cores); the output is identical for any count.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Monte Carlo: choose the photons (a power of two) so that the relative standard error
+    /// of ρ_eff is at most this on every albedo row (sized by a 2¹⁴-photon pilot run).
+    #[arg(long, conflicts_with = "mc_photons_log2", value_parser = super::args::finite)]
+    pub mc_target_rel_stderr: Option<f64>,
     /// Output options.
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// log₂ of the photons that bring the largest relative standard error of ρ_eff over the rows
+/// of `grid` to `target`, from a pilot run (the error falls like 1/√photons).
+fn photons_log2_for(spec: &crate::models::ModelSpec, grid: &GridSpec, target: f64) -> u8 {
+    const PILOT: u8 = 14;
+    let pilot = MonteCarloModel::new(spec.eta, spec.g, 1 << PILOT);
+    let worst = (0..usize::from(grid.n_albedo))
+        .map(|i| grid.row_albedo(i))
+        .filter(|&a| a > 0.0)
+        .map(|a| pilot.rho_eff_stderr(a) / pilot.rho_eff(a).max(f64::MIN_POSITIVE))
+        .fold(0.0, f64::max);
+    let needed = (worst / target).powi(2) * f64::from(1u32 << PILOT);
+    (needed.max(1.0).log2().ceil() as i64).clamp(12, 34) as u8
+}
+
+/// The white run of a Monte Carlo bake, with a photons/s progress bar (the model is cached, so
+/// the bake and its check reuse it).
+fn run_white(spec: &crate::models::ModelSpec, quiet: bool) {
+    use std::io::IsTerminal;
+    let photons = 1u64 << spec.mc_photons_log2;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(photons);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "white run [{bar:40}] {human_pos}/{human_len} photons, {per_sec}, eta {eta}",
+        ) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b
+    };
+    MonteCarloModel::with_progress(spec.eta, spec.g, photons, &|n| bar.inc(n));
+    bar.finish_and_clear();
 }
 
 /// `export` arguments.
@@ -106,7 +145,7 @@ fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
 
 /// Runs `bake`.
 pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
-    let spec = BakeSpec {
+    let mut spec = BakeSpec {
         model: a.model.spec()?,
         grid: GridSpec {
             n_albedo: a.albedo_rows,
@@ -122,10 +161,34 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             spec.grid.n_u, spec.grid.n_radius
         )));
     }
-    let bar = progress(Master::work(&spec), a.out.quiet);
-    bar.set_message(format!("baking {}", spec.model.kind.name()));
+    if let Some(target) = a.mc_target_rel_stderr {
+        if spec.model.kind != ModelKind::MonteCarlo {
+            return Err(CliError::Usage(
+                "--mc-target-rel-stderr needs --model mc".into(),
+            ));
+        }
+        if !(target > 0.0 && target < 1.0) {
+            return Err(CliError::Usage(format!(
+                "mc-target-rel-stderr {target} must be in (0, 1)"
+            )));
+        }
+        spec.model.mc_photons_log2 = photons_log2_for(&spec.model, &spec.grid, target);
+        eprintln!(
+            "mc: 2^{} photons for a relative standard error of rho_eff <= {target}",
+            spec.model.mc_photons_log2
+        );
+    }
     let started = std::time::Instant::now();
-    let run = || bake(&spec, &|| bar.inc(1));
+    let run = || {
+        if spec.model.kind == ModelKind::MonteCarlo {
+            run_white(&spec.model, a.out.quiet);
+        }
+        let bar = progress(Master::work(&spec), a.out.quiet);
+        bar.set_message(format!("baking {}", spec.model.kind.name()));
+        let m = bake(&spec, &|| bar.inc(1));
+        bar.finish_and_clear();
+        m
+    };
     let master = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
@@ -134,7 +197,6 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             .install(run),
         None => run(),
     };
-    bar.finish_and_clear();
     let elapsed = started.elapsed();
     if let Some(path) = &a.archive {
         let bytes = bincode::serde::encode_to_vec(&master, bincode::config::standard())

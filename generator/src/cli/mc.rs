@@ -43,13 +43,17 @@ pub struct McAnswer {
     pub g: f64,
     /// Photons simulated.
     pub photons: u64,
-    /// Total diffuse reflectance (specular excluded).
+    /// Total diffuse reflectance per unit power entering the medium (the convention of every
+    /// model and table here: the entry Fresnel factor is the renderer's).
     pub rho_eff: f64,
     /// Its standard error.
     pub rho_eff_stderr: f64,
+    /// Total diffuse reflectance per unit incident power, specular reflection excluded:
+    /// (1 − F(1)) ρ_eff.
+    pub diffuse_reflectance: f64,
     /// Radius holding 0.999 of the exiting energy (from the histogram; bin resolution).
     pub r_max: f64,
-    /// R(radius), the histogram bin's average.
+    /// R(radius), the histogram bin's average (per unit power entering).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<f64>,
     /// Standard error of `profile`.
@@ -141,6 +145,8 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let t = simulate(&setup, &bins, &|n| bar.inc(n));
     bar.finish_and_clear();
     let cum = cumulative(&t);
+    // Tallies are per incident photon; per unit power entering divides by 1 − F(1).
+    let entering = 1.0 - crate::fresnel::dielectric(1.0, eta);
     let bin_of = |r: f64| {
         let k = t.bins.edges.partition_point(|&e| e <= r);
         (k >= 1 && k < t.bins.edges.len()).then(|| k - 1)
@@ -152,11 +158,12 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
         eta,
         g,
         photons: setup.photons,
-        rho_eff: t.reflectance,
-        rho_eff_stderr: t.stderr,
+        rho_eff: t.reflectance / entering,
+        rho_eff_stderr: t.stderr / entering,
+        diffuse_reflectance: t.reflectance,
         r_max: invert(&t, &cum, 0.999),
-        profile: at.map(|k| t.profile(k).0),
-        profile_stderr: at.map(|k| t.profile(k).1),
+        profile: at.map(|k| t.profile(k).0 / entering),
+        profile_stderr: at.map(|k| t.profile(k).1 / entering),
         pdf: at.map(|k| {
             let width = t.bins.edges[k + 1] - t.bins.edges[k];
             t.radial[k].0 / t.reflectance.max(f64::MIN_POSITIVE) / width

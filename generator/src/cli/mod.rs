@@ -83,7 +83,7 @@ pub struct ModelArgs {
     /// Model: dipole, better-dipole, pbd, burley, or mc (Monte Carlo transport).
     #[arg(long, value_parser = parse_model)]
     pub model: ModelKind,
-    /// Monte Carlo: log₂ of the photons simulated per albedo when tabulating [default: 18].
+    /// Monte Carlo: log₂ of the photons of the white run behind every albedo [default: 20].
     #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34))]
     pub mc_photons_log2: Option<u8>,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].

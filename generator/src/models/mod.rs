@@ -16,7 +16,7 @@ mod single_scattering;
 pub use better_dipole::BetterDipole;
 pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
-pub use monte_carlo::{McProfile, MonteCarloModel};
+pub use monte_carlo::{COLLISION_CAP, McProfile, MonteCarloModel};
 pub use pbd::PhotonBeamDiffusion;
 pub use single_scattering::SingleScattering;
 

@@ -120,9 +120,58 @@ pub fn write_report(
         errors,
         chi,
     };
-    let md = markdown(&findings, &t, bytes.len(), effort);
+    let mut md = markdown(&findings, &t, bytes.len(), effort);
+    if spec.kind == crate::models::ModelKind::MonteCarlo {
+        md.push_str(&monte_carlo_noise(&spec));
+    }
     write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(|e| e.to_string())?;
     Ok(findings)
+}
+
+/// The statistical side of a Monte Carlo table: what the errors above (table against its own
+/// model, i.e. against the same smoothed run) do not show.
+fn monte_carlo_noise(spec: &crate::models::ModelSpec) -> String {
+    use crate::models::MonteCarloModel;
+    let photons = 1u64 << spec.mc_photons_log2;
+    let m = MonteCarloModel::new(spec.eta, spec.g, photons);
+    let run = m.run();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n## Monte Carlo noise\n\nThe errors above compare the table with the function it tabulates: one white run of {photons} photons (seeded, so the model is rebuilt exactly), exact single scattering plus smoothed k ≥ 2 tallies. Against the true transport the table also carries the run's statistical error:\n\n- {:.1} collisions per photon; {} walks ({:.2e} of all) stopped at {} collisions — their energy is missing from rows with 1 − α' ≲ 1e-4 (at most that fraction of ρ_eff, at α' = 1).\n",
+        run.collisions as f64 / photons as f64,
+        run.truncated,
+        run.truncated as f64 / photons as f64,
+        crate::models::COLLISION_CAP
+    );
+    let _ = writeln!(
+        s,
+        "| α' | ρ_eff | standard error | relative | raw k ≥ 2 bin error (energy-weighted rms, bins ≥ 1e-3 of the peak) |\n|---|---|---|---|---|"
+    );
+    for a in [0.3, 0.9, 0.99, 0.999, 0.9999] {
+        let rho = m.rho_eff(a);
+        let se = m.rho_eff_stderr(a);
+        let noise = m.bin_noise(a);
+        let peak = noise.iter().map(|b| b.0).fold(0.0, f64::max);
+        let (mut num, mut den) = (0.0, 0.0);
+        for &(share, rel) in &noise {
+            if share >= 1e-3 * peak {
+                num += share * rel * rel;
+                den += share;
+            }
+        }
+        let _ = writeln!(
+            s,
+            "| {a} | {rho:.5} | {se:.2e} | {:.2e} | {:.2e} |",
+            se / rho,
+            (num / den.max(f64::MIN_POSITIVE)).sqrt()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nThe smoothing (Whittaker–Henderson, λ by the discrepancy principle) cuts the bin error 2–4× where exits are plentiful (unit test `smoothing_brings_the_tallies_closer_to_a_larger_run`); single scattering, most of the energy at low albedo, is exact."
+    );
+    s
 }
 
 fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String {

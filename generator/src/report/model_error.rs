@@ -35,15 +35,15 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
         s.build()
     };
     let models: Vec<_> = MODELS.iter().map(|&k| (k, build(k))).collect();
-    // White run: ρ(a) = w0/N Σ a^k; its standard error from the per-photon second moment.
+    // White run: ρ(a) = (1/N) Σ a^k per unit power entering (the models' convention); its
+    // standard error from the per-photon second moment.
     let counts = exit_collision_counts(eta, 0.0, photons, 0xC011);
-    let w0 = 1.0 - crate::fresnel::dielectric(1.0, eta);
     let n = photons as f64;
     let mc_rho = |alpha: f64| {
         // g = 0: a = α'.
         let (mut s1, mut s2) = (0.0, 0.0);
         for &(k, c) in &counts {
-            let w = w0 * alpha.powi(k as i32);
+            let w = alpha.powi(k as i32);
             s1 += c as f64 * w;
             s2 += c as f64 * w * w;
         }
@@ -67,7 +67,7 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# Diffusion models against Monte Carlo transport (η = {eta}, g = 0)\n\nMonte Carlo: {photons} photons per run (white run for ρ_eff; one run per albedo for the profiles), standard errors beside the values.\n"
+        "# Diffusion models against Monte Carlo transport (η = {eta}, g = 0)\n\nMonte Carlo: {photons} photons per run (white run for ρ_eff; one run per albedo for the profiles), standard errors beside the values. Everything is per unit power entering the medium (the models' convention; the entry Fresnel factor 1 − F(1) is the renderer's).\n"
     );
     let _ = writeln!(
         md,
@@ -126,7 +126,8 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
                 },
                 &bins,
                 &|_| {},
-            );
+            )
+            .per_entering();
             (a, t)
         })
         .collect();
