@@ -212,6 +212,8 @@ struct Walker {
     analog: bool,
     /// Walks are stopped here.
     max_collisions: u32,
+    /// g = 0 (to the precision `hg_cos` uses).
+    isotropic: bool,
 }
 
 /// How one photon ended.
@@ -242,6 +244,7 @@ impl Walker {
             inv_eta: 1.0 / setup.eta,
             analog: setup.analog,
             max_collisions: MAX_COLLISIONS,
+            isotropic: g.abs() < 1e-6,
         }
     }
 
@@ -294,7 +297,14 @@ impl Walker {
                 };
             }
             let cos_t = hg_cos(self.g, open01(rng));
-            d = scatter(d, cos_t, azimuth(rng));
+            d = if self.isotropic {
+                // The new direction does not depend on the old one: no rotation needed.
+                let (cp, sp) = azimuth(rng);
+                let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+                [sin_t * cp, sin_t * sp, cos_t]
+            } else {
+                scatter(d, cos_t, azimuth(rng))
+            };
         }
     }
 }

@@ -70,6 +70,13 @@ fn fit(y: &[f64], w: &[f64], lambda: f64) -> Option<Vec<f64>> {
 /// smoothest fit stays within the noise.
 pub fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
+    smooth_to(y, w, m as f64)
+}
+
+/// [`smooth`] with the χ² the fit may reach given explicitly (Σ over points of the expected
+/// χ² contribution: 1 for a fully weighted point, less for down-weighted ones).
+pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
+    let m = w.iter().filter(|&&x| x > 0.0).count();
     if m < 5 || y.len() != w.len() {
         return y.to_vec();
     }
@@ -80,7 +87,6 @@ pub fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
             .map(|((a, b), w)| w * (a - b) * (a - b))
             .sum()
     };
-    let target = m as f64;
     // λ relative to the mean weight; χ²(λ) increases with λ, so bisect ln λ over a range
     // where the normal equations stay well conditioned (κ ≲ 1e9).
     let mean_w = w.iter().sum::<f64>() / m as f64;

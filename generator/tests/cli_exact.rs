@@ -408,6 +408,33 @@ fn monte_carlo_estimates_with_standard_errors() {
     // The same seed gives the same bits.
     let (_, again, _) = bake(&args, None);
     assert_eq!(out, again);
+    // ρ_eff is per unit power entering (the models' convention); the diffuse reflectance per
+    // incident power carries the entry Fresnel factor 1 − F(1) = 1 − ((η − 1)/(η + 1))².
+    let (rc, out, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "mc",
+            "--albedo",
+            "0.9",
+            "--eta",
+            "1.5",
+            "--photons",
+            "20000",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(rc, 0, "{err}");
+    let v = json(&out);
+    let (rho, diffuse) = (
+        v["rho_eff"].as_f64().unwrap(),
+        v["diffuse_reflectance"].as_f64().unwrap(),
+    );
+    assert!(
+        (diffuse / rho - (1.0 - 0.04)).abs() < 1e-12,
+        "{diffuse} / {rho}"
+    );
     let (rc, _, err) = bake(
         &["exact", "--model", "mc", "--albedo", "0.9", "--stdin"],
         None,

@@ -62,12 +62,11 @@ fn pbd_eta_1_5() {
 
 /// The Monte Carlo table against its model (the same white run, rebuilt from the header's
 /// photon count and the fixed seed): how well the table reproduces the function it tabulates.
-/// ρ_eff, its inversion and the cdf meet the diffusion tables' targets. The pointwise lines do
-/// not: the smoothed tallies keep bin-scale wiggles of ~0.5 % that 72 radial nodes cannot
-/// follow, and the smoothing range (bins with ≥ 4 effective exits) changes in steps with α', so
-/// the model is not as smooth across albedo as a closed form. Measured with this plan at 2²⁰
-/// photons: profile/pdf core 8.7e-3, tail 0.23, sample 3.2e-4, r_max 4.9e-3 (targets 2e-3,
-/// 2e-2, 3e-4, 2e-3). Those lines are held to the measured level with a margin, as a
+/// ρ_eff, its inversion, the cdf, sample and r_max meet the diffusion tables' targets. The
+/// pointwise profile and pdf do not: the smoothed tallies keep bin-scale wiggles of a few tenths
+/// of a percent that 72 radial nodes cannot follow, and the far tail (≥ 1e-6 of the peak) has
+/// too few exits to smooth. Measured with this plan at 2²⁰ photons: core 3.6e-3, tail 0.12
+/// (targets 2e-3, 2e-2). Those two lines are held to a margin above the measured level, as a
 /// regression guard, not as a claim of the targets.
 #[test]
 fn monte_carlo_eta_1_33() {
@@ -84,13 +83,13 @@ fn monte_carlo_eta_1_33() {
         );
     }
     let checks = [
-        ("profile core", e.profile_core.error, 1.5e-2),
-        ("profile tail", e.profile_tail.error, 0.35),
-        ("pdf core", e.pdf_core.error, 1.5e-2),
-        ("sample", e.sample.error, 5e-4),
+        ("profile core", e.profile_core.error, 1e-2),
+        ("profile tail", e.profile_tail.error, 0.3),
+        ("pdf core", e.pdf_core.error, 1e-2),
+        ("sample", e.sample.error, 3e-4),
         ("rho_eff", e.rho_eff.error, 2e-4),
         ("albedo round trip", e.albedo_roundtrip.error, 2e-4),
-        ("r_max(0.999)", e.r_max.error, 1e-2),
+        ("r_max(0.999)", e.r_max.error, 2e-3),
         ("cdf", e.cdf.error, 5e-4),
     ];
     let misses: Vec<String> = checks

@@ -197,3 +197,56 @@ fn low_albedo_limit_is_single_scattering() {
         );
     }
 }
+
+/// The Monte Carlo model takes its one-collision exits from the single-scattering integral
+/// instead of tallies; the walk's one-collision exits must be distributed like it, in total and
+/// by radius, with a Fresnel boundary and with anisotropy (α' = 1, walks stopped after the
+/// second collision, which does not touch the exits after the first).
+#[test]
+fn one_collision_exits_are_the_single_scattering_integral() {
+    use bssrdf_generator::models::SingleScattering;
+    use bssrdf_generator::monte_carlo::white_run_capped;
+    let photons = 1u64 << 21;
+    for (eta, g) in [(1.33, 0.0), (1.5, 0.6), (1.0, -0.3)] {
+        let ss = SingleScattering::new(1.0, eta, g);
+        let run = white_run_capped(eta, g, photons, 99, 2, &|_| {});
+        // Exit radii in σ't units (the run stores mean free paths).
+        let radii: Vec<f64> = run
+            .exits
+            .iter()
+            .filter(|e| e.0 == 1)
+            .map(|e| f64::from(e.1) / ss.sigma_t)
+            .collect();
+        let n = photons as f64;
+        let p = ss.total_per_albedo();
+        let k1 = radii.len() as f64;
+        let z = (k1 - n * p) / (n * p * (1.0 - p)).sqrt();
+        assert!(
+            z.abs() < 4.0,
+            "η={eta} g={g}: {k1} exits, expected {}, z={z:.2}",
+            n * p
+        );
+        // By radius: 12 bins, log-spaced edges from 0.01 to 10 (plus the ends).
+        let mut edges = vec![0.0];
+        edges.extend((0..=11).map(|i| 0.01 * 1000f64.powf(i as f64 / 11.0)));
+        edges.push(f64::INFINITY);
+        for w in edges.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let hi = if b.is_finite() { b } else { 1e3 };
+            let mass = integrate(
+                |r| 2.0 * std::f64::consts::PI * ss.r_ss(r),
+                a,
+                hi,
+                1e-10,
+                0.0,
+            );
+            let expected = n * mass;
+            let observed = radii.iter().filter(|&&r| r >= a && r < b).count() as f64;
+            let z = (observed - expected) / expected.max(1.0).sqrt();
+            assert!(
+                z.abs() < 4.5,
+                "η={eta} g={g} [{a:.3}, {b:.3}): {observed} vs {expected:.1} (z={z:.2})"
+            );
+        }
+    }
+}

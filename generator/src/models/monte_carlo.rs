@@ -209,22 +209,34 @@ impl MonteCarloModel {
     }
 }
 
-/// Bins with fewer effective exits than this keep their raw tallies (too few to say anything
-/// about the shape; they hold a negligible share of the energy).
-const MIN_EXITS: f64 = 4.0;
+/// Bins with at least this many effective exits are smoothed fully, …
+const FULL_EXITS: f64 = 16.0;
+/// … bins with fewer than this keep their raw tallies, and in between the two blend smoothly
+/// (so the model stays a continuous function of α': a hard cut would move in steps).
+const RAW_EXITS: f64 = 2.0;
+
+/// How much bin i is smoothed, from its effective exits (Σw)²/Σw²: a smoothstep in ln exits.
+fn smoothing_share(exits: f64) -> f64 {
+    if !(exits > RAW_EXITS) {
+        return 0.0;
+    }
+    let t = ((exits / RAW_EXITS).ln() / (FULL_EXITS / RAW_EXITS).ln()).min(1.0);
+    t * t * (3.0 - 2.0 * t)
+}
 
 /// The bins' masses per entering photon after Whittaker–Henderson smoothing of the log bin
-/// area densities (weights = effective exits per bin, the inverse variance of the log) over the
-/// range of bins with at least [`MIN_EXITS`], rescaled so that range keeps its tallied total
-/// (ρ_eff stays the unbiased sum). Bins outside the range keep their raw tallies.
-fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Option<(usize, usize)>) {
-    let mut out: Vec<f64> = t.sum.iter().map(|s| s / n).collect();
+/// area densities, with each bin's share of smoothing (see [`smoothing_share`]). The fit's
+/// weights are share × effective exits (the inverse variance of the log) and its χ² target is
+/// Σ share; each bin is then share × smoothed + (1 − share) × raw, and the smoothed bins are
+/// rescaled so the row keeps its tallied energy (ρ_eff stays the unbiased sum).
+fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Vec<f64>) {
+    let raw: Vec<f64> = t.sum.iter().map(|s| s / n).collect();
     // Area of bin i: the smoothed quantity is ln R (the area density), which near the origin
     // behaves like ln ln(1/r) — far smoother in the bin index than the radial density.
-    let width = |i: usize| t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i];
-    let exits: Vec<f64> = (0..out.len())
+    let area = |i: usize| PI * (t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i]);
+    let exits: Vec<f64> = (0..raw.len())
         .map(|i| {
-            let mean = out[i];
+            let mean = raw[i];
             let var = (t.sum_sq[i] / n - mean * mean).max(0.0) / n;
             if mean > 0.0 && var > 0.0 {
                 mean * mean / var
@@ -233,31 +245,41 @@ fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Option<(usize, usize)>) {
             }
         })
         .collect();
-    let (Some(first), Some(last)) = (
-        exits.iter().position(|&e| e >= MIN_EXITS),
-        exits.iter().rposition(|&e| e >= MIN_EXITS),
-    ) else {
-        return (out, None);
+    let share: Vec<f64> = exits.iter().map(|&e| smoothing_share(e)).collect();
+    let Some(last) = share.iter().rposition(|&s| s > 0.0) else {
+        return (raw, share);
     };
-    let y: Vec<f64> = (first..=last)
+    let y: Vec<f64> = (0..=last)
         .map(|i| {
-            if exits[i] > 0.0 {
-                (out[i] / width(i)).ln()
+            if raw[i] > 0.0 {
+                (raw[i] / area(i)).ln()
             } else {
                 0.0
             }
         })
         .collect();
-    let w = &exits[first..=last];
-    let z = crate::smoothing::smooth(&y, w);
-    let raw: f64 = out[first..=last].iter().sum();
-    let smooth: f64 = (first..=last).map(|i| z[i - first].exp() * width(i)).sum();
-    if smooth > 0.0 && smooth.is_finite() {
-        for i in first..=last {
-            out[i] = z[i - first].exp() * width(i) * raw / smooth;
-        }
+    let w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
+    // Morozov's discrepancy principle with τ = 1 + 2√(2/m): the fit may sit two standard
+    // deviations of χ²_m above its mean — the smoothest curve the tallies reject at < 2σ.
+    let m: f64 = share.iter().sum();
+    let target = m + 2.0 * (2.0 * m).sqrt();
+    let z = crate::smoothing::smooth_to(&y, &w, target);
+    // Rescale the smoothed part so the row's total is the tallied one.
+    let (mut smooth_part, mut raw_part) = (0.0, 0.0);
+    for i in 0..=last {
+        smooth_part += share[i] * z[i].exp() * area(i);
+        raw_part += share[i] * raw[i];
     }
-    (out, Some((first, last)))
+    let scale = if smooth_part > 0.0 && smooth_part.is_finite() {
+        raw_part / smooth_part
+    } else {
+        return (raw, vec![0.0; share.len()]);
+    };
+    let mut out = raw;
+    for i in 0..=last {
+        out[i] = share[i] * z[i].exp() * area(i) * scale + (1.0 - share[i]) * out[i];
+    }
+    (out, share)
 }
 
 struct Tally {
@@ -277,13 +299,13 @@ impl Model for MonteCarloModel {
         let ss = SingleScattering::new(albedo, self.eta, self.g);
         let t = self.tally(albedo);
         let n = self.run.photons as f64;
-        let (masses, smoothed) = smoothed_masses(&t, n);
+        let (masses, share) = smoothed_masses(&t, n);
         Box::new(McProfile::new(
             albedo,
             ss,
             t.edges,
             &masses,
-            smoothed,
+            share,
             t.beyond / n,
         ))
     }
@@ -309,11 +331,11 @@ pub struct McProfile {
     /// Cumulative single-scattering energy ∫₀^{r_k} 2πr SS at the edges (per α').
     ss_head: Vec<f64>,
     /// ln of the multiple-scattering area density R of each bin (−∞ where empty), placed at
-    /// the bin centres of the bin coordinate and interpolated by Catmull–Rom (C¹) across the
-    /// smoothed bins, linearly in R elsewhere (raw, sparse tallies).
+    /// the bin centres of the bin coordinate and interpolated by Catmull–Rom (C¹) across
+    /// smoothed bins, linearly in R across raw ones (sparse tallies), blended by `share`.
     ln_r: Vec<f64>,
-    /// The smoothed bins, first..=last.
-    smoothed: Option<(usize, usize)>,
+    /// Each bin's share of smoothing.
+    share: Vec<f64>,
     /// Scale of that density so its integral is the tallied energy.
     ms_scale: f64,
     /// Cumulative multiple-scattering energy at the edges (per entering photon).
@@ -333,7 +355,7 @@ impl McProfile {
         ss: SingleScattering,
         edges: Vec<f64>,
         masses: &[f64],
-        smoothed: Option<(usize, usize)>,
+        share: Vec<f64>,
         ms_beyond: f64,
     ) -> McProfile {
         let n = edges.len();
@@ -373,7 +395,7 @@ impl McProfile {
             edges,
             ss_head,
             ln_r,
-            smoothed,
+            share,
             ms_scale: 1.0,
             ms_head: vec![0.0; n],
             total: 0.0,
@@ -416,8 +438,8 @@ impl McProfile {
     }
 
     /// Unscaled multiple-scattering density 2πr R_ms(r): Catmull–Rom of ln R through the bin
-    /// centres inside the smoothed range, linear in R outside it; constant before the first
-    /// centre.
+    /// centres where the bins are smoothed, linear in R where they are raw, blended by the
+    /// least share of the four; constant before the first centre.
     fn ms_density(&self, r: f64) -> f64 {
         let nb = self.ln_r.len();
         let x = (bin_coordinate(r) - 0.5).max(0.0);
@@ -426,19 +448,24 @@ impl McProfile {
         let at = |j: isize| self.ln_r[j.clamp(0, nb as isize - 1) as usize];
         let i = i as isize;
         let (p0, p1, p2, p3) = (at(i - 1), at(i), at(i + 1), at(i + 2));
-        let inside = self
-            .smoothed
-            .is_some_and(|(a, b)| i > a as isize && i + 2 <= b as isize);
-        let ln = if inside {
+        let share = |j: isize| self.share[j.clamp(0, nb as isize - 1) as usize];
+        let s = share(i - 1)
+            .min(share(i))
+            .min(share(i + 1))
+            .min(share(i + 2));
+        let linear = (1.0 - t) * p1.exp() + t * p2.exp();
+        let density = if s > 0.0 {
             let (t2, t3) = (t * t, t * t * t);
-            0.5 * (2.0 * p1
-                + (p2 - p0) * t
-                + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
-                + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3)
+            let cr = 0.5
+                * (2.0 * p1
+                    + (p2 - p0) * t
+                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
+                    + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3);
+            s * cr.exp() + (1.0 - s) * linear
         } else {
-            ((1.0 - t) * p1.exp() + t * p2.exp()).ln()
+            linear
         };
-        2.0 * PI * r * ln.exp()
+        2.0 * PI * r * density
     }
 
     /// Unnormalised energy inside r on cell k.
@@ -594,47 +621,75 @@ mod tests {
         assert_eq!(a.rho_eff(0.77).to_bits(), b.rho_eff(0.77).to_bits());
     }
 
+    /// rms relative bin error of the raw and of the smoothed tallies of `m` against the raw
+    /// tallies of `reference`, over bins holding ≥ 1 % of the peak bin.
+    fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
+        let (t, tr) = (m.tally(albedo), reference.tally(albedo));
+        let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
+        let sm = smoothed_masses(&t, n).0;
+        let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
+        let (mut raw, mut smooth, mut bins) = (0.0, 0.0, 0.0);
+        for ((&truth, &tallied), &smoothed) in tr.sum.iter().zip(&t.sum).zip(&sm) {
+            let r = truth / nr;
+            if r >= 1e-2 * peak {
+                raw += (tallied / n / r - 1.0).powi(2);
+                smooth += (smoothed / r - 1.0).powi(2);
+                bins += 1.0;
+            }
+        }
+        // And the smoothed row keeps the tallied energy.
+        let sum: f64 = sm.iter().sum();
+        let tallied: f64 = t.sum.iter().sum::<f64>() / n;
+        assert!((sum / tallied - 1.0).abs() < 1e-12);
+        ((raw / bins).sqrt(), (smooth / bins).sqrt())
+    }
+
+    /// A model from a run with another seed.
+    fn independent(photons: u64) -> MonteCarloModel {
+        let run = white_run_capped(1.33, 0.0, photons, 77, COLLISION_CAP, &|_| {});
+        MonteCarloModel {
+            eta: 1.33,
+            g: 0.0,
+            counts: run.counts().into_iter().filter(|c| c.0 >= 2).collect(),
+            run: Arc::new(run),
+        }
+    }
+
     #[test]
     fn smoothing_brings_the_tallies_closer_to_a_larger_run() {
         // 2¹⁷ photons, smoothed and raw, against an independent run of 2¹⁹ (its own noise is
         // half the raw tallies'): smoothing must cut the rms bin error where it matters.
         let m = MonteCarloModel::new(1.33, 0.0, 1 << 17);
-        let reference = MonteCarloModel {
-            eta: 1.33,
-            g: 0.0,
-            counts: Vec::new(),
-            run: Arc::new(white_run_capped(
-                1.33,
-                0.0,
-                1 << 19,
-                77,
-                COLLISION_CAP,
-                &|_| {},
-            )),
-        };
-        for albedo in [0.9, 0.97, 0.99, 0.999] {
-            let (t, tr) = (m.tally(albedo), reference.tally(albedo));
-            let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
-            let sm = smoothed_masses(&t, n).0;
-            let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
-            let (mut raw, mut smooth, mut bins) = (0.0, 0.0, 0.0);
-            for ((&truth, &tallied), &smoothed) in tr.sum.iter().zip(&t.sum).zip(&sm) {
-                let r = truth / nr;
-                if r >= 1e-2 * peak {
-                    raw += (tallied / n / r - 1.0).powi(2);
-                    smooth += (smoothed / r - 1.0).powi(2);
-                    bins += 1.0;
-                }
-            }
-            let (raw, smooth) = ((raw / bins).sqrt(), (smooth / bins).sqrt());
+        let reference = independent(1 << 19);
+        for albedo in [0.5, 0.9, 0.97, 0.99, 0.999] {
+            let (raw, smooth) = bin_errors(&m, &reference, albedo);
+            eprintln!("α'={albedo}: rms bin error raw {raw:.4}, smoothed {smooth:.4}");
+            // Where exits are sparse (α' = 0.5 at this budget) bins are only partly smoothed.
+            let gain = if albedo < 0.9 { 1.0 } else { 0.75 };
             assert!(
-                smooth < 0.75 * raw,
+                smooth < gain * raw,
                 "α'={albedo}: smoothed {smooth} vs raw {raw}"
             );
-            // And the smoothed row keeps the tallied energy.
-            let sum: f64 = sm.iter().sum();
-            let tallied: f64 = t.sum.iter().sum::<f64>() / n;
-            assert!((sum / tallied - 1.0).abs() < 1e-12);
+        }
+    }
+
+    /// The default table's run (2²⁰) against an independent 2²² run (≈ 2 min):
+    /// `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_against`.
+    #[test]
+    #[ignore = "≈ 2 min"]
+    fn table_run_against_an_independent_larger_run() {
+        let m = MonteCarloModel::new(1.33, 0.0, 1 << 20);
+        let reference = independent(1 << 22);
+        for albedo in [0.3, 0.5, 0.9, 0.97, 0.99, 0.999, 0.9999] {
+            let (raw, smooth) = bin_errors(&m, &reference, albedo);
+            let (rho, se) = m.multiple_scattering(albedo);
+            let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
+            let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
+            eprintln!(
+                "α'={albedo}: rms bin error raw {raw:.4}, smoothed {smooth:.4}; ρ_ms z = {z:+.2}"
+            );
+            assert!(smooth < raw, "α'={albedo}");
+            assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
         }
     }
 }
