@@ -65,7 +65,7 @@ fn pbd_eta_1_5() {
 /// ρ_eff, its inversion, the cdf, sample and r_max meet the diffusion tables' targets. The
 /// pointwise profile and pdf do not: the smoothed tallies keep bin-scale wiggles of a few tenths
 /// of a percent that 72 radial nodes cannot follow, and the far tail (≥ 1e-6 of the peak) has
-/// too few exits to smooth. Measured with this plan at 2²⁰ photons: core 3.6e-3, tail 0.12
+/// too few exits to smooth. Measured with this plan at 2²⁰ photons: core 5.3e-3, tail 0.09
 /// (targets 2e-3, 2e-2). Those two lines are held to a margin above the measured level, as a
 /// regression guard, not as a claim of the targets.
 #[test]

@@ -249,21 +249,30 @@ fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Vec<f64>) {
     let Some(last) = share.iter().rposition(|&s| s > 0.0) else {
         return (raw, share);
     };
+    // ln of the observed density is biased low by ≈ 1/(2 exits) (delta method); corrected.
     let y: Vec<f64> = (0..=last)
         .map(|i| {
             if raw[i] > 0.0 {
-                (raw[i] / area(i)).ln()
+                (raw[i] / area(i)).ln() + 0.5 / exits[i]
             } else {
                 0.0
             }
         })
         .collect();
-    let w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
     // Morozov's discrepancy principle with τ = 1 + 2√(2/m): the fit may sit two standard
     // deviations of χ²_m above its mean — the smoothest curve the tallies reject at < 2σ.
     let m: f64 = share.iter().sum();
     let target = m + 2.0 * (2.0 * m).sqrt();
-    let z = crate::smoothing::smooth_to(&y, &w, target);
+    let mut w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
+    let mut z = crate::smoothing::smooth_to(&y, &w, target);
+    // The variance of ln is 1/(expected exits), not 1/(observed): weights from the observed
+    // counts favour bins that fluctuated up. One reweighting with the fit's expectation.
+    for i in 0..=last {
+        if w[i] > 0.0 {
+            w[i] *= (z[i] - y[i]).exp().clamp(0.25, 4.0);
+        }
+    }
+    z = crate::smoothing::smooth_to(&y, &w, target);
     // Rescale the smoothed part so the row's total is the tallied one.
     let (mut smooth_part, mut raw_part) = (0.0, 0.0);
     for i in 0..=last {
@@ -621,19 +630,23 @@ mod tests {
         assert_eq!(a.rho_eff(0.77).to_bits(), b.rho_eff(0.77).to_bits());
     }
 
-    /// rms relative bin error of the raw and of the smoothed tallies of `m` against the raw
-    /// tallies of `reference`, over bins holding ≥ 1 % of the peak bin.
+    /// rms relative bin error of the raw and of the smoothed tallies of `m` against the truth,
+    /// estimated from the raw tallies of an independent `reference` run: the mean squared
+    /// difference minus the reference's own variance (known per bin), over bins holding ≥ 1 %
+    /// of the peak bin.
     fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
         let (t, tr) = (m.tally(albedo), reference.tally(albedo));
         let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
         let sm = smoothed_masses(&t, n).0;
         let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
-        let (mut raw, mut smooth, mut bins) = (0.0, 0.0, 0.0);
-        for ((&truth, &tallied), &smoothed) in tr.sum.iter().zip(&t.sum).zip(&sm) {
+        let (mut raw, mut smooth, mut ref_var, mut bins) = (0.0, 0.0, 0.0, 0.0);
+        for (i, &truth) in tr.sum.iter().enumerate() {
             let r = truth / nr;
             if r >= 1e-2 * peak {
-                raw += (tallied / n / r - 1.0).powi(2);
-                smooth += (smoothed / r - 1.0).powi(2);
+                raw += (t.sum[i] / n / r - 1.0).powi(2);
+                smooth += (sm[i] / r - 1.0).powi(2);
+                let var = (tr.sum_sq[i] / nr - r * r).max(0.0) / nr;
+                ref_var += var / (r * r);
                 bins += 1.0;
             }
         }
@@ -641,7 +654,8 @@ mod tests {
         let sum: f64 = sm.iter().sum();
         let tallied: f64 = t.sum.iter().sum::<f64>() / n;
         assert!((sum / tallied - 1.0).abs() < 1e-12);
-        ((raw / bins).sqrt(), (smooth / bins).sqrt())
+        let true_rms = |x: f64| ((x - ref_var) / bins).max(0.0).sqrt();
+        (true_rms(raw), true_rms(smooth))
     }
 
     /// A model from a run with another seed.
@@ -657,19 +671,21 @@ mod tests {
 
     #[test]
     fn smoothing_brings_the_tallies_closer_to_a_larger_run() {
-        // 2¹⁷ photons, smoothed and raw, against an independent run of 2¹⁹ (its own noise is
-        // half the raw tallies'): smoothing must cut the rms bin error where it matters.
-        let m = MonteCarloModel::new(1.33, 0.0, 1 << 17);
+        // 2¹⁵ and 2¹⁷ photons, smoothed and raw, against an independent run of 2¹⁹ (errors
+        // against the truth, the reference's own variance taken out): smoothing must cut the
+        // rms bin error at every albedo, sparse (α' = 0.5, 2¹⁵) or plentiful. Measured: by
+        // 1.3–15×; asserted: by ≥ 10 %.
         let reference = independent(1 << 19);
-        for albedo in [0.5, 0.9, 0.97, 0.99, 0.999] {
-            let (raw, smooth) = bin_errors(&m, &reference, albedo);
-            eprintln!("α'={albedo}: rms bin error raw {raw:.4}, smoothed {smooth:.4}");
-            // Where exits are sparse (α' = 0.5 at this budget) bins are only partly smoothed.
-            let gain = if albedo < 0.9 { 1.0 } else { 0.75 };
-            assert!(
-                smooth < gain * raw,
-                "α'={albedo}: smoothed {smooth} vs raw {raw}"
-            );
+        for log2 in [15, 17] {
+            let m = MonteCarloModel::new(1.33, 0.0, 1 << log2);
+            for albedo in [0.5, 0.9, 0.97, 0.99, 0.999] {
+                let (raw, smooth) = bin_errors(&m, &reference, albedo);
+                eprintln!("2^{log2} α'={albedo}: rms bin error raw {raw:.4}, smoothed {smooth:.4}");
+                assert!(
+                    smooth < 0.9 * raw,
+                    "2^{log2} α'={albedo}: smoothed {smooth} vs raw {raw}"
+                );
+            }
         }
     }
 

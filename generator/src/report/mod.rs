@@ -169,7 +169,7 @@ fn monte_carlo_noise(spec: &crate::models::ModelSpec) -> String {
     }
     let _ = writeln!(
         s,
-        "\nThe smoothing (Whittaker–Henderson, λ by the discrepancy principle) cuts the bin error 2–4× where exits are plentiful (unit test `smoothing_brings_the_tallies_closer_to_a_larger_run`); single scattering, most of the energy at low albedo, is exact."
+        "\nThe smoothing (Whittaker–Henderson, λ by the discrepancy principle) cuts the bin error against the truth 1.3–15× (estimated against an independent larger run; unit test `smoothing_brings_the_tallies_closer_to_a_larger_run`); single scattering, most of the energy at low albedo, is exact."
     );
     s
 }
