@@ -19,21 +19,21 @@ fn photons(c: &mut Criterion) {
     let mut g = c.benchmark_group("monte_carlo");
     g.sample_size(10);
     g.throughput(Throughput::Elements(setup.photons));
+    let pool = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool")
+    };
     // Baseline in the same process: the general scattering path (rotation into the old
     // direction's frame), forced by a negligible anisotropy.
     let general = Setup { g: 1e-3, ..setup };
+    let one = pool(1);
     g.bench_function("albedo 0.9, general rotation (g = 1e-3), 1 thread", |b| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .expect("thread pool");
-        b.iter(|| pool.install(|| simulate(&general, &bins, &|_| {})))
+        b.iter(|| one.install(|| simulate(&general, &bins, &|_| {})))
     });
     for threads in [1, cores] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("thread pool");
+        let pool = pool(threads);
         g.bench_function(
             BenchmarkId::new("albedo 0.9", format!("{threads} threads")),
             |b| b.iter(|| pool.install(|| simulate(&setup, &bins, &|_| {}))),

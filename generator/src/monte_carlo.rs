@@ -152,10 +152,13 @@ impl Sums {
     }
 }
 
+/// |g| below which scattering is treated as isotropic (the HG inversion cancels there).
+const ISOTROPIC_G: f64 = 1e-6;
+
 /// Henyey–Greenstein: cos θ for random ξ ∈ [0, 1).
 #[inline]
 fn hg_cos(g: f64, xi: f64) -> f64 {
-    if g.abs() < 1e-6 {
+    if g.abs() < ISOTROPIC_G {
         return 1.0 - 2.0 * xi;
     }
     let s = (1.0 - g * g) / (1.0 - g + 2.0 * g * xi);
@@ -212,7 +215,7 @@ struct Walker {
     analog: bool,
     /// Walks are stopped here.
     max_collisions: u32,
-    /// g = 0 (to the precision `hg_cos` uses).
+    /// |g| < [`ISOTROPIC_G`]: `hg_cos` samples the isotropic cosine.
     isotropic: bool,
 }
 
@@ -244,7 +247,7 @@ impl Walker {
             inv_eta: 1.0 / setup.eta,
             analog: setup.analog,
             max_collisions: MAX_COLLISIONS,
-            isotropic: g.abs() < 1e-6,
+            isotropic: g.abs() < ISOTROPIC_G,
         }
     }
 

@@ -90,9 +90,9 @@ pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
     // λ relative to the mean weight; χ²(λ) increases with λ, so bisect ln λ over a range
     // where the normal equations stay well conditioned (κ ≲ 1e9).
     let mean_w = w.iter().sum::<f64>() / m as f64;
-    let fit = |lambda: f64| fit(y, w, lambda * mean_w);
+    let fit_at = |lambda: f64| fit(y, w, lambda * mean_w);
     let (mut lo, mut hi) = (-10.0f64, 16.0f64);
-    if let Some(z) = fit(hi.exp())
+    if let Some(z) = fit_at(hi.exp())
         && chi2(&z) <= target
     {
         return z;
@@ -100,7 +100,7 @@ pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
     let mut best = y.to_vec();
     for _ in 0..50 {
         let mid = 0.5 * (lo + hi);
-        match fit(mid.exp()) {
+        match fit_at(mid.exp()) {
             Some(z) if chi2(&z) <= target => {
                 lo = mid;
                 best = z;
@@ -109,7 +109,7 @@ pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
         }
     }
     if lo == -10.0 {
-        return fit(lo.exp()).unwrap_or(best);
+        return fit_at(lo.exp()).unwrap_or(best);
     }
     best
 }

@@ -63,20 +63,26 @@ pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 9] {
 
 /// Asserts every target, listing all misses (not just the first) with where they occur.
 pub fn assert_targets(name: &str, e: &Errors) {
-    let misses: Vec<String> = targets(e)
-        .iter()
-        .filter(|(_, v, bound)| !(v <= bound))
-        .map(|(line, v, bound)| format!("{line}: {v:.3e} > {bound:.0e}"))
-        .collect();
+    assert_bounds(name, e, &targets(e));
+}
+
+/// Prints every measured line of `e`, then asserts each (line, value, bound) of `bounds`,
+/// listing all misses.
+pub fn assert_bounds(name: &str, e: &Errors, bounds: &[(&str, f64, f64)]) {
     for (line, w) in e.lines() {
         eprintln!(
             "{name}: {line:28} {:.3e} (α'={:.6}, at {:.4})",
             w.error, w.albedo, w.at
         );
     }
+    let misses: Vec<String> = bounds
+        .iter()
+        .filter(|(_, v, bound)| !(v <= bound))
+        .map(|(line, v, bound)| format!("{line}: {v:.3e} > {bound:.0e}"))
+        .collect();
     assert!(
         misses.is_empty(),
-        "{name} misses its targets:\n{}",
+        "{name} misses its bounds:\n{}",
         misses.join("\n")
     );
 }

@@ -76,13 +76,7 @@ fn monte_carlo_eta_1_33() {
     let t = Table::from_bytes(&bytes).expect("valid table");
     let model = spec_from_header(t.header()).expect("model").build();
     let e = measure(model.as_ref(), &t, &Plan::SUITE);
-    for (line, w) in e.lines() {
-        eprintln!(
-            "{name}: {line:28} {:.3e} (α'={:.6}, at {:.4})",
-            w.error, w.albedo, w.at
-        );
-    }
-    let checks = [
+    let bounds = [
         ("profile core", e.profile_core.error, 1e-2),
         ("profile tail", e.profile_tail.error, 0.3),
         ("pdf core", e.pdf_core.error, 1e-2),
@@ -92,12 +86,7 @@ fn monte_carlo_eta_1_33() {
         ("r_max(0.999)", e.r_max.error, 2e-3),
         ("cdf", e.cdf.error, 5e-4),
     ];
-    let misses: Vec<String> = checks
-        .iter()
-        .filter(|(_, v, b)| !(v <= b))
-        .map(|(l, v, b)| format!("{l}: {v:.3e} > {b:.0e}"))
-        .collect();
-    assert!(misses.is_empty(), "{name}:\n{}", misses.join("\n"));
+    bssrdf_tests::assert_bounds(name, &e, &bounds);
 }
 
 #[test]

@@ -145,8 +145,9 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let t = simulate(&setup, &bins, &|n| bar.inc(n));
     bar.finish_and_clear();
     let cum = cumulative(&t);
-    // Tallies are per incident photon; per unit power entering divides by 1 − F(1).
-    let entering = 1.0 - crate::fresnel::dielectric(1.0, eta);
+    // The tally is per incident photon; the answer is per unit power entering.
+    let diffuse_reflectance = t.reflectance;
+    let t = t.per_entering();
     let bin_of = |r: f64| {
         let k = t.bins.edges.partition_point(|&e| e <= r);
         (k >= 1 && k < t.bins.edges.len()).then(|| k - 1)
@@ -158,12 +159,12 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
         eta,
         g,
         photons: setup.photons,
-        rho_eff: t.reflectance / entering,
-        rho_eff_stderr: t.stderr / entering,
-        diffuse_reflectance: t.reflectance,
+        rho_eff: t.reflectance,
+        rho_eff_stderr: t.stderr,
+        diffuse_reflectance,
         r_max: invert(&t, &cum, 0.999),
-        profile: at.map(|k| t.profile(k).0 / entering),
-        profile_stderr: at.map(|k| t.profile(k).1 / entering),
+        profile: at.map(|k| t.profile(k).0),
+        profile_stderr: at.map(|k| t.profile(k).1),
         pdf: at.map(|k| {
             let width = t.bins.edges[k + 1] - t.bins.edges[k];
             t.radial[k].0 / t.reflectance.max(f64::MIN_POSITIVE) / width

@@ -33,7 +33,7 @@ use std::sync::{Arc, Mutex};
 use super::single_scattering::SingleScattering;
 use super::{Model, Profile};
 use crate::coefficients::unreduced;
-use crate::monte_carlo::{WhiteRun, white_run_capped};
+use crate::monte_carlo::{Bins, WhiteRun, white_run_capped};
 use crate::quad::{integrate, solve_increasing};
 use std::f64::consts::PI;
 
@@ -157,12 +157,9 @@ impl MonteCarloModel {
     }
 
     /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
-    fn tally(&self, albedo: f64) -> Tally {
+    fn tally(&self, albedo: f64) -> RowTally {
         let (a, sigma_t) = self.coefficients(albedo);
-        let top = (R_TOP / R0).ln_1p();
-        let edges: Vec<f64> = (0..=BINS)
-            .map(|k| R0 * (top * k as f64 / BINS as f64).exp_m1())
-            .collect();
+        let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
         let mut sum = vec![0.0; BINS];
         let mut sum_sq = vec![0.0; BINS];
         let mut beyond = 0.0;
@@ -181,8 +178,7 @@ impl MonteCarloModel {
             }
             // Mean free paths → σ't units at this albedo.
             let r = f64::from(r) / sigma_t;
-            let x = (r / R0).ln_1p() / top * BINS as f64;
-            let mut b = x as usize;
+            let mut b = bin_coordinate(r) as usize;
             if b >= BINS {
                 beyond += w;
                 continue;
@@ -200,7 +196,7 @@ impl MonteCarloModel {
             sum[b] += w;
             sum_sq[b] += w * w;
         }
-        Tally {
+        RowTally {
             edges,
             sum,
             sum_sq,
@@ -229,7 +225,7 @@ fn smoothing_share(exits: f64) -> f64 {
 /// weights are share × effective exits (the inverse variance of the log) and its χ² target is
 /// Σ share; each bin is then share × smoothed + (1 − share) × raw, and the smoothed bins are
 /// rescaled so the row keeps its tallied energy (ρ_eff stays the unbiased sum).
-fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Vec<f64>) {
+fn smoothed_masses(t: &RowTally, n: f64) -> (Vec<f64>, Vec<f64>) {
     let raw: Vec<f64> = t.sum.iter().map(|s| s / n).collect();
     // Area of bin i: the smoothed quantity is ln R (the area density), which near the origin
     // behaves like ln ln(1/r) — far smoother in the bin index than the radial density.
@@ -291,7 +287,9 @@ fn smoothed_masses(t: &Tally, n: f64) -> (Vec<f64>, Vec<f64>) {
     (out, share)
 }
 
-struct Tally {
+/// One albedo's k ≥ 2 exits on the radial bins: weight sums, squared-weight sums (per-bin
+/// variance), and the weight beyond the last edge.
+struct RowTally {
     edges: Vec<f64>,
     sum: Vec<f64>,
     sum_sq: Vec<f64>,
@@ -351,6 +349,8 @@ pub struct McProfile {
     ms_head: Vec<f64>,
     /// Total energy inside the last edge: α' ss_head[n] + ms_head[n].
     total: f64,
+    /// The cdf at the edges (what `sample` searches).
+    edge_cdf: Vec<f64>,
 }
 
 /// The bin coordinate x(r) = BINS·ln(1 + r/R0)/ln(1 + R_TOP/R0) (bin i is [i, i+1)).
@@ -408,6 +408,7 @@ impl McProfile {
             ms_scale: 1.0,
             ms_head: vec![0.0; n],
             total: 0.0,
+            edge_cdf: Vec::new(),
         };
         let tallied: f64 = masses.iter().sum();
         for k in 0..n - 1 {
@@ -437,6 +438,15 @@ impl McProfile {
             ss_total
         };
         p.total = albedo * p.ss_head[n - 1] + p.ms_head[n - 1];
+        p.edge_cdf = (0..n)
+            .map(|k| {
+                if albedo > 0.0 {
+                    (albedo * p.ss_head[k] + p.ms_head[k]) / p.norm()
+                } else {
+                    p.ss_head[k] / p.norm()
+                }
+            })
+            .collect();
         p
     }
 
@@ -550,25 +560,8 @@ impl Profile for McProfile {
         if u >= 1.0 {
             return self.edges[n - 1];
         }
-        let at_edge = |k: usize| {
-            if self.albedo > 0.0 {
-                (self.albedo * self.ss_head[k] + self.ms_head[k]) / self.norm()
-            } else {
-                self.ss_head[k] / self.norm()
-            }
-        };
-        // First edge whose cumulative reaches u.
-        let (mut lo, mut hi) = (0usize, n - 1);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if at_edge(mid) < u {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let k = lo;
-        let (c0, c1) = (at_edge(k), at_edge(k + 1));
+        let k = self.edge_cdf.partition_point(|&c| c < u).clamp(1, n - 1) - 1;
+        let (c0, c1) = (self.edge_cdf[k], self.edge_cdf[k + 1]);
         let (a, b) = (self.edges[k], self.edges[k + 1]);
         let x0 = a + (b - a) * ((u - c0) / (c1 - c0).max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
         solve_increasing(

@@ -20,7 +20,7 @@ use crate::bake::spec_from_header;
 use crate::goodness::{ChiSquare, SplitMix, chi_square};
 use crate::models::Model;
 use bssrdf_runtime::Table;
-use plot::{Canvas, FAMILY, PALETTE, err, ramp, sci};
+use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 
 /// How much work a report does.
 #[derive(Clone, Copy, Debug)]
@@ -296,13 +296,7 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
             .label(format!("α' = {a}"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .label_font((FAMILY, 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut ch, SeriesLabelPosition::LowerLeft, 15)?;
         let worst = curves
             .iter()
             .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| (p.1 / p.2 - 1.0).abs()))
@@ -549,13 +543,7 @@ fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, S
             .map_err(err)?
             .label("exact pdf")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1)));
-            ch.configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font((FAMILY, 12))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            legend(&mut ch, SeriesLabelPosition::UpperLeft, 12)?;
         }
         root.present().map_err(err)?;
     }
@@ -650,13 +638,7 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
             BLACK.stroke_width(1),
         ))
         .map_err(err)?;
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FAMILY, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut ch, SeriesLabelPosition::UpperLeft, 14)?;
         root.present().map_err(err)?;
     }
     Ok(c)

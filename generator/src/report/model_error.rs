@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::plot::{Canvas, FAMILY, PALETTE, err, sci};
+use super::plot::{Canvas, FAMILY, PALETTE, err, legend, sci};
 use crate::atomic::write_atomic;
 use crate::models::{ModelKind, ModelSpec};
 use crate::monte_carlo::{Bins, Setup, exit_collision_counts, simulate};
@@ -211,13 +211,7 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
             .label(k.name())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .label_font((FAMILY, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(err)?;
+        legend(&mut ch, SeriesLabelPosition::LowerLeft, 14)?;
         root.present().map_err(err)?;
     }
     write_atomic(&dir.join("model_rho_eff.png"), &c.png()?).map_err(|e| e.to_string())?;

@@ -88,6 +88,25 @@ pub fn ramp(v: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
+/// Draws the chart's legend in the reports' one style (framed, translucent white).
+pub fn legend<'a, DB, CT>(
+    ch: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    ch.configure_series_labels()
+        .position(position)
+        .label_font((FAMILY, font_size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)
+}
+
 /// A plotters error as a string.
 pub fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plot: {e:?}")
