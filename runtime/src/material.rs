@@ -272,6 +272,24 @@ impl<'a> Material<'a> {
         self.per_channel(|a, s| self.table.cdf(a, r * s))
     }
 
+    /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
+    pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
+        let (a, s) = (
+            component(self.albedo, channel),
+            component(self.sigma_t, channel),
+        );
+        s * s * self.table.profile(a, r * s)
+    }
+
+    /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
+    pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
+        let (a, s) = (
+            component(self.albedo, channel),
+            component(self.sigma_t, channel),
+        );
+        s * self.table.pdf(a, r * s)
+    }
+
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
         let (a, s) = (
