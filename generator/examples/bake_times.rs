@@ -1,61 +1,83 @@
-//! Wall time to bake each default table (the specs of `tables/regenerate.sh`), on one thread
-//! and on all cores, and the speed-up. One `name value` pair per line.
+//! Wall time to bake each default table (the specs of `tables/regenerate.sh`) on all cores.
+//! One `name value` pair per line:
+//!
+//! - `cores N`;
+//! - `bake_s.<table> S` for each of the 8 diffusion tables (names as in regenerate.sh);
+//! - `bake_s.all_diffusion S`, the 8 baked one after the other, each on all cores;
+//! - with `--one-thread`, the same on one thread (`bake_s_1_thread.<table>`,
+//!   `bake_s_1_thread.all_diffusion`) and `speedup.all_diffusion`;
+//! - with `--mc`, `bake_s.mc-eta1.33 S` (the Monte Carlo table, ≈ 60 s, white run included).
 //!
 //! ```text
-//! cargo run --release -p bssrdf-generator --example bake_times [-- --skip-pbd]
+//! cargo run --release -p bssrdf-generator --example bake_times [-- --one-thread] [-- --mc]
 //! ```
 //!
-//! Plain timing rather than criterion: a photon-beam-diffusion table takes about a minute, too
-//! long to repeat; the analytic models are also in `cargo bench -p bssrdf-generator`.
+//! Plain timing rather than criterion (one bake per table; the analytic models are also in
+//! `cargo bench -p bssrdf-generator`).
 
 use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::models::{ModelKind, ModelSpec};
 use std::time::Instant;
 
-fn main() {
-    let skip_pbd = std::env::args().any(|a| a == "--skip-pbd");
-    let tables = [
-        ("dipole-eta1.33", ModelKind::Dipole, 1.33),
-        ("better-dipole-eta1.33", ModelKind::BetterDipole, 1.33),
-        ("pbd-eta1.33", ModelKind::Pbd, 1.33),
-        ("burley", ModelKind::Burley, 1.33),
-        ("dipole-eta1.3", ModelKind::Dipole, 1.3),
-        ("dipole-eta1.5", ModelKind::Dipole, 1.5),
-        ("pbd-eta1.3", ModelKind::Pbd, 1.3),
-        ("pbd-eta1.5", ModelKind::Pbd, 1.5),
-    ];
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let time = |spec: &BakeSpec, threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("thread pool");
-        let start = Instant::now();
-        let master = pool.install(|| bake(spec, &|| {}));
-        std::hint::black_box(master);
-        start.elapsed().as_secs_f64()
-    };
-    let (mut one_total, mut all_total) = (0.0, 0.0);
-    println!("cores {cores}");
-    for (name, kind, eta) in tables {
-        if skip_pbd && kind == ModelKind::Pbd {
-            continue;
-        }
-        let mut model = ModelSpec::new(kind);
-        model.eta = eta;
-        let spec = BakeSpec {
-            model,
-            grid: GridSpec::for_model(kind),
-        };
-        let one = time(&spec, 1);
-        let all = time(&spec, cores);
-        one_total += one;
-        all_total += all;
-        println!("{name}_1_thread_s {one:.4}");
-        println!("{name}_{cores}_threads_s {all:.4}");
-        println!("{name}_speedup {:.2}", one / all);
+/// The diffusion tables of `tables/regenerate.sh`, in its order.
+const TABLES: [(&str, ModelKind, f64); 8] = [
+    ("dipole-eta1.33", ModelKind::Dipole, 1.33),
+    ("better-dipole-eta1.33", ModelKind::BetterDipole, 1.33),
+    ("pbd-eta1.33", ModelKind::Pbd, 1.33),
+    ("burley", ModelKind::Burley, 1.33),
+    ("dipole-eta1.3", ModelKind::Dipole, 1.3),
+    ("dipole-eta1.5", ModelKind::Dipole, 1.5),
+    ("pbd-eta1.3", ModelKind::Pbd, 1.3),
+    ("pbd-eta1.5", ModelKind::Pbd, 1.5),
+];
+
+fn spec(kind: ModelKind, eta: f64) -> BakeSpec {
+    BakeSpec {
+        model: ModelSpec {
+            eta,
+            ..ModelSpec::new(kind)
+        },
+        grid: GridSpec::for_model(kind),
     }
-    println!("all_tables_1_thread_s {one_total:.3}");
-    println!("all_tables_{cores}_threads_s {all_total:.3}");
-    println!("all_tables_speedup {:.2}", one_total / all_total);
+}
+
+/// Seconds to bake `spec` on `threads` threads (the white run of a Monte Carlo model
+/// included: it is part of building the model).
+fn time(spec: &BakeSpec, threads: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    let start = Instant::now();
+    let master = pool.install(|| bake(spec, &|| {}));
+    std::hint::black_box(master);
+    start.elapsed().as_secs_f64()
+}
+
+/// Bakes every diffusion table on `threads` threads, printing `prefix.<table>` lines and
+/// `prefix.all_diffusion`; returns the total.
+fn all_diffusion(prefix: &str, threads: usize) -> f64 {
+    let start = Instant::now();
+    for (name, kind, eta) in TABLES {
+        println!("{prefix}.{name} {:.4}", time(&spec(kind, eta), threads));
+    }
+    let total = start.elapsed().as_secs_f64();
+    println!("{prefix}.all_diffusion {total:.3}");
+    total
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let flag = |f: &str| args.iter().any(|a| a == f);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    println!("cores {cores}");
+    let all = all_diffusion("bake_s", cores);
+    if flag("--one-thread") {
+        let one = all_diffusion("bake_s_1_thread", 1);
+        println!("speedup.all_diffusion {:.2}", one / all);
+    }
+    if flag("--mc") {
+        let mc = time(&spec(ModelKind::MonteCarlo, 1.33), cores);
+        println!("bake_s.mc-eta1.33 {mc:.3}");
+    }
 }

@@ -225,7 +225,8 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
 /// entries), from any thread.
 pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
     let g = spec.grid;
-    let model = spec.model.build();
+    // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model).
+    let model = spec.model.build_for_bake();
     let rows: Vec<Row> = (0..usize::from(g.n_albedo))
         .into_par_iter()
         .map(|i| {

@@ -1,4 +1,5 @@
-//! Adaptive Gauss–Kronrod quadrature (G10/K21, global bisection) and a semi-infinite driver.
+//! Adaptive Gauss–Kronrod quadrature (G10/K21, global bisection), a semi-infinite driver, and
+//! fixed-order Gauss–Legendre rules with the Legendre series of their interpolants.
 //!
 //! The exact models need integrals converged to ~1e-12 relative, including integrands with
 //! integrable peaks of width `r` near the origin (photon beam diffusion as r → 0). The driver
@@ -234,6 +235,170 @@ pub fn illinois(
     x
 }
 
+/// P_n(x) and P_n′(x) by the three-term recurrence (P_n′ from P_n and P_{n−1}; |x| < 1).
+fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {
+    let (mut p0, mut p1) = (1.0, x);
+    for k in 2..=n {
+        let k = k as f64;
+        let p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+    }
+    let nf = n as f64;
+    (p1, nf * (x * p1 - p0) / (x * x - 1.0))
+}
+
+/// An n-point Gauss–Legendre rule on [−1, 1] (nodes ascending), exact for polynomials of
+/// degree 2n − 1. Nodes by Newton's method on the recurrence, to the last bit or two.
+///
+/// ```
+/// # use bssrdf_generator::quad::GaussLegendre;
+/// let g = GaussLegendre::new(10);
+/// let v = g.integrate(|x| x.powi(19) + x.powi(18), 0.0, 1.0);
+/// assert!((v - (1.0 / 20.0 + 1.0 / 19.0)).abs() < 1e-15);
+/// ```
+#[derive(Clone, Debug)]
+pub struct GaussLegendre {
+    nodes: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+impl GaussLegendre {
+    /// The rule with `n ≥ 1` points.
+    pub fn new(n: usize) -> GaussLegendre {
+        assert!(n >= 1, "a Gauss–Legendre rule needs a point");
+        let mut nodes = vec![0.0; n];
+        let mut weights = vec![0.0; n];
+        for i in 0..n.div_ceil(2) {
+            // The i-th largest root, from the asymptotic first guess.
+            let mut x = (core::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            if 2 * i + 1 == n {
+                x = 0.0; // the middle root of an odd rule
+            } else {
+                for _ in 0..100 {
+                    let (p, dp) = legendre_and_derivative(n, x);
+                    let dx = p / dp;
+                    x -= dx;
+                    if dx.abs() <= 1e-17 {
+                        break;
+                    }
+                }
+            }
+            let (_, dp) = legendre_and_derivative(n, x);
+            let w = 2.0 / ((1.0 - x * x) * dp * dp);
+            nodes[n - 1 - i] = x;
+            nodes[i] = -x;
+            weights[n - 1 - i] = w;
+            weights[i] = w;
+        }
+        GaussLegendre { nodes, weights }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Always false (a rule has at least one point).
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Nodes on [−1, 1], ascending.
+    pub fn nodes(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    /// Weights matching [`nodes`](Self::nodes) (they sum to 2).
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// The nodes and weights mapped to [a, b]: (x, w) pairs in ascending x.
+    pub fn mapped(&self, a: f64, b: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+        self.nodes
+            .iter()
+            .zip(&self.weights)
+            .map(move |(&x, &w)| (c + h * x, h * w))
+    }
+
+    /// ∫ₐᵇ f by this rule mapped to [a, b].
+    pub fn integrate(&self, mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+        self.mapped(a, b).map(|(x, w)| w * f(x)).sum()
+    }
+}
+
+/// The Legendre series of the polynomial that interpolates values at the nodes of an n-point
+/// Gauss–Legendre rule, with its exact partial integrals: a panel's values at the rule's nodes
+/// give its integral (the rule) and, from the same values, its cumulative integral at any
+/// point inside (spectral accuracy, about the square root of the rule's own error).
+#[derive(Clone, Debug)]
+pub struct LegendreSeries {
+    rule: GaussLegendre,
+    /// `transform[m·n + i]` = (2m + 1)/2 · wᵢ Pₘ(xᵢ): values → coefficients.
+    transform: Vec<f64>,
+}
+
+impl LegendreSeries {
+    /// The series for an `n`-point rule.
+    pub fn new(n: usize) -> LegendreSeries {
+        let rule = GaussLegendre::new(n);
+        let mut transform = vec![0.0; n * n];
+        for (i, (&x, &w)) in rule.nodes.iter().zip(&rule.weights).enumerate() {
+            // P₀ … P_{n−1} at x: (m + 1)P_{m+1} = (2m + 1)x Pₘ − m P_{m−1}.
+            let (mut prev, mut cur) = (0.0, 1.0);
+            for m in 0..n {
+                let mf = m as f64;
+                transform[m * n + i] = (2.0 * mf + 1.0) * 0.5 * w * cur;
+                let next = ((2.0 * mf + 1.0) * x * cur - mf * prev) / (mf + 1.0);
+                prev = cur;
+                cur = next;
+            }
+        }
+        LegendreSeries { rule, transform }
+    }
+
+    /// The underlying rule (sample the function at its nodes).
+    pub fn rule(&self) -> &GaussLegendre {
+        &self.rule
+    }
+
+    /// Legendre coefficients `out[m]` of the interpolant of `values` (at the rule's nodes).
+    pub fn coefficients(&self, values: &[f64], out: &mut [f64]) {
+        let n = self.rule.len();
+        for (m, c) in out.iter_mut().enumerate().take(n) {
+            *c = self.transform[m * n..(m + 1) * n]
+                .iter()
+                .zip(values)
+                .map(|(t, v)| t * v)
+                .sum();
+        }
+    }
+
+    /// The series at x ∈ [−1, 1]: (value, ∫₋₁ˣ, ∫ₓ¹), the two partial integrals summed
+    /// separately so each keeps its accuracy near its own end of the panel.
+    pub fn eval(coefficients: &[f64], x: f64) -> (f64, f64, f64) {
+        let c = coefficients;
+        let mut value = c[0];
+        let mut head = c[0] * (x + 1.0);
+        let mut tail = c[0] * (1.0 - x);
+        // P_{m−1}, P_m, then P_{m+1} by the recurrence; ∫₋₁ˣ Pₘ = (P_{m+1} − P_{m−1})/(2m + 1).
+        let (mut prev, mut cur) = (1.0, x);
+        for (m, &cm) in c.iter().enumerate().skip(1) {
+            let mf = m as f64;
+            let next = ((2.0 * mf + 1.0) * x * cur - mf * prev) / (mf + 1.0);
+            let part = cm * (next - prev) / (2.0 * mf + 1.0);
+            value += cm * cur;
+            head += part;
+            tail -= part;
+            prev = cur;
+            cur = next;
+        }
+        (value, head, tail)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -280,5 +445,40 @@ mod tests {
         let g = |x: f64| x.exp() - 2.0;
         let x = illinois(g, 0.0, 1.0, g(0.0), g(1.0), 1e-14);
         assert!((x - 2f64.ln()).abs() < 1e-13, "{x}");
+    }
+
+    #[test]
+    fn gauss_legendre_rules() {
+        for n in [1, 2, 5, 10, 16, 21] {
+            let g = GaussLegendre::new(n);
+            assert!((g.weights().iter().sum::<f64>() - 2.0).abs() < 1e-14, "{n}");
+            // Exact up to degree 2n − 1.
+            let d = 2 * n - 1;
+            let v = g.integrate(|x| x.powi(d as i32 - 1), -1.0, 1.0);
+            let exact = if (d - 1) % 2 == 0 {
+                2.0 / d as f64
+            } else {
+                0.0
+            };
+            assert!((v - exact).abs() < 1e-14, "{n}: {v} vs {exact}");
+        }
+        let kr = integrate(f64::cos, 0.0, 1.0, 1e-15, 0.0);
+        let gl = GaussLegendre::new(16).integrate(f64::cos, 0.0, 1.0);
+        assert!((kr - gl).abs() < 1e-15);
+    }
+
+    #[test]
+    fn legendre_series_integrates_inside_a_panel() {
+        let s = LegendreSeries::new(16);
+        let vals: Vec<f64> = s.rule().nodes().iter().map(|&x| (x * 1.3).exp()).collect();
+        let mut c = vec![0.0; 16];
+        s.coefficients(&vals, &mut c);
+        for x in [-1.0, -0.7, 0.0, 0.31, 1.0] {
+            let (v, head, tail) = LegendreSeries::eval(&c, x);
+            let e = |t: f64| (1.3 * t).exp() / 1.3;
+            assert!((v - (1.3 * x).exp()).abs() < 1e-14, "{x}");
+            assert!((head - (e(x) - e(-1.0))).abs() < 1e-14, "{x}");
+            assert!((tail - (e(1.0) - e(x))).abs() < 1e-14, "{x}");
+        }
     }
 }

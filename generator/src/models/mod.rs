@@ -11,6 +11,7 @@ mod dipole;
 mod kernels;
 mod monte_carlo;
 mod pbd;
+mod pbd_fast;
 mod single_scattering;
 
 pub use better_dipole::BetterDipole;
@@ -18,6 +19,7 @@ pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
 pub use monte_carlo::{COLLISION_CAP, McProfile, MonteCarloModel};
 pub use pbd::PhotonBeamDiffusion;
+pub use pbd_fast::{FastPbdProfile, FastPhotonBeamDiffusion};
 pub use single_scattering::SingleScattering;
 
 use crate::quad::{illinois, solve_increasing};
@@ -99,7 +101,17 @@ impl ModelSpec {
         }
     }
 
-    /// Instantiates the model.
+    /// The model the baker tabulates: [`build`](Self::build), except that photon beam
+    /// diffusion is evaluated on fixed-order rules ([`FastPhotonBeamDiffusion`], within 1e-9
+    /// of the adaptive model over the table domain) instead of nested adaptive quadrature.
+    pub fn build_for_bake(&self) -> Box<dyn Model> {
+        match self.kind {
+            ModelKind::Pbd => Box::new(FastPhotonBeamDiffusion::new(self.eta, self.g)),
+            _ => self.build(),
+        }
+    }
+
+    /// Instantiates the model (exact: adaptive quadrature where there is no closed form).
     pub fn build(&self) -> Box<dyn Model> {
         match self.kind {
             ModelKind::Dipole => Box::new(Dipole::new(self.eta)),

@@ -136,7 +136,7 @@ impl PbdProfile {
     }
 
     /// MS(r)/α'² = ∫₀^∞ e^{−z} κ [C_φ φ + C_E E] dz.
-    fn ms(&self, r: f64) -> f64 {
+    pub(super) fn ms(&self, r: f64) -> f64 {
         let f = |z: f64| {
             let real = Source {
                 z,
@@ -156,7 +156,7 @@ impl PbdProfile {
     }
 
     /// r·SS(r)/α'.
-    fn r_ss(&self, r: f64) -> f64 {
+    pub(super) fn r_ss(&self, r: f64) -> f64 {
         self.ss.r_ss(r)
     }
 
