@@ -4,7 +4,7 @@
 //! Each albedo row is independent and computed sequentially inside, so the rayon map over
 //! rows (collected in order) is bit-identical for any thread count.
 
-use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
+use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp, UAxis};
 use bssrdf_runtime::format::{
     Header, ModelKind as FileModel, Precision, ROW_FIELDS, Sections, write_table,
 };
@@ -38,9 +38,10 @@ pub struct GridSpec {
     /// photon beam diffusion it jumps as soon as α' > 0, where the slower multiple-scattering
     /// tail takes over from single scattering).
     pub tail_factor: f64,
-    /// The inverse-CDF axis covers t = −ln(1 − u) ∈ [0, t_top] (the same u range on every
-    /// row, so nothing row-specific and possibly jumpy enters the axis).
-    pub t_top: f64,
+    /// The inverse-CDF axis covers τ(u) ∈ [0, tau_top] ([`UAxis`], a pseudo −log₂(1 − u);
+    /// the same u range on every row, so nothing row-specific and possibly jumpy enters the
+    /// axis).
+    pub tau_top: f64,
 }
 
 impl GridSpec {
@@ -73,12 +74,16 @@ impl Default for GridSpec {
             albedo_power: 0.25,
             albedo_inner: 1.0,
             r0: 0.1,
-            k: 4.0,
+            k: K_DEFAULT,
             tail_factor: 3.0,
-            t_top: 1e5f64.ln(),
+            tau_top: UAxis::tau_f64(1.0 - 1e-5),
         }
     }
 }
+
+/// Default weight of the radial warp's linear term: 4/ln 2, so that with λ ≈ log₂ in place of
+/// ln (format v3) the log and linear parts keep the balance k = 4 gave them in v2.
+pub const K_DEFAULT: f32 = 5.770_78;
 
 /// What to bake.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -96,7 +101,7 @@ pub struct Master {
     pub spec: BakeSpec,
     /// ρ_eff(α' = 1).
     pub rho_max: f64,
-    /// Row records (ln r_end, t_end, ρ_eff/α', r_max(0.999)) × n_albedo.
+    /// Row records (ln r_end, t_end, ρ_eff/α', r_max(0.999), 1/w(r_end)) × n_albedo.
     pub rows: Vec<f64>,
     /// √(1 − α') at ρ_eff = ρ_max σ², σ = k/(n_rho − 1).
     pub inverse_albedo: Vec<f64>,
@@ -199,7 +204,7 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let inverse = (0..nu)
         .map(|j| {
             let nu_j = j as f64 / (nu - 1) as f64;
-            let u = -(-(nu_j * nu_j * g.t_top)).exp_m1();
+            let u = UAxis::u_of_tau_f64(nu_j * nu_j * g.tau_top);
             let rho = (p.sample(u) / r_end).min(1.0);
             let y = rho * rho * f64::from(bssrdf_runtime::INVERSE_SCALE);
             if m == 1 {
@@ -214,7 +219,13 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
         })
         .collect();
     Row {
-        record: [r_end.ln(), t_end, p.rho_eff_per_albedo(), r999],
+        record: [
+            r_end.ln(),
+            t_end,
+            p.rho_eff_per_albedo(),
+            r999,
+            1.0 / total_w,
+        ],
         profile,
         forward,
         inverse,
@@ -376,7 +387,7 @@ impl Master {
             radius_warp: s.grid.radius_warp(),
             rho_max: self.rho_max as f32,
             tail_factor: s.grid.tail_factor as f32,
-            t_top: s.grid.t_top as f32,
+            tau_top: s.grid.tau_top as f32,
         }
     }
 

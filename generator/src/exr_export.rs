@@ -88,7 +88,7 @@ fn metadata(h: &Header, bytes: &[u8]) -> String {
         })
         .collect();
     serde_json::json!({
-        "format": "bssrdf table v1 as EXR; see runtime/FORMAT.md",
+        "format": format!("bssrdf table v{} as EXR; see runtime/FORMAT.md", bssrdf_runtime::format::VERSION),
         "model": h.model.name(),
         "variant": h.variant,
         "eta": h.eta,
@@ -97,16 +97,17 @@ fn metadata(h: &Header, bytes: &[u8]) -> String {
         "rows": "albedo rows y = 0..n_albedo-1 at x = y/(n_albedo-1), alpha' = (1 - x^(1/p))^(1/q)",
         "albedo_axis": { "p": h.albedo_axis.power, "q": h.albedo_axis.inner },
         "radius_warp": {
-            "formula": "w(r) = ln(1 + r/r0) + k r/r_end; column c = (n_radius-1) w(r)/w(r_end)",
+            "formula": "w(r) = plog2(1 + r/r0) + k r/r_end, plog2(2^e (1+m)) = e + m(4-m)/3; column c = (n_radius-1) w(r) inv_w_end",
             "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order,
         },
-        "u_axis": { "formula": "column c = (n_u-1) sqrt(-ln(1-u)/t_top)", "t_top": h.t_top },
+        "u_axis": { "formula": "column c = (n_u-1) sqrt(tau(u)/tau_top), tau(u) = 4u(1+u)/3 (u <= 1/2), -plog2(1-u) (u > 1/2)", "tau_top": h.tau_top },
         "tail_factor": h.tail_factor,
         "rho_max": h.rho_max,
         "ln_r_end": row(0),
         "t_end": row(1),
         "rho_eff_per_albedo": row(2),
         "r_max_0999": row(3),
+        "inv_w_end": row(4),
         "inverse_albedo_x": inv,
     })
     .to_string()

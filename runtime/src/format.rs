@@ -1,4 +1,4 @@
-//! The table file format (version 2): header, sections, validation, and (with `std`) the
+//! The table file format (version 3): header, sections, validation, and (with `std`) the
 //! writer. `FORMAT.md` is the normative description; this module is its implementation.
 
 use crate::axis::{AlbedoAxis, RadiusWarp};
@@ -8,13 +8,14 @@ use core::fmt;
 /// The eight bytes every table starts with.
 pub const MAGIC: [u8; 8] = *b"BSSRDFtb";
 /// The format version this crate reads and writes.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 /// Header length in bytes.
 pub const HEADER_LEN: usize = 96;
 /// Byte offset of the checksum inside the header.
 const CHECKSUM_AT: usize = 88;
-/// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999).
-pub const ROW_FIELDS: usize = 4;
+/// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999),
+/// 1/w(r_end).
+pub const ROW_FIELDS: usize = 5;
 /// Limit on every axis size (keeps the layout arithmetic far from overflow on 32-bit targets).
 pub const MAX_AXIS: u16 = 4096;
 
@@ -118,8 +119,8 @@ pub struct Header {
     pub rho_max: f32,
     /// Each row ends at r_end = tail_factor × r_max(α', 0.999).
     pub tail_factor: f32,
-    /// The inverse-CDF axis ends at t = −ln(1 − u) = t_top for every row.
-    pub t_top: f32,
+    /// The inverse-CDF axis ends at τ(u) = τ_top for every row ([`UAxis`](crate::axis::UAxis)).
+    pub tau_top: f32,
 }
 
 /// Where each section lives (byte offsets from the start of the file).
@@ -340,7 +341,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         },
         rho_max: f32_at(bytes, 44),
         tail_factor: f32_at(bytes, 48),
-        t_top: f32_at(bytes, 80),
+        tau_top: f32_at(bytes, 80),
     };
     let in_range = |v: f32, lo: f32, hi: f32| v.is_finite() && v >= lo && v <= hi;
     if !in_range(h.eta, 0.01, 100.0) {
@@ -377,8 +378,8 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if !in_range(h.tail_factor, 1.0, 1e3) {
         return bad("tail_factor");
     }
-    if !in_range(h.t_top, 0.1, 80.0) {
-        return bad("t_top");
+    if !in_range(h.tau_top, 0.1, 120.0) {
+        return bad("tau_top");
     }
     let layout = h.layout();
     let sections = [
@@ -476,7 +477,7 @@ mod write {
             b.extend_from_slice(&(off as u32).to_le_bytes());
         }
         b.extend_from_slice(&h.albedo_axis.inner.to_le_bytes());
-        b.extend_from_slice(&h.t_top.to_le_bytes());
+        b.extend_from_slice(&h.tau_top.to_le_bytes());
         b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
             b.extend_from_slice(&(v as f32).to_le_bytes());

@@ -10,13 +10,16 @@ use crate::format::{Precision, f32_at};
 /// [0, n − 1].
 #[inline(always)]
 pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
+    taps_on(s, n.saturating_sub(1) as f32, n)
+}
+
+/// [`taps`] with `last` = (n − 1) as f32 given (the hot paths keep it precomputed): no float
+/// ↔ integer conversion of n, no NaN branch (max/min send NaN to 0), no saturating cast.
+#[inline(always)]
+pub(crate) fn taps_on(s: f32, last_f: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     let last = n.saturating_sub(1);
-    let s = if s.is_nan() {
-        0.0
-    } else {
-        s.clamp(0.0, last as f32)
-    };
-    let i = (s as usize).min(last.saturating_sub(1));
+    let s = s.max(0.0).min(last_f);
+    let i = crate::math::floor_index(s).min(last.saturating_sub(1));
     let t = s - i as f32;
     let (t2, t3) = (t * t, t * t * t);
     let mut w = [
@@ -48,7 +51,13 @@ pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
 /// run of four values. Needs `n ≥ 4`.
 #[inline(always)]
 pub fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
-    let (idx, w) = taps(s, n);
+    taps_run_on(s, n.saturating_sub(1) as f32, n)
+}
+
+/// [`taps_run`] with `last` = (n − 1) as f32 given.
+#[inline(always)]
+pub(crate) fn taps_run_on(s: f32, last_f: f32, n: usize) -> (usize, [f32; 4]) {
+    let (idx, w) = taps_on(s, last_f, n);
     if idx[0] == idx[1] {
         // First interval: columns 0, 1, 2 (the ghost folded into them), then a zero.
         (0, [w[1], w[2], w[3], 0.0])
@@ -67,11 +76,8 @@ pub fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
 pub fn f16_bits_to_f32(h: u16) -> f32 {
     let h = u32::from(h);
     let magnitude = f32::from_bits((h & 0x7fff) << 13) * f32::from_bits(0x7780_0000);
-    if h & 0x8000 != 0 {
-        -magnitude
-    } else {
-        magnitude
-    }
+    // The sign bit moved into place (no branch).
+    f32::from_bits(magnitude.to_bits() | ((h & 0x8000) << 16))
 }
 
 /// A row-major `rows × cols` grid of f16 or f32 values inside the table bytes.
@@ -79,6 +85,8 @@ pub fn f16_bits_to_f32(h: u16) -> f32 {
 pub struct Grid<'a> {
     bytes: &'a [u8],
     cols: usize,
+    /// cols − 1 as f32.
+    last: f32,
     precision: Precision,
 }
 
@@ -88,6 +96,7 @@ impl<'a> Grid<'a> {
         Grid {
             bytes,
             cols,
+            last: cols.saturating_sub(1) as f32,
             precision,
         }
     }
@@ -142,7 +151,7 @@ impl<'a> Grid<'a> {
     /// in the same order as over [`taps`], so the result is the same to the bit.
     #[inline(always)]
     pub fn bicubic(&self, rows: &([usize; 4], [f32; 4]), s: f32) -> f32 {
-        let (c0, cw) = taps_run(s, self.cols);
+        let (c0, cw) = taps_run_on(s, self.last, self.cols);
         let mut acc = 0.0;
         for k in 0..4 {
             let wr = rows.1[k];

@@ -20,6 +20,7 @@
 extern crate std;
 
 pub mod axis;
+mod channel;
 pub mod checksum;
 pub mod format;
 pub mod fresnel;
@@ -34,6 +35,7 @@ mod table;
 /// The `glam` this crate's vectors come from (so callers can match its version).
 pub use glam;
 
+pub use channel::{CHANNEL_BYTES, Channel, ROW_CAP};
 pub use format::{FormatError, Header, ModelKind, Precision};
 pub use kernel::KernelTap;
 pub use material::Material;

@@ -27,6 +27,7 @@
 //! # let _ = (paint, channel, weight); Ok(()) }
 //! ```
 
+use crate::channel::{Channel, ChannelLanes};
 use crate::fresnel::Directional;
 use crate::math::clamp_or;
 use crate::presets::Preset;
@@ -73,6 +74,14 @@ pub struct Material<'a> {
     /// probe and kernel sampling draw from, so their pdfs integrate to exactly 1.
     kept: Vec3,
     lobe: Directional,
+    /// 1/σ't per channel (sampling multiplies instead of dividing).
+    inv_sigma_t: Vec3,
+    /// Each channel's rows blended out of the table at its albedo ([`Channel`]), so a query is
+    /// a 1-D lookup; `None` for tables with rows longer than [`ROW_CAP`](crate::ROW_CAP), which
+    /// answer through the table.
+    channels: Option<[Channel; 3]>,
+    /// The three channels' constants side by side, for the fused RGB pdf.
+    lanes: Option<ChannelLanes>,
 }
 
 impl<'a> Material<'a> {
@@ -100,6 +109,14 @@ impl<'a> Material<'a> {
             // Never 0: a table's cdf at its own 0.999 radius is ≈ 0.999.
             kept[c] = table.cdf(a, r_opt).max(0.5);
         }
+        let channels = match (
+            table.channel(albedo.x),
+            table.channel(albedo.y),
+            table.channel(albedo.z),
+        ) {
+            (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+            _ => None,
+        };
         Material {
             table,
             sigma_t,
@@ -108,6 +125,9 @@ impl<'a> Material<'a> {
             r_max: Vec3::from_array(r_max),
             kept: Vec3::from_array(kept),
             lobe: Directional::new(eta),
+            inv_sigma_t: Vec3::ONE / sigma_t,
+            lanes: channels.map(|ch| ChannelLanes::new(&ch, sigma_t.to_array())),
+            channels,
         }
     }
 
@@ -235,68 +255,92 @@ impl<'a> Material<'a> {
         &self.lobe
     }
 
-    /// Per-channel closure over the table: `f(α', σ't)`.
-    #[inline]
-    fn per_channel(&self, f: impl Fn(f32, f32) -> f32) -> Vec3 {
-        Vec3::new(
-            f(self.albedo.x, self.sigma_t.x),
-            f(self.albedo.y, self.sigma_t.y),
-            f(self.albedo.z, self.sigma_t.z),
-        )
-    }
-
     /// Diffuse reflectance R(r) per unit area at physical distance `r`: σ't² · R(α', r σ't).
     /// Same clamps as [`Table::profile`] (r below [`MIN_PROFILE_RADIUS`]/σ't, negative or NaN
     /// evaluates there; 0 beyond the table's last radius).
+    #[inline]
     pub fn profile(&self, r: f32) -> Vec3 {
-        self.per_channel(|a, s| s * s * self.table.profile(a, r * s))
+        Vec3::new(
+            self.profile_channel(0, r),
+            self.profile_channel(1, r),
+            self.profile_channel(2, r),
+        )
+    }
+
+    /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
+    #[inline]
+    pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
+        let s = component(self.sigma_t, channel);
+        let opt = match &self.channels {
+            Some(ch) => ch[channel.min(2)].profile(r * s),
+            None => self.table.profile(component(self.albedo, channel), r * s),
+        };
+        s * s * opt
     }
 
     /// Radial density of [`sample`](Self::sample) per channel (per unit length):
     /// σ't · pdf(α', r σ't). 0 for r < 0, NaN, or beyond the last radius.
+    #[inline]
     pub fn pdf(&self, r: f32) -> Vec3 {
-        self.per_channel(|a, s| s * self.table.pdf(a, r * s))
+        match (&self.lanes, &self.channels) {
+            // The three channels side by side (same arithmetic as `pdf_channel`).
+            (Some(l), Some(ch)) => {
+                let p = l.pdf3(ch, r);
+                Vec3::new(p[0], p[1], p[2])
+            }
+            _ => Vec3::new(
+                self.pdf_channel(0, r),
+                self.pdf_channel(1, r),
+                self.pdf_channel(2, r),
+            ),
+        }
+    }
+
+    /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
+    #[inline]
+    pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
+        let s = component(self.sigma_t, channel);
+        s * self.pdf_optical(channel, r * s)
+    }
+
+    /// The table's pdf for `channel` at optical radius `r`.
+    #[inline(always)]
+    fn pdf_optical(&self, channel: usize, r: f32) -> f32 {
+        match &self.channels {
+            Some(ch) => ch[channel.min(2)].pdf(r),
+            None => self.table.pdf(component(self.albedo, channel), r),
+        }
     }
 
     /// Area density per channel: [`pdf`](Self::pdf) / (2π r) = R(r)/ρ_eff, with r raised to
     /// [`MIN_PROFILE_RADIUS`]/σ't (the 1/r models diverge at the origin).
     pub fn pdf_area(&self, r: f32) -> Vec3 {
-        self.per_channel(|a, s| {
+        Vec3::from_array(core::array::from_fn(|c| {
+            let s = component(self.sigma_t, c);
             let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
-            s * s * self.table.pdf(a, r) / (2.0 * PI * r)
-        })
+            s * s * self.pdf_optical(c, r) / (2.0 * PI * r)
+        }))
     }
 
     /// CDF per channel at physical radius `r`: cdf(α', r σ't).
     pub fn cdf(&self, r: f32) -> Vec3 {
-        self.per_channel(|a, s| self.table.cdf(a, r * s))
-    }
-
-    /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
-    pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
-        let (a, s) = (
-            component(self.albedo, channel),
-            component(self.sigma_t, channel),
-        );
-        s * s * self.table.profile(a, r * s)
-    }
-
-    /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
-    pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
-        let (a, s) = (
-            component(self.albedo, channel),
-            component(self.sigma_t, channel),
-        );
-        s * self.table.pdf(a, r * s)
+        Vec3::from_array(core::array::from_fn(|c| {
+            let r = r * component(self.sigma_t, c);
+            match &self.channels {
+                Some(ch) => ch[c].cdf(r),
+                None => self.table.cdf(component(self.albedo, c), r),
+            }
+        }))
     }
 
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
+    #[inline]
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
-        let (a, s) = (
-            component(self.albedo, channel),
-            component(self.sigma_t, channel),
-        );
-        self.table.sample(a, u) / s
+        let opt = match &self.channels {
+            Some(ch) => ch[channel.min(2)].sample(u),
+            None => self.table.sample(component(self.albedo, channel), u),
+        };
+        opt * component(self.inv_sigma_t, channel)
     }
 
     /// Picks a channel uniformly with `u` and returns it with `u` rescaled to [0, 1) for reuse

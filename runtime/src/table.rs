@@ -1,9 +1,10 @@
 //! One baked table and its queries, all in optical units (radius × σ't).
 
 use crate::axis::UAxis;
+use crate::axis::plog2_with_derivative;
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
-use crate::interp::{F32s, Grid, taps, taps_run};
-use crate::math::{clamp_or, exp, exp_m1, ln_1p, sqrt};
+use crate::interp::{F32s, Grid, taps_on};
+use crate::math::{clamp_or, exp, exp_m1, sqrt};
 use core::f32::consts::PI;
 
 /// Smallest radius `profile` evaluates at (its value at r = 0 is the value here: finite for
@@ -13,9 +14,6 @@ pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 /// The inverse-CDF grid stores `INVERSE_SCALE · (r / r_end)²` (over ν² for origin order 0; a
 /// power of two, so exact in f16).
 pub const INVERSE_SCALE: f32 = 32768.0;
-
-/// Largest inverse-CDF row [`Table::sample_many`] blends on the stack.
-const BLEND_MAX: usize = 256;
 
 /// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
 pub const R_MAX_QUANTILE: f32 = 0.999;
@@ -45,8 +43,13 @@ pub struct Table<'a> {
 /// every query's dependency chain).
 #[derive(Clone, Copy, Debug)]
 struct Reciprocals {
+    /// N_a − 1, N_ρ − 1 as f32 (positions are computed in node units on every call).
+    albedo_last: f32,
+    rho_last: f32,
+    radius_last: f32,
+    u_last: f32,
     rho_max: f32,
-    t_top: f32,
+    tau_top: f32,
     tail_factor: f32,
     r0: f32,
 }
@@ -56,6 +59,9 @@ struct Reciprocals {
 struct RowParams {
     taps: ([usize; 4], [f32; 4]),
     r_end: f32,
+    inv_r_end: f32,
+    /// 1/w(r_end), interpolated across rows like the other row fields (exact at the rows).
+    inv_w_end: f32,
 }
 
 impl<'a> Table<'a> {
@@ -81,8 +87,12 @@ impl<'a> Table<'a> {
         let (nr, nu) = (usize::from(header.n_radius), usize::from(header.n_u));
         let p = header.precision;
         let recip = Reciprocals {
+            albedo_last: f32::from(header.n_albedo - 1),
+            rho_last: f32::from(header.n_rho - 1),
+            radius_last: f32::from(header.n_radius - 1),
+            u_last: f32::from(header.n_u - 1),
             rho_max: 1.0 / header.rho_max,
-            t_top: 1.0 / header.t_top,
+            tau_top: 1.0 / header.tau_top,
             tail_factor: 1.0 / header.tail_factor,
             r0: 1.0 / header.radius_warp.r0,
         };
@@ -102,7 +112,7 @@ impl<'a> Table<'a> {
     fn validate(&self) -> Result<(), FormatError> {
         let na = usize::from(self.header.n_albedo);
         for i in 0..na {
-            let [ln_r_end, t_end, rho, r999] =
+            let [ln_r_end, t_end, rho, r999, inv_w_end] =
                 core::array::from_fn(|f| self.rows.get(i * ROW_FIELDS + f));
             let ok = ln_r_end.is_finite()
                 && ln_r_end < 80.0
@@ -111,7 +121,9 @@ impl<'a> Table<'a> {
                 && rho.is_finite()
                 && rho >= 0.0
                 && r999.is_finite()
-                && r999 >= 0.0;
+                && r999 >= 0.0
+                && inv_w_end.is_finite()
+                && inv_w_end > 0.0;
             if !ok {
                 return Err(FormatError::BadValue {
                     section: "rows",
@@ -184,19 +196,23 @@ impl<'a> Table<'a> {
 
     #[inline(always)]
     fn row_taps(&self, albedo: f32) -> ([usize; 4], [f32; 4]) {
-        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        // max/min: NaN → 0.
+        let a = albedo.max(0.0).min(1.0);
         let x = self.header.albedo_axis.coord(a);
         let n = usize::from(self.header.n_albedo);
-        taps(x * (n - 1) as f32, n)
+        taps_on(x * self.recip.albedo_last, self.recip.albedo_last, n)
     }
 
     #[inline(always)]
     fn row_params(&self, albedo: f32) -> RowParams {
         let taps = self.row_taps(albedo);
         let ln_r_end = self.rows.weighted(&taps, ROW_FIELDS, 0);
+        // Two exps side by side rather than an exp then a division: they run in parallel.
         RowParams {
             taps,
             r_end: exp(ln_r_end),
+            inv_r_end: exp(-ln_r_end),
+            inv_w_end: self.rows.weighted(&taps, ROW_FIELDS, 4),
         }
     }
 
@@ -204,14 +220,13 @@ impl<'a> Table<'a> {
     /// dŵ/dr.
     #[inline(always)]
     fn radial(&self, r: f32, p: &RowParams) -> (f32, f32) {
-        // w(r) = ln(1 + r/r0) + k r/r_end (FORMAT.md), with the divisions done once.
-        let k = self.header.radius_warp.k;
-        let inv_r0 = self.recip.r0;
-        let inv_end = 1.0 / p.r_end;
-        let inv_total = 1.0 / (ln_1p(p.r_end * inv_r0) + k);
-        let w = ln_1p(r * inv_r0) + k * r * inv_end;
-        let dw = 1.0 / (r + self.header.radius_warp.r0) + k * inv_end;
-        (w * inv_total, dw * inv_total)
+        radial(
+            r,
+            self.recip.r0,
+            self.header.radius_warp.k,
+            p.inv_r_end,
+            p.inv_w_end,
+        )
     }
 
     /// Effective albedo ρ_eff(α'). NaN or out-of-range albedo is clamped into [0, 1] (NaN → 0).
@@ -221,7 +236,7 @@ impl<'a> Table<'a> {
 
     #[inline(always)]
     fn rho_eff_at(&self, albedo: f32, taps: &([usize; 4], [f32; 4])) -> f32 {
-        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        let a = albedo.max(0.0).min(1.0);
         (a * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
     }
 
@@ -239,8 +254,11 @@ impl<'a> Table<'a> {
             return 0.0;
         }
         let (w, dw) = self.radial(r, p);
-        let n = usize::from(self.header.n_radius);
-        let stored = self.profile.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
+        let stored = self
+            .profile
+            .bicubic(&p.taps, w * self.recip.radius_last)
+            .max(0.0);
+        // Origin order 1 stores the density times (r + r₀)/r.
         let density_w = if self.header.origin_order == 1 {
             stored * r / (r + self.header.radius_warp.r0)
         } else {
@@ -270,15 +288,17 @@ impl<'a> Table<'a> {
             return 1.0;
         }
         let (w, _) = self.radial(r, &p);
-        let n = usize::from(self.header.n_radius);
-        let t = self.forward.bicubic(&p.taps, w * (n - 1) as f32).max(0.0);
+        let t = self
+            .forward
+            .bicubic(&p.taps, w * self.recip.radius_last)
+            .max(0.0);
         -exp_m1(-t)
     }
 
     /// The radius r with cdf(r) = u (inverse CDF), in optical units.
     ///
     /// u is clamped into [0, 1] (NaN → 0); u above the last tabulated quantile
-    /// 1 − e^{−t_top} (1 − 1e-5 by default) returns the radius there; radii never exceed r_end.
+    /// 1 − e^{−tau_top} (1 − 1e-5 by default) returns the radius there; radii never exceed r_end.
     pub fn sample(&self, albedo: f32, u: f32) -> f32 {
         let p = self.row_params(albedo);
         let (nu2, s) = self.u_position(u);
@@ -297,9 +317,7 @@ impl<'a> Table<'a> {
     /// [0, 1] (NaN → 0) and ν into [0, 1].
     #[inline(always)]
     fn u_position(&self, u: f32) -> (f32, f32) {
-        let u = clamp_or(u, 0.0, 1.0, 0.0);
-        let nu2 = (UAxis::t(u) * self.recip.t_top).min(1.0);
-        (nu2, sqrt(nu2) * (usize::from(self.header.n_u) - 1) as f32)
+        u_position(u, self.recip.tau_top, self.recip.u_last)
     }
 
     /// The radius from the stored inverse-CDF value G at ν².
@@ -339,43 +357,85 @@ impl<'a> Table<'a> {
     }
 
     /// Many radii for one albedo (a kernel, a batch of probe rays for one material):
-    /// `out[i] = sample(albedo, u[i])` for i below the shorter length.
+    /// `out[i]` = [`Table::channel`]`(albedo).sample(u[i])` for i below the shorter length.
     ///
-    /// The four albedo rows of the inverse grid are blended once into one f32 row (when it has
-    /// at most 256 nodes, as every default table does; otherwise this is the scalar call in a
-    /// loop), so each radius is then a 1-D Catmull-Rom lookup. Blending rows before columns
-    /// rounds differently: results equal [`sample`](Self::sample) to a few f32 ulps, not bits.
+    /// The albedo's rows are blended once into a [`Channel`](crate::Channel) (when rows have
+    /// at most [`ROW_CAP`](crate::ROW_CAP) nodes, as every default table's do; otherwise this
+    /// is [`sample`](Self::sample) in a loop), then four numbers at a time go through the same
+    /// 1-D lookup side by side. The channel interpolates the radius between the table's
+    /// inverse-CDF nodes, so results equal [`sample`](Self::sample) at the nodes and within
+    /// its interpolation error between them (tested: |cdf(r) − u| within 1e-4 of the table's).
     pub fn sample_many(&self, albedo: f32, u: &[f32], out: &mut [f32]) {
-        let n = usize::from(self.header.n_u);
-        if n > BLEND_MAX {
-            for (o, &u) in out.iter_mut().zip(u) {
-                *o = self.sample(albedo, u);
+        match self.channel(albedo) {
+            Some(c) => {
+                let n = out.len().min(u.len());
+                let (out, u) = (&mut out[..n], &u[..n]);
+                let mut oc = out.chunks_exact_mut(4);
+                let mut uc = u.chunks_exact(4);
+                for (o, u) in (&mut oc).zip(&mut uc) {
+                    o.copy_from_slice(&c.sample4([u[0], u[1], u[2], u[3]]));
+                }
+                for (o, &u) in oc.into_remainder().iter_mut().zip(uc.remainder()) {
+                    *o = c.sample(u);
+                }
             }
-            return;
+            None => {
+                for (o, &u) in out.iter_mut().zip(u) {
+                    *o = self.sample(albedo, u);
+                }
+            }
         }
-        let p = self.row_params(albedo);
-        let mut row = [0.0f32; BLEND_MAX];
+    }
+
+    /// The grids' rows at `albedo` blended into node arrays (first `n_r` / `n_u` values used)
+    /// with the row constants; `None` when a row has more than `cap` (≤ ROW_CAP) nodes.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn blend(
+        &self,
+        albedo: f32,
+        cap: usize,
+    ) -> Option<(
+        [f32; crate::channel::ROW_CAP],
+        [f32; crate::channel::ROW_CAP],
+        [f32; crate::channel::ROW_CAP],
+        crate::channel::RowConsts,
+    )> {
+        const CAP: usize = crate::channel::ROW_CAP;
+        let (nr, nu) = (
+            usize::from(self.header.n_radius),
+            usize::from(self.header.n_u),
+        );
+        if nr > cap.min(CAP) || nu > cap.min(CAP) {
+            return None;
+        }
+        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        let p = self.row_params(a);
+        let mut rows = ([0.0f32; CAP], [0.0f32; CAP], [0.0f32; CAP]);
         for (k, &w) in p.taps.0.iter().zip(&p.taps.1) {
             if w != 0.0 {
-                for (j, v) in row[..n].iter_mut().enumerate() {
-                    *v += w * self.inverse.at(*k, j);
+                for j in 0..nr {
+                    rows.0[j] += w * self.profile.at(*k, j);
+                    rows.1[j] += w * self.forward.at(*k, j);
+                }
+                for j in 0..nu {
+                    rows.2[j] += w * self.inverse.at(*k, j);
                 }
             }
         }
-        let row = &row[..n];
-        for (o, &u) in out.iter_mut().zip(u) {
-            let (nu2, s) = self.u_position(u);
-            let stored = if s >= 1.0 {
-                let (c0, w) = taps_run(s, n);
-                match row.get(c0..c0 + 4) {
-                    Some(v) => w[0] * v[0] + w[1] * v[1] + w[2] * v[2] + w[3] * v[3],
-                    None => 0.0,
-                }
-            } else {
-                row[1] * (s * s)
-            };
-            *o = self.radius_from_inverse(stored, nu2, p.r_end);
-        }
+        let c = crate::channel::RowConsts {
+            albedo: a,
+            rho_eff: self.rho_eff_at(a, &p.taps),
+            r_end: p.r_end,
+            inv_r_end: p.inv_r_end,
+            inv_w_end: p.inv_w_end,
+            r0: self.header.radius_warp.r0,
+            k: self.header.radius_warp.k,
+            order_one: self.header.origin_order == 1,
+            n_r: nr,
+            n_u: nu,
+            inv_tau_top: self.recip.tau_top,
+        };
+        Some((rows.0, rows.1, rows.2, c))
     }
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size).
@@ -403,13 +463,13 @@ impl<'a> Table<'a> {
         let n = usize::from(self.header.n_rho);
         // Nodes are uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'): both ends then smooth
         // (α' ∝ ρ at the bottom, ρ_max − ρ ∝ √(1 − α') at the top).
-        let s = sqrt(rho * self.recip.rho_max) * (n - 1) as f32;
-        if !(s < (n - 1) as f32) {
+        let s = sqrt(rho * self.recip.rho_max) * self.recip.rho_last;
+        if !(s < self.recip.rho_last) {
             return 1.0;
         }
         let y = self
             .inverse_albedo
-            .weighted(&taps(s, n), 1, 0)
+            .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0)
             .clamp(0.0, 1.0);
         1.0 - y * y
     }
@@ -418,4 +478,24 @@ impl<'a> Table<'a> {
     pub fn r_end(&self, albedo: f32) -> f32 {
         self.row_params(albedo).r_end
     }
+}
+
+/// u → (ν², column position s = ν·`nodes`) on the inverse-CDF axis, u clamped into [0, 1]
+/// (NaN → 0) and ν into [0, 1]; `inv_tau_top` = 1/tau_top, `nodes` = N_u − 1.
+#[inline(always)]
+pub(crate) fn u_position(u: f32, inv_tau_top: f32, nodes: f32) -> (f32, f32) {
+    // max/min rather than a NaN test: f32::max(NaN, 0) is 0.
+    let u = u.max(0.0).min(1.0);
+    let nu2 = (UAxis::tau(u) * inv_tau_top).min(1.0);
+    (nu2, sqrt(nu2) * nodes)
+}
+
+/// Normalised radial coordinate ŵ = w(r)/w(r_end) and dŵ/dr at radius `r` (sanitised,
+/// 0 ≤ r < r_end), w(r) = λ(1 + r/r₀) + k r/r_end (FORMAT.md), from the row's reciprocals.
+#[inline(always)]
+pub(crate) fn radial(r: f32, inv_r0: f32, k: f32, inv_r_end: f32, inv_w_end: f32) -> (f32, f32) {
+    let (l, dl) = plog2_with_derivative(1.0 + r * inv_r0);
+    let w = l + k * r * inv_r_end;
+    let dw = dl * inv_r0 + k * inv_r_end;
+    (w * inv_w_end, dw * inv_w_end)
 }

@@ -54,6 +54,50 @@ fn log_simpson(lo: f64, hi: f64, n: usize, f: impl Fn(f64) -> f64) -> f64 {
 }
 
 #[test]
+fn prepared_channels_answer_like_the_table() {
+    // A channel is the table's rows blended once at one albedo: pdf, profile and cdf equal the
+    // table's to f32 rounding; sample interpolates the radius instead of Y between the same
+    // nodes, so it is held to the sampling target against the table's cdf (where the table
+    // claims it, α' ≤ 0.9999), and to within 1e-4 of the table's own sample error everywhere.
+    let mut rng = Rng::new(17);
+    for (name, t) in tables() {
+        let (mut worst_pdf, mut worst_sample) = (0.0f32, 0.0f32);
+        for k in 0..400 {
+            let a = if k < 200 {
+                rng.next()
+            } else {
+                1.0 - rng.next().powi(4)
+            };
+            let ch = t.channel(a).unwrap();
+            assert_eq!(ch.rho_eff(), t.rho_eff(a));
+            for _ in 0..50 {
+                let u = rng.next();
+                let r = t.sample(a, u);
+                let (p, q) = (ch.pdf(r), t.pdf(a, r));
+                let rel = (p - q).abs() / q.max(1e-30);
+                worst_pdf = worst_pdf.max(if q > 1e-30 { rel } else { 0.0 });
+                assert!(
+                    (p - q).abs() <= 2e-5 * q + 1e-30,
+                    "{name} α'={a} r={r}: pdf {p} {q}"
+                );
+                let (p, q) = (ch.profile(r), t.profile(a, r));
+                assert!((p - q).abs() <= 2e-5 * q + 1e-30, "{name} profile {p} {q}");
+                assert!((ch.cdf(r) - t.cdf(a, r)).abs() <= 2e-6, "{name} cdf");
+                let mine = (t.cdf(a, ch.sample(u)) - u).abs();
+                let table = (t.cdf(a, r) - u).abs();
+                worst_sample = worst_sample.max(mine);
+                // 3e-4 is the target inside the claimed domain α' ≤ 0.9999.
+                assert!(
+                    (a > 0.9999 || mine <= 3e-4) && mine <= table + 1e-4,
+                    "{name} α'={a} u={u}: channel {mine:e}, table {table:e}"
+                );
+            }
+        }
+        println!("{name}: channel pdf vs table {worst_pdf:e}, |cdf(sample) − u| {worst_sample:e}");
+    }
+}
+
+#[test]
 fn physical_queries_are_the_optical_ones_scaled() {
     for (name, t) in tables() {
         for s in [0.01f32, 0.37, 1.0, 8.0, 100.0] {
@@ -76,10 +120,20 @@ fn physical_queries_are_the_optical_ones_scaled() {
                 });
                 assert!((mass - 1.0).abs() < 1e-3, "{name} σ't={s}: ∫pdf = {mass}");
                 // Pointwise: the scaling law, to f32 rounding.
+                // The material samples from its prepared channel (which interpolates the radius
+                // itself between the table's inverse-CDF nodes): the scaling law holds to f32
+                // rounding against that channel, and the channel is as good an inverse of the
+                // table's cdf as the table's own sample (target 3e-4).
+                let ch = t.channel(a).expect("default tables fit a channel");
                 for u in [0.05f32, 0.5, 0.9, 0.999] {
                     let r = m.sample(c, u);
-                    let r_opt = t.sample(a, u);
+                    let r_opt = ch.sample(u);
                     assert!((r * s - r_opt).abs() <= 2e-6 * r_opt, "{name} sample");
+                    let (mine, table) = (t.cdf(a, r_opt) - u, t.cdf(a, t.sample(a, u)) - u);
+                    assert!(
+                        mine.abs() <= 3e-4 && mine.abs() <= table.abs() + 1e-4,
+                        "{name} α'={a} u={u}: channel {mine:e}, table {table:e}"
+                    );
                     let p = m.profile(r)[c];
                     let p_opt = t.profile(a, r_opt) * s * s;
                     assert!(

@@ -26,7 +26,10 @@ fn sample_into_is_the_scalar_call() {
 }
 
 #[test]
-fn sample_many_matches_sample_to_f32_rounding() {
+fn sample_many_is_the_prepared_channel() {
+    // sample_many blends the albedo's rows once (Table::channel) and answers every u from that
+    // channel, four at a time: bit for bit the channel's scalar sample, and as good an inverse
+    // of the table's cdf as the table's own sample (within 1e-4 of its error).
     for bytes in TABLES {
         let t = Table::from_bytes(bytes).unwrap();
         for a in [0.0f32, 0.2, 0.9, 0.99, 0.9993, 1.0, f32::NAN] {
@@ -34,16 +37,25 @@ fn sample_many_matches_sample_to_f32_rounding() {
                 .map(|i| i as f32 / 4000.0)
                 .chain([1e-7, 1e-4, 0.999_99, f32::NAN, -1.0, 2.0])
                 .collect();
-            let mut out = vec![0.0f32; u.len()];
+            let mut out = vec![0.0f32; u.len() + 3];
             t.sample_many(a, &u, &mut out);
+            let ch = t.channel(a).unwrap();
             for (i, &ui) in u.iter().enumerate() {
-                let want = t.sample(a, ui);
+                assert_eq!(out[i].to_bits(), ch.sample(ui).to_bits(), "α'={a} u={ui}");
+                let a_ok = if a.is_nan() { 0.0 } else { a };
+                let uc = if ui.is_nan() {
+                    0.0
+                } else {
+                    ui.clamp(0.0, 1.0 - 1e-5)
+                };
+                let mine = (t.cdf(a_ok, out[i]) - uc).abs();
+                let table = (t.cdf(a_ok, t.sample(a_ok, ui)) - uc).abs();
                 assert!(
-                    (out[i] - want).abs() <= 1e-5 * want + 1e-30,
-                    "α'={a} u={ui}: {} vs {want}",
-                    out[i]
+                    mine <= table + 1e-4,
+                    "α'={a} u={ui}: {mine:e} vs table {table:e}"
                 );
             }
+            assert_eq!(out[u.len()], 0.0, "beyond the inputs, out is untouched");
         }
     }
 }

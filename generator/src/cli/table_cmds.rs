@@ -49,8 +49,8 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
         "g": h.g,
         "precision": h.precision.name(),
         "albedo_axis": { "rows": h.n_albedo, "warp": "x = (1 - albedo^q)^p", "p": h.albedo_axis.power, "q": h.albedo_axis.inner },
-        "radius_axis": { "nodes": h.n_radius, "warp": "w = ln(1 + r/r0) + k r/r_end", "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order, "r_end": "tail_factor * r_max(0.999)", "tail_factor": h.tail_factor },
-        "u_axis": { "nodes": h.n_u, "warp": "nu = sqrt(-ln(1-u) / t_top)", "t_top": h.t_top },
+        "radius_axis": { "nodes": h.n_radius, "warp": "w = plog2(1 + r/r0) + k r/r_end", "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order, "r_end": "tail_factor * r_max(0.999)", "tail_factor": h.tail_factor },
+        "u_axis": { "nodes": h.n_u, "warp": "nu = sqrt(tau(u) / tau_top), tau = pseudo -log2(1-u)", "tau_top": h.tau_top },
         "rho_axis": { "nodes": h.n_rho, "rho_max": h.rho_max },
         "checksum": format!("{stored:#018x}"),
         "checksum_ok": stored == computed,
@@ -74,12 +74,12 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
             h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power
         );
         println!(
-            "radius      {} nodes, w = ln(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",
+            "radius      {} nodes, w = plog2(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",
             h.n_radius, h.radius_warp.r0, h.radius_warp.k, h.tail_factor, h.origin_order
         );
         println!(
-            "u           {} nodes, nu = sqrt(-ln(1-u)/{})",
-            h.n_u, h.t_top
+            "u           {} nodes, nu = sqrt(tau(u)/{}), tau = pseudo -log2(1-u)",
+            h.n_u, h.tau_top
         );
         println!(
             "rho_eff     {} inverse entries up to {}",

@@ -1,0 +1,368 @@
+//! One albedo's rows, blended out of a [`Table`] once: the prepared form behind
+//! [`Material`](crate::Material) and [`Table::sample_many`].
+//!
+//! A table lookup at a free albedo is bicubic: the albedo warp, four row taps, r_end from the
+//! interpolated ln r_end, then 4 × 4 grid values. A material asks about the same three albedos
+//! millions of times, so this blends the four row taps of each grid into one f32 row (with the
+//! quadratic end ghosts of [`taps`](crate::interp::taps) stored as two extra nodes, so a lookup
+//! needs no end cases) and keeps every per-row constant (r_end, the warp normalisation, ρ_eff,
+//! their reciprocals). A query is then one 1-D Catmull-Rom lookup: no albedo warp, no row taps,
+//! no exp, no f16 decode, no branch on the table's end intervals. Blending rows before columns
+//! rounds differently from the bicubic: results equal the table's to a few f32 ulps.
+
+use crate::math::{clamp_or, floor_index, select, sqrt};
+use crate::table::radial;
+use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};
+use core::f32::consts::PI;
+
+/// Most nodes per row a prepared channel holds (every default table has 72). Tables with longer
+/// rows answer through the general [`Table`] path instead (same results, slower).
+pub const ROW_CAP: usize = 128;
+/// Node storage: the nodes plus one ghost at each end.
+const PADDED: usize = ROW_CAP + 2;
+
+/// A row of `n` nodes as per-interval cubic coefficients (Catmull-Rom with the table's quadratic
+/// end ghosts, p₋₁ = 3p₀ − 3p₁ + p₂): interval i holds [a, b, c, d], value a + t(b + t(c + t d))
+/// at fraction t. Four loads and three multiply-adds per lookup, no weights to compute and no
+/// end cases (the ghosts are folded in).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CubicRow {
+    c: [[f32; 4]; ROW_CAP],
+    /// n − 1 as f32 (the last position).
+    last: f32,
+    /// n − 2 (the last interval).
+    last_interval: usize,
+}
+
+impl CubicRow {
+    /// From node values `nodes` (4 ≤ len ≤ ROW_CAP; longer is cut).
+    pub(crate) fn from_nodes(nodes: &[f32]) -> CubicRow {
+        let n = nodes.len().clamp(4, ROW_CAP);
+        let mut v = [0.0; PADDED];
+        v[1..=n].copy_from_slice(&nodes[..n]);
+        v[0] = 3.0 * v[1] - 3.0 * v[2] + v[3];
+        v[n + 1] = 3.0 * v[n] - 3.0 * v[n - 1] + v[n - 2];
+        let mut c = [[0.0; 4]; ROW_CAP];
+        for (i, ci) in c.iter_mut().enumerate().take(n - 1) {
+            let (p0, p1, p2, p3) = (v[i], v[i + 1], v[i + 2], v[i + 3]);
+            *ci = [
+                p1,
+                0.5 * (p2 - p0),
+                0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3),
+                0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3),
+            ];
+        }
+        CubicRow {
+            c,
+            last: (n - 1) as f32,
+            last_interval: n - 2,
+        }
+    }
+
+    /// Value at position `s` (node units), clamped into [0, n − 1]; NaN reads node 0.
+    #[inline(always)]
+    pub(crate) fn at(&self, s: f32) -> f32 {
+        // max/min (not clamp) so NaN lands on 0.
+        let s = s.max(0.0).min(self.last);
+        let i = floor_index(s).min(self.last_interval).min(ROW_CAP - 1);
+        let t = s - i as f32;
+        let [a, b, c, d] = self.c[i];
+        // Estrin's scheme (a + tb) + t²(c + td): shorter dependency chain than Horner.
+        (a + t * b) + (t * t) * (c + t * d)
+    }
+
+    /// Node `j` (0 ≤ j ≤ n − 2).
+    #[inline(always)]
+    pub(crate) fn node(&self, j: usize) -> f32 {
+        self.c[j.min(ROW_CAP - 1)][0]
+    }
+}
+
+/// The constants of one table row at one albedo (optical units), from [`Table::channel`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RowConsts {
+    /// Albedo α' the rows were blended at.
+    pub albedo: f32,
+    /// ρ_eff(α').
+    pub rho_eff: f32,
+    /// Last tabulated radius.
+    pub r_end: f32,
+    /// 1 / r_end (interpolated as the table does).
+    pub inv_r_end: f32,
+    /// 1 / w(r_end) (interpolated as the table does).
+    pub inv_w_end: f32,
+    /// Radial warp r₀.
+    pub r0: f32,
+    /// Radial warp k.
+    pub k: f32,
+    /// Origin order m is 1.
+    pub order_one: bool,
+    /// Nodes per radial row.
+    pub n_r: usize,
+    /// Nodes per inverse-CDF row.
+    pub n_u: usize,
+    /// 1 / τ_top.
+    pub inv_tau_top: f32,
+}
+
+/// One albedo's profile, CDF and inverse-CDF rows with every per-row constant, in optical
+/// units (σ't = 1), from [`Table::channel`].
+///
+/// `pdf`, `profile` and `cdf` interpolate the same nodes as the table at this albedo (equal to
+/// a few f32 ulps). `sample` interpolates the radius itself, r_end·√(Y/2¹⁵) at the table's
+/// inverse-CDF nodes, instead of Y (the table stores Y because f16 rounding is relative; here
+/// the row is f32, and storing what is returned saves a square root per sample): equal to the
+/// table at the nodes and within its interpolation error between them.
+///
+/// Size: [`CHANNEL_BYTES`] (three rows of [`ROW_CAP`] cubic intervals and the constants).
+#[derive(Clone, Copy, Debug)]
+pub struct Channel {
+    profile: CubicRow,
+    forward: CubicRow,
+    radius: CubicRow,
+    c: RowConsts,
+    inv_r0: f32,
+    /// N_r − 1.
+    r_nodes: f32,
+    /// N_u − 1.
+    u_nodes: f32,
+}
+
+/// Bytes of one [`Channel`].
+pub const CHANNEL_BYTES: usize = core::mem::size_of::<Channel>();
+
+impl Channel {
+    /// From blended node rows (Y of the inverse grid, as stored) and their constants.
+    pub(crate) fn new(profile: &[f32], forward: &[f32], inverse: &[f32], c: RowConsts) -> Channel {
+        let n_u = inverse.len().min(ROW_CAP);
+        let scale = c.r_end / sqrt(INVERSE_SCALE);
+        let mut radius = [0.0f32; ROW_CAP];
+        for (j, (r, &g)) in radius.iter_mut().zip(inverse).enumerate() {
+            let nu = j as f32 / (n_u - 1) as f32;
+            let y = if c.order_one { g } else { g * nu * nu };
+            *r = sqrt(y.clamp(0.0, INVERSE_SCALE)) * scale;
+        }
+        Channel {
+            profile: CubicRow::from_nodes(profile),
+            forward: CubicRow::from_nodes(forward),
+            radius: CubicRow::from_nodes(&radius[..n_u]),
+            inv_r0: 1.0 / c.r0,
+            r_nodes: (c.n_r - 1) as f32,
+            u_nodes: (n_u - 1) as f32,
+            c,
+        }
+    }
+
+    /// The albedo α' the rows were blended at.
+    pub fn albedo(&self) -> f32 {
+        self.c.albedo
+    }
+
+    /// ρ_eff at this albedo.
+    pub fn rho_eff(&self) -> f32 {
+        self.c.rho_eff
+    }
+
+    /// The last tabulated radius r_end (optical units).
+    pub fn r_end(&self) -> f32 {
+        self.c.r_end
+    }
+
+    /// ŵ(r) and dŵ/dr, exactly as the table computes them at this albedo.
+    #[inline(always)]
+    fn radial(&self, r: f32) -> (f32, f32) {
+        radial(r, self.inv_r0, self.c.k, self.c.inv_r_end, self.c.inv_w_end)
+    }
+
+    /// Radial density of [`sample`](Self::sample) at optical radius `r`; 0 for r < 0, r ≥
+    /// r_end, NaN.
+    #[inline(always)]
+    pub fn pdf(&self, r: f32) -> f32 {
+        let inside = r >= 0.0 && r < self.c.r_end;
+        // Sanitised so the arithmetic below stays finite; the answer is masked at the end.
+        let r = select(inside, r, 0.0);
+        let (w, dw) = self.radial(r);
+        let stored = self.profile.at(w * self.r_nodes).max(0.0);
+        // Origin order 1 stores the density times (r + r₀)/r.
+        let factor = select(self.c.order_one, r / (r + self.c.r0), 1.0);
+        select(inside, stored * factor * dw, 0.0)
+    }
+
+    /// Diffuse reflectance R(r) per unit area: ρ_eff · pdf / (2πr), r raised to
+    /// [`MIN_PROFILE_RADIUS`] (NaN reads there).
+    #[inline(always)]
+    pub fn profile(&self, r: f32) -> f32 {
+        let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
+        self.c.rho_eff * self.pdf(r) / (2.0 * PI * r)
+    }
+
+    /// ∫₀^r pdf: 0 for r ≤ 0 or NaN, 1 for r ≥ r_end.
+    #[inline(always)]
+    pub fn cdf(&self, r: f32) -> f32 {
+        if !(r > 0.0) {
+            return 0.0;
+        }
+        if r >= self.c.r_end {
+            return 1.0;
+        }
+        let (w, _) = self.radial(r);
+        let t = self.forward.at(w * self.r_nodes).max(0.0);
+        -crate::math::exp_m1(-t)
+    }
+
+    /// The radius with cdf = `u` (u clamped into [0, 1], NaN → 0), as [`Table::sample`]
+    /// (interpolating the radius rather than Y; see the type's docs).
+    #[inline(always)]
+    pub fn sample(&self, u: f32) -> f32 {
+        let (_, s) = crate::table::u_position(u, self.c.inv_tau_top, self.u_nodes);
+        // First interval: r ∝ s for origin order 1 (Y ∝ ν²), ∝ s² for order 0 (Y/ν² ∝ ν²),
+        // as the table's power-law first interval (see Table::sample).
+        let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
+        select(s >= 1.0, self.radius.at(s), first)
+    }
+}
+
+/// Four lanes of f32: written as array code so the compiler keeps them in one SIMD register
+/// (SSE2 on x86-64, NEON on AArch64, simd128 on wasm) without `unsafe` or target features.
+type F4 = [f32; 4];
+
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f32) -> F4 {
+    core::array::from_fn(f)
+}
+
+/// [`plog2_with_derivative`](crate::axis::plog2_with_derivative) on four lanes.
+#[inline(always)]
+fn plog2_d4(x: F4) -> (F4, F4) {
+    let mut l = [0.0; 4];
+    let mut d = [0.0; 4];
+    for k in 0..4 {
+        (l[k], d[k]) = crate::axis::plog2_with_derivative(x[k]);
+    }
+    (l, d)
+}
+
+/// [`CubicRow::at`] on four lanes of one row.
+#[inline(always)]
+fn at4(row: &CubicRow, s: F4) -> F4 {
+    lanes(|k| row.at(s[k]))
+}
+
+impl Channel {
+    /// [`sample`](Self::sample) for four numbers at once (the loop body of
+    /// [`Table::sample_many`] and of the material's batch sampling): the same arithmetic per
+    /// lane, so the same results, bit for bit.
+    #[inline(always)]
+    pub fn sample4(&self, u: F4) -> F4 {
+        let s = lanes(|k| crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1);
+        let v = at4(&self.radius, s);
+        let node1 = self.radius.node(1);
+        lanes(|k| {
+            let first = node1 * select(self.c.order_one, s[k], s[k] * s[k]);
+            select(s[k] >= 1.0, v[k], first)
+        })
+    }
+}
+
+/// The per-row constants of three channels laid out by lane (lane 3 repeats lane 2), so the
+/// three channels' pdfs at one physical radius — the density of one-sample MIS over RGB — run
+/// side by side.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ChannelLanes {
+    sigma_t: F4,
+    r_end: F4,
+    r0: F4,
+    inv_r0: F4,
+    k: F4,
+    inv_r_end: F4,
+    /// (N_r − 1)/w(r_end).
+    node_scale: F4,
+    /// 1/w(r_end).
+    inv_w_end: F4,
+    order_one: [bool; 4],
+}
+
+impl ChannelLanes {
+    /// From three channels and their σ't.
+    pub(crate) fn new(ch: &[Channel; 3], sigma_t: [f32; 3]) -> ChannelLanes {
+        let at = |k: usize| &ch[k.min(2)];
+        ChannelLanes {
+            sigma_t: lanes(|k| sigma_t[k.min(2)]),
+            r_end: lanes(|k| at(k).c.r_end),
+            r0: lanes(|k| at(k).c.r0),
+            inv_r0: lanes(|k| at(k).inv_r0),
+            k: lanes(|k| at(k).c.k),
+            inv_r_end: lanes(|k| at(k).c.inv_r_end),
+            node_scale: lanes(|k| at(k).c.inv_w_end * at(k).r_nodes),
+            inv_w_end: lanes(|k| at(k).c.inv_w_end),
+            order_one: core::array::from_fn(|k| at(k).c.order_one),
+        }
+    }
+
+    /// σ't · pdf(α'_c, r σ't) for the three channels at physical radius `r` (lanes 0–2): what
+    /// [`Channel::pdf`] gives per channel, lane-parallel.
+    #[inline(always)]
+    pub(crate) fn pdf3(&self, ch: &[Channel; 3], r: f32) -> F4 {
+        let ro = lanes(|k| r * self.sigma_t[k]);
+        let inside: [bool; 4] = core::array::from_fn(|k| ro[k] >= 0.0 && ro[k] < self.r_end[k]);
+        let ro = lanes(|k| select(inside[k], ro[k], 0.0));
+        let (l, dl) = plog2_d4(lanes(|k| 1.0 + ro[k] * self.inv_r0[k]));
+        let s = lanes(|k| (l[k] + self.k[k] * ro[k] * self.inv_r_end[k]) * self.node_scale[k]);
+        let dw =
+            lanes(|k| (dl[k] * self.inv_r0[k] + self.k[k] * self.inv_r_end[k]) * self.inv_w_end[k]);
+        let v: F4 = lanes(|k| ch[k.min(2)].profile.at(s[k]).max(0.0));
+        lanes(|k| {
+            let factor = select(self.order_one[k], ro[k] / (ro[k] + self.r0[k]), 1.0);
+            select(inside[k], v[k] * factor * dw[k] * self.sigma_t[k], 0.0)
+        })
+    }
+}
+
+impl Table<'_> {
+    /// The rows of albedo `albedo` (clamped into [0, 1], NaN → 0) blended once, for repeated
+    /// queries at that albedo; `None` when the table's rows are longer than [`ROW_CAP`] nodes
+    /// (no default table is).
+    ///
+    /// ```
+    /// # fn demo(t: &bssrdf_runtime::Table<'_>) {
+    /// if let Some(c) = t.channel(0.99) {
+    ///     let r = c.sample(0.5);
+    ///     assert!((r - t.sample(0.99, 0.5)).abs() <= 1e-5 * r);
+    /// }
+    /// # }
+    /// ```
+    pub fn channel(&self, albedo: f32) -> Option<Channel> {
+        let (profile, forward, inverse, c) = self.blend(albedo, ROW_CAP)?;
+        Some(Channel::new(
+            &profile[..c.n_r],
+            &forward[..c.n_r],
+            &inverse[..c.n_u],
+            c,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cubic_row_is_the_table_interpolation() {
+        // Coefficients with folded ghosts are the same function as the table's folded taps.
+        let n = 9;
+        let nodes: [f32; 9] = core::array::from_fn(|i| 1.0 + libm::sinf(i as f32 * 0.7));
+        let row = CubicRow::from_nodes(&nodes);
+        for k in 0..=200 {
+            let s = (n - 1) as f32 * k as f32 / 200.0;
+            let (i, w) = crate::interp::taps(s, n);
+            let want: f32 = (0..4).map(|j| w[j] * nodes[i[j]]).sum();
+            let got = row.at(s);
+            assert!((got - want).abs() < 2e-6, "s={s}: {got} vs {want}");
+        }
+        // Out of range and NaN positions clamp.
+        assert_eq!(row.at(f32::NAN), nodes[0]);
+        assert!((row.at(-3.0) - nodes[0]).abs() < 1e-6);
+        assert!((row.at(1e30) - nodes[8]).abs() < 1e-6);
+        assert_eq!(row.node(3), nodes[3]);
+    }
+}
