@@ -3,6 +3,8 @@
 //! The tests live in `tests/tests/`; this library holds what they share: where the tables
 //! are, how to rebuild each table's exact model from its header, and the accuracy targets.
 
+pub mod pbrt_style;
+
 use bssrdf_generator::accuracy::Errors;
 use std::path::PathBuf;
 
