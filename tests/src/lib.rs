@@ -1,9 +1,12 @@
 //! End-to-end accuracy suite: the baked tables in `tables/` against the exact f64 models.
 //!
 //! The tests live in `tests/tests/`; this library holds what they share: where the tables
-//! are, how to rebuild each table's exact model from its header, and the accuracy targets.
+//! are, how to rebuild each table's exact model from its header, and the accuracy targets —
+//! plus the peer baseline the speed harness compares against ([`pbrt_style`]) and the inputs
+//! that harness shares ([`speed`]; `benches/queries.rs`, `examples/throughput.rs`).
 
 pub mod pbrt_style;
+pub mod speed;
 
 use bssrdf_generator::accuracy::Errors;
 use std::path::PathBuf;

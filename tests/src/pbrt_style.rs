@@ -242,7 +242,7 @@ impl PbrtStyleTable {
     }
 }
 
-/// Index i of the interval [nodes[i], nodes[i+1]] holding x by binary search on the monotone
+/// Index i of the interval `[nodes[i], nodes[i+1]]` holding x by binary search on the monotone
 /// predicate `pred(i)` (true up to some index, false after it), clamped into [0, n − 2]
 /// (pbrt's `FindInterval`).
 #[inline]
@@ -264,7 +264,7 @@ pub fn find_interval(n: usize, pred: impl Fn(usize) -> bool) -> usize {
 /// Catmull-Rom weights of the four nodes around `x` (pbrt's `CatmullRomWeights`): the offset
 /// of the first (one before the interval, so −1 on the first interval) and the weights; the
 /// end intervals use a one-sided derivative, so the missing node's weight is 0. `None` for x
-/// outside [nodes[0], nodes[n−1]] or NaN.
+/// outside `[nodes[0], nodes[n−1]]` or NaN.
 #[inline]
 pub fn catmull_rom_weights(nodes: &[f32], x: f32) -> Option<(isize, [f32; 4])> {
     let n = nodes.len();
@@ -325,7 +325,7 @@ fn interval_derivatives(x: &[f32], i: usize, f: impl Fn(usize) -> f32) -> (f32, 
 }
 
 /// Integrates the Catmull-Rom spline through (`x`, `values`) interval by interval (pbrt's
-/// `IntegrateCatmullRom`): `cdf[j]` = ∫ from x[0] to x[j], and returns the total.
+/// `IntegrateCatmullRom`): `cdf[j]` = ∫ from `x[0]` to `x[j]`, and returns the total.
 pub fn integrate_catmull_rom(x: &[f32], values: &[f32], cdf: &mut [f32]) -> f32 {
     let mut sum = 0.0f32;
     cdf[0] = 0.0;
@@ -340,8 +340,8 @@ pub fn integrate_catmull_rom(x: &[f32], values: &[f32], cdf: &mut [f32]) -> f32 
 }
 
 /// The x at which the monotone Catmull-Rom spline through (`x`, `values`) equals `u`, by
-/// Newton–bisection to 10⁻⁶ (pbrt's `InvertCatmullRom`); x[0] / x[n−1] outside the value
-/// range (and x[0] for NaN).
+/// Newton–bisection to 10⁻⁶ (pbrt's `InvertCatmullRom`); `x[0]` / `x[n−1]` outside the value
+/// range (and `x[0]` for NaN).
 pub fn invert_catmull_rom(x: &[f32], values: &[f32], u: f32) -> f32 {
     let n = x.len();
     if !(u > values[0]) {
@@ -400,11 +400,14 @@ pub fn sample_catmull_rom_2d(
         return 0.0;
     };
     let n2 = nodes2.len();
+    // Where the four rows start (a tap of zero weight, possibly outside the grid, is never
+    // read), computed once rather than in every blended lookup.
+    let rows: [usize; 4] = core::array::from_fn(|i| (offset + i as isize).max(0) as usize * n2);
     let interpolate = |array: &[f32], idx: usize| {
         let mut v = 0.0;
-        for (i, &w) in weights.iter().enumerate() {
+        for (&w, &row) in weights.iter().zip(&rows) {
             if w != 0.0 {
-                v += array[(offset + i as isize) as usize * n2 + idx] * w;
+                v += array[row + idx] * w;
             }
         }
         v

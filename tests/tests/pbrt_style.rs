@@ -1,7 +1,8 @@
 //! The pbrt-style baseline (`bssrdf_tests::pbrt_style`) is a faithful peer: built from the exact
 //! photon beam diffusion model (η = 1.33, g = 0), its queries agree with that model to the
 //! accuracy a 100 × 64 Catmull-Rom table of 2πr·R has — measured here at off-grid albedos and
-//! the exact model's own quantile radii, beside `tables/pbd-eta1.33.bssrdf` on the same points.
+//! radii spanning the exact model's quantiles 10⁻⁵ … 1 − 10⁻⁶, beside
+//! `tables/pbd-eta1.33.bssrdf` on the same points.
 
 use bssrdf_generator::accuracy::Plan;
 use bssrdf_generator::models::{Model, PhotonBeamDiffusion};
@@ -149,13 +150,15 @@ impl Errors {
     }
 }
 
-/// The plan: 20 albedos stratified in √(1 − α') and 8 in [0.99, 0.9999] (off both tables'
-/// rows); per albedo 48 radii at exact quantiles on a √t grid (t = −ln(1 − u)) to u = 1 − 10⁻⁶,
-/// 6 more at u = 10⁻⁵ … 10⁻² (the origin), 24 sampling points u ∈ (0, 0.999].
+/// The plan: 12 albedos stratified in √(1 − α') and 6 in [0.99, 0.9999] (the accuracy suite's
+/// low-discrepancy points, off both tables' rows), plus α' = 0.05; per albedo 64 radii spaced
+/// evenly in ln r from the exact quantile at u = 10⁻⁵ to the one at u = 1 − 10⁻⁶ (a ratio that
+/// is not pbrt's 1.2, so they fall at every phase between its nodes), and 24 sampling points
+/// u ∈ (0, 0.999].
 const PLAN: Plan = Plan {
     albedos: 12,
     high_albedos: 6,
-    radii: 40,
+    radii: 64,
     us: 24,
 };
 
@@ -168,19 +171,11 @@ fn model() -> &'static PhotonBeamDiffusion {
 /// once for all tables).
 fn measure_albedo(tables: &[&dyn Queries], a: f64) -> Vec<Errors> {
     let p = model().at(a);
-    let t_max = -(1e-6f64).ln();
-    let mut us: Vec<f64> = (0..PLAN.radii)
+    let (lo, hi) = (p.sample(1e-5).ln(), p.sample(1.0 - 1e-6).ln());
+    let radii: Vec<(f64, f64, f64, f64)> = (0..PLAN.radii)
         .map(|k| {
-            let s = (k as f64 + 0.5) / PLAN.radii as f64;
-            -(-(s * s * t_max)).exp_m1()
-        })
-        .collect();
-    us.extend((0..6).map(|k| 10f64.powf(-5.0 + 3.0 * k as f64 / 5.0)));
-    let radii: Vec<(f64, f64, f64, f64)> = us
-        .iter()
-        .map(|&u| {
-            let r = p.sample(u);
-            (u, r, p.pdf(r), p.profile(r))
+            let r = (lo + (hi - lo) * (k as f64 + 0.5) / PLAN.radii as f64).exp();
+            (p.cdf(r), r, p.pdf(r), p.profile(r))
         })
         .collect();
     let (rho, r_max) = (p.rho_eff(), p.r_max(0.999));
@@ -297,10 +292,10 @@ fn assert_bounds(name: &str, bounds: &[(&str, Worst, f64)]) {
 ///
 /// | line | pbrt-style | ours |
 /// |---|---|---|
-/// | profile, origin (u < 0.01) | 1.93e-3 | 5.8e-4 |
-/// | profile, bulk | 2.33e-3 | 5.5e-4 |
-/// | profile, tail u > 0.99, r ≤ r₆₃ | 0.62 | 4.6e-3 |
-/// | profile, tail beyond r₆₃ ≈ 203 | 1 (it is 0 there) | 8.9e-3 |
+/// | profile, origin (u < 0.01) | 1.97e-3 | 6.1e-4 |
+/// | profile, bulk | 2.25e-3 | 5.3e-4 |
+/// | profile, tail u > 0.99, r ≤ r₆₃ | 0.44 | 3.3e-3 |
+/// | profile, tail beyond r₆₃ ≈ 203 | 1 (it is 0 there) | 6.1e-3 |
 /// | sample \|cdf(sample(u)) − u\| | 4.06e-4 | 1.0e-4 |
 /// | ρ_eff (abs) | 4.26e-4 | 3.2e-5 |
 /// | ρ_eff − exact ∫₀^{r₆₃} (abs) | 3.5e-5 | – |
@@ -309,11 +304,11 @@ fn assert_bounds(name: &str, bounds: &[(&str, Worst, f64)]) {
 /// | r_max against the exact quantile truncated at r₆₃ | 5.5e-3 | – |
 ///
 /// Where the errors come from, and so the bounds: the bulk is cubic interpolation of linear
-/// 2πrR on the ×1.2 radial grid and the albedo grid (worst at α' ≈ 0.993, r ≈ 17, where the
+/// 2πrR on the ×1.2 radial grid and the albedo grid (worst at α' ≈ 0.997, r ≈ 24, where the
 /// tail's decay rate changes fastest between rows); the origin is the first radial interval
 /// [0, 2.5e-3] with its one-sided derivative (MS has an r ln r term there). In the tail the
-/// linear values fall by up to 10× per node, which a cubic through them cannot follow (it is
-/// clamped at 0 where it undershoots), so relative errors reach 62 % inside the grid; beyond
+/// linear values fall by a factor of several per node, which a cubic through them cannot follow (it is
+/// clamped at 0 where it undershoots), so relative errors reach 44 % inside the grid; beyond
 /// r₆₃ the table is 0. That truncation is also what ρ_eff and r_max miss at α' = 0.9999: the
 /// exact model keeps 4.0e-4 of its energy beyond r₆₃, the table's ρ_eff matches the exact
 /// ∫₀^{r₆₃} to 3.5e-5 (Catmull-Rom quadrature error), and its 0.999 quantile is that of the
@@ -350,8 +345,8 @@ fn accuracy_against_the_exact_model() {
 /// The baseline's first albedo interval, [0, ρ₁ = 0.0777): Catmull-Rom from the all-zero row
 /// α' = 0 with a one-sided derivative, i.e. nearly linear in α', while the multiple-scattering
 /// part of the profile grows like α'² and its tail decays at a rate that changes with α'. At
-/// α' = 0.033 (measured; ours in brackets): profile bulk 0.24 (4.2e-4), tail 0.79 (1.3e-3),
-/// origin 2.3e-3 (6.1e-4), pdf at u = 10⁻⁵ 3.1e-2 (6.1e-4), sample 1.4e-2 (5.6e-5), ρ_eff
+/// α' = 0.033 (measured; ours in brackets): profile bulk 0.21 (4.2e-4), tail 0.78 (7.0e-4),
+/// origin 2.6e-3 (6.1e-4), pdf near u = 10⁻⁵ 3.1e-2 (6.1e-4), sample 1.4e-2 (5.6e-5), ρ_eff
 /// 3.2 % relative (3.3e-6), albedo inversion 1.0e-3 (1.6e-6), r_max 10 % (3.2e-5). This is the
 /// design's error, not a defect of the port (on that interval's own rows the values are exact,
 /// see `nodes_hold_the_exact_model`); the bounds are ~2× the measured values.
@@ -362,10 +357,10 @@ fn low_albedo_end_interval() {
         "pbrt-style, α' < 0.0777",
         &[
             ("profile origin", e.profile[0], 5e-3),
-            ("profile bulk", e.profile[1], 0.5),
+            ("profile bulk", e.profile[1], 0.4),
             ("profile tail", e.profile[2], 1.6),
             ("pdf origin", e.pdf[0], 6e-2),
-            ("pdf bulk", e.pdf[1], 0.4),
+            ("pdf bulk", e.pdf[1], 0.35),
             ("sample", e.sample, 3e-2),
             ("rho_eff (rel)", e.rho_eff_rel, 6e-2),
             ("albedo_from_rho_eff (abs)", e.albedo_roundtrip, 2e-3),
@@ -376,8 +371,8 @@ fn low_albedo_end_interval() {
 
 /// pbrt's table is the less accurate peer: on the same points, with α' ≥ 0.0777, this
 /// project's f16 table (32 KB against the baseline's 52 KB of f32) is at least 2× closer to the
-/// exact model near the origin, in the bulk, in the tail and in sampling (measured 3.3×, 4.2×,
-/// 136× and 3.9×).
+/// exact model near the origin, in the bulk, in the tail and in sampling (measured 3.2×, 4.2×,
+/// 134× and 3.9×).
 #[test]
 fn ours_is_more_accurate_than_the_peer() {
     let [e, o] = measured();
