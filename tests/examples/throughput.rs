@@ -16,10 +16,13 @@
 //!   input's own d = 1/s (computed outside the timed loop); ours: `tables/burley.bssrdf`.
 //!
 //! Each side runs over the same 4096 pre-generated inputs ([`bssrdf_tests::speed::inputs`]),
-//! 16 times per pass, each call's result stored (not summed, so calls do not wait on each
-//! other); the figure is the best of 9 passes, the two sides interleaved pass by
-//! pass (ours, baseline, ours, baseline, …) so that a disturbance of the shared machine hits
-//! both alike.
+//! twice per pass, each call's result stored (not summed, so calls do not wait on each other);
+//! the figure is the best of 61 passes, the two sides interleaved pass by pass (ours, baseline,
+//! ours, baseline, …) so that a disturbance of the shared machine hits both alike. Passes are
+//! short (0.2–4 ms) so that, with other jobs on the machine, many of them run undisturbed: with
+//! 16 sweeps and 9 passes the same figures moved by up to 1.75× between runs on a loaded
+//! machine (load average 7 on 2 cores), with 2 sweeps and 61 passes by ≤ 2 % over five runs
+//! but one outlier (15 %, once).
 
 use bssrdf_runtime::{Material, Table};
 use bssrdf_tests::pbrt_style::PbrtStyleTable;
@@ -31,10 +34,10 @@ use std::time::Instant;
 static PBD: &[u8] = include_bytes!("../../tables/pbd-eta1.33.bssrdf");
 static BURLEY: &[u8] = include_bytes!("../../tables/burley.bssrdf");
 
-/// Timed passes per side.
-const PASSES: usize = 9;
+/// Timed passes per side (the figure is the fastest).
+const PASSES: usize = 61;
 /// Sweeps over the N inputs per pass.
-const SWEEPS: usize = 16;
+const SWEEPS: usize = 2;
 
 /// One sweep of a query over the N inputs, writing each result to `out` (no dependency
 /// between calls, so a fast query is not held to the latency of an accumulator).
