@@ -23,7 +23,7 @@ impl AlbedoAxis {
     /// x(α') for α' ∈ [0, 1].
     #[inline(always)]
     pub fn coord(&self, albedo: f32) -> f32 {
-        let a = albedo.max(0.0).min(1.0);
+        let a = crate::math::unit(albedo);
         // The exponents the baker uses get exact-enough fast paths (two square roots are ~10×
         // cheaper than powf); any other value takes powf.
         let aq = if self.inner == 1.0 {

@@ -54,6 +54,14 @@ pub(crate) fn floor_index(s: f32) -> usize {
     (((s - 0.5 + 12_582_912.0).to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000)) as usize
 }
 
+/// x clamped into [0, 1] with NaN → 0, branch-free: `f32::max(NaN, 0)` is 0 (minss/maxss),
+/// where `clamp` would return NaN and `clamp_or` tests for it.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+pub(crate) fn unit(x: f32) -> f32 {
+    x.max(0.0).min(1.0)
+}
+
 /// Maps NaN to `nan_to`, then clamps into `[lo, hi]`.
 #[inline(always)]
 pub(crate) fn clamp_or(x: f32, lo: f32, hi: f32, nan_to: f32) -> f32 {

@@ -197,7 +197,7 @@ impl<'a> Table<'a> {
     #[inline(always)]
     fn row_taps(&self, albedo: f32) -> ([usize; 4], [f32; 4]) {
         // max/min: NaN → 0.
-        let a = albedo.max(0.0).min(1.0);
+        let a = crate::math::unit(albedo);
         let x = self.header.albedo_axis.coord(a);
         let n = usize::from(self.header.n_albedo);
         taps_on(x * self.recip.albedo_last, self.recip.albedo_last, n)
@@ -236,7 +236,7 @@ impl<'a> Table<'a> {
 
     #[inline(always)]
     fn rho_eff_at(&self, albedo: f32, taps: &([usize; 4], [f32; 4])) -> f32 {
-        let a = albedo.max(0.0).min(1.0);
+        let a = crate::math::unit(albedo);
         (a * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
     }
 
@@ -485,7 +485,7 @@ impl<'a> Table<'a> {
 #[inline(always)]
 pub(crate) fn u_position(u: f32, inv_tau_top: f32, nodes: f32) -> (f32, f32) {
     // max/min rather than a NaN test: f32::max(NaN, 0) is 0.
-    let u = u.max(0.0).min(1.0);
+    let u = crate::math::unit(u);
     let nu2 = (UAxis::tau(u) * inv_tau_top).min(1.0);
     (nu2, sqrt(nu2) * nodes)
 }

@@ -48,10 +48,14 @@ fn sample_many_is_the_prepared_channel() {
                 } else {
                     ui.clamp(0.0, 1.0 - 1e-5)
                 };
+                let want = t.sample(a_ok, ui);
                 let mine = (t.cdf(a_ok, out[i]) - uc).abs();
-                let table = (t.cdf(a_ok, t.sample(a_ok, ui)) - uc).abs();
+                let table = (t.cdf(a_ok, want) - uc).abs();
+                // At α' = 1 the cdf jumps to 1 at r_end (the lumped tail): one ulp of radius
+                // there is a jump of 3e-4 in cdf, so equal radii also pass.
+                let same = (out[i] - want).abs() <= 2e-6 * want;
                 assert!(
-                    mine <= table + 1e-4,
+                    same || mine <= table + 1e-4,
                     "α'={a} u={ui}: {mine:e} vs table {table:e}"
                 );
             }
