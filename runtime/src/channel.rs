@@ -168,6 +168,34 @@ impl Channel {
         self.c.r_end
     }
 
+    /// Radial warp r₀ (optical units).
+    pub(crate) fn r0(&self) -> f32 {
+        self.c.r0
+    }
+
+    /// The sampled radius at ν ∈ [0, 1] (what [`sample`](Self::sample) returns for the u
+    /// whose ν it is), and ν in inverse-CDF node units.
+    pub(crate) fn radius_at_nu(&self, nu: f32) -> f32 {
+        let s = nu * self.u_nodes;
+        let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
+        select(s >= 1.0, self.radius.at(s), first)
+    }
+
+    /// ν in inverse-CDF node units.
+    pub(crate) fn u_nodes(&self) -> f32 {
+        self.u_nodes
+    }
+
+    /// 1/τ_top.
+    pub(crate) fn tau_top(&self) -> f32 {
+        1.0 / self.c.inv_tau_top
+    }
+
+    /// Position of optical radius r (0 ≤ r < r_end) on the radial grid, in node units.
+    pub(crate) fn radial_nodes(&self, r: f32) -> f32 {
+        self.radial(r).0 * self.r_nodes
+    }
+
     /// ŵ(r) and dŵ/dr, exactly as the table computes them at this albedo.
     #[inline(always)]
     fn radial(&self, r: f32) -> (f32, f32) {
@@ -231,17 +259,6 @@ fn lanes(f: impl FnMut(usize) -> f32) -> F4 {
     core::array::from_fn(f)
 }
 
-/// [`plog2_with_derivative`](crate::axis::plog2_with_derivative) on four lanes.
-#[inline(always)]
-fn plog2_d4(x: F4) -> (F4, F4) {
-    let mut l = [0.0; 4];
-    let mut d = [0.0; 4];
-    for k in 0..4 {
-        (l[k], d[k]) = crate::axis::plog2_with_derivative(x[k]);
-    }
-    (l, d)
-}
-
 /// [`CubicRow::at`] on four lanes of one row.
 #[inline(always)]
 fn at4(row: &CubicRow, s: F4) -> F4 {
@@ -260,60 +277,6 @@ impl Channel {
         lanes(|k| {
             let first = node1 * select(self.c.order_one, s[k], s[k] * s[k]);
             select(s[k] >= 1.0, v[k], first)
-        })
-    }
-}
-
-/// The per-row constants of three channels laid out by lane (lane 3 repeats lane 2), so the
-/// three channels' pdfs at one physical radius — the density of one-sample MIS over RGB — run
-/// side by side.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ChannelLanes {
-    sigma_t: F4,
-    r_end: F4,
-    r0: F4,
-    inv_r0: F4,
-    k: F4,
-    inv_r_end: F4,
-    /// (N_r − 1)/w(r_end).
-    node_scale: F4,
-    /// 1/w(r_end).
-    inv_w_end: F4,
-    order_one: [bool; 4],
-}
-
-impl ChannelLanes {
-    /// From three channels and their σ't.
-    pub(crate) fn new(ch: &[Channel; 3], sigma_t: [f32; 3]) -> ChannelLanes {
-        let at = |k: usize| &ch[k.min(2)];
-        ChannelLanes {
-            sigma_t: lanes(|k| sigma_t[k.min(2)]),
-            r_end: lanes(|k| at(k).c.r_end),
-            r0: lanes(|k| at(k).c.r0),
-            inv_r0: lanes(|k| at(k).inv_r0),
-            k: lanes(|k| at(k).c.k),
-            inv_r_end: lanes(|k| at(k).c.inv_r_end),
-            node_scale: lanes(|k| at(k).c.inv_w_end * at(k).r_nodes),
-            inv_w_end: lanes(|k| at(k).c.inv_w_end),
-            order_one: core::array::from_fn(|k| at(k).c.order_one),
-        }
-    }
-
-    /// σ't · pdf(α'_c, r σ't) for the three channels at physical radius `r` (lanes 0–2): what
-    /// [`Channel::pdf`] gives per channel, lane-parallel.
-    #[inline(always)]
-    pub(crate) fn pdf3(&self, ch: &[Channel; 3], r: f32) -> F4 {
-        let ro = lanes(|k| r * self.sigma_t[k]);
-        let inside: [bool; 4] = core::array::from_fn(|k| ro[k] >= 0.0 && ro[k] < self.r_end[k]);
-        let ro = lanes(|k| select(inside[k], ro[k], 0.0));
-        let (l, dl) = plog2_d4(lanes(|k| 1.0 + ro[k] * self.inv_r0[k]));
-        let s = lanes(|k| (l[k] + self.k[k] * ro[k] * self.inv_r_end[k]) * self.node_scale[k]);
-        let dw =
-            lanes(|k| (dl[k] * self.inv_r0[k] + self.k[k] * self.inv_r_end[k]) * self.inv_w_end[k]);
-        let v: F4 = lanes(|k| ch[k.min(2)].profile.at(s[k]).max(0.0));
-        lanes(|k| {
-            let factor = select(self.order_one[k], ro[k] / (ro[k] + self.r0[k]), 1.0);
-            select(inside[k], v[k] * factor * dw[k] * self.sigma_t[k], 0.0)
         })
     }
 }

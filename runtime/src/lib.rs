@@ -30,6 +30,7 @@ pub mod material;
 mod math;
 pub mod presets;
 pub mod probe;
+mod radial_lut;
 mod table;
 
 /// The `glam` this crate's vectors come from (so callers can match its version).
@@ -41,4 +42,5 @@ pub use kernel::KernelTap;
 pub use material::Material;
 pub use presets::{PRESET_UNIT, PRESETS, Preset};
 pub use probe::{Frame, Probe};
+pub use radial_lut::{LUT_INTERVALS, RadialLut, SampleLut};
 pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};

@@ -27,10 +27,11 @@
 //! # let _ = (paint, channel, weight); Ok(()) }
 //! ```
 
-use crate::channel::{Channel, ChannelLanes};
+use crate::channel::Channel;
 use crate::fresnel::Directional;
 use crate::math::clamp_or;
 use crate::presets::Preset;
+use crate::radial_lut::{RadialLut, SampleLut};
 use crate::table::{MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use core::f32::consts::PI;
 use glam::Vec3;
@@ -80,8 +81,12 @@ pub struct Material<'a> {
     /// a 1-D lookup; `None` for tables with rows longer than [`ROW_CAP`](crate::ROW_CAP), which
     /// answer through the table.
     channels: Option<[Channel; 3]>,
-    /// The three channels' constants side by side, for the fused RGB pdf.
-    lanes: Option<ChannelLanes>,
+    /// Each channel's physical pdf on bit-indexed intervals ([`RadialLut`]): the `pdf`,
+    /// `profile` and RGB-pdf hot path.
+    luts: Option<[RadialLut; 3]>,
+    /// Each channel's physical inverse CDF on bit-indexed intervals of τ(u) ([`SampleLut`]):
+    /// the `sample` hot path.
+    sample_luts: Option<[SampleLut; 3]>,
 }
 
 impl<'a> Material<'a> {
@@ -126,7 +131,37 @@ impl<'a> Material<'a> {
             kept: Vec3::from_array(kept),
             lobe: Directional::new(eta),
             inv_sigma_t: Vec3::ONE / sigma_t,
-            lanes: channels.map(|ch| ChannelLanes::new(&ch, sigma_t.to_array())),
+            luts: channels.and_then(|ch| {
+                let fit = |c: usize| {
+                    let s = component(sigma_t, c);
+                    let ch = &ch[c];
+                    RadialLut::fit(
+                        |r| s * ch.pdf(r * s),
+                        |r| ch.radial_nodes(r * s),
+                        ch.r0() / s,
+                        ch.r_end() / s,
+                    )
+                };
+                match (fit(0), fit(1), fit(2)) {
+                    (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+                    _ => None,
+                }
+            }),
+            sample_luts: channels.and_then(|ch| {
+                let fit = |c: usize| {
+                    let inv = 1.0 / component(sigma_t, c);
+                    let ch = &ch[c];
+                    SampleLut::fit(
+                        |nu| ch.radius_at_nu(nu) * inv,
+                        |nu| nu * ch.u_nodes(),
+                        ch.tau_top(),
+                    )
+                };
+                match (fit(0), fit(1), fit(2)) {
+                    (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+                    _ => None,
+                }
+            }),
             channels,
         }
     }
@@ -209,6 +244,11 @@ impl<'a> Material<'a> {
         Self::from_albedo(self.table, self.albedo, self.sigma_t / s, self.lobe.eta())
     }
 
+    /// The channels' bit-indexed pdfs, when the material has them (see [`RadialLut`]).
+    pub fn radial_luts(&self) -> Option<&[RadialLut; 3]> {
+        self.luts.as_ref()
+    }
+
     /// The table answering the queries.
     pub fn table(&self) -> &Table<'a> {
         &self.table
@@ -271,6 +311,13 @@ impl<'a> Material<'a> {
     #[inline]
     pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
         let s = component(self.sigma_t, channel);
+        if let Some(l) = &self.luts {
+            // R = ρ_eff · pdf / (2πr), physical, r raised to MIN_PROFILE_RADIUS/σ't.
+            let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS)
+                * component(self.inv_sigma_t, channel);
+            let c = channel.min(2);
+            return component(self.rho_eff, c) * l[c].pdf(r) / (2.0 * PI * r);
+        }
         let opt = match &self.channels {
             Some(ch) => ch[channel.min(2)].profile(r * s),
             None => self.table.profile(component(self.albedo, channel), r * s),
@@ -282,23 +329,19 @@ impl<'a> Material<'a> {
     /// σ't · pdf(α', r σ't). 0 for r < 0, NaN, or beyond the last radius.
     #[inline]
     pub fn pdf(&self, r: f32) -> Vec3 {
-        match (&self.lanes, &self.channels) {
-            // The three channels side by side (same arithmetic as `pdf_channel`).
-            (Some(l), Some(ch)) => {
-                let p = l.pdf3(ch, r);
-                Vec3::new(p[0], p[1], p[2])
-            }
-            _ => Vec3::new(
-                self.pdf_channel(0, r),
-                self.pdf_channel(1, r),
-                self.pdf_channel(2, r),
-            ),
-        }
+        Vec3::new(
+            self.pdf_channel(0, r),
+            self.pdf_channel(1, r),
+            self.pdf_channel(2, r),
+        )
     }
 
     /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
+        if let Some(l) = &self.luts {
+            return l[channel.min(2)].pdf(r);
+        }
         let s = component(self.sigma_t, channel);
         s * self.pdf_optical(channel, r * s)
     }
@@ -336,6 +379,9 @@ impl<'a> Material<'a> {
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
     #[inline]
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
+        if let Some(l) = &self.sample_luts {
+            return l[channel.min(2)].sample(u);
+        }
         let opt = match &self.channels {
             Some(ch) => ch[channel.min(2)].sample(u),
             None => self.table.sample(component(self.albedo, channel), u),

@@ -53,6 +53,77 @@ fn log_simpson(lo: f64, hi: f64, n: usize, f: impl Fn(f64) -> f64) -> f64 {
     s * h / 3.0
 }
 
+/// Relative error allowed between a material's pdf/profile/sample (bit-indexed cubic
+/// resampling of the channel, `RadialLut` / `SampleLut`) and the channel's, where the pdf is
+/// ≥ 1e-3 of its peak (and for every u ≥ 1e-7).
+const RESAMPLED: f32 = 1e-4;
+
+#[test]
+fn material_pdf_is_the_channel_resampled() {
+    // Dense log-radius scans (64 per decade from 1e-6 to r_end) at random albedos and σ't:
+    // the material's pdf against the channel's (which equals the table's to rounding).
+    let mut rng = Rng::new(23);
+    for (name, t) in tables() {
+        let (mut worst_core, mut worst_tail, mut worst_sample) = (0.0f32, 0.0f32, 0.0f32);
+        for k in 0..120 {
+            let a = if k < 60 {
+                rng.next()
+            } else {
+                1.0 - 1e-5 * rng.next() - rng.next().powi(4)
+            };
+            let a = a.clamp(0.0, 1.0);
+            let s = 10f32.powf(-2.0 + 4.0 * rng.next());
+            let m = Material::from_albedo(t, Vec3::splat(a), Vec3::splat(s), 1.33);
+            let ch = t.channel(a).unwrap();
+            let decades = (ch.r_end() / 1e-6).log10();
+            let n = (64.0 * decades) as usize;
+            let want: Vec<f32> = (0..n)
+                .map(|i| s * ch.pdf(1e-6 * 10f32.powf(i as f32 / 64.0)))
+                .collect();
+            let peak = want.iter().fold(0.0f32, |p, &x| p.max(x));
+            for (i, &w) in want.iter().enumerate() {
+                let r = 1e-6 * 10f32.powf(i as f32 / 64.0) / s;
+                let got = m.pdf_channel(0, r);
+                let rel = (got - w).abs() / w.max(1e-30);
+                if w >= 1e-3 * peak {
+                    worst_core = worst_core.max(rel);
+                } else if w >= 1e-6 * peak {
+                    worst_tail = worst_tail.max(rel);
+                }
+                assert!(
+                    (got - w).abs() <= RESAMPLED * w.max(1e-3 * peak) || w < 1e-6 * peak,
+                    "{name} α'={a} σ't={s} r={r}: {got} vs {w}"
+                );
+            }
+            // Sampling: the material's radius (bit-indexed resampling over τ(u)) against the
+            // channel's, over u dense near both ends.
+            for i in 0..=2000 {
+                let v = i as f32 / 2000.0;
+                for u in [v, v * v * v * 1e-3, 1.0 - 1e-5 * v] {
+                    let want = ch.sample(u);
+                    let got = m.sample(0, u) * s;
+                    let rel = (got - want).abs() / want.max(1e-30);
+                    worst_sample = worst_sample.max(if u >= 1e-7 { rel } else { 0.0 });
+                    assert!(
+                        rel <= RESAMPLED || u < 1e-7,
+                        "{name} α'={a} σ't={s} u={u}: {got} vs {want}"
+                    );
+                    assert!(got.is_finite() && got >= 0.0);
+                }
+            }
+            // Outside [0, r_end): 0, also for NaN and ∞.
+            for r in [-1.0, ch.r_end() / s * 1.0001, f32::NAN, f32::INFINITY, -0.0] {
+                let p = m.pdf_channel(0, r);
+                assert!(p == 0.0 || (r == 0.0 && p.is_finite()), "{name} r={r}: {p}");
+            }
+        }
+        println!(
+            "{name}: material vs channel: pdf ≥1e-3 peak {worst_core:e}, ≥1e-6 peak \
+             {worst_tail:e}; sample (u ≥ 1e-7) {worst_sample:e}"
+        );
+    }
+}
+
 #[test]
 fn prepared_channels_answer_like_the_table() {
     // A channel is the table's rows blended once at one albedo: pdf, profile and cdf equal the
@@ -136,8 +207,10 @@ fn physical_queries_are_the_optical_ones_scaled() {
                     );
                     let p = m.profile(r)[c];
                     let p_opt = t.profile(a, r_opt) * s * s;
+                    // The material's profile is its resampled pdf (see
+                    // `material_pdf_is_the_channel_resampled` for the measured error).
                     assert!(
-                        (p - p_opt).abs() <= 1e-5 * p_opt,
+                        (p - p_opt).abs() <= RESAMPLED * p_opt,
                         "{name} profile {p} {p_opt}"
                     );
                     assert!((m.cdf(r)[c] - t.cdf(a, r_opt)).abs() < 1e-5);

@@ -1,0 +1,296 @@
+//! A channel's radial pdf and inverse CDF resampled onto intervals indexed by the bits of a
+//! float: the material's hot path for `pdf`, `profile`, `sample` and the RGB step.
+//!
+//! [`Channel::pdf`](crate::Channel::pdf) maps r to the table's warp ŵ (a pseudo-logarithm, the
+//! warp's derivative, the origin factor) before its lookup, and
+//! [`Channel::sample`](crate::Channel::sample) maps u to ν = √(τ(u)/τ_top): each about a hundred
+//! instructions on one dependency chain. Here the index comes straight from a float's bits:
+//! its exponent picks an octave, its mantissa m ∈ [0, 1) a position in it; octave e is cut
+//! into 2^Kₑ equal sub-intervals (Kₑ chosen per octave at construction: enough for the source's
+//! own node spacing and for a decaying tail), and each interval holds the cubic through four
+//! equally spaced values of the physical quantity. A lookup is integer bit operations, one
+//! small table read, four coefficients and three multiply-adds.
+//!
+//! - [`RadialLut`]: the physical pdf over x = 1 + r σ't/r₀ (octaves of x ≥ 1; in the first
+//!   octave the mantissa is taken as r σ't/r₀ itself, which keeps the relative precision of
+//!   tiny radii). Negative radii, NaN and radii beyond r_end land in an all-zero interval.
+//! - [`SampleLut`]: the physical radius over τ(u) ∈ [2⁻²⁴, τ_top] (octaves of τ; smaller τ,
+//!   u below ~4e-8, reads the first node).
+//!
+//! Both are fits of the channel's own functions, so they agree with them to the resampling
+//! error, measured in the runtime's engine tests (≤ 5e-5 relative where the pdf is ≥ 1e-3 of
+//! its peak).
+
+use crate::axis::UAxis;
+use crate::math::{floor_index, select, unit};
+
+/// Intervals one table holds (the last is the zero interval).
+pub const LUT_INTERVALS: usize = 448;
+/// Octaves covered.
+const OCTAVES: usize = 31;
+/// The all-zero interval.
+const ZERO: usize = LUT_INTERVALS - 1;
+/// Fewest and most sub-intervals per octave, as powers of two.
+const K_MIN: u32 = 2;
+const K_MAX: u32 = 8;
+/// Most change of ln pdf one interval may span (e-folds): keeps the cubic's relative error
+/// near 1e-5 on an exponential tail.
+const EFOLDS_PER_INTERVAL: f32 = 0.15;
+/// Intervals per interval of the source's own grid (its cubics are only C¹ at its nodes).
+const PER_SOURCE_INTERVAL: f32 = 3.0;
+/// Lowest octave of τ a [`SampleLut`] covers (τ ≥ 2⁻²⁴, u ≳ 4e-8).
+const TAU_LOW: i32 = -24;
+
+/// Cubics on bit-indexed sub-intervals of octaves (see the module docs).
+#[derive(Clone, Copy, Debug)]
+struct Intervals {
+    coef: [[f32; 4]; LUT_INTERVALS],
+    /// First interval of octave e (unused octaves: the zero interval).
+    start: [u16; OCTAVES + 1],
+    /// 2^Kₑ as f32.
+    scale: [f32; OCTAVES + 1],
+    /// 2^Kₑ − 1.
+    last: [u16; OCTAVES + 1],
+}
+
+impl Intervals {
+    /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) with 2^Kₑ intervals per
+    /// octave, Kₑ = ⌈log₂ need(e)⌉ clamped into [floor(e), K_MAX] and lowered (finest first)
+    /// until the total fits; `None` when it cannot. The last octave's intervals partition
+    /// m ∈ [0, `m_end`] (the domain ends there), the others' [0, 1].
+    fn fit(
+        octaves: usize,
+        m_end: f64,
+        need: impl Fn(usize) -> f32,
+        floor: impl Fn(usize) -> u32,
+        f: impl Fn(usize, f64) -> f64,
+    ) -> Option<Intervals> {
+        if octaves > OCTAVES {
+            return None;
+        }
+        let mut k = [0u32; OCTAVES];
+        for (e, ke) in k.iter_mut().enumerate().take(octaves) {
+            let n = need(e).max(1.0);
+            *ke = (libm::ceilf(libm::log2f(n)) as u32).clamp(floor(e).min(K_MAX), K_MAX);
+        }
+        let total =
+            |k: &[u32; OCTAVES]| -> usize { k[..octaves].iter().map(|&x| 1usize << x).sum() };
+        while total(&k) > ZERO {
+            let i = (0..octaves).max_by_key(|&i| k[i])?;
+            if k[i] == 0 {
+                return None;
+            }
+            k[i] -= 1;
+        }
+        let mut out = Intervals {
+            coef: [[0.0; 4]; LUT_INTERVALS],
+            start: [ZERO as u16; OCTAVES + 1],
+            scale: [1.0; OCTAVES + 1],
+            last: [0; OCTAVES + 1],
+        };
+        let mut next = 0usize;
+        for (e, &ke) in k.iter().enumerate().take(octaves) {
+            let n = 1usize << ke;
+            let span = if e + 1 == octaves {
+                m_end.clamp(1e-6, 1.0)
+            } else {
+                1.0
+            };
+            out.start[e] = next as u16;
+            out.scale[e] = (n as f64 / span) as f32;
+            out.last[e] = (n - 1) as u16;
+            for j in 0..n {
+                // The cubic through t = 0, ⅓, ⅔, 1 (values only: no finite differences of
+                // an f32 function, whose rounding would dominate).
+                let [f0, f1, f2, f3] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+                    .map(|t| f(e, (j as f64 + t) / n as f64 * span));
+                out.coef[next + j] = [
+                    f0 as f32,
+                    (0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3)) as f32,
+                    (4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3)) as f32,
+                    (4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3)) as f32,
+                ];
+            }
+            next += n;
+        }
+        Some(out)
+    }
+
+    /// The cubic of octave `e` (clamped) at fraction `m` ∈ [0, 1].
+    #[inline(always)]
+    fn at(&self, e: usize, m: f32) -> f32 {
+        let e = e.min(OCTAVES);
+        let u = m * self.scale[e];
+        let j = floor_index(u).min(usize::from(self.last[e]));
+        let t = u - j as f32;
+        let i = (usize::from(self.start[e]) + j).min(ZERO);
+        let [a, b, c, d] = self.coef[i];
+        // Estrin's scheme: a shorter chain than Horner.
+        (a + t * b) + (t * t) * (c + t * d)
+    }
+
+    /// Intervals in use.
+    fn used(&self) -> usize {
+        self.last
+            .iter()
+            .zip(&self.start)
+            .filter(|(_, s)| usize::from(**s) != ZERO)
+            .map(|(l, _)| usize::from(*l) + 1)
+            .sum()
+    }
+}
+
+/// Exponent bits and mantissa fraction of a float.
+#[inline(always)]
+fn split(x: f32) -> (u32, f32) {
+    let b = x.to_bits();
+    (
+        b >> 23,
+        f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000) - 1.0,
+    )
+}
+
+/// Ln-change of a positive function over probes (zeros and non-finite values skipped).
+fn efolds(values: impl Iterator<Item = f32>) -> f32 {
+    let mut prev: Option<f32> = None;
+    let mut sum = 0.0;
+    for p in values {
+        if p > 0.0 && p.is_finite() {
+            let l = libm::logf(p);
+            if let Some(q) = prev {
+                sum += (l - q).abs();
+            }
+            prev = Some(l);
+        }
+    }
+    sum
+}
+
+/// One channel's physical pdf on bit-indexed intervals of x = 1 + r σ't/r₀ (module docs).
+#[derive(Clone, Copy, Debug)]
+pub struct RadialLut {
+    lut: Intervals,
+    /// σ't/r₀: physical radius → x − 1.
+    x_per_r: f32,
+    /// Physical r_end: the pdf is 0 from here on.
+    r_end: f32,
+}
+
+impl RadialLut {
+    /// Fits `pdf` (physical density on [0, r_end), 0 beyond) with warp scale `r0` (physical).
+    /// `nodes(r)` is r's position on the source's grid in node units. `None` when r_end/r₀
+    /// needs more octaves or intervals than the type holds (the caller keeps the exact path).
+    pub(crate) fn fit(
+        pdf: impl Fn(f32) -> f32,
+        nodes: impl Fn(f32) -> f32,
+        r0: f32,
+        r_end: f32,
+    ) -> Option<RadialLut> {
+        if !(r0 > 0.0 && r_end > 0.0 && r_end.is_finite()) {
+            return None;
+        }
+        let x_end = 1.0 + f64::from(r_end) / f64::from(r0);
+        let octaves = libm::floor(libm::log2(x_end)) as usize + 1;
+        let end = f64::from(r_end) * (1.0 - 1e-6);
+        let r_of =
+            |e: usize, m: f64| (f64::from(r0) * (libm::exp2(e as f64) * (1.0 + m) - 1.0)).min(end);
+        let need = |e: usize| {
+            let tail = efolds((0..=16).map(|j| pdf(r_of(e, f64::from(j) / 16.0) as f32)));
+            let source = (nodes(r_of(e, 1.0) as f32) - nodes(r_of(e, 0.0) as f32)).abs();
+            (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
+        };
+        // The first octaves, r < 3r₀, hold the origin's structure (the factor r/(r + r₀) of
+        // origin order 1, the 1/r models' r ln r): a cubic's error there is ∝ h³ relative,
+        // measured 1e-4 with 16 intervals in the first octave.
+        let floor = |e: usize| match e {
+            0 => 6,
+            1 => 5,
+            _ => K_MIN,
+        };
+        let m_end = x_end / libm::exp2((octaves - 1) as f64) - 1.0;
+        let lut = Intervals::fit(octaves, m_end, need, floor, |e, m| {
+            f64::from(pdf(r_of(e, m).max(0.0) as f32))
+        })?;
+        Some(RadialLut {
+            lut,
+            x_per_r: 1.0 / r0,
+            r_end,
+        })
+    }
+
+    /// Intervals in use (of [`LUT_INTERVALS`] − 1).
+    pub fn intervals(&self) -> usize {
+        self.lut.used()
+    }
+
+    /// The physical pdf at physical radius `r`: 0 for r < 0, r ≥ r_end and NaN.
+    #[inline(always)]
+    pub(crate) fn pdf(&self, r: f32) -> f32 {
+        let y = r * self.x_per_r;
+        let (biased, m) = split(1.0 + y);
+        let first = y < 1.0;
+        // In the first octave the mantissa is y itself: taking it from the bits of 1 + y would
+        // round away its relative precision (the dipoles' pdf ∝ r there). x < 1 (r < 0), NaN
+        // and ∞ give octaves past the end, which hold the zero interval.
+        let e = if first {
+            0
+        } else {
+            biased.wrapping_sub(127) as usize
+        };
+        let v = self.lut.at(e, select(first, y, m));
+        select(r >= 0.0 && r < self.r_end, v.max(0.0), 0.0)
+    }
+}
+
+/// One channel's physical inverse CDF on bit-indexed intervals of τ(u) (module docs).
+#[derive(Clone, Copy, Debug)]
+pub struct SampleLut {
+    lut: Intervals,
+    /// τ_top: larger τ (u above the last quantile) reads the last node.
+    tau_top: f32,
+}
+
+impl SampleLut {
+    /// Fits `radius(ν)` (physical radius at ν = √(τ/τ_top), ν ∈ [0, 1]) for τ ∈ [2⁻²⁴,
+    /// τ_top]; `nodes(ν)` is ν's position on the source's grid in node units.
+    pub(crate) fn fit(
+        radius: impl Fn(f32) -> f32,
+        nodes: impl Fn(f32) -> f32,
+        tau_top: f32,
+    ) -> Option<SampleLut> {
+        if !(tau_top > 0.0 && tau_top.is_finite()) {
+            return None;
+        }
+        let top = f64::from(tau_top);
+        let octaves = (libm::floor(libm::log2(top)) as i32 - TAU_LOW + 1).max(1) as usize;
+        let tau_of =
+            |e: usize, m: f64| (libm::exp2(f64::from(e as i32 + TAU_LOW)) * (1.0 + m)).min(top);
+        let nu_of = |e: usize, m: f64| libm::sqrt(tau_of(e, m) / top) as f32;
+        let need = |e: usize| {
+            let source = (nodes(nu_of(e, 1.0)) - nodes(nu_of(e, 0.0))).abs();
+            PER_SOURCE_INTERVAL * source
+        };
+        let m_end = top / libm::exp2(f64::from(octaves as i32 - 1 + TAU_LOW)) - 1.0;
+        let lut = Intervals::fit(
+            octaves,
+            m_end,
+            need,
+            |_| K_MIN,
+            |e, m| f64::from(radius(nu_of(e, m))),
+        )?;
+        Some(SampleLut { lut, tau_top })
+    }
+
+    /// The physical radius for random number `u` (clamped into [0, 1], NaN → 0; u beyond the
+    /// table's last quantile reads the last node).
+    #[inline(always)]
+    pub(crate) fn sample(&self, u: f32) -> f32 {
+        let tau = UAxis::tau(unit(u)).min(self.tau_top);
+        let (biased, m) = split(tau);
+        // Octave index from τ's exponent; below 2⁻²⁴ (and τ = 0) the first node.
+        let below = biased < (127 + TAU_LOW) as u32;
+        let e = biased.wrapping_sub((127 + TAU_LOW) as u32) as usize;
+        let e = if below { 0 } else { e };
+        self.lut.at(e, select(below, 0.0, m))
+    }
+}
