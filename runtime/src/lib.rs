@@ -3,7 +3,10 @@
 //! A table (see `FORMAT.md`) holds, for one diffusion model, the normalised radial profile,
 //! its CDF and inverse CDF over reduced albedo α' and optical radius r·σ't, plus the effective
 //! albedo per row. [`Table::from_bytes`] validates the bytes in place (any alignment, so
-//! `include_bytes!` works as is); every query is then a handful of multiply-adds.
+//! `include_bytes!` works as is); every query is then a handful of multiply-adds. For many
+//! queries at fixed albedos — a material in a path tracer's inner loop — [`Material`] (and
+//! [`Table::channel`] for one albedo) precomputes everything that depends on the albedo, so a
+//! lookup no longer touches the albedo axis at all.
 //!
 //! ```no_run
 //! static BYTES: &[u8] = include_bytes!("../../tables/pbd-eta1.33.bssrdf");

@@ -64,6 +64,16 @@ fn coefficient(x: f32) -> f32 {
 ///
 /// Lengths are in the unit the coefficients were given in (presets: mm); see
 /// [`with_length_scale`](Self::with_length_scale) to change it.
+///
+/// **Prepared for the inner loop.** Construction blends each channel's table rows once
+/// ([`Table::channel`]) and resamples them onto bit-indexed cubic intervals ([`RadialLut`] for
+/// pdf and profile, [`SampleLut`] for sampling), so a per-channel query is a few integer
+/// operations, one table read and a cubic (about 6–12 ns here, 7–10× the pbrt-style table;
+/// README, "Performance"). The price: construction takes ≈ 0.25 ms and the value is ≈ 64 KB, so
+/// build one per scene material, not per shading point (textured parameters: query the
+/// [`Table`] directly). The resampling agrees with the table to ≤ 5e-5 relative where the pdf
+/// is ≥ 1e-3 of its peak (tested); tables with rows longer than [`ROW_CAP`](crate::ROW_CAP)
+/// nodes, or ranges beyond the interval tables' octaves, answer through the table instead.
 #[derive(Clone, Copy, Debug)]
 pub struct Material<'a> {
     table: Table<'a>,

@@ -133,6 +133,18 @@ fn main() {
     let m = Material::from_albedo(t, Vec3::from_array(albedo), Vec3::ONE, 1.33);
     let ch: Vec<usize> = (0..N).map(|i| i % 3).collect();
     let r: Vec<f32> = (0..N).map(|i| m.sample(ch[i], x.u[i])).collect();
+    // What preparing a material costs (blending its rows and fitting its interval tables), and
+    // its size: the price of the material figures below (per texel, build one only when it
+    // serves several queries; otherwise use the table path).
+    let mut build = f64::INFINITY;
+    for k in 0..20 {
+        let a = Vec3::from_array(albedo) - Vec3::splat(1e-4 * k as f32);
+        let start = Instant::now();
+        black_box(Material::from_albedo(t, black_box(a), Vec3::ONE, 1.33));
+        build = build.min(start.elapsed().as_secs_f64() * 1e9);
+    }
+    println!("ns.material_build {build:.0}");
+    println!("bytes.material {}", std::mem::size_of::<Material<'_>>());
     vs_pbrt(
         "material_sample",
         |i| m.sample(black_box(ch[i]), black_box(x.u[i])),
