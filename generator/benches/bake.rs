@@ -1,6 +1,6 @@
 //! Baking the analytic models' default tables, on one thread and on all cores
-//! (`cargo bench -p bssrdf-generator`). Photon beam diffusion takes about a minute per table:
-//! `cargo run --release -p bssrdf-generator --example bake_times` times it.
+//! (`cargo bench -p bssrdf-generator`). Photon beam diffusion (≈ 0.3 s a table) and every other
+//! default table are timed by `cargo run --release -p bssrdf-generator --example bake_times`.
 
 use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::models::{ModelKind, ModelSpec};

@@ -49,10 +49,12 @@ fn pdf_integrates_to_the_samplers_cdf() {
 
 #[test]
 fn bake_is_identical_for_any_thread_count() {
+    // Photon beam diffusion bakes on its fixed-order rules in well under a second.
     for kind in [
         ModelKind::Dipole,
         ModelKind::Burley,
         ModelKind::BetterDipole,
+        ModelKind::Pbd,
     ] {
         let spec = BakeSpec {
             model: ModelSpec::new(kind),

@@ -15,6 +15,10 @@
 //! [`PbdProfile`] computes it once on doubling radial panels and keeps the cumulative sums, so
 //! cdf(r) costs one short panel. SS grows like 1/r and MS like ln(1/r) as r → 0: the profile is
 //! +∞ at r = 0 while the pdf (∝ r·R) stays finite.
+//!
+//! This is the converged reference (`exact`, the report and the accuracy suite use it). The
+//! baker uses the same model on fixed-order rules, [`super::pbd_fast`], tested against this
+//! one to ≤ 1e-9 relative.
 
 use super::better_dipole::{Boundary, diffusion_constants};
 use super::kernels::{Source, phi_difference};
@@ -136,7 +140,7 @@ impl PbdProfile {
     }
 
     /// MS(r)/α'² = ∫₀^∞ e^{−z} κ [C_φ φ + C_E E] dz.
-    pub(super) fn ms(&self, r: f64) -> f64 {
+    fn ms(&self, r: f64) -> f64 {
         let f = |z: f64| {
             let real = Source {
                 z,
@@ -156,7 +160,7 @@ impl PbdProfile {
     }
 
     /// r·SS(r)/α'.
-    pub(super) fn r_ss(&self, r: f64) -> f64 {
+    fn r_ss(&self, r: f64) -> f64 {
         self.ss.r_ss(r)
     }
 

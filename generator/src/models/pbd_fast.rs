@@ -17,8 +17,8 @@
 //!   (the peak of width r at z = 0 becomes a fixed shape whose nearest singularity sits at
 //!   Im s = π/2 for every r) on equal s-panels; beyond z = 1 on depth panels shared by every
 //!   radius of a row (e^{−z} in their weights, the virtual source's depth precomputed).
-//! - **Radial sums** of the MS part: panels doubling from 2⁻²⁴ (its r ln r origin), at most
-//!   4/σ_tr wide (its e^{−σ_tr r} tail), each kept as the Legendre series of its interpolant,
+//! - **Radial sums** of the MS part: 20-point panels doubling from 2⁻²⁴ (its r ln r origin),
+//!   at most 4/σ_tr wide (its e^{−σ_tr r} tail), each kept as the Legendre series of its interpolant,
 //!   so the cdf anywhere inside a panel is a series evaluation (no new model evaluation) and
 //!   `sample` is Newton on it.
 //! - **ρ_eff** (what the albedo inversion calls): the MS energy with the integration order
@@ -26,7 +26,10 @@
 //!   kernels' closed forms; with it, the real source's terms have closed forms too (in
 //!   d = d_r, exponential integrals whose Laplace transforms in z are logarithms), and the
 //!   virtual source's leave a smooth 2-D integral over (z, d − z) on a fixed tensor rule:
-//!   ≈ 0.2 ms instead of building a profile.
+//!   ≈ 0.1 ms instead of building a profile (the adaptive model: ≈ 0.07 s).
+//!
+//! Measured (one core): a profile with its radial panels ≈ 5 ms (adaptive: ≈ 70 ms), `sample`
+//! ≈ 6 µs (≈ 6 ms), so a PBD table bakes in ≈ 0.5 s instead of ≈ 2.5 min.
 
 use super::better_dipole::{Boundary, diffusion_constants};
 use super::single_scattering::{critical_angle, hg};
@@ -51,16 +54,20 @@ const DEPTH_KNOTS: [f64; 12] = [
 ];
 /// Gauss–Legendre points per angular panel.
 const ANGLE_POINTS: usize = 10;
-/// Widest s-panel near the critical angle (resolves e^{−a s²} for a = σt r/(2 sin²(θc/2)) up
-/// to ≈ 300, i.e. σt r ≈ 75, beyond which single scattering is below 1e-30 of the profile).
+/// Widest s-panel near the critical angle. For large r the decay there is ≈ e^{−a s²},
+/// a = σt r/(2 sin²(θc/2)); 0.05 keeps it to a few e-foldings per panel up to a ≈ 300 (σt r ≈
+/// 75 at η = 1.5), past the radii where single scattering still counts (a row's SS tail is
+/// below 1e-16 by σt r ≈ 40).
 const S_STEP: f64 = 0.05;
 /// Geometric halvings of the angular panels from θc/2 toward 0 (down to θc·2⁻⁴⁵ ≈ 2e-14).
 const ANGLE_HALVINGS: i32 = 44;
 /// Angular nodes whose decay exceeds the critical angle's by this much are skipped
 /// (e^{−60} ≈ 1e-26).
 const DROP: f64 = 60.0;
-/// Gauss–Legendre points per radial panel (and degree + 1 of its interpolant).
-const RADIAL_POINTS: usize = 16;
+/// Gauss–Legendre points per radial panel (and degree + 1 of its interpolant): 16 leave
+/// 2e-10 in 1 − cdf at the far end of a tail panel 4/σ_tr wide (where 1 − cdf is e^{−4} of
+/// the panel's values), 20 leave ≤ 2e-13.
+const RADIAL_POINTS: usize = 20;
 /// First radial knot after 0 (2⁻²⁴).
 const FIRST_KNOT: f64 = 1.0 / 16_777_216.0;
 /// Radial panels are at most this many e-foldings of e^{−σ_tr r} wide.
@@ -575,24 +582,12 @@ mod tests {
     use crate::models::checks;
     use crate::models::pbd::PbdProfile;
 
-    /// The table's albedo range, both ends included and crowded where rows are.
-    const ALBEDOS: [f64; 13] = [
-        0.0,
-        1e-8,
-        1e-4,
-        0.03,
-        0.3,
-        0.7,
-        0.93,
-        0.99,
-        0.999,
-        0.99993,
-        1.0 - 1e-6,
-        1.0 - 1e-8,
-        1.0,
-    ];
     /// Bound of every comparison against the adaptive model.
     const TOL: f64 = 1e-9;
+    /// Albedos checked at every η: both ends of the axis and next to them.
+    const ENDS: [f64; 4] = [0.0, 1e-8, 1.0 - 1e-8, 1.0];
+    /// Quantiles checked by `sample` (r_max(0.999) among them).
+    const US: [f64; 4] = [1e-6, 0.3, 0.999, 1.0 - 1e-6];
 
     fn rel(a: f64, b: f64) -> f64 {
         if a == b {
@@ -609,40 +604,45 @@ mod tests {
     impl Worst {
         fn see(&mut self, what: &'static str, e: f64, at: impl FnOnce() -> String) {
             match self.0.iter_mut().find(|w| w.0 == what) {
-                Some(w) if e > w.1 => *w = (what, e, at()),
+                Some(w) if !(e <= w.1) => *w = (what, e, at()),
                 Some(_) => {}
                 None => self.0.push((what, e, at())),
             }
         }
     }
 
-    /// Fast against adaptive at η: profile, pdf, cdf, ccdf, sample, ρ_eff (both ways) over
-    /// [`ALBEDOS`] × radii from 1e-6 to the row's r_end (3 r_max(0.999), the baker's).
-    fn against_adaptive(eta: f64, g: f64) {
+    /// The fast model against the adaptive one at η, g: ρ_eff (the profile's radial sum and
+    /// the model's swapped-order integral), and over `radii` radii log-spaced from 1e-6 to
+    /// the row's r_end (3 r_max(0.999), the baker's) the profile, pdf and the cdf — relative
+    /// on its small side (cdf where cdf ≤ ½, else 1 − cdf, which bounds the other side's
+    /// relative error too) — and `sample` at `us`. Prints the worst of each, with where.
+    fn against_adaptive(eta: f64, g: f64, albedos: &[f64], radii: usize, us: &[f64]) {
         let fast = FastPhotonBeamDiffusion::new(eta, g);
         let exact = PhotonBeamDiffusion::new(eta, g);
         let mut worst = Worst::default();
-        for &a in &ALBEDOS {
+        for &a in albedos {
             let f = FastPbdProfile::new(&fast, a);
             let e = PbdProfile::new(&exact, a);
             let at = |what: &str| format!("α'={a:e} {what}");
-            worst.see("rho_eff (profile)", rel(f.rho_eff(), e.rho_eff()), || {
-                at("")
-            });
-            worst.see("rho_eff (model)", rel(fast.rho_eff(a), e.rho_eff()), || {
-                at("")
-            });
+            worst.see("rho_eff (radial)", rel(f.rho_eff(), e.rho_eff()), || at(""));
+            worst.see(
+                "rho_eff (swapped)",
+                rel(fast.rho_eff(a), e.rho_eff()),
+                || at(""),
+            );
             let r_end = 3.0 * e.r_max(0.999);
-            let n = 14;
-            for i in 0..=n {
-                let r = 1e-6 * (r_end / 1e-6).powf(i as f64 / n as f64);
+            for i in 0..radii {
+                let r = 1e-6 * (r_end / 1e-6).powf(i as f64 / (radii - 1) as f64);
                 let loc = || at(&format!("r={r:.4e} (r_end {r_end:.3e})"));
                 worst.see("profile", rel(f.profile(r), e.profile(r)), loc);
                 worst.see("pdf", rel(f.pdf(r), e.pdf(r)), loc);
-                worst.see("cdf", rel(f.cdf(r), e.cdf(r)), loc);
-                worst.see("ccdf", rel(f.ccdf(r), e.ccdf(r)), loc);
+                if f.cdf(r) <= 0.5 {
+                    worst.see("cdf (≤ ½)", rel(f.cdf(r), e.cdf(r)), loc);
+                } else {
+                    worst.see("1 − cdf (< ½)", rel(f.ccdf(r), e.ccdf(r)), loc);
+                }
             }
-            for u in [1e-6, 0.01, 0.3, 0.7, 0.999, 1.0 - 1e-6] {
+            for &u in us {
                 worst.see("sample", rel(f.sample(u), e.sample(u)), || {
                     at(&format!("u={u}"))
                 });
@@ -659,133 +659,72 @@ mod tests {
         );
     }
 
+    /// [`ENDS`] and `inner`.
+    fn with_ends(inner: &[f64]) -> Vec<f64> {
+        ENDS.iter().chain(inner).copied().collect()
+    }
+
+    // One test per η (they run in parallel), each at the ends of the albedo axis and a share
+    // of its inside; together they cover it.
     #[test]
     fn matches_adaptive_eta_1_33() {
-        against_adaptive(1.33, 0.0);
+        against_adaptive(1.33, 0.0, &with_ends(&[0.03, 0.7, 0.999, 0.99993]), 10, &US);
     }
     #[test]
     fn matches_adaptive_eta_1_3() {
-        against_adaptive(1.3, 0.0);
+        against_adaptive(1.3, 0.0, &with_ends(&[1e-4, 0.93, 0.9999]), 10, &US);
     }
     #[test]
     fn matches_adaptive_eta_1_5() {
-        against_adaptive(1.5, 0.0);
+        against_adaptive(1.5, 0.0, &with_ends(&[0.3, 0.99, 1.0 - 1e-6]), 10, &US);
     }
     #[test]
     fn matches_adaptive_eta_1() {
-        against_adaptive(1.0, 0.0);
+        against_adaptive(1.0, 0.0, &with_ends(&[0.5, 0.999]), 10, &US);
+    }
+
+    // The tables are isotropic (g = 0); the rules hold for g ≠ 0 too (measured for g from
+    // −0.9 to 0.95: ≤ 1.5e-11).
+    #[test]
+    fn matches_adaptive_backward_scattering() {
+        against_adaptive(1.33, -0.5, &[0.0, 0.9, 1.0], 8, &US);
+    }
+    #[test]
+    fn matches_adaptive_forward_scattering() {
+        against_adaptive(1.5, 0.6, &[0.0, 0.999, 1.0], 8, &US);
+    }
+
+    /// The same comparison on a dense plan (≈ 2 min): 56 albedos per η (stratified in
+    /// (1 − α')^¼ and α'^¼, ends included), 40 radii, 9 quantiles. Measured worst: 3.2e-11
+    /// (sample at u = 1e-9), except the profile at η = 1, α' = 0.044, r = 8.2e-6: 1.5e-10, which
+    /// is the adaptive reference's own error there (its angular integral misses the decay's
+    /// sharp turn at θ ≈ 1.6e-5; this rule agrees with a geometrically split adaptive
+    /// integration to the last bit).
+    /// `cargo test --release -p bssrdf-generator --lib -- --ignored matches_adaptive_densely`
+    #[test]
+    #[ignore]
+    fn matches_adaptive_densely() {
+        let mut albedos = with_ends(&[]);
+        albedos.extend((0..40).map(|i| 1.0 - ((i as f64 + 0.5) / 40.0).powi(4)));
+        albedos.extend((0..12).map(|i| ((i as f64 + 0.5) / 12.0).powi(4)));
+        let us = [
+            1e-9,
+            1e-6,
+            1e-3,
+            0.1,
+            0.5,
+            0.9,
+            0.999,
+            1.0 - 1e-6,
+            1.0 - 1e-9,
+        ];
+        for eta in [1.0, 1.3, 1.33, 1.5] {
+            against_adaptive(eta, 0.0, &albedos, 40, &us);
+        }
     }
 
     #[test]
     fn consistency_and_limits() {
         checks::all_checks(&FastPhotonBeamDiffusion::new(1.33, 0.0), 1e-10);
-    }
-}
-
-#[cfg(test)]
-mod dev {
-    use super::*;
-    use crate::models::PhotonBeamDiffusion;
-    use crate::models::pbd::PbdProfile;
-
-    #[test]
-    #[ignore]
-    fn component_errors() {
-        for eta in [1.0, 1.3, 1.33, 1.5] {
-            let fast = FastPhotonBeamDiffusion::new(eta, 0.0);
-            let exact = PhotonBeamDiffusion::new(eta, 0.0);
-            let (mut wm, mut ws) = ((0.0f64, String::new()), (0.0f64, String::new()));
-            for &a in &[0.0, 1e-4, 0.3, 0.9, 0.999, 1.0] {
-                let f = FastPbdProfile::new(&fast, a);
-                let e = PbdProfile::new(&exact, a);
-                let mut r = 1e-7;
-                while r < 3000.0 {
-                    let (fm, em) = (f.ms(r), e.ms(r));
-                    let d = ((fm - em) / em).abs();
-                    if d > wm.0 {
-                        wm = (d, format!("a={a} r={r:e}"));
-                    }
-                    let (fs, es) = (fast.angular.sums(f.sigma_t, r).0, e.r_ss(r));
-                    let d = if es > 1e-300 {
-                        ((fs - es) / es).abs()
-                    } else {
-                        0.0
-                    };
-                    if d > ws.0 && r < 60.0 {
-                        ws = (d, format!("a={a} r={r:e}"));
-                    }
-                    r *= 1.37;
-                }
-                eprintln!(
-                    "eta {eta} a {a}: panels {} rho fast {:.15e} exact {:.15e} model {:.15e}",
-                    f.knots.len() - 1,
-                    f.rho_eff(),
-                    e.rho_eff(),
-                    fast.rho_eff(a)
-                );
-            }
-            eprintln!(
-                "eta {eta}: ms worst {:.2e} at {}; ss worst {:.2e} at {}",
-                wm.0, wm.1, ws.0, ws.1
-            );
-        }
-    }
-}
-
-#[cfg(test)]
-mod dev_timing {
-    use super::*;
-    use crate::models::PhotonBeamDiffusion;
-    use crate::models::pbd::PbdProfile;
-    use std::time::Instant;
-
-    #[test]
-    #[ignore]
-    fn timing() {
-        let fast = FastPhotonBeamDiffusion::new(1.33, 0.0);
-        let exact = PhotonBeamDiffusion::new(1.33, 0.0);
-        for &a in &[0.0, 0.3, 0.99, 0.99993, 1.0] {
-            let t = Instant::now();
-            let e = PbdProfile::new(&exact, a);
-            let t_build = t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let f = FastPbdProfile::new(&fast, a);
-            let t_fast = t.elapsed().as_secs_f64();
-            let r_end = 3.0 * f.r_max(0.999);
-            let t = Instant::now();
-            for i in 0..10 {
-                let r = 1e-6 * (r_end / 1e-6).powf(i as f64 / 9.0);
-                std::hint::black_box(e.cdf(r));
-            }
-            let t_cdf = t.elapsed().as_secs_f64() / 10.0;
-            let t = Instant::now();
-            for i in 0..10 {
-                let r = 1e-6 * (r_end / 1e-6).powf(i as f64 / 9.0);
-                std::hint::black_box(e.ccdf(r));
-            }
-            let t_ccdf = t.elapsed().as_secs_f64() / 10.0;
-            let t = Instant::now();
-            for u in [0.01, 0.5, 0.999] {
-                std::hint::black_box(e.sample(u));
-            }
-            let t_sample = t.elapsed().as_secs_f64() / 3.0;
-            let t = Instant::now();
-            for i in 0..10 {
-                let r = 1e-6 * (r_end / 1e-6).powf(i as f64 / 9.0);
-                std::hint::black_box(e.profile(r));
-            }
-            let t_prof = t.elapsed().as_secs_f64() / 10.0;
-            let t = Instant::now();
-            std::hint::black_box(fast.rho_eff(a));
-            let t_rho = t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            for u in [0.01, 0.5, 0.999] {
-                std::hint::black_box(f.sample(u));
-            }
-            let t_fs = t.elapsed().as_secs_f64() / 3.0;
-            eprintln!(
-                "a={a}: exact build {t_build:.3} cdf {t_cdf:.4} ccdf {t_ccdf:.4} sample {t_sample:.4} profile {t_prof:.6} | fast build {t_fast:.4} rho {t_rho:.5} sample {t_fs:.6}"
-            );
-        }
     }
 }
