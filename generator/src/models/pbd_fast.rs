@@ -46,9 +46,9 @@ const DEPTH_POINTS: usize = 10;
 const SINH_DEPTH: f64 = 1.0;
 /// Widest sinh-substituted panel (in s).
 const SINH_STEP: f64 = 1.5;
-/// Knots of the shared depth panels: at most twice as wide as their distance from the
-/// origin (where K has its branch points as r → 0), and narrow enough for e^{−z} at the
-/// weight it has there; e^{−50} ends the integral.
+/// Knots of the shared depth panels: no wider than their distance from the origin (where K
+/// has its branch points as r → 0), and narrow enough for e^{−z} at the weight it has there;
+/// e^{−50} ends the integral.
 const DEPTH_KNOTS: [f64; 12] = [
     1.0, 2.0, 3.5, 5.5, 8.0, 11.0, 15.0, 20.0, 26.0, 33.0, 41.0, 50.0,
 ];
