@@ -78,15 +78,17 @@ impl AlbedoAxis {
 }
 
 /// λ(x), a pseudo-logarithm in base 2 that costs a few integer and float operations: the
-/// float's unbiased exponent e plus a quartic in its mantissa fraction m ∈ [0, 1),
-/// λ(2^e (1 + m)) = e + P(m), P(m) = (152m − 72m² + 32m³ − 7m⁴)/105.
+/// float's unbiased exponent e plus a polynomial in its mantissa fraction m ∈ [0, 1),
+/// λ(2^e (1 + m)) = e + P(m), P of degree 8 with P(0) = 0 and P(1) = 1 exactly
+/// ([`MANTISSA_POLY`]: Chebyshev interpolation of log₂(1 + m)).
 ///
-/// *Why this quartic*: it is the one with λ = e at every power of two and continuous first,
-/// second and third derivatives across them (P⁽ᵏ⁾(1) = P⁽ᵏ⁾(0)/2ᵏ, k = 1, 2, 3). The grids store
-/// densities with respect to warps built on λ, which contain λ'; a merely C¹ λ (the quadratic
-/// e + m(4 − m)/3) left kinks in λ' at every octave that Catmull-Rom cannot follow (measured:
-/// profile error 4e-2 instead of 1e-3). It stays within 0.0018 of log₂ and replaces ln on the
-/// hot path (FORMAT.md, "Axes"): no division, no branch. For normal positive x; 0 gives −127.
+/// *Why so close to log₂* (within 1.7e-7): the grids store densities with respect to warps
+/// built on λ, which contain λ'. Any deviation of λ' from 1/(x ln 2) repeats once per octave,
+/// and near the origin an octave is only a few grid nodes wide, so Catmull-Rom cannot follow
+/// it: a quartic with exactly continuous 1st–3rd derivatives but a 0.5 % Jacobian ripple cost
+/// photon beam diffusion 1.7e-3 of profile error at the origin (v2: 6e-4); a C¹ quadratic,
+/// 4e-2. Here the ripple is 2.4e-6 and the derivative jumps by 3e-8 across powers of two. No
+/// division, no branch, one Estrin polynomial. For normal positive x; 0 gives −127.
 #[inline(always)]
 pub fn plog2(x: f32) -> f32 {
     let b = x.to_bits();
@@ -95,18 +97,56 @@ pub fn plog2(x: f32) -> f32 {
     e as f32 + mantissa_poly(m)
 }
 
+/// Coefficients p₀ … p₈ of P(m) = Σ pᵢ mⁱ (see [`plog2`]).
+pub const MANTISSA_POLY: [f64; 9] = [
+    0.0,
+    1.442_694_092_696_613_6,
+    -0.721_252_822_337_340_1,
+    0.479_236_046_224_497_8,
+    -0.348_815_292_918_734_75,
+    0.243_766_341_501_007_9,
+    -0.138_367_399_409_827_67,
+    0.051_827_987_942_501_21,
+    -0.009_088_953_698_718_108,
+];
+
+const fn f32s<const N: usize>(c: [f64; N]) -> [f32; N] {
+    let mut out = [0.0f32; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = c[i] as f32;
+        i += 1;
+    }
+    out
+}
+
+const P32: [f32; 9] = f32s(MANTISSA_POLY);
+/// P'(m) coefficients.
+const DP32: [f32; 8] = {
+    let mut out = [0.0f32; 8];
+    let mut i = 0;
+    while i < 8 {
+        out[i] = (MANTISSA_POLY[i + 1] * (i + 1) as f64) as f32;
+        i += 1;
+    }
+    out
+};
+
+/// Σ c[i] mⁱ for eight coefficients by Estrin's scheme (latency of three multiply-adds).
+#[inline(always)]
+fn estrin8(c: &[f32], m: f32) -> f32 {
+    let m2 = m * m;
+    let m4 = m2 * m2;
+    let lo = (c[0] + c[1] * m) + m2 * (c[2] + c[3] * m);
+    let hi = (c[4] + c[5] * m) + m2 * (c[6] + c[7] * m);
+    lo + m4 * hi
+}
+
 /// P(m) of [`plog2`].
 #[inline(always)]
 fn mantissa_poly(m: f32) -> f32 {
-    // Estrin's scheme: two independent halves, so the latency is three multiply-adds, not four.
-    let m2 = m * m;
-    m * (P1 + m * P2) + m2 * m * (P3 + m * P4)
+    m * estrin8(&P32[1..], m)
 }
-
-const P1: f32 = 152.0 / 105.0;
-const P2: f32 = -72.0 / 105.0;
-const P3: f32 = 32.0 / 105.0;
-const P4: f32 = -7.0 / 105.0;
 
 /// λ(x) and its derivative λ'(x) = P'(m) · 2^−e, for normal positive x.
 #[inline(always)]
@@ -116,7 +156,7 @@ pub fn plog2_with_derivative(x: f32) -> (f32, f32) {
     let m = f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000) - 1.0;
     // 2^−e from the exponent bits (biased 254 − E; 0 for E = 254, far beyond any radius).
     let inv_scale = f32::from_bits(254u32.saturating_sub(biased) << 23);
-    let dp = P1 + m * (2.0 * P2 + m * (3.0 * P3 + m * (4.0 * P4)));
+    let dp = estrin8(&DP32, m);
     (
         (biased as i32 - 127) as f32 + mantissa_poly(m),
         dp * inv_scale,
@@ -131,8 +171,22 @@ fn split_f64(x: f64) -> (i32, f64) {
     (e, m)
 }
 
+/// Σ c[i] xⁱ (Horner, f64).
+fn horner(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &ci| acc * x + ci)
+}
+
+/// Σ i c[i] xⁱ⁻¹.
+fn horner_derivative(c: &[f64], x: f64) -> f64 {
+    c.iter()
+        .enumerate()
+        .skip(1)
+        .rev()
+        .fold(0.0, |acc, (i, &ci)| acc * x + i as f64 * ci)
+}
+
 fn mantissa_poly_f64(m: f64) -> f64 {
-    m * (152.0 + m * (-72.0 + m * (32.0 + m * -7.0))) / 105.0
+    horner(&MANTISSA_POLY, m)
 }
 
 /// λ(x) in f64 (the same function; for the baker), for normal positive x.
@@ -144,7 +198,7 @@ pub fn plog2_f64(x: f64) -> f64 {
 /// λ'(x) in f64.
 pub fn plog2_derivative_f64(x: f64) -> f64 {
     let (e, m) = split_f64(x);
-    (152.0 + m * (-144.0 + m * (96.0 + m * -28.0))) / 105.0 * libm::exp2(-f64::from(e))
+    horner_derivative(&MANTISSA_POLY, m) * libm::exp2(-f64::from(e))
 }
 
 /// The inverse of [`plog2_f64`]: x with λ(x) = y (P is increasing on [0, 1]; Newton from
@@ -154,7 +208,7 @@ pub fn pexp2_f64(y: f64) -> f64 {
     let f = y - e;
     let mut m = libm::exp2(f) - 1.0;
     for _ in 0..8 {
-        let d = (152.0 + m * (-144.0 + m * (96.0 + m * -28.0))) / 105.0;
+        let d = horner_derivative(&MANTISSA_POLY, m);
         m = (m - (mantissa_poly_f64(m) - f) / d).clamp(0.0, 1.0);
     }
     libm::exp2(e) * (1.0 + m)
@@ -202,7 +256,7 @@ impl RadiusWarp {
 /// ν ∈ [0, 1], where τ is a pseudo −log₂(1 − u):
 ///
 /// τ(u) = −λ(1 − u), evaluated for u ≤ ½ as the polynomial it is there,
-/// Q(u) = 1 − P(1 − 2u) = (152u/105)(1 + u(72/152 + …)) (1 − u ∈ [½, 1) is one octave), so τ
+/// Q(u) = 1 − P(1 − 2u) (1 − u ∈ [½, 1) is one octave), so τ
 /// keeps full relative precision for tiny u (where 1 − u rounds to 1) and needs no logarithm
 /// for u near 1.
 ///
@@ -212,25 +266,32 @@ impl RadiusWarp {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct UAxis;
 
-// Q(u) = 1 − P(1 − 2u).
-const Q1: f32 = 152.0 / 105.0;
-const Q2: f32 = 72.0 / 105.0;
-const Q3: f32 = 32.0 / 105.0;
-const Q4: f32 = 112.0 / 105.0;
+/// Q(u) = 1 − P(1 − 2u) = Σ qᵢ uⁱ (q₀ = 0): τ below u = ½.
+const TAU_POLY: [f64; 9] = [
+    0.0,
+    1.442_694_024_148_650_1,
+    0.721_547_896_340_691_3,
+    0.474_307_777_779_302,
+    0.443_868_119_741_368_8,
+    -0.225_014_889_396_698_64,
+    1.923_979_992_091_280_8,
+    -2.673_106_130_847_189,
+    2.326_772_146_871_835_6,
+];
+const Q32: [f32; 9] = f32s(TAU_POLY);
 
 impl UAxis {
     /// τ(u) for u ∈ [0, 1] (τ(1) = 127).
     #[inline(always)]
     pub fn tau(u: f32) -> f32 {
-        let u2 = u * u;
-        let low = u * (Q1 + u * Q2) + u2 * u * (Q3 + u * Q4);
+        let low = u * estrin8(&Q32[1..], u);
         let high = -plog2(1.0 - u);
         crate::math::select(u <= 0.5, low, high)
     }
     /// τ(u) in f64, for the baker.
     pub fn tau_f64(u: f64) -> f64 {
         if u <= 0.5 {
-            u * (152.0 + u * (72.0 + u * (32.0 + u * 112.0))) / 105.0
+            horner(&TAU_POLY, u)
         } else {
             -plog2_f64(1.0 - u)
         }
@@ -238,12 +299,11 @@ impl UAxis {
     /// u(τ), the inverse of [`tau_f64`](Self::tau_f64).
     pub fn u_of_tau_f64(tau: f64) -> f64 {
         if tau <= 1.0 {
-            // Newton on the increasing quartic Q (from its linear term).
-            let mut u = tau * 105.0 / 152.0;
+            // Newton on the increasing polynomial Q (from its linear term).
+            let mut u = tau / TAU_POLY[1];
             for _ in 0..40 {
-                let q = Self::tau_f64(u) - tau;
-                let d = (152.0 + u * (144.0 + u * (96.0 + u * 448.0))) / 105.0;
-                u = (u - q / d).clamp(0.0, 0.5);
+                let q = horner(&TAU_POLY, u) - tau;
+                u = (u - q / horner_derivative(&TAU_POLY, u)).clamp(0.0, 0.5);
             }
             u
         } else {
@@ -266,29 +326,26 @@ mod tests {
             let d = (f64::from(plog2(x as f32)) - plog2_f64(f64::from(x as f32))).abs();
             assert!(d < 4e-6 * (1.0 + plog2_f64(x).abs()), "{x}: {d}");
         }
-        assert!(worst < 0.0018, "{worst}");
-        // Continuity and C¹ across a power of two; C² and C³ by the mantissa polynomial's own
-        // derivatives, P⁽ᵏ⁾(1) = P⁽ᵏ⁾(0)/2ᵏ (so every derivative of λ in x matches).
-        let p = [0.0, 152.0, -72.0, 32.0, -7.0].map(|c: f64| c / 105.0);
-        let deriv = |k: usize, m: f64| -> f64 {
-            (k..5)
-                .map(|i| p[i] * (i - k + 1..=i).product::<usize>() as f64 * m.powi((i - k) as i32))
-                .sum()
-        };
-        for k in 1..=3 {
-            let (d0, d1) = (deriv(k, 0.0), deriv(k, 1.0));
-            assert!(
-                (d1 - d0 / f64::from(1u32 << k)).abs() < 1e-12,
-                "order {k}: {d0} {d1}"
-            );
-        }
-        assert!((deriv(0, 1.0) - 1.0).abs() < 1e-15);
+        assert!(worst < 2e-7, "{worst}");
+        // P(0) = 0, P(1) = 1; the derivative's jump across a power of two (P'(1) vs P'(0)/2)
+        // and the Jacobian ripple P'(m)(1 + m) ln 2 − 1 are tiny.
+        assert_eq!(mantissa_poly_f64(0.0), 0.0);
+        assert!((mantissa_poly_f64(1.0) - 1.0).abs() < 1e-15);
+        let d = |m: f64| horner_derivative(&MANTISSA_POLY, m);
+        assert!((d(1.0) - d(0.0) / 2.0).abs() < 1e-7);
+        let ripple = (0..=10_000)
+            .map(|j| {
+                let m = f64::from(j) / 10_000.0;
+                (d(m) * (1.0 + m) * core::f64::consts::LN_2 - 1.0).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(ripple < 3e-6, "{ripple}");
         for e in [-10i32, 0, 1, 7, 20] {
             let x = libm::exp2(f64::from(e));
             let (lo, hi) = (x * (1.0 - 1e-12), x * (1.0 + 1e-12));
             assert!((plog2_f64(lo) - plog2_f64(hi)).abs() < 1e-11);
             let (dl, dh) = (plog2_derivative_f64(lo), plog2_derivative_f64(hi));
-            assert!((dl - dh).abs() < 1e-9 * dh, "{e}: {dl} {dh}");
+            assert!((dl - dh).abs() < 1e-7 * dh, "{e}: {dl} {dh}");
             let (_, d32) = plog2_with_derivative(x as f32);
             assert!((f64::from(d32) - dh).abs() < 1e-6 * dh);
         }
@@ -316,9 +373,9 @@ mod tests {
                 "{u}"
             );
         }
-        // Tiny u keeps its relative precision (τ ≈ 152u/105).
+        // Tiny u keeps its relative precision (τ ≈ q₁u).
         let t = UAxis::tau(1e-30);
-        assert!((t / (152.0 / 105.0 * 1e-30) - 1.0).abs() < 1e-6);
+        assert!((f64::from(t) / (TAU_POLY[1] * 1e-30) - 1.0).abs() < 1e-6);
         assert_eq!(UAxis::tau(0.0), 0.0);
         assert_eq!(UAxis::tau(1.0), 127.0);
         for u in [1e-9f64, 1e-3, 0.3, 0.5, 0.6, 0.99, 1.0 - 1e-5, 1.0 - 1e-9] {
