@@ -68,8 +68,8 @@ fn coefficient(x: f32) -> f32 {
 /// **Prepared for the inner loop.** Construction blends each channel's table rows once
 /// ([`Table::channel`]) and resamples them onto bit-indexed cubic intervals ([`RadialLut`] for
 /// pdf and profile, [`SampleLut`] for sampling), so a per-channel query is a few integer
-/// operations, one table read and a cubic (about 6–14 ns here, 6–10× the pbrt-style table;
-/// README, "Performance"). The price: construction takes ≈ 0.3 ms and the value is ≈ 64 KB, so
+/// operations, one table read and a cubic (about 6–11 ns here, 6–10× the pbrt-style table;
+/// README, "Performance"). The price: construction takes ≈ 0.34 ms and the value is ≈ 66 KB, so
 /// build one per scene material, not per shading point (textured parameters: query the
 /// [`Table`] directly). The resampling agrees with the table to ≤ 5e-5 relative where the pdf
 /// is ≥ 1e-3 of its peak (tested); tables with rows longer than [`ROW_CAP`](crate::ROW_CAP)

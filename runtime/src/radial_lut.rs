@@ -14,8 +14,9 @@
 //! - [`RadialLut`]: the physical pdf over x = 1 + r σ't/r₀ (octaves of x ≥ 1; in the first
 //!   octave the mantissa is taken as r σ't/r₀ itself, which keeps the relative precision of
 //!   tiny radii). Negative radii, NaN and radii beyond r_end land in an all-zero interval.
-//! - [`SampleLut`]: the physical radius over τ(u) ∈ [2⁻²⁴, τ_top] (octaves of τ; smaller τ,
-//!   u below ~4e-8, reads the first node).
+//! - [`SampleLut`]: the physical radius over octaves of u below ½ (2⁻²⁴ … ½) and of 1 − u
+//!   above (½ … the table's last quantile), both exact in f32, so the lookup needs no τ
+//!   polynomial; u below 2⁻²⁴ reads the first node, u beyond the last quantile the last.
 //!
 //! Both are fits of the channel's own functions, so they agree with them to the resampling
 //! error, measured in the runtime's engine tests (≤ 5e-5 relative where the pdf is ≥ 1e-3 of
@@ -27,7 +28,7 @@ use crate::math::{floor_index, select, unit};
 /// Intervals one table holds (the last is the zero interval).
 pub const LUT_INTERVALS: usize = 448;
 /// Octaves covered.
-const OCTAVES: usize = 31;
+const OCTAVES: usize = 48;
 /// The all-zero interval.
 const ZERO: usize = LUT_INTERVALS - 1;
 /// Fewest and most sub-intervals per octave, as powers of two.
@@ -38,8 +39,6 @@ const K_MAX: u32 = 8;
 const EFOLDS_PER_INTERVAL: f32 = 0.15;
 /// Intervals per interval of the source's own grid (its cubics are only C¹ at its nodes).
 const PER_SOURCE_INTERVAL: f32 = 3.0;
-/// Lowest octave of τ a [`SampleLut`] covers (τ ≥ 2⁻²⁴, u ≳ 4e-8).
-const TAU_LOW: i32 = -24;
 
 /// Cubics on bit-indexed sub-intervals of octaves (see the module docs).
 #[derive(Clone, Copy, Debug)]
@@ -47,8 +46,10 @@ struct Intervals {
     coef: [[f32; 4]; LUT_INTERVALS],
     /// First interval of octave e (unused octaves: the zero interval).
     start: [u16; OCTAVES + 1],
-    /// 2^Kₑ as f32.
+    /// 2^Kₑ / (m_hi − m_lo) as f32.
     scale: [f32; OCTAVES + 1],
+    /// m_lo: where octave e's domain starts.
+    offset: [f32; OCTAVES + 1],
     /// 2^Kₑ − 1.
     last: [u16; OCTAVES + 1],
 }
@@ -56,11 +57,11 @@ struct Intervals {
 impl Intervals {
     /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) with 2^Kₑ intervals per
     /// octave, Kₑ = ⌈log₂ need(e)⌉ clamped into [floor(e), K_MAX] and lowered (finest first)
-    /// until the total fits; `None` when it cannot. The last octave's intervals partition
-    /// m ∈ [0, `m_end`] (the domain ends there), the others' [0, 1].
+    /// until the total fits; `None` when it cannot. Octave e's intervals partition
+    /// m ∈ `range(e)` (its part of the domain; [0, 1] for a whole octave).
     fn fit(
         octaves: usize,
-        m_end: f64,
+        range: impl Fn(usize) -> (f64, f64),
         need: impl Fn(usize) -> f32,
         floor: impl Fn(usize) -> u32,
         f: impl Fn(usize, f64) -> f64,
@@ -86,24 +87,23 @@ impl Intervals {
             coef: [[0.0; 4]; LUT_INTERVALS],
             start: [ZERO as u16; OCTAVES + 1],
             scale: [1.0; OCTAVES + 1],
+            offset: [0.0; OCTAVES + 1],
             last: [0; OCTAVES + 1],
         };
         let mut next = 0usize;
         for (e, &ke) in k.iter().enumerate().take(octaves) {
             let n = 1usize << ke;
-            let span = if e + 1 == octaves {
-                m_end.clamp(1e-6, 1.0)
-            } else {
-                1.0
-            };
+            let (lo, hi) = range(e);
+            let span = (hi - lo).max(1e-9);
             out.start[e] = next as u16;
             out.scale[e] = (n as f64 / span) as f32;
+            out.offset[e] = lo as f32;
             out.last[e] = (n - 1) as u16;
             for j in 0..n {
                 // The cubic through t = 0, ⅓, ⅔, 1 (values only: no finite differences of
                 // an f32 function, whose rounding would dominate).
                 let [f0, f1, f2, f3] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
-                    .map(|t| f(e, (j as f64 + t) / n as f64 * span));
+                    .map(|t| f(e, lo + (j as f64 + t) / n as f64 * span));
                 out.coef[next + j] = [
                     f0 as f32,
                     (0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3)) as f32,
@@ -120,7 +120,7 @@ impl Intervals {
     #[inline(always)]
     fn at(&self, e: usize, m: f32) -> f32 {
         let e = e.min(OCTAVES);
-        let u = m * self.scale[e];
+        let u = ((m - self.offset[e]) * self.scale[e]).max(0.0);
         let j = floor_index(u).min(usize::from(self.last[e]));
         let t = u - j as f32;
         let i = (usize::from(self.start[e]) + j).min(ZERO);
@@ -208,7 +208,14 @@ impl RadialLut {
             _ => K_MIN,
         };
         let m_end = x_end / libm::exp2((octaves - 1) as f64) - 1.0;
-        let lut = Intervals::fit(octaves, m_end, need, floor, |e, m| {
+        let range = |e: usize| {
+            if e + 1 == octaves {
+                (0.0, m_end.min(1.0))
+            } else {
+                (0.0, 1.0)
+            }
+        };
+        let lut = Intervals::fit(octaves, range, need, floor, |e, m| {
             f64::from(pdf(r_of(e, m).max(0.0) as f32))
         })?;
         Some(RadialLut {
@@ -242,17 +249,22 @@ impl RadialLut {
     }
 }
 
-/// One channel's physical inverse CDF on bit-indexed intervals of τ(u) (module docs).
+/// One channel's physical inverse CDF on bit-indexed intervals of u (module docs): octaves of
+/// u below ½ (2⁻²⁴ … ½) and of 1 − u above (the table's last quantile … ½), so a lookup needs
+/// no τ polynomial at all.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleLut {
     lut: Intervals,
-    /// τ_top: larger τ (u above the last quantile) reads the last node.
-    tau_top: f32,
+    /// 1 − u at the table's last quantile (smaller 1 − u reads there).
+    w_top: f32,
 }
 
+/// Octaves of u on the low side: u ∈ [2⁻²⁴, ½).
+const LOW_OCTAVES: usize = 24;
+
 impl SampleLut {
-    /// Fits `radius(ν)` (physical radius at ν = √(τ/τ_top), ν ∈ [0, 1]) for τ ∈ [2⁻²⁴,
-    /// τ_top]; `nodes(ν)` is ν's position on the source's grid in node units.
+    /// Fits `radius(ν)` (physical radius at ν = √(τ/τ_top), ν ∈ [0, 1]) over u; `nodes(ν)` is
+    /// ν's position on the source's grid in node units.
     pub(crate) fn fit(
         radius: impl Fn(f32) -> f32,
         nodes: impl Fn(f32) -> f32,
@@ -262,35 +274,74 @@ impl SampleLut {
             return None;
         }
         let top = f64::from(tau_top);
-        let octaves = (libm::floor(libm::log2(top)) as i32 - TAU_LOW + 1).max(1) as usize;
-        let tau_of =
-            |e: usize, m: f64| (libm::exp2(f64::from(e as i32 + TAU_LOW)) * (1.0 + m)).min(top);
-        let nu_of = |e: usize, m: f64| libm::sqrt(tau_of(e, m) / top) as f32;
-        let need = |e: usize| {
-            let source = (nodes(nu_of(e, 1.0)) - nodes(nu_of(e, 0.0))).abs();
-            PER_SOURCE_INTERVAL * source
+        // 1 − u where the table's u axis ends, rounded to f32 (what the lookup clamps to).
+        let w_top = (1.0 - UAxis::u_of_tau_f64(top)) as f32;
+        if !(w_top > 0.0 && w_top < 0.5) {
+            return None;
+        }
+        let e_top = libm::floor(libm::log2(f64::from(w_top))) as i32; // ≤ −2
+        let high_octaves = (-1 - e_top) as usize;
+        let octaves = LOW_OCTAVES + high_octaves;
+        // Octave o → (its exponent e, whether it is the 1 − u side).
+        let side = |o: usize| -> (i32, bool) {
+            if o < LOW_OCTAVES {
+                (o as i32 - LOW_OCTAVES as i32, false)
+            } else {
+                (-2 - (o - LOW_OCTAVES) as i32, true)
+            }
         };
-        let m_end = top / libm::exp2(f64::from(octaves as i32 - 1 + TAU_LOW)) - 1.0;
+        let u_of = |o: usize, m: f64| -> f64 {
+            let (e, high) = side(o);
+            let w = libm::exp2(f64::from(e)) * (1.0 + m);
+            if high { 1.0 - w } else { w }
+        };
+        let nu_of =
+            |o: usize, m: f64| libm::sqrt((UAxis::tau_f64(u_of(o, m)) / top).min(1.0)) as f32;
+        let range = |o: usize| -> (f64, f64) {
+            let (e, high) = side(o);
+            if o + 1 == LOW_OCTAVES {
+                // u ∈ [½, 1) on the low side is only ever u = ½ exactly (m = 0).
+                (0.0, 1e-6)
+            } else if high && e == e_top {
+                (f64::from(w_top) / libm::exp2(f64::from(e)) - 1.0, 1.0)
+            } else {
+                (0.0, 1.0)
+            }
+        };
+        let need = |o: usize| {
+            let (lo, hi) = range(o);
+            PER_SOURCE_INTERVAL * (nodes(nu_of(o, hi)) - nodes(nu_of(o, lo))).abs()
+        };
+        // Eight intervals per octave at least: the source's first interval (a power law in
+        // ν) meets its cubics with a kink in the second derivative at ν = 1/(N_u − 1).
         let lut = Intervals::fit(
             octaves,
-            m_end,
+            range,
             need,
-            |_| K_MIN,
-            |e, m| f64::from(radius(nu_of(e, m))),
+            |_| 3,
+            |o, m| f64::from(radius(nu_of(o, m))),
         )?;
-        Some(SampleLut { lut, tau_top })
+        Some(SampleLut { lut, w_top })
     }
 
     /// The physical radius for random number `u` (clamped into [0, 1], NaN → 0; u beyond the
     /// table's last quantile reads the last node).
     #[inline(always)]
     pub(crate) fn sample(&self, u: f32) -> f32 {
-        let tau = UAxis::tau(unit(u)).min(self.tau_top);
-        let (biased, m) = split(tau);
-        // Octave index from τ's exponent; below 2⁻²⁴ (and τ = 0) the first node.
-        let below = biased < (127 + TAU_LOW) as u32;
-        let e = biased.wrapping_sub((127 + TAU_LOW) as u32) as usize;
-        let e = if below { 0 } else { e };
-        self.lut.at(e, select(below, 0.0, m))
+        let u = unit(u);
+        let high = u > 0.5;
+        // Both sides exact in f32: u itself, and 1 − u for u > ½ (Sterbenz).
+        let w = select(high, (1.0 - u).max(self.w_top), u);
+        let (biased, m) = split(w);
+        // Low side: octave e + 24 for e ∈ [−24, −1] (u = ½ is m = 0 of the last; below 2⁻²⁴
+        // the first node); high side: 24 + (−2 − e) for e ∈ [e_top, −2].
+        let small = biased < 127 - LOW_OCTAVES as u32;
+        let o = if high {
+            LOW_OCTAVES + 125u32.saturating_sub(biased) as usize
+        } else {
+            biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize
+        };
+        let m = select(small && !high, 0.0, m);
+        self.lut.at(o, m)
     }
 }
