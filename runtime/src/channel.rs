@@ -176,7 +176,14 @@ impl Channel {
     /// The sampled radius at ν ∈ [0, 1] (what [`sample`](Self::sample) returns for the u
     /// whose ν it is), and ν in inverse-CDF node units.
     pub(crate) fn radius_at_nu(&self, nu: f32) -> f32 {
-        let s = nu * self.u_nodes;
+        self.radius_at(nu * self.u_nodes)
+    }
+
+    /// The sampled radius at inverse-CDF position `s` = ν (N_u − 1). First interval: r ∝ s
+    /// for origin order 1 (Y ∝ ν²), ∝ s² for order 0 (Y/ν² ∝ ν²), as the table's power-law
+    /// first interval (see Table::sample).
+    #[inline(always)]
+    fn radius_at(&self, s: f32) -> f32 {
         let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
         select(s >= 1.0, self.radius.at(s), first)
     }
@@ -243,41 +250,7 @@ impl Channel {
     #[inline(always)]
     pub fn sample(&self, u: f32) -> f32 {
         let (_, s) = crate::table::u_position(u, self.c.inv_tau_top, self.u_nodes);
-        // First interval: r ∝ s for origin order 1 (Y ∝ ν²), ∝ s² for order 0 (Y/ν² ∝ ν²),
-        // as the table's power-law first interval (see Table::sample).
-        let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
-        select(s >= 1.0, self.radius.at(s), first)
-    }
-}
-
-/// Four lanes of f32: written as array code so the compiler keeps them in one SIMD register
-/// (SSE2 on x86-64, NEON on AArch64, simd128 on wasm) without `unsafe` or target features.
-type F4 = [f32; 4];
-
-#[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f32) -> F4 {
-    core::array::from_fn(f)
-}
-
-/// [`CubicRow::at`] on four lanes of one row.
-#[inline(always)]
-fn at4(row: &CubicRow, s: F4) -> F4 {
-    lanes(|k| row.at(s[k]))
-}
-
-impl Channel {
-    /// [`sample`](Self::sample) for four numbers at once (the loop body of
-    /// [`Table::sample_many`] and of the material's batch sampling): the same arithmetic per
-    /// lane, so the same results, bit for bit.
-    #[inline(always)]
-    pub fn sample4(&self, u: F4) -> F4 {
-        let s = lanes(|k| crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1);
-        let v = at4(&self.radius, s);
-        let node1 = self.radius.node(1);
-        lanes(|k| {
-            let first = node1 * select(self.c.order_one, s[k], s[k] * s[k]);
-            select(s[k] >= 1.0, v[k], first)
-        })
+        self.radius_at(s)
     }
 }
 
@@ -295,7 +268,7 @@ impl Table<'_> {
     /// # }
     /// ```
     pub fn channel(&self, albedo: f32) -> Option<Channel> {
-        let (profile, forward, inverse, c) = self.blend(albedo, ROW_CAP)?;
+        let (profile, forward, inverse, c) = self.blend(albedo)?;
         Some(Channel::new(
             &profile[..c.n_r],
             &forward[..c.n_r],

@@ -53,6 +53,11 @@ pub(crate) fn component(v: Vec3, c: usize) -> f32 {
     }
 }
 
+/// `Some([f(0), f(1), f(2)])` when every channel's `f` is `Some`.
+fn all_channels<T>(f: impl Fn(usize) -> Option<T>) -> Option<[T; 3]> {
+    Some([f(0)?, f(1)?, f(2)?])
+}
+
 /// A coefficient: NaN and negatives become 0, +∞ becomes `SIGMA_T_MAX`.
 #[inline]
 fn coefficient(x: f32) -> f32 {
@@ -94,8 +99,8 @@ pub struct Material<'a> {
     /// Each channel's physical pdf on bit-indexed intervals ([`RadialLut`]): the `pdf`,
     /// `profile` and RGB-pdf hot path.
     luts: Option<[RadialLut; 3]>,
-    /// Each channel's physical inverse CDF on bit-indexed intervals of τ(u) ([`SampleLut`]):
-    /// the `sample` hot path.
+    /// Each channel's physical inverse CDF on bit-indexed octaves of u and 1 − u
+    /// ([`SampleLut`]): the `sample` hot path.
     sample_luts: Option<[SampleLut; 3]>,
 }
 
@@ -124,14 +129,7 @@ impl<'a> Material<'a> {
             // Never 0: a table's cdf at its own 0.999 radius is ≈ 0.999.
             kept[c] = table.cdf(a, r_opt).max(0.5);
         }
-        let channels = match (
-            table.channel(albedo.x),
-            table.channel(albedo.y),
-            table.channel(albedo.z),
-        ) {
-            (Some(x), Some(y), Some(z)) => Some([x, y, z]),
-            _ => None,
-        };
+        let channels = all_channels(|c| table.channel(component(albedo, c)));
         Material {
             table,
             sigma_t,
@@ -142,35 +140,25 @@ impl<'a> Material<'a> {
             lobe: Directional::new(eta),
             inv_sigma_t: Vec3::ONE / sigma_t,
             luts: channels.and_then(|ch| {
-                let fit = |c: usize| {
-                    let s = component(sigma_t, c);
-                    let ch = &ch[c];
+                all_channels(|c| {
+                    let (s, ch) = (component(sigma_t, c), &ch[c]);
                     RadialLut::fit(
                         |r| s * ch.pdf(r * s),
                         |r| ch.radial_nodes(r * s),
                         ch.r0() / s,
                         ch.r_end() / s,
                     )
-                };
-                match (fit(0), fit(1), fit(2)) {
-                    (Some(a), Some(b), Some(c)) => Some([a, b, c]),
-                    _ => None,
-                }
+                })
             }),
             sample_luts: channels.and_then(|ch| {
-                let fit = |c: usize| {
-                    let inv = 1.0 / component(sigma_t, c);
-                    let ch = &ch[c];
+                all_channels(|c| {
+                    let (inv, ch) = (1.0 / component(sigma_t, c), &ch[c]);
                     SampleLut::fit(
                         |nu| ch.radius_at_nu(nu) * inv,
                         |nu| nu * ch.u_nodes(),
                         ch.tau_top(),
                     )
-                };
-                match (fit(0), fit(1), fit(2)) {
-                    (Some(a), Some(b), Some(c)) => Some([a, b, c]),
-                    _ => None,
-                }
+                })
             }),
             channels,
         }
@@ -254,11 +242,6 @@ impl<'a> Material<'a> {
         Self::from_albedo(self.table, self.albedo, self.sigma_t / s, self.lobe.eta())
     }
 
-    /// The channels' bit-indexed pdfs, when the material has them (see [`RadialLut`]).
-    pub fn radial_luts(&self) -> Option<&[RadialLut; 3]> {
-        self.luts.as_ref()
-    }
-
     /// The table answering the queries.
     pub fn table(&self) -> &Table<'a> {
         &self.table
@@ -320,19 +303,18 @@ impl<'a> Material<'a> {
     /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
+        component(self.rho_eff, channel) * self.pdf_area_channel(channel, r)
+    }
+
+    /// R/ρ_eff = pdf/(2πr) of one channel, r raised to [`MIN_PROFILE_RADIUS`]/σ't (NaN reads
+    /// there): what [`profile_channel`](Self::profile_channel) and
+    /// [`pdf_area`](Self::pdf_area) share.
+    #[inline(always)]
+    fn pdf_area_channel(&self, channel: usize, r: f32) -> f32 {
         let s = component(self.sigma_t, channel);
-        if let Some(l) = &self.luts {
-            // R = ρ_eff · pdf / (2πr), physical, r raised to MIN_PROFILE_RADIUS/σ't.
-            let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS)
-                * component(self.inv_sigma_t, channel);
-            let c = channel.min(2);
-            return component(self.rho_eff, c) * l[c].pdf(r) / (2.0 * PI * r);
-        }
-        let opt = match &self.channels {
-            Some(ch) => ch[channel.min(2)].profile(r * s),
-            None => self.table.profile(component(self.albedo, channel), r * s),
-        };
-        s * s * opt
+        let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS)
+            * component(self.inv_sigma_t, channel);
+        self.pdf_channel(channel, r) / (2.0 * PI * r)
     }
 
     /// Radial density of [`sample`](Self::sample) per channel (per unit length):
@@ -353,13 +335,8 @@ impl<'a> Material<'a> {
             return l[channel.min(2)].pdf(r);
         }
         let s = component(self.sigma_t, channel);
-        s * self.pdf_optical(channel, r * s)
-    }
-
-    /// The table's pdf for `channel` at optical radius `r`.
-    #[inline(always)]
-    fn pdf_optical(&self, channel: usize, r: f32) -> f32 {
-        match &self.channels {
+        let r = r * s;
+        s * match &self.channels {
             Some(ch) => ch[channel.min(2)].pdf(r),
             None => self.table.pdf(component(self.albedo, channel), r),
         }
@@ -368,11 +345,7 @@ impl<'a> Material<'a> {
     /// Area density per channel: [`pdf`](Self::pdf) / (2π r) = R(r)/ρ_eff, with r raised to
     /// [`MIN_PROFILE_RADIUS`]/σ't (the 1/r models diverge at the origin).
     pub fn pdf_area(&self, r: f32) -> Vec3 {
-        Vec3::from_array(core::array::from_fn(|c| {
-            let s = component(self.sigma_t, c);
-            let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
-            s * s * self.pdf_optical(c, r) / (2.0 * PI * r)
-        }))
+        Vec3::from_array(core::array::from_fn(|c| self.pdf_area_channel(c, r)))
     }
 
     /// CDF per channel at physical radius `r`: cdf(α', r σ't).

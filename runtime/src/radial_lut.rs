@@ -128,16 +128,6 @@ impl Intervals {
         // Estrin's scheme: a shorter chain than Horner.
         (a + t * b) + (t * t) * (c + t * d)
     }
-
-    /// Intervals in use.
-    fn used(&self) -> usize {
-        self.last
-            .iter()
-            .zip(&self.start)
-            .filter(|(_, s)| usize::from(**s) != ZERO)
-            .map(|(l, _)| usize::from(*l) + 1)
-            .sum()
-    }
 }
 
 /// Exponent bits and mantissa fraction of a float.
@@ -223,11 +213,6 @@ impl RadialLut {
             x_per_r: 1.0 / r0,
             r_end,
         })
-    }
-
-    /// Intervals in use (of [`LUT_INTERVALS`] − 1).
-    pub fn intervals(&self) -> usize {
-        self.lut.used()
     }
 
     /// The physical pdf at physical radius `r`: 0 for r < 0, r ≥ r_end and NaN.

@@ -361,21 +361,14 @@ impl<'a> Table<'a> {
     ///
     /// The albedo's rows are blended once into a [`Channel`](crate::Channel) (when rows have
     /// at most [`ROW_CAP`](crate::ROW_CAP) nodes, as every default table's do; otherwise this
-    /// is [`sample`](Self::sample) in a loop), then four numbers at a time go through the same
-    /// 1-D lookup side by side. The channel interpolates the radius between the table's
+    /// is [`sample`](Self::sample) in a loop), then every number goes through the same 1-D
+    /// lookup. The channel interpolates the radius between the table's
     /// inverse-CDF nodes, so results equal [`sample`](Self::sample) at the nodes and within
     /// its interpolation error between them (tested: |cdf(r) − u| within 1e-4 of the table's).
     pub fn sample_many(&self, albedo: f32, u: &[f32], out: &mut [f32]) {
         match self.channel(albedo) {
             Some(c) => {
-                let n = out.len().min(u.len());
-                let (out, u) = (&mut out[..n], &u[..n]);
-                let mut oc = out.chunks_exact_mut(4);
-                let mut uc = u.chunks_exact(4);
-                for (o, u) in (&mut oc).zip(&mut uc) {
-                    o.copy_from_slice(&c.sample4([u[0], u[1], u[2], u[3]]));
-                }
-                for (o, &u) in oc.into_remainder().iter_mut().zip(uc.remainder()) {
+                for (o, &u) in out.iter_mut().zip(u) {
                     *o = c.sample(u);
                 }
             }
@@ -388,12 +381,11 @@ impl<'a> Table<'a> {
     }
 
     /// The grids' rows at `albedo` blended into node arrays (first `n_r` / `n_u` values used)
-    /// with the row constants; `None` when a row has more than `cap` (≤ ROW_CAP) nodes.
+    /// with the row constants; `None` when a row has more than ROW_CAP nodes.
     #[allow(clippy::type_complexity)]
     pub(crate) fn blend(
         &self,
         albedo: f32,
-        cap: usize,
     ) -> Option<(
         [f32; crate::channel::ROW_CAP],
         [f32; crate::channel::ROW_CAP],
@@ -405,7 +397,7 @@ impl<'a> Table<'a> {
             usize::from(self.header.n_radius),
             usize::from(self.header.n_u),
         );
-        if nr > cap.min(CAP) || nu > cap.min(CAP) {
+        if nr > CAP || nu > CAP {
             return None;
         }
         let a = clamp_or(albedo, 0.0, 1.0, 0.0);
