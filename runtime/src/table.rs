@@ -361,14 +361,21 @@ impl<'a> Table<'a> {
     ///
     /// The albedo's rows are blended once into a [`Channel`](crate::Channel) (when rows have
     /// at most [`ROW_CAP`](crate::ROW_CAP) nodes, as every default table's do; otherwise this
-    /// is [`sample`](Self::sample) in a loop), then every number goes through the same 1-D
-    /// lookup. The channel interpolates the radius between the table's
+    /// is [`sample`](Self::sample) in a loop), then four numbers at a time go through the same
+    /// 1-D lookup (the u → position part on four lanes). The channel interpolates the radius between the table's
     /// inverse-CDF nodes, so results equal [`sample`](Self::sample) at the nodes and within
     /// its interpolation error between them (tested: |cdf(r) − u| within 1e-4 of the table's).
     pub fn sample_many(&self, albedo: f32, u: &[f32], out: &mut [f32]) {
         match self.channel(albedo) {
             Some(c) => {
-                for (o, &u) in out.iter_mut().zip(u) {
+                let n = out.len().min(u.len());
+                let (out, u) = (&mut out[..n], &u[..n]);
+                let mut oc = out.chunks_exact_mut(4);
+                let mut uc = u.chunks_exact(4);
+                for (o, u) in (&mut oc).zip(&mut uc) {
+                    o.copy_from_slice(&c.sample4([u[0], u[1], u[2], u[3]]));
+                }
+                for (o, &u) in oc.into_remainder().iter_mut().zip(uc.remainder()) {
                     *o = c.sample(u);
                 }
             }
