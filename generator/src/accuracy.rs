@@ -5,11 +5,11 @@
 //! exact model's quantiles on a t = −ln(1 − u) grid out to u = 1 − 1e-6 (where the energy is,
 //! and the far tail), so every comparison is off the table's nodes.
 
-use bssrdf_runtime::Table;
+use bssrdf_runtime::{Albedo, Table};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::models::Model;
+use crate::models::{Model, Profile};
 
 /// A worst error and where it happened.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
@@ -18,18 +18,27 @@ pub struct Worst {
     pub error: f64,
     /// α' where it occurred.
     pub albedo: f64,
+    /// 1 − α' there (precise where α' rounds to 1).
+    pub absorption: f64,
     /// Radius (or u, for sampling errors) where it occurred.
     pub at: f64,
 }
 
 impl Worst {
-    fn see(&mut self, error: f64, albedo: f64, at: f64) {
+    fn see(&mut self, error: f64, at_albedo: Exact, at: f64) {
         if error > self.error || error.is_nan() {
-            *self = Worst { error, albedo, at };
+            *self = Worst {
+                error,
+                albedo: at_albedo.albedo(),
+                absorption: at_albedo.absorption,
+                at,
+            };
         }
     }
     fn merge(mut self, o: Worst) -> Worst {
-        self.see(o.error, o.albedo, o.at);
+        if o.error > self.error || o.error.is_nan() {
+            self = o;
+        }
         self
     }
 }
@@ -49,6 +58,8 @@ pub struct Errors {
     pub cdf: Worst,
     /// |cdf_exact(sample(u)) − u| for u ∈ [0, 0.999].
     pub sample: Worst,
+    /// |cdf_exact(sample(u)) − u| for u ∈ (0.999, 1) (where the energy beyond r_end is).
+    pub sample_top: Worst,
     /// |ρ_eff table − exact|.
     pub rho_eff: Worst,
     /// |albedo_from_rho_eff(ρ_exact(α')) − α'|.
@@ -66,6 +77,7 @@ impl Errors {
             pdf_tail: self.pdf_tail.merge(o.pdf_tail),
             cdf: self.cdf.merge(o.cdf),
             sample: self.sample.merge(o.sample),
+            sample_top: self.sample_top.merge(o.sample_top),
             rho_eff: self.rho_eff.merge(o.rho_eff),
             albedo_roundtrip: self.albedo_roundtrip.merge(o.albedo_roundtrip),
             r_max: self.r_max.merge(o.r_max),
@@ -73,7 +85,7 @@ impl Errors {
     }
 
     /// (name, worst) pairs in report order.
-    pub fn lines(&self) -> [(&'static str, Worst); 9] {
+    pub fn lines(&self) -> [(&'static str, Worst); 10] {
         [
             ("profile (≥1e-3 peak)", self.profile_core),
             ("profile (≥1e-6 peak)", self.profile_tail),
@@ -81,6 +93,7 @@ impl Errors {
             ("pdf (≥1e-6 peak)", self.pdf_tail),
             ("cdf", self.cdf),
             ("sample |cdf(sample(u))−u|", self.sample),
+            ("sample, u > 0.999", self.sample_top),
             ("rho_eff (abs)", self.rho_eff),
             ("albedo_from_rho_eff (abs)", self.albedo_roundtrip),
             ("r_max(0.999) (rel)", self.r_max),
@@ -151,30 +164,169 @@ pub fn measure(model: &dyn Model, table: &Table<'_>, plan: &Plan) -> Errors {
 pub fn measure_at(model: &dyn Model, table: &Table<'_>, plan: &Plan, albedos: &[f64]) -> Errors {
     albedos
         .par_iter()
-        .map(|&a| measure_albedo(model, table, plan, a))
+        .map(|&a| {
+            let albedo = Albedo::new(a as f32);
+            let at = Exact::of(albedo);
+            let p = model.at(at.albedo());
+            // Radii at exact quantiles on a √t grid (t = −ln(1−u)) up to u = 1 − 1e-6,
+            // half-offset.
+            let t_max = -(1e-6f64).ln();
+            let radii: Vec<f64> = (0..plan.radii)
+                .map(|k| {
+                    let s = (k as f64 + 0.5) / plan.radii as f64;
+                    p.sample(-(-(s * s * t_max)).exp_m1())
+                })
+                .collect();
+            let us: Vec<f64> = (0..plan.us)
+                .map(|k| (k as f64 + 0.5) / plan.us as f64 * 0.999)
+                .collect();
+            measure_point(p.as_ref(), table, albedo, at, &radii, &us)
+        })
         .reduce(Errors::default, Errors::merge)
 }
 
-fn measure_albedo(model: &dyn Model, table: &Table<'_>, plan: &Plan, a: f64) -> Errors {
-    let mut e = Errors::default();
-    let p = model.at(a);
-    let af = a as f32;
-    // Radii at exact quantiles on a √t grid (t = −ln(1−u)) up to u = 1 − 1e-6, half-offset.
-    let t_max = -(1e-6f64).ln();
-    let radii: Vec<f64> = (0..plan.radii)
-        .map(|k| {
-            let s = (k as f64 + 0.5) / plan.radii as f64;
-            let u = -(-(s * s * t_max)).exp_m1();
-            p.sample(u)
+/// The dense scans: every albedo region (including α' = 1 exactly and the intervals between
+/// the last rows), every radius on a fixed log grid, and u all the way to 1.
+#[derive(Clone, Copy, Debug)]
+pub struct DensePlan {
+    /// Radii per decade, log-spaced from [`r_min`](Self::r_min) to the row's r_end.
+    pub per_decade: usize,
+    /// Smallest radius scanned (mean free paths).
+    pub r_min: f64,
+    /// Albedos per table row interval, evenly spaced in the table's own albedo coordinate.
+    pub per_row_interval: usize,
+    /// Albedos per decade of 1 − α', from the smallest f32 step below 1 up to 1.
+    pub absorption_per_decade: usize,
+    /// u values spread over [0, 1): uniform, plus log-spaced towards 0 and towards 1.
+    pub us: usize,
+}
+
+impl DensePlan {
+    /// What the accuracy suite asserts and the report shows.
+    pub const SUITE: DensePlan = DensePlan {
+        per_decade: 64,
+        r_min: 1e-5,
+        per_row_interval: 2,
+        absorption_per_decade: 8,
+        us: 256,
+    };
+    /// A quick look (unit tests).
+    pub const QUICK: DensePlan = DensePlan {
+        per_decade: 16,
+        r_min: 1e-5,
+        per_row_interval: 1,
+        absorption_per_decade: 2,
+        us: 64,
+    };
+
+    /// The albedos scanned for `table`: α' = 0 and 1; 1 − α' log-spaced from 1e-12 to 1 (as
+    /// absorption fractions: an f32 α' cannot come closer to 1 than 2⁻²⁴); f32 α' log-spaced in
+    /// 1 − α' from 2⁻²⁴ to 1; and `per_row_interval` points inside every row interval of the
+    /// table's own axis (none on a row).
+    pub fn albedo_points(&self, table: &Table<'_>) -> Vec<Albedo> {
+        let h = table.header();
+        let mut v = vec![Albedo::ZERO, Albedo::ONE];
+        let log_points = |lo: f64| {
+            let n = (-lo.log10() * self.absorption_per_decade as f64).ceil() as usize;
+            (0..=n).map(move |i| lo * (1.0 / lo).powf(i as f64 / n as f64))
+        };
+        v.extend(log_points(1e-12).map(|a| Albedo::from_absorption(a as f32)));
+        v.extend(log_points(2f64.powi(-24)).map(|a| Albedo::new((1.0 - a) as f32)));
+        let rows = usize::from(h.n_albedo);
+        for i in 0..rows - 1 {
+            for j in 0..self.per_row_interval {
+                let f = (j as f64 + 0.5) / self.per_row_interval as f64;
+                let x = (i as f64 + f) / (rows - 1) as f64;
+                let a = h.albedo_axis.absorption_f64(x);
+                v.push(if a < 0.5 {
+                    Albedo::from_absorption(a as f32)
+                } else {
+                    Albedo::new((1.0 - a) as f32)
+                });
+            }
+        }
+        v
+    }
+
+    /// The radii scanned at albedo `albedo`: log-spaced from `r_min` to just below r_end.
+    pub fn radii(&self, table: &Table<'_>, albedo: Albedo) -> Vec<f64> {
+        let r_end = f64::from(table.r_end(albedo));
+        let n = ((r_end / self.r_min).log10() * self.per_decade as f64).ceil() as usize;
+        (0..n)
+            .map(|k| self.r_min * (r_end / self.r_min).powf((k as f64 + 0.5) / n as f64))
+            .filter(|&r| r < r_end)
+            .collect()
+    }
+
+    /// The u values scanned: a third uniform on (0, 1), a third log-spaced from 1e-7 to ½, a
+    /// third log-spaced in 1 − u from 1e-6 to ½.
+    pub fn us(&self) -> Vec<f64> {
+        let third = self.us / 3;
+        let mut v = Vec::new();
+        for k in 0..third {
+            let s = (k as f64 + 0.5) / third as f64;
+            v.push(s);
+            let low = 1e-7 * (0.5f64 / 1e-7).powf(s);
+            v.push(low);
+            v.push(1.0 - 1e-6 * (0.5f64 / 1e-6).powf(s));
+        }
+        v
+    }
+}
+
+/// Measures `table` against `model` on the dense scans of `plan` (see [`DensePlan`]).
+pub fn measure_dense(model: &dyn Model, table: &Table<'_>, plan: &DensePlan) -> Errors {
+    let us = plan.us();
+    plan.albedo_points(table)
+        .par_iter()
+        .map(|&albedo| {
+            let at = Exact::of(albedo);
+            let p = model.at(at.albedo());
+            measure_point(p.as_ref(), table, albedo, at, &plan.radii(table, albedo), &us)
         })
-        .collect();
+        .reduce(Errors::default, Errors::merge)
+}
+
+/// The exact (f64) albedo a table query's [`Albedo`] stands for.
+#[derive(Clone, Copy, Debug)]
+struct Exact {
+    absorption: f64,
+}
+
+impl Exact {
+    /// The more precise of the two halves decides (both are exact f32 values).
+    fn of(a: Albedo) -> Exact {
+        Exact {
+            absorption: if a.absorption() < 0.5 {
+                f64::from(a.absorption())
+            } else {
+                1.0 - f64::from(a.albedo())
+            },
+        }
+    }
+    fn albedo(self) -> f64 {
+        1.0 - self.absorption
+    }
+}
+
+/// Every error line at one albedo (the model `p` built at exactly `a`), at the given radii
+/// and u values. The sample line counts u ≤ 0.999; u above it goes to [`Errors::sample_top`].
+fn measure_point(
+    p: &dyn Profile,
+    table: &Table<'_>,
+    af: Albedo,
+    a: Exact,
+    radii: &[f64],
+    us: &[f64],
+) -> Errors {
+    let mut e = Errors::default();
     let exact_pdf: Vec<f64> = radii.iter().map(|&r| p.pdf(r)).collect();
     let peak = exact_pdf.iter().cloned().fold(0.0, f64::max);
     let rho = p.rho_eff();
     for (&r, &pe) in radii.iter().zip(&exact_pdf) {
         let rel = |t: f64, x: f64| ((t - x) / x).abs();
         let pdf_err = rel(f64::from(table.pdf(af, r as f32)), pe);
-        let prof_err = if a > 0.0 {
+        let prof_err = if a.albedo() > 0.0 {
             rel(f64::from(table.profile(af, r as f32)), p.profile(r))
         } else {
             0.0
@@ -190,15 +342,21 @@ fn measure_albedo(model: &dyn Model, table: &Table<'_>, plan: &Plan, a: f64) -> 
         e.cdf
             .see((f64::from(table.cdf(af, r as f32)) - p.cdf(r)).abs(), a, r);
     }
-    for k in 0..plan.us {
-        let u = (k as f64 + 0.5) / plan.us as f64 * 0.999;
+    for &u in us {
         let r = f64::from(table.sample(af, u as f32));
-        e.sample.see((p.cdf(r) - u).abs(), a, u);
+        // The u the table was asked for is the f32 one.
+        let uf = f64::from(u as f32);
+        let err = (p.cdf(r) - uf).abs();
+        if uf <= 0.999 {
+            e.sample.see(err, a, uf);
+        } else {
+            e.sample_top.see(err, a, uf);
+        }
     }
     e.rho_eff
         .see((f64::from(table.rho_eff(af)) - rho).abs(), a, 0.0);
     e.albedo_roundtrip.see(
-        (f64::from(table.albedo_from_rho_eff(rho as f32)) - a).abs(),
+        (f64::from(table.albedo_from_rho_eff(rho as f32)) - a.albedo()).abs(),
         a,
         rho,
     );

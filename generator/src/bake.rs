@@ -17,7 +17,7 @@ use crate::quad::{illinois, solve_increasing};
 /// Grid sizes and warps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GridSpec {
-    /// Albedo rows (uniform in x = (1 − α')^p).
+    /// Albedo rows (uniform in the albedo axis coordinate, [`AlbedoAxis`]).
     pub n_albedo: u16,
     /// Radial nodes per row.
     pub n_radius: u16,
@@ -25,10 +25,12 @@ pub struct GridSpec {
     pub n_u: u16,
     /// Entries of the ρ_eff → albedo inverse.
     pub n_rho: u16,
-    /// Albedo warp outer exponent p (x = (1 − α'^q)^p).
-    pub albedo_power: f32,
-    /// Albedo warp inner exponent q.
-    pub albedo_inner: f32,
+    /// Albedo axis d: 1/√(1 − α') where its log part takes over from the linear one.
+    pub albedo_d: f32,
+    /// Albedo axis k: weight of the term linear in √(1 − α').
+    pub albedo_k: f32,
+    /// Albedo axis b: 1/α' where its log part in α' takes over (0: none).
+    pub albedo_b: f32,
     /// Radial warp: log/linear crossover r₀ (mean free paths).
     pub r0: f32,
     /// Radial warp: weight k of the linear far-tail term.
@@ -56,7 +58,7 @@ impl GridSpec {
             // Monte Carlo has the same single-scattering origin and low-albedo shape change.
             ModelKind::Pbd | ModelKind::MonteCarlo => GridSpec {
                 r0: 0.01,
-                albedo_inner: 0.25,
+                albedo_b: 1e3,
                 ..GridSpec::default()
             },
             _ => GridSpec::default(),
@@ -71,8 +73,9 @@ impl Default for GridSpec {
             n_radius: 72,
             n_u: 72,
             n_rho: 128,
-            albedo_power: 0.25,
-            albedo_inner: 1.0,
+            albedo_d: 1e5,
+            albedo_k: 2.0,
+            albedo_b: 0.0,
             r0: 0.1,
             k: K_DEFAULT,
             tail_factor: 3.0,
@@ -126,8 +129,9 @@ impl GridSpec {
     /// The runtime's albedo axis for this grid.
     pub fn albedo_axis(&self) -> AlbedoAxis {
         AlbedoAxis {
-            power: self.albedo_power,
-            inner: self.albedo_inner,
+            d: self.albedo_d,
+            k: self.albedo_k,
+            b: self.albedo_b,
         }
     }
     /// The runtime's radial warp for this grid.
@@ -139,8 +143,12 @@ impl GridSpec {
     }
     /// α' of row i.
     pub fn row_albedo(&self, i: usize) -> f64 {
+        1.0 - self.row_absorption(i)
+    }
+    /// 1 − α' of row i.
+    pub fn row_absorption(&self, i: usize) -> f64 {
         let x = i as f64 / f64::from(self.n_albedo - 1);
-        self.albedo_axis().albedo_f64(x)
+        self.albedo_axis().absorption_f64(x)
     }
 }
 
@@ -286,9 +294,9 @@ fn inverse_albedo(
     let row_rho: Vec<f64> = rows
         .iter()
         .enumerate()
-        .map(|(i, r)| axis.albedo_f64(row_x(i)) * r.record[2])
+        .map(|(i, r)| (1.0 - axis.absorption_f64(row_x(i))) * r.record[2])
         .collect();
-    let rho_at = |x: f64| model.rho_eff(axis.albedo_f64(x));
+    let rho_at = |x: f64| model.rho_eff(1.0 - axis.absorption_f64(x));
     let n = usize::from(g.n_rho);
     (0..n)
         .into_par_iter()
@@ -317,7 +325,7 @@ fn inverse_albedo(
                 )
             };
             tick();
-            (1.0 - axis.albedo_f64(x)).max(0.0).sqrt()
+            axis.absorption_f64(x).sqrt()
         })
         .collect()
 }

@@ -95,7 +95,7 @@ fn metadata(h: &Header, bytes: &[u8]) -> String {
         "g": h.g,
         "precision": h.precision.name(),
         "rows": "albedo rows y = 0..n_albedo-1 at x = y/(n_albedo-1), alpha' = (1 - x^(1/p))^(1/q)",
-        "albedo_axis": { "p": h.albedo_axis.power, "q": h.albedo_axis.inner },
+        "albedo_axis": { "d": h.albedo_axis.d, "k": h.albedo_axis.k, "b": h.albedo_axis.b },
         "radius_warp": {
             "formula": "w(r) = plog2(1 + r/r0) + k r/r_end, plog2(2^e (1+m)) = e + m(4-m)/3; column c = (n_radius-1) w(r) inv_w_end",
             "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order,

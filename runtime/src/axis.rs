@@ -1,79 +1,95 @@
 //! The grid coordinates ("warps") shared by the baker, which places nodes with them, and the
 //! runtime, which looks values up with them. See FORMAT.md, "Axes", for why each is shaped so.
 
-use crate::math::{powf, sqrt};
+use crate::math::sqrt;
 
-/// Albedo axis: x = (1 − α'^q)^p, rows uniform in x ∈ [0, 1], row 0 at α' = 1.
+/// Albedo axis (format v4): W = λ(1 + d·δ) + k·δ − λ(1 + b·α'), δ = √(1 − α'), rows uniform
+/// in the normalised x = (W − W(α' = 1)) / (W(α' = 0) − W(α' = 1)) ∈ [0, 1], row 0 at α' = 1.
 ///
-/// p = ¼ crowds rows near α' = 1 (x ≈ (q(1 − α'))^¼), where the radial tail turns from
-/// exponential into a power law (σ_tr ∝ √(1 − α')) and real materials live (α' ≈ 0.99–0.9999).
-/// q = 1 for the dipoles and Burley; q = ¼ for photon beam diffusion makes α' = (1 − x⁴)⁴
-/// quartic in the distance from the last row, which resolves how fast its shape changes as
-/// multiple scattering (∝ α'²) overtakes single scattering (∝ α') near α' = 0. The inverse is
-/// α' = (1 − x^{1/p})^{1/q}.
+/// *Why*: near α' = 1 every tabulated quantity is an analytic function of δ (the dipoles'
+/// e^{−σ_tr r} with σ_tr = √3 δ), linear for δ ≪ 1/r_end(1) ≈ 1e-4 and changing shape —
+/// the tail turning from a power law into an exponential — over the decades of δ above it.
+/// λ(1 + d·δ) is linear in δ below 1/d and logarithmic above, so rows cover every decade of
+/// 1 − α' from 1e-10 to 1 evenly and still end smoothly at α' = 1 (a power of δ cannot do
+/// both: v3's x = δ^½ put one row between α' = 1 and 1 − 4e-8 and the next at 1 − 7e-7, across
+/// which r_max changed by 50 %). k·δ adds rows over the bulk of α' ∈ [0, 0.9]; the last term,
+/// logarithmic in α' above 1/b, crowds rows towards α' = 0 for photon beam diffusion, whose
+/// shape changes as multiple scattering (∝ α'²) overtakes single scattering (∝ α') (b = 0 turns
+/// it off). Both λ are [`plog2`]: bits and a polynomial, no logarithm.
+///
+/// ```
+/// use bssrdf_runtime::{Albedo, axis::AlbedoAxis};
+/// let axis = AlbedoAxis { d: 1e5, k: 2.0, b: 0.0 };
+/// assert_eq!(axis.coord(Albedo::ONE), 0.0);
+/// assert!((axis.coord(Albedo::ZERO) - 1.0).abs() < 1e-6);
+/// // Every decade of 1 − α' gets its share of rows.
+/// let x = |a: f32| axis.coord(Albedo::from_absorption(a));
+/// assert!(x(1e-9) < x(1e-8) && x(1e-8) < x(1e-7));
+/// assert!((f64::from(x(1e-6)) - axis.coord_f64(1e-6)).abs() < 1e-6);
+/// assert!((axis.absorption_f64(axis.coord_f64(1e-6)) / 1e-6 - 1.0).abs() < 1e-12);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AlbedoAxis {
-    /// Outer exponent p.
-    pub power: f32,
-    /// Inner exponent q.
-    pub inner: f32,
+    /// d: 1/δ where the log part of δ takes over from the linear one.
+    pub d: f32,
+    /// k: weight of the linear term in δ.
+    pub k: f32,
+    /// b: 1/α' where the log part in α' takes over (0: no such term).
+    pub b: f32,
 }
 
 impl AlbedoAxis {
-    /// x(α') for α' ∈ [0, 1].
+    /// W(α') (unnormalised).
     #[inline(always)]
-    pub fn coord(&self, albedo: f32) -> f32 {
-        let a = crate::math::unit(albedo);
-        // The exponents the baker uses get exact-enough fast paths (two square roots are ~10×
-        // cheaper than powf); any other value takes powf.
-        let aq = if self.inner == 1.0 {
-            a
-        } else if self.inner == 0.5 {
-            sqrt(a)
-        } else if self.inner == 0.25 {
-            sqrt(sqrt(a))
-        } else {
-            powf(a, self.inner)
+    pub fn w(&self, albedo: crate::Albedo) -> f32 {
+        let delta = sqrt(albedo.absorption());
+        plog2(1.0 + self.d * delta) + self.k * delta - plog2(1.0 + self.b * albedo.albedo())
+    }
+    /// W at α' = 1 (its minimum).
+    pub fn w_one(&self) -> f32 {
+        -plog2(1.0 + self.b)
+    }
+    /// W(α' = 0) − W(α' = 1), the span that normalises x.
+    pub fn w_span(&self) -> f32 {
+        plog2(1.0 + self.d) + self.k + plog2(1.0 + self.b)
+    }
+    /// x(α') ∈ [0, 1].
+    #[inline(always)]
+    pub fn coord(&self, albedo: crate::Albedo) -> f32 {
+        ((self.w(albedo) - self.w_one()) / self.w_span()).clamp(0.0, 1.0)
+    }
+    /// x in f64 for absorption fraction `a` = 1 − α' ∈ [0, 1], for the baker.
+    pub fn coord_f64(&self, absorption: f64) -> f64 {
+        let a = absorption.clamp(0.0, 1.0);
+        let (d, k, b) = (f64::from(self.d), f64::from(self.k), f64::from(self.b));
+        let w = |delta: f64, albedo: f64| {
+            plog2_f64(1.0 + d * delta) + k * delta - plog2_f64(1.0 + b * albedo)
         };
-        let s = (1.0 - aq).max(0.0);
-        if self.power == 0.25 {
-            sqrt(sqrt(s))
-        } else if self.power == 0.5 {
-            sqrt(s)
-        } else {
-            powf(s, self.power)
+        let (lo, hi) = (w(0.0, 1.0), w(1.0, 0.0));
+        (w(libm::sqrt(a), 1.0 - a) - lo) / (hi - lo)
+    }
+    /// The absorption fraction 1 − α' at coordinate x (the inverse of
+    /// [`coord_f64`](Self::coord_f64): bisection on δ, to the last bit).
+    pub fn absorption_f64(&self, x: f64) -> f64 {
+        let x = x.clamp(0.0, 1.0);
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..1100 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if self.coord_f64(mid * mid) < x {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
-    }
-    /// α'(x), the inverse of [`coord`](Self::coord).
-    #[inline(always)]
-    pub fn albedo(&self, x: f32) -> f32 {
-        let x = x.clamp(0.0, 1.0);
-        let s = if self.power == 0.25 {
-            (x * x) * (x * x)
+        let delta = if x - self.coord_f64(lo * lo) <= self.coord_f64(hi * hi) - x {
+            lo
         } else {
-            powf(x, 1.0 / self.power)
+            hi
         };
-        let aq = (1.0 - s).max(0.0);
-        let a = if self.inner == 0.5 {
-            aq * aq
-        } else {
-            powf(aq, 1.0 / self.inner)
-        };
-        a.clamp(0.0, 1.0)
-    }
-    /// x(α') in f64, for the baker.
-    pub fn coord_f64(&self, albedo: f64) -> f64 {
-        let a = albedo.clamp(0.0, 1.0);
-        libm::pow(
-            (1.0 - libm::pow(a, f64::from(self.inner))).max(0.0),
-            f64::from(self.power),
-        )
-    }
-    /// α'(x) in f64, for the baker.
-    pub fn albedo_f64(&self, x: f64) -> f64 {
-        let x = x.clamp(0.0, 1.0);
-        let aq = (1.0 - libm::pow(x, 1.0 / f64::from(self.power))).max(0.0);
-        libm::pow(aq, 1.0 / f64::from(self.inner)).clamp(0.0, 1.0)
+        delta * delta
     }
 }
 

@@ -82,7 +82,7 @@ impl CubicRow {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RowConsts {
     /// Albedo α' the rows were blended at.
-    pub albedo: f32,
+    pub albedo: crate::Albedo,
     /// ρ_eff(α').
     pub rho_eff: f32,
     /// Last tabulated radius.
@@ -155,6 +155,11 @@ impl Channel {
 
     /// The albedo α' the rows were blended at.
     pub fn albedo(&self) -> f32 {
+        self.c.albedo.albedo()
+    }
+
+    /// The albedo the rows were blended at, with its absorption fraction.
+    pub fn albedo_full(&self) -> crate::Albedo {
         self.c.albedo
     }
 
@@ -282,8 +287,8 @@ impl Table<'_> {
     /// }
     /// # }
     /// ```
-    pub fn channel(&self, albedo: f32) -> Option<Channel> {
-        let (profile, forward, inverse, c) = self.blend(albedo)?;
+    pub fn channel(&self, albedo: impl Into<crate::Albedo>) -> Option<Channel> {
+        let (profile, forward, inverse, c) = self.blend(albedo.into())?;
         Some(Channel::new(
             &profile[..c.n_r],
             &forward[..c.n_r],

@@ -8,7 +8,7 @@ use core::fmt;
 /// The eight bytes every table starts with.
 pub const MAGIC: [u8; 8] = *b"BSSRDFtb";
 /// The format version this crate reads and writes.
-pub const VERSION: u16 = 3;
+pub const VERSION: u16 = 4;
 /// Header length in bytes.
 pub const HEADER_LEN: usize = 96;
 /// Byte offset of the checksum inside the header.
@@ -332,8 +332,9 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         n_u: u16_at(bytes, 28),
         n_rho: u16_at(bytes, 30),
         albedo_axis: AlbedoAxis {
-            power: f32_at(bytes, 32),
-            inner: f32_at(bytes, 76),
+            d: f32_at(bytes, 32),
+            b: f32_at(bytes, 76),
+            k: f32_at(bytes, 84),
         },
         radius_warp: RadiusWarp {
             r0: f32_at(bytes, 36),
@@ -360,11 +361,14 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
             return bad(field);
         }
     }
-    if !in_range(h.albedo_axis.power, 0.05, 4.0) {
-        return bad("albedo_power");
+    if !in_range(h.albedo_axis.d, 1.0, 1e9) {
+        return bad("albedo_d");
     }
-    if !in_range(h.albedo_axis.inner, 0.05, 4.0) {
-        return bad("albedo_inner");
+    if !in_range(h.albedo_axis.k, 0.0, 1e3) {
+        return bad("albedo_k");
+    }
+    if !in_range(h.albedo_axis.b, 0.0, 1e9) {
+        return bad("albedo_b");
     }
     if !in_range(h.radius_warp.r0, 1e-6, 1e3) {
         return bad("r0");
@@ -396,9 +400,6 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     }
     if u32_at(bytes, 72) as usize != layout.len {
         return bad("file_len");
-    }
-    if bytes[84..CHECKSUM_AT].iter().any(|&b| b != 0) {
-        return bad("reserved");
     }
     Ok(h)
 }
@@ -458,7 +459,7 @@ mod write {
             b.extend_from_slice(&n.to_le_bytes());
         }
         for v in [
-            h.albedo_axis.power,
+            h.albedo_axis.d,
             h.radius_warp.r0,
             h.radius_warp.k,
             h.rho_max,
@@ -476,8 +477,9 @@ mod write {
         ] {
             b.extend_from_slice(&(off as u32).to_le_bytes());
         }
-        b.extend_from_slice(&h.albedo_axis.inner.to_le_bytes());
+        b.extend_from_slice(&h.albedo_axis.b.to_le_bytes());
         b.extend_from_slice(&h.tau_top.to_le_bytes());
+        b.extend_from_slice(&h.albedo_axis.k.to_le_bytes());
         b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
             b.extend_from_slice(&(v as f32).to_le_bytes());

@@ -22,6 +22,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+mod albedo;
 pub mod axis;
 mod channel;
 pub mod checksum;
@@ -39,6 +40,7 @@ mod table;
 /// The `glam` this crate's vectors come from (so callers can match its version).
 pub use glam;
 
+pub use albedo::Albedo;
 pub use channel::{CHANNEL_BYTES, Channel, ROW_CAP};
 pub use format::{FormatError, Header, ModelKind, Precision};
 pub use kernel::KernelTap;

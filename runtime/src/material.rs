@@ -27,6 +27,7 @@
 //! # let _ = (paint, channel, weight); Ok(()) }
 //! ```
 
+use crate::Albedo;
 use crate::channel::Channel;
 use crate::fresnel::Directional;
 use crate::math::clamp_or;
@@ -84,6 +85,8 @@ pub struct Material<'a> {
     table: Table<'a>,
     sigma_t: Vec3,
     albedo: Vec3,
+    /// The same albedos with their absorption fractions in full precision.
+    albedos: [Albedo; 3],
     rho_eff: Vec3,
     r_max: Vec3,
     /// Table cdf at r_max per channel (≈ 0.999): the mass of the truncated distributions that
@@ -112,7 +115,18 @@ impl<'a> Material<'a> {
     /// The profile shape comes from `table`, which was baked at one η (`table.header().eta`):
     /// pick the table baked at the material's η.
     pub fn from_albedo(table: Table<'a>, albedo: Vec3, sigma_t_prime: Vec3, eta: f32) -> Self {
-        let albedo = Vec3::from_array(albedo.to_array().map(|a| clamp_or(a, 0.0, 1.0, 0.0)));
+        Self::from_albedos(table, albedo.to_array().map(Albedo::new), sigma_t_prime, eta)
+    }
+
+    /// [`from_albedo`](Self::from_albedo) with each channel's [`Albedo`] (so an absorption
+    /// fraction below 2⁻²⁴, which an f32 α' cannot hold, keeps its effect on the profile).
+    pub fn from_albedos(
+        table: Table<'a>,
+        albedos: [Albedo; 3],
+        sigma_t_prime: Vec3,
+        eta: f32,
+    ) -> Self {
+        let albedo = Vec3::from_array(albedos.map(Albedo::albedo));
         let sigma_t = Vec3::from_array(
             sigma_t_prime
                 .to_array()
@@ -122,18 +136,19 @@ impl<'a> Material<'a> {
         let mut r_max = [0.0; 3];
         let mut kept = [0.0; 3];
         for c in 0..3 {
-            let (a, s) = (component(albedo, c), component(sigma_t, c));
+            let (a, s) = (albedos[c], component(sigma_t, c));
             rho_eff[c] = table.rho_eff(a);
             let r_opt = table.r_max(a, R_MAX_QUANTILE);
             r_max[c] = r_opt / s;
             // Never 0: a table's cdf at its own 0.999 radius is ≈ 0.999.
             kept[c] = table.cdf(a, r_opt).max(0.5);
         }
-        let channels = all_channels(|c| table.channel(component(albedo, c)));
+        let channels = all_channels(|c| table.channel(albedos[c]));
         Material {
             table,
             sigma_t,
             albedo,
+            albedos,
             rho_eff: Vec3::from_array(rho_eff),
             r_max: Vec3::from_array(r_max),
             kept: Vec3::from_array(kept),
@@ -168,21 +183,16 @@ impl<'a> Material<'a> {
     /// negatives count as 0) and `eta`: σ't = σa + σ's, α' = σ's / σ't. A medium with no
     /// extinction at all gets σ't = [`SIGMA_T_MIN`] and α' = 0 (a black, nearly empty medium).
     pub fn from_reduced(table: Table<'a>, sigma_a: Vec3, sigma_s_prime: Vec3, eta: f32) -> Self {
-        let mut albedo = [0.0; 3];
+        let mut albedo = [Albedo::ZERO; 3];
         let mut sigma_t = [0.0; 3];
         for c in 0..3 {
             let sa = coefficient(component(sigma_a, c));
             let ss = coefficient(component(sigma_s_prime, c));
-            let st = (sa + ss).clamp(SIGMA_T_MIN, SIGMA_T_MAX);
-            sigma_t[c] = st;
-            albedo[c] = (ss / st).clamp(0.0, 1.0);
+            sigma_t[c] = (sa + ss).clamp(SIGMA_T_MIN, SIGMA_T_MAX);
+            // Both fractions from the coefficients: σa/σ't keeps its precision as σa → 0.
+            albedo[c] = Albedo::from_coefficients(sa, ss);
         }
-        Self::from_albedo(
-            table,
-            Vec3::from_array(albedo),
-            Vec3::from_array(sigma_t),
-            eta,
-        )
+        Self::from_albedos(table, albedo, Vec3::from_array(sigma_t), eta)
     }
 
     /// From absorption σa, scattering σs, Henyey–Greenstein anisotropy `g` (clamped into
@@ -206,11 +216,9 @@ impl<'a> Material<'a> {
     /// [`rho_eff`](Self::rho_eff) returns the colour back to within the table's inversion error
     /// (≤ 2e-4 on the default tables).
     pub fn from_color(table: Table<'a>, rho_eff: Vec3, mean_free_path: Vec3, eta: f32) -> Self {
-        let albedo = Vec3::from_array(
-            rho_eff
-                .to_array()
-                .map(|r| table.albedo_from_rho_eff(clamp_or(r, 0.0, 1.0, 0.0))),
-        );
+        let albedo = rho_eff
+            .to_array()
+            .map(|r| table.albedo_for_rho_eff(clamp_or(r, 0.0, 1.0, 0.0)));
         let sigma_t = Vec3::from_array(mean_free_path.to_array().map(|l| {
             if l.is_nan() {
                 1.0
@@ -220,7 +228,7 @@ impl<'a> Material<'a> {
                 SIGMA_T_MAX
             }
         }));
-        Self::from_albedo(table, albedo, sigma_t, eta)
+        Self::from_albedos(table, albedo, sigma_t, eta)
     }
 
     /// A measured [`Preset`], with its η; lengths in mm ([`PRESET_UNIT`](crate::PRESET_UNIT)).
@@ -239,7 +247,7 @@ impl<'a> Material<'a> {
         if !(s.is_finite() && s > 0.0) {
             return self;
         }
-        Self::from_albedo(self.table, self.albedo, self.sigma_t / s, self.lobe.eta())
+        Self::from_albedos(self.table, self.albedos, self.sigma_t / s, self.lobe.eta())
     }
 
     /// The table answering the queries.
@@ -259,7 +267,7 @@ impl<'a> Material<'a> {
 
     /// Absorption σa = (1 − α') σ't per channel.
     pub fn sigma_a(&self) -> Vec3 {
-        (Vec3::ONE - self.albedo) * self.sigma_t
+        Vec3::from_array(self.albedos.map(Albedo::absorption)) * self.sigma_t
     }
 
     /// Reduced scattering σ's = α' σ't per channel.
@@ -338,7 +346,7 @@ impl<'a> Material<'a> {
         let r = r * s;
         s * match &self.channels {
             Some(ch) => ch[channel.min(2)].pdf(r),
-            None => self.table.pdf(component(self.albedo, channel), r),
+            None => self.table.pdf(self.albedos[channel.min(2)], r),
         }
     }
 
@@ -354,7 +362,7 @@ impl<'a> Material<'a> {
             let r = r * component(self.sigma_t, c);
             match &self.channels {
                 Some(ch) => ch[c].cdf(r),
-                None => self.table.cdf(component(self.albedo, c), r),
+                None => self.table.cdf(self.albedos[c], r),
             }
         }))
     }
@@ -367,7 +375,7 @@ impl<'a> Material<'a> {
         }
         let opt = match &self.channels {
             Some(ch) => ch[channel.min(2)].sample(u),
-            None => self.table.sample(component(self.albedo, channel), u),
+            None => self.table.sample(self.albedos[channel.min(2)], u),
         };
         opt * component(self.inv_sigma_t, channel)
     }

@@ -33,10 +33,6 @@ pub(crate) fn exp(x: f32) -> f32 {
 pub(crate) fn sqrt(x: f32) -> f32 {
     libm::sqrtf(x)
 }
-#[inline(always)]
-pub(crate) fn powf(x: f32, y: f32) -> f32 {
-    libm::powf(x, y)
-}
 
 /// `if c { a } else { b }` without a branch (a random-input branch mispredicts half the time;
 /// LLVM does not always turn the `if` into a select).

@@ -1,5 +1,6 @@
 //! One baked table and its queries, all in optical units (radius × σ't).
 
+use crate::Albedo;
 use crate::axis::UAxis;
 use crate::axis::plog2_with_derivative;
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
@@ -45,6 +46,9 @@ pub struct Table<'a> {
 struct Reciprocals {
     /// N_a − 1, N_ρ − 1 as f32 (positions are computed in node units on every call).
     albedo_last: f32,
+    /// W(α' = 1) and (N_a − 1)/span of the albedo axis: the row position is (W − w_one)·scale.
+    albedo_w_one: f32,
+    albedo_scale: f32,
     rho_last: f32,
     radius_last: f32,
     u_last: f32,
@@ -88,6 +92,8 @@ impl<'a> Table<'a> {
         let p = header.precision;
         let recip = Reciprocals {
             albedo_last: f32::from(header.n_albedo - 1),
+            albedo_w_one: header.albedo_axis.w_one(),
+            albedo_scale: f32::from(header.n_albedo - 1) / header.albedo_axis.w_span(),
             rho_last: f32::from(header.n_rho - 1),
             radius_last: f32::from(header.n_radius - 1),
             u_last: f32::from(header.n_u - 1),
@@ -195,16 +201,15 @@ impl<'a> Table<'a> {
     }
 
     #[inline(always)]
-    fn row_taps(&self, albedo: f32) -> ([usize; 4], [f32; 4]) {
-        // max/min: NaN → 0.
-        let a = crate::math::unit(albedo);
-        let x = self.header.albedo_axis.coord(a);
+    fn row_taps(&self, albedo: Albedo) -> ([usize; 4], [f32; 4]) {
+        let s = (self.header.albedo_axis.w(albedo) - self.recip.albedo_w_one) * self.recip.albedo_scale;
         let n = usize::from(self.header.n_albedo);
-        taps_on(x * self.recip.albedo_last, self.recip.albedo_last, n)
+        // taps_on clamps the position into [0, N_a − 1].
+        taps_on(s, self.recip.albedo_last, n)
     }
 
     #[inline(always)]
-    fn row_params(&self, albedo: f32) -> RowParams {
+    fn row_params(&self, albedo: Albedo) -> RowParams {
         let taps = self.row_taps(albedo);
         let ln_r_end = self.rows.weighted(&taps, ROW_FIELDS, 0);
         // Two exps side by side rather than an exp then a division: they run in parallel.
@@ -230,22 +235,22 @@ impl<'a> Table<'a> {
     }
 
     /// Effective albedo ρ_eff(α'). NaN or out-of-range albedo is clamped into [0, 1] (NaN → 0).
-    pub fn rho_eff(&self, albedo: f32) -> f32 {
+    pub fn rho_eff(&self, albedo: impl Into<Albedo>) -> f32 {
+        let albedo = albedo.into();
         self.rho_eff_at(albedo, &self.row_taps(albedo))
     }
 
     #[inline(always)]
-    fn rho_eff_at(&self, albedo: f32, taps: &([usize; 4], [f32; 4])) -> f32 {
-        let a = crate::math::unit(albedo);
-        (a * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
+    fn rho_eff_at(&self, albedo: Albedo, taps: &([usize; 4], [f32; 4])) -> f32 {
+        (albedo.albedo() * self.rows.weighted(taps, ROW_FIELDS, 2)).max(0.0)
     }
 
     /// Radial density of [`sample`](Self::sample) at optical radius `r`: 2πr R(r)/ρ_eff.
     ///
     /// 0 for r < 0, r ≥ r_end (the row's last radius), NaN or infinite r. Albedo as in
     /// [`rho_eff`](Self::rho_eff).
-    pub fn pdf(&self, albedo: f32, r: f32) -> f32 {
-        self.pdf_at(&self.row_params(albedo), r)
+    pub fn pdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
+        self.pdf_at(&self.row_params(albedo.into()), r)
     }
 
     #[inline(always)]
@@ -270,7 +275,8 @@ impl<'a> Table<'a> {
     /// Diffuse reflectance R(r) per unit area (optical units): ρ_eff · pdf / (2πr).
     ///
     /// Radii below [`MIN_PROFILE_RADIUS`] (and NaN) evaluate there; 0 beyond r_end.
-    pub fn profile(&self, albedo: f32, r: f32) -> f32 {
+    pub fn profile(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
+        let albedo = albedo.into();
         let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
         // One set of row taps serves both factors.
         let p = self.row_params(albedo);
@@ -279,8 +285,8 @@ impl<'a> Table<'a> {
 
     /// ∫₀^r pdf. 0 for r ≤ 0 or NaN; 1 for r ≥ r_end (the energy beyond the table's last radius,
     /// 1 − e^{−t_end}, is lumped there: at most ~3e-4 at α' = 1, negligible below).
-    pub fn cdf(&self, albedo: f32, r: f32) -> f32 {
-        let p = self.row_params(albedo);
+    pub fn cdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
+        let p = self.row_params(albedo.into());
         if !(r > 0.0) {
             return 0.0;
         }
@@ -299,8 +305,8 @@ impl<'a> Table<'a> {
     ///
     /// u is clamped into [0, 1] (NaN → 0); u above the last tabulated quantile
     /// 1 − e^{−tau_top} (1 − 1e-5 by default) returns the radius there; radii never exceed r_end.
-    pub fn sample(&self, albedo: f32, u: f32) -> f32 {
-        let p = self.row_params(albedo);
+    pub fn sample(&self, albedo: impl Into<Albedo>, u: f32) -> f32 {
+        let p = self.row_params(albedo.into());
         let (nu2, s) = self.u_position(u);
         let stored = if s >= 1.0 {
             self.inverse.bicubic(&p.taps, s)
@@ -365,7 +371,8 @@ impl<'a> Table<'a> {
     /// 1-D lookup (the u → position part on four lanes). The channel interpolates the radius between the table's
     /// inverse-CDF nodes, so results equal [`sample`](Self::sample) at the nodes and within
     /// its interpolation error between them (tested: |cdf(r) − u| within 1e-4 of the table's).
-    pub fn sample_many(&self, albedo: f32, u: &[f32], out: &mut [f32]) {
+    pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
+        let albedo = albedo.into();
         match self.channel(albedo) {
             Some(c) => {
                 let n = out.len().min(u.len());
@@ -392,7 +399,7 @@ impl<'a> Table<'a> {
     #[allow(clippy::type_complexity)]
     pub(crate) fn blend(
         &self,
-        albedo: f32,
+        albedo: Albedo,
     ) -> Option<(
         [f32; crate::channel::ROW_CAP],
         [f32; crate::channel::ROW_CAP],
@@ -407,7 +414,7 @@ impl<'a> Table<'a> {
         if nr > CAP || nu > CAP {
             return None;
         }
-        let a = clamp_or(albedo, 0.0, 1.0, 0.0);
+        let a = albedo;
         let p = self.row_params(a);
         let mut rows = ([0.0f32; CAP], [0.0f32; CAP], [0.0f32; CAP]);
         for (k, &w) in p.taps.0.iter().zip(&p.taps.1) {
@@ -443,7 +450,8 @@ impl<'a> Table<'a> {
     /// interpolated across rows in log space (four loads and an exp, no inversion); any other
     /// `q` is the inverse CDF,
     /// [`sample`](Self::sample)`(albedo, q)`.
-    pub fn r_max(&self, albedo: f32, q: f32) -> f32 {
+    pub fn r_max(&self, albedo: impl Into<Albedo>, q: f32) -> f32 {
+        let albedo = albedo.into();
         if q == R_MAX_QUANTILE {
             // r_end = tail_factor · r_max(0.999) on every row, and ln r_end interpolates far
             // better across rows than r_max itself (which grows like (1 − α')^(−½)).
@@ -454,28 +462,37 @@ impl<'a> Table<'a> {
     }
 
     /// The albedo α' whose ρ_eff is `rho` (how an artist's colour becomes coefficients).
-    /// ρ ≤ 0 or NaN gives 0; ρ at or above ρ_eff(1) gives 1.
+    /// ρ ≤ 0 or NaN gives 0; ρ at or above ρ_eff(1) gives 1. [`albedo_for_rho_eff`] gives the
+    /// same albedo with its absorption fraction in full precision.
+    ///
+    /// [`albedo_for_rho_eff`]: Self::albedo_for_rho_eff
     pub fn albedo_from_rho_eff(&self, rho: f32) -> f32 {
+        self.albedo_for_rho_eff(rho).albedo()
+    }
+
+    /// [`albedo_from_rho_eff`](Self::albedo_from_rho_eff) as an [`Albedo`]: the inverse holds
+    /// √(1 − α'), so 1 − α' keeps its relative precision as ρ approaches ρ_eff(1).
+    pub fn albedo_for_rho_eff(&self, rho: f32) -> Albedo {
         if !(rho > 0.0) {
-            return 0.0;
+            return Albedo::ZERO;
         }
         let n = usize::from(self.header.n_rho);
         // Nodes are uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'): both ends then smooth
         // (α' ∝ ρ at the bottom, ρ_max − ρ ∝ √(1 − α') at the top).
         let s = sqrt(rho * self.recip.rho_max) * self.recip.rho_last;
         if !(s < self.recip.rho_last) {
-            return 1.0;
+            return Albedo::ONE;
         }
         let y = self
             .inverse_albedo
             .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0)
             .clamp(0.0, 1.0);
-        1.0 - y * y
+        Albedo::from_absorption(y * y)
     }
 
     /// The last tabulated radius r_end(α').
-    pub fn r_end(&self, albedo: f32) -> f32 {
-        self.row_params(albedo).r_end
+    pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
+        self.row_params(albedo.into()).r_end
     }
 }
 

@@ -48,7 +48,7 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
         "eta": h.eta,
         "g": h.g,
         "precision": h.precision.name(),
-        "albedo_axis": { "rows": h.n_albedo, "warp": "x = (1 - albedo^q)^p", "p": h.albedo_axis.power, "q": h.albedo_axis.inner },
+        "albedo_axis": { "rows": h.n_albedo, "warp": "W = plog2(1 + d sqrt(1 - albedo)) + k sqrt(1 - albedo) - plog2(1 + b albedo)", "d": h.albedo_axis.d, "k": h.albedo_axis.k, "b": h.albedo_axis.b },
         "radius_axis": { "nodes": h.n_radius, "warp": "w = plog2(1 + r/r0) + k r/r_end", "r0": h.radius_warp.r0, "k": h.radius_warp.k, "origin_order": h.origin_order, "r_end": "tail_factor * r_max(0.999)", "tail_factor": h.tail_factor },
         "u_axis": { "nodes": h.n_u, "warp": "nu = sqrt(tau(u) / tau_top), tau = pseudo -log2(1-u)", "tau_top": h.tau_top },
         "rho_axis": { "nodes": h.n_rho, "rho_max": h.rho_max },
@@ -70,8 +70,8 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
         );
         println!("precision   {}", h.precision.name());
         println!(
-            "albedo      {} rows, x = (1 - albedo^{})^{}",
-            h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power
+            "albedo      {} rows, W = plog2(1 + {}·δ) + {}·δ − plog2(1 + {}·albedo), δ = √(1 − albedo)",
+            h.n_albedo, h.albedo_axis.d, h.albedo_axis.k, h.albedo_axis.b
         );
         println!(
             "radius      {} nodes, w = plog2(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",

@@ -357,9 +357,9 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
         .into_par_iter()
         .map(|i| {
             let x = (i as f64 + 0.5) / nx as f64;
-            let a = axis.albedo_f64(x);
+            let a = 1.0 - axis.absorption_f64(x);
             let p = model.at(a);
-            let r_end = f64::from(t.r_end(a as f32));
+            let r_end = f64::from(t.r_end(a));
             let cells: Vec<(f64, f64)> = (0..ny)
                 .map(|j| {
                     let r = radius_at(t, r_end, (j as f64 + 0.5) / ny as f64);
@@ -372,7 +372,7 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
                 .map(|&(r, pdf)| {
                     (pdf >= 1e-6 * peak && a > 0.0).then(|| {
                         let exact = p.profile(r);
-                        let tab = f64::from(t.profile(a as f32, r as f32));
+                        let tab = f64::from(t.profile(a, r as f32));
                         ((tab - exact) / exact).abs().max(1e-12).log10()
                     })
                 })
@@ -385,11 +385,11 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
         let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
         let (main, bar) = root.split_horizontally(840);
         let fmt_a = |x: &f64| {
-            let a = axis.albedo_f64(*x);
-            if a > 0.999 {
-                format!("{a:.5}")
+            let absorption = axis.absorption_f64(*x);
+            if absorption < 1e-3 {
+                format!("1−α'={absorption:.0e}")
             } else {
-                format!("{a:.3}")
+                format!("{:.3}", 1.0 - absorption)
             }
         };
         let mut ch = ChartBuilder::on(&main)
