@@ -35,6 +35,9 @@ pub struct GridSpec {
     pub r0: f32,
     /// Radial warp: weight k of the linear far-tail term.
     pub k: f32,
+    /// Origin factor scale r₁ ≥ r₀ (the profile grid stores the density times
+    /// (r + r₁)/(r + r₀) · ((r + r₀)/r)^m).
+    pub r1: f32,
     /// Each row ends at r_end = `tail_factor` × r_max(α', 0.999). A fixed multiple of a
     /// moderate quantile keeps r_end(α') smooth; a far quantile such as 1 − 1e-6 is not (for
     /// photon beam diffusion it jumps as soon as α' > 0, where the slower multiple-scattering
@@ -49,16 +52,24 @@ pub struct GridSpec {
 impl GridSpec {
     /// The default grid for a model: the measured best within 32 KiB at f16 (see FORMAT.md).
     ///
-    /// Photon beam diffusion gets r₀ = 0.01 (its pdf has r·ln r terms at the origin from both
-    /// scattering orders) and the q = ¼ albedo axis that crowds rows near α' = 0 (measured tail
-    /// error at α' ≈ 0.002: 0.11 with q = ½, 0.016 with q = ⅓, 0.005 with q = ¼); the others
-    /// use r₀ = 0.1 and q = 1.
+    /// Measured on the dense scans (`tests/examples/tune_grid.rs`). The dipoles and Burley:
+    /// r₀ = 0.2 with the origin factor at r₁ = 1 (the dipoles' R(r) is flat out to the source
+    /// depth, 1 mean free path; with r₁ = r₀ the stored function grew like 4^w there and
+    /// Catmull-Rom missed it by 6e-3 at α' = 1), albedo axis d = 3e4, k = 4, b = 0. Photon beam
+    /// diffusion (and Monte Carlo) gets r₀ = r₁ = 0.01 (its pdf has r·ln r terms at the origin
+    /// from both scattering orders) and b = 100, k = 2, which crowd rows towards α' = 0, where
+    /// multiple scattering (∝ α'²) overtakes single scattering (∝ α'): tail error 1.1e-2 at
+    /// 1 − α' = 0.9993 (b = 0: off the target), sampling error 1.9e-4 at 1 − α' ≈ 1e-5.
+    /// Every row ends at 4 × r_max(0.999): the energy lumped at r_end, ≈ 1e-3/tail factor at
+    /// α' = 1 (power-law tail), is then 2.5e-4, under the sampling target for every u.
     pub fn for_model(kind: ModelKind) -> GridSpec {
         match kind {
             // Monte Carlo has the same single-scattering origin and low-albedo shape change.
             ModelKind::Pbd | ModelKind::MonteCarlo => GridSpec {
                 r0: 0.01,
-                albedo_b: 1e3,
+                r1: 0.01,
+                albedo_k: 2.0,
+                albedo_b: 100.0,
                 ..GridSpec::default()
             },
             _ => GridSpec::default(),
@@ -69,16 +80,17 @@ impl GridSpec {
 impl Default for GridSpec {
     fn default() -> Self {
         GridSpec {
-            n_albedo: 70,
-            n_radius: 72,
+            n_albedo: 62,
+            n_radius: 80,
             n_u: 72,
             n_rho: 128,
-            albedo_d: 1e5,
-            albedo_k: 2.0,
+            albedo_d: 3e4,
+            albedo_k: 4.0,
             albedo_b: 0.0,
-            r0: 0.1,
+            r0: 0.2,
             k: K_DEFAULT,
-            tail_factor: 3.0,
+            r1: 1.0,
+            tail_factor: 4.0,
             tau_top: UAxis::tau_f64(1.0 - 1e-5),
         }
     }
@@ -189,14 +201,13 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
                 1e-300,
             )
         };
-        let density_w = p.pdf(r) * total_w / warp.dw_dr_f64(r, r_end);
+        let (r0, r1) = (f64::from(g.r0), f64::from(g.r1));
         profile.push(if m == 1 {
-            // ((r + r₀)/r) × density, its limit at r = 0 from the (exactly linear) pdf there.
-            let r0 = f64::from(g.r0);
+            // (r + r₁)/r × density, its limit at r = 0 from the (exactly linear) pdf there.
             let rr = r.max(1e-12);
-            p.pdf(rr) / rr * (r + r0) * total_w / warp.dw_dr_f64(r, r_end)
+            p.pdf(rr) / rr * (r + r1) * total_w / warp.dw_dr_f64(r, r_end)
         } else {
-            density_w
+            p.pdf(r) * (r + r1) / (r + r0) * total_w / warp.dw_dr_f64(r, r_end)
         });
         let c = p.cdf(r);
         forward.push(
@@ -393,6 +404,7 @@ impl Master {
             n_rho: s.grid.n_rho,
             albedo_axis: s.grid.albedo_axis(),
             radius_warp: s.grid.radius_warp(),
+            origin_scale: s.grid.r1,
             rho_max: self.rho_max as f32,
             tail_factor: s.grid.tail_factor as f32,
             tau_top: s.grid.tau_top as f32,

@@ -93,6 +93,8 @@ pub(crate) struct RowConsts {
     pub inv_w_end: f32,
     /// Radial warp r₀.
     pub r0: f32,
+    /// Origin factor scale r₁.
+    pub r1: f32,
     /// Radial warp k.
     pub k: f32,
     /// Origin order m is 1.
@@ -223,8 +225,8 @@ impl Channel {
         let r = select(inside, r, 0.0);
         let (w, dw) = self.radial(r);
         let stored = self.profile.at(w * self.r_nodes).max(0.0);
-        // Origin order 1 stores the density times (r + r₀)/r.
-        let factor = select(self.c.order_one, r / (r + self.c.r0), 1.0);
+        // The grid stores the density times (r + r₁)/(r + r₀) · ((r + r₀)/r)^m.
+        let factor = select(self.c.order_one, r, r + self.c.r0) / (r + self.c.r1);
         select(inside, stored * factor * dw, 0.0)
     }
 

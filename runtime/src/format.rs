@@ -10,7 +10,7 @@ pub const MAGIC: [u8; 8] = *b"BSSRDFtb";
 /// The format version this crate reads and writes.
 pub const VERSION: u16 = 4;
 /// Header length in bytes.
-pub const HEADER_LEN: usize = 96;
+pub const HEADER_LEN: usize = 104;
 /// Byte offset of the checksum inside the header.
 const CHECKSUM_AT: usize = 88;
 /// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999),
@@ -115,6 +115,9 @@ pub struct Header {
     pub albedo_axis: AlbedoAxis,
     /// Radial warp.
     pub radius_warp: RadiusWarp,
+    /// r₁ ≥ r₀, the scale of the origin factor: the profile grid stores the ŵ-density times
+    /// (r + r₁)/(r + r₀) · ((r + r₀)/r)^m.
+    pub origin_scale: f32,
     /// ρ_eff at α' = 1 (the end of the inverse's axis).
     pub rho_max: f32,
     /// Each row ends at r_end = tail_factor × r_max(α', 0.999).
@@ -287,7 +290,7 @@ fn u64_at(b: &[u8], at: usize) -> u64 {
 pub fn checksum(bytes: &[u8]) -> u64 {
     let mut h = Fnv1a::default();
     h.update(bytes.get(..CHECKSUM_AT).unwrap_or(bytes));
-    h.update(bytes.get(HEADER_LEN..).unwrap_or(&[]));
+    h.update(bytes.get(CHECKSUM_AT + 8..).unwrap_or(&[]));
     h.finish()
 }
 
@@ -340,6 +343,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
             r0: f32_at(bytes, 36),
             k: f32_at(bytes, 40),
         },
+        origin_scale: f32_at(bytes, 96),
         rho_max: f32_at(bytes, 44),
         tail_factor: f32_at(bytes, 48),
         tau_top: f32_at(bytes, 80),
@@ -376,6 +380,9 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if !in_range(h.radius_warp.k, 0.0, 1e3) {
         return bad("k");
     }
+    if !in_range(h.origin_scale, h.radius_warp.r0, 1e3) {
+        return bad("origin_scale");
+    }
     if !in_range(h.rho_max, 1e-6, 4.0) {
         return bad("rho_max");
     }
@@ -400,6 +407,9 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     }
     if u32_at(bytes, 72) as usize != layout.len {
         return bad("file_len");
+    }
+    if bytes[100..HEADER_LEN].iter().any(|&b| b != 0) {
+        return bad("reserved");
     }
     Ok(h)
 }
@@ -480,6 +490,8 @@ mod write {
         b.extend_from_slice(&h.albedo_axis.b.to_le_bytes());
         b.extend_from_slice(&h.tau_top.to_le_bytes());
         b.extend_from_slice(&h.albedo_axis.k.to_le_bytes());
+        b.resize(CHECKSUM_AT + 8, 0);
+        b.extend_from_slice(&h.origin_scale.to_le_bytes());
         b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
             b.extend_from_slice(&(v as f32).to_le_bytes());
@@ -492,7 +504,7 @@ mod write {
         }
         debug_assert_eq!(b.len(), l.len);
         let c = checksum(&b);
-        b[CHECKSUM_AT..HEADER_LEN].copy_from_slice(&c.to_le_bytes());
+        b[CHECKSUM_AT..CHECKSUM_AT + 8].copy_from_slice(&c.to_le_bytes());
         b
     }
 }

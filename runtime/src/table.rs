@@ -263,13 +263,13 @@ impl<'a> Table<'a> {
             .profile
             .bicubic(&p.taps, w * self.recip.radius_last)
             .max(0.0);
-        // Origin order 1 stores the density times (r + r₀)/r.
-        let density_w = if self.header.origin_order == 1 {
-            stored * r / (r + self.header.radius_warp.r0)
+        // The grid stores the density times (r + r₁)/(r + r₀) · ((r + r₀)/r)^m.
+        let num = if self.header.origin_order == 1 {
+            r
         } else {
-            stored
+            r + self.header.radius_warp.r0
         };
-        density_w * dw
+        stored * num / (r + self.header.origin_scale) * dw
     }
 
     /// Diffuse reflectance R(r) per unit area (optical units): ρ_eff · pdf / (2πr).
@@ -435,6 +435,7 @@ impl<'a> Table<'a> {
             inv_r_end: p.inv_r_end,
             inv_w_end: p.inv_w_end,
             r0: self.header.radius_warp.r0,
+            r1: self.header.origin_scale,
             k: self.header.radius_warp.k,
             order_one: self.header.origin_order == 1,
             n_r: nr,

@@ -23,6 +23,7 @@ fn main() {
                 "k" => grid.albedo_k = x as f32,
                 "b" => grid.albedo_b = x as f32,
                 "r0" => grid.r0 = x as f32,
+                "r1" => grid.r1 = x as f32,
                 "kr" => grid.k = x as f32,
                 "tail" => grid.tail_factor = x,
                 "nr" => grid.n_radius = x as u16,
@@ -37,7 +38,9 @@ fn main() {
     let bytes = bake(&spec, &|| {}).encode(Precision::F16);
     let baked = start.elapsed().as_secs_f64();
     let t = Table::from_bytes(&bytes).expect("valid");
-    let exact = model.build();
+    // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model,
+    // tested in the generator); the adaptive model takes ~15 min for one dense scan.
+    let exact = model.build_for_bake();
     let e = measure_dense(exact.as_ref(), &t, &DensePlan::SUITE);
     println!(
         "{} bytes, bake {baked:.2} s, scan {:.1} s",

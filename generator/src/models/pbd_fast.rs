@@ -585,7 +585,7 @@ mod tests {
     /// Bound of every comparison against the adaptive model.
     const TOL: f64 = 1e-9;
     /// Albedos checked at every η: both ends of the axis and next to them.
-    const ENDS: [f64; 4] = [0.0, 1e-8, 1.0 - 1e-8, 1.0];
+    const ENDS: [f64; 5] = [0.0, 1e-8, 1.0 - 1e-8, 1.0 - 1e-11, 1.0];
     /// Quantiles checked by `sample` (r_max(0.999) among them).
     const US: [f64; 4] = [1e-6, 0.3, 0.999, 1.0 - 1e-6];
 
