@@ -155,12 +155,6 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             ..GridSpec::for_model(a.model.model)
         },
     };
-    if a.out.exr.is_some() && spec.grid.n_u != spec.grid.n_radius {
-        return Err(CliError::Usage(format!(
-            "--exr needs --u-nodes equal to --radius-nodes (have {} and {})",
-            spec.grid.n_u, spec.grid.n_radius
-        )));
-    }
     if let Some(target) = a.mc_target_rel_stderr {
         if spec.model.kind != ModelKind::MonteCarlo {
             return Err(CliError::Usage(
