@@ -1,9 +1,11 @@
 //! Measuring a baked table against its exact model at off-grid points.
 //!
-//! Albedos are stratified in x = √(1 − α') over α' ∈ [0, 0.9999] with extra points in
-//! [0.99, 0.9999], each placed between table rows by a low-discrepancy offset; radii are the
-//! exact model's quantiles on a t = −ln(1 − u) grid out to u = 1 − 1e-6 (where the energy is,
-//! and the far tail), so every comparison is off the table's nodes.
+//! Two plans. [`Plan`]: albedos stratified in x = √(1 − α') over α' ∈ [0, 1] with extra points
+//! log-spaced in 1 − α' from 1e-2 to 1e-7 and α' = 1 itself, radii at the exact model's
+//! quantiles on a t = −ln(1 − u) grid out to u = 1 − 1e-6 (where the energy is, and the far
+//! tail). [`DensePlan`]: what a quantile plan cannot see — every radius on a fixed log grid
+//! from 1e-5 to r_end (cdf down to ~1e-10), albedos between every pair of table rows, 1 − α'
+//! down to 1e-12 as absorption fractions, and u up to 1 − 1e-6.
 
 use bssrdf_runtime::{Albedo, Table};
 use rayon::prelude::*;
@@ -106,7 +108,7 @@ impl Errors {
 pub struct Plan {
     /// Albedos stratified over x ∈ [0.01, 1].
     pub albedos: usize,
-    /// Extra albedos in [0.99, 0.9999].
+    /// Extra albedos in [0.99, 1 − 1e-7] (and α' = 1).
     pub high_albedos: usize,
     /// Radii per albedo.
     pub radii: usize,
@@ -148,9 +150,10 @@ impl Plan {
         }
         for i in 0..self.high_albedos {
             let s = (i as f64 + 0.5 + 0.3 * (i as f64 * golden).fract()) / self.high_albedos as f64;
-            v.push(1.0 - 10f64.powf(-2.0 - 2.0 * s)); // α' ∈ [0.99, 0.9999], log-spaced in 1 − α'
+            v.push(1.0 - 10f64.powf(-2.0 - 5.0 * s)); // α' ∈ [0.99, 1 − 1e-7], log-spaced in 1 − α'
         }
-        v.retain(|a| (0.0..=0.9999).contains(a));
+        v.push(1.0);
+        v.retain(|a| (0.0..=1.0).contains(a));
         v
     }
 }

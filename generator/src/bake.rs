@@ -57,9 +57,10 @@ impl GridSpec {
     /// depth, 1 mean free path; with r₁ = r₀ the stored function grew like 4^w there and
     /// Catmull-Rom missed it by 6e-3 at α' = 1), albedo axis d = 3e4, k = 4, b = 0. Photon beam
     /// diffusion (and Monte Carlo) gets r₀ = r₁ = 0.01 (its pdf has r·ln r terms at the origin
-    /// from both scattering orders) and b = 100, k = 2, which crowd rows towards α' = 0, where
-    /// multiple scattering (∝ α'²) overtakes single scattering (∝ α'): tail error 1.1e-2 at
-    /// 1 − α' = 0.9993 (b = 0: off the target), sampling error 1.9e-4 at 1 − α' ≈ 1e-5.
+    /// from both scattering orders) and b = 300, k = 2, which crowd rows towards α' = 0, where
+    /// multiple scattering (∝ α'²) overtakes single scattering (∝ α'): η = 1.5 tail error
+    /// 6.9e-3 (b = 100: 2.2e-2 at α' = 7e-4, off the target) for a sampling error of 2.3e-4
+    /// at 1 − α' ≈ 1e-5 (b = 100: 1.9e-4).
     /// Every row ends at 4 × r_max(0.999): the energy lumped at r_end, ≈ 1e-3/tail factor at
     /// α' = 1 (power-law tail), is then 2.5e-4, under the sampling target for every u.
     pub fn for_model(kind: ModelKind) -> GridSpec {
@@ -69,7 +70,7 @@ impl GridSpec {
                 r0: 0.01,
                 r1: 0.01,
                 albedo_k: 2.0,
-                albedo_b: 100.0,
+                albedo_b: 300.0,
                 ..GridSpec::default()
             },
             _ => GridSpec::default(),

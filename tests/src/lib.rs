@@ -40,7 +40,7 @@ pub const MONTE_CARLO_TABLE: &str = "mc-eta1.33.bssrdf";
 
 /// The accuracy targets of a default f16 table (issue 3), as (line, bound) pairs checked
 /// against the measured [`Errors`].
-pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 9] {
+pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 10] {
     [
         (
             "profile where 2πrR ≥ 1e-3 peak (rel)",
@@ -55,6 +55,11 @@ pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 9] {
         ("pdf where ≥ 1e-3 peak (rel)", e.pdf_core.error, 2e-3),
         ("pdf where ≥ 1e-6 peak (rel)", e.pdf_tail.error, 2e-2),
         ("sample |cdf_exact(sample(u)) − u|", e.sample.error, 3e-4),
+        (
+            "sample for u > 0.999 (the energy lumped at r_end)",
+            e.sample_top.error,
+            3e-4,
+        ),
         ("rho_eff (abs)", e.rho_eff.error, 2e-4),
         (
             "albedo_from_rho_eff round trip (abs)",
@@ -76,8 +81,8 @@ pub fn assert_targets(name: &str, e: &Errors) {
 pub fn assert_bounds(name: &str, e: &Errors, bounds: &[(&str, f64, f64)]) {
     for (line, w) in e.lines() {
         eprintln!(
-            "{name}: {line:28} {:.3e} (α'={:.6}, at {:.4})",
-            w.error, w.albedo, w.at
+            "{name}: {line:28} {:.3e} (α'={:.6}, 1−α'={:.3e}, at {:.4})",
+            w.error, w.albedo, w.absorption, w.at
         );
     }
     let misses: Vec<String> = bounds

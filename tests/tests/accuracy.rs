@@ -1,9 +1,19 @@
-//! Every default table in `tables/` against its exact model, at the issue-3 targets: in CI with
-//! `Plan::SUITE` (56 off-grid albedos, 16 of them in [0.99, 0.9999], 112 quantile radii, 96 u),
-//! and with `Plan::THOROUGH` (88 albedos, 160 radii, 128 u; ≈ 6 min) by
+//! Every default table in `tables/` against its exact model, at the issue-3 targets, over the
+//! whole albedo domain α' ∈ [0, 1] (issue 13), on two plans:
+//!
+//! - `Plan::SUITE`: 57 off-grid albedos (16 log-spaced in 1 − α' from 1e-2 to 1e-7, and α' = 1),
+//!   112 quantile radii, 96 u — against the adaptive exact models;
+//! - `DensePlan::SUITE`: 64 radii per decade from 1e-5 to r_end, two albedos inside every row
+//!   interval, 1 − α' log-spaced from 1e-12 (as absorption fractions) and from 2⁻²⁴ (as f32
+//!   α'), α' ∈ {0, 1}, 255 u to 1 − 1e-6. Photon beam diffusion is evaluated there on its
+//!   fixed-order rules (`ModelSpec::build_for_bake`, within 1e-9 of the adaptive model; tested
+//!   in the generator, `pbd_fast::matches_adaptive_*`): the adaptive model takes ~15 min per
+//!   dense scan.
+//!
+//! `Plan::THOROUGH` (89 albedos, 160 radii, 128 u; ≈ 6 min) runs with
 //! `cargo test --release -p bssrdf-tests --test accuracy -- --ignored`.
 
-use bssrdf_generator::accuracy::{Plan, measure};
+use bssrdf_generator::accuracy::{DensePlan, Plan, measure, measure_dense};
 use bssrdf_generator::bake::spec_from_header;
 use bssrdf_runtime::{Precision, Table};
 use bssrdf_tests::{assert_targets, read_table};
@@ -21,10 +31,12 @@ fn check_with(name: &str, plan: &Plan) {
     );
     let t = Table::from_bytes(&bytes).expect("valid table");
     assert_eq!(t.precision(), Precision::F16);
-    let model = spec_from_header(t.header())
-        .expect("diffusion model")
-        .build();
-    assert_targets(name, &measure(model.as_ref(), &t, plan));
+    let spec = spec_from_header(t.header()).expect("diffusion model");
+    assert_targets(name, &measure(spec.build().as_ref(), &t, plan));
+    assert_targets(
+        &format!("{name} (dense)"),
+        &measure_dense(spec.build_for_bake().as_ref(), &t, &DensePlan::SUITE),
+    );
 }
 
 #[test]
@@ -64,10 +76,9 @@ fn pbd_eta_1_5() {
 /// photon count and the fixed seed): how well the table reproduces the function it tabulates.
 /// ρ_eff, its inversion, the cdf, sample and r_max meet the diffusion tables' targets. The
 /// pointwise profile and pdf do not: the smoothed tallies keep bin-scale wiggles of a few tenths
-/// of a percent that 72 radial nodes cannot follow, and the far tail (≥ 1e-6 of the peak) has
-/// too few exits to smooth. Measured with this plan at 2²⁰ photons: core 5.3e-3, tail 0.09
-/// (targets 2e-3, 2e-2). Those two lines are held to a margin above the measured level, as a
-/// regression guard, not as a claim of the targets.
+/// of a percent that 80 radial nodes cannot follow, and the far tail (≥ 1e-6 of the peak) has
+/// too few exits to smooth (issue 18). Those lines are held to a margin above the measured
+/// level, as a regression guard, not as a claim of the targets.
 #[test]
 fn monte_carlo_eta_1_33() {
     let name = bssrdf_tests::MONTE_CARLO_TABLE;
@@ -81,6 +92,7 @@ fn monte_carlo_eta_1_33() {
         ("profile tail", e.profile_tail.error, 0.3),
         ("pdf core", e.pdf_core.error, 1e-2),
         ("sample", e.sample.error, 3e-4),
+        ("sample for u > 0.999", e.sample_top.error, 3e-4),
         ("rho_eff", e.rho_eff.error, 2e-4),
         ("albedo round trip", e.albedo_roundtrip.error, 2e-4),
         ("r_max(0.999)", e.r_max.error, 2e-3),
