@@ -285,7 +285,14 @@ pub fn measure_dense(model: &dyn Model, table: &Table<'_>, plan: &DensePlan) -> 
         .map(|&albedo| {
             let at = Exact::of(albedo);
             let p = model.at(at.albedo());
-            measure_point(p.as_ref(), table, albedo, at, &plan.radii(table, albedo), &us)
+            measure_point(
+                p.as_ref(),
+                table,
+                albedo,
+                at,
+                &plan.radii(table, albedo),
+                &us,
+            )
         })
         .reduce(Errors::default, Errors::merge)
 }

@@ -132,9 +132,18 @@ mod tests {
     fn both_halves_are_precise_and_consistent() {
         for &(sa, ss) in &[(1e-12f32, 1.0f32), (0.3, 0.7), (1.0, 1e-12), (2e-4, 7.38)] {
             let a = Albedo::from_coefficients(sa, ss);
-            let (fa, fs) = (f64::from(sa) / f64::from(sa + ss), f64::from(ss) / f64::from(sa + ss));
-            assert!((f64::from(a.absorption()) - fa).abs() <= 1e-7 * fa + 1e-30, "{sa} {ss}");
-            assert!((f64::from(a.albedo()) - fs).abs() <= 1e-7 * fs + 1e-30, "{sa} {ss}");
+            let (fa, fs) = (
+                f64::from(sa) / f64::from(sa + ss),
+                f64::from(ss) / f64::from(sa + ss),
+            );
+            assert!(
+                (f64::from(a.absorption()) - fa).abs() <= 1e-7 * fa + 1e-30,
+                "{sa} {ss}"
+            );
+            assert!(
+                (f64::from(a.albedo()) - fs).abs() <= 1e-7 * fs + 1e-30,
+                "{sa} {ss}"
+            );
         }
         assert_eq!(Albedo::from_coefficients(0.0, 0.0), Albedo::ZERO);
         assert_eq!(Albedo::from_coefficients(f32::NAN, 1.0), Albedo::ONE);

@@ -115,7 +115,12 @@ impl<'a> Material<'a> {
     /// The profile shape comes from `table`, which was baked at one η (`table.header().eta`):
     /// pick the table baked at the material's η.
     pub fn from_albedo(table: Table<'a>, albedo: Vec3, sigma_t_prime: Vec3, eta: f32) -> Self {
-        Self::from_albedos(table, albedo.to_array().map(Albedo::new), sigma_t_prime, eta)
+        Self::from_albedos(
+            table,
+            albedo.to_array().map(Albedo::new),
+            sigma_t_prime,
+            eta,
+        )
     }
 
     /// [`from_albedo`](Self::from_albedo) with each channel's [`Albedo`] (so an absorption

@@ -202,7 +202,8 @@ impl<'a> Table<'a> {
 
     #[inline(always)]
     fn row_taps(&self, albedo: Albedo) -> ([usize; 4], [f32; 4]) {
-        let s = (self.header.albedo_axis.w(albedo) - self.recip.albedo_w_one) * self.recip.albedo_scale;
+        let s =
+            (self.header.albedo_axis.w(albedo) - self.recip.albedo_w_one) * self.recip.albedo_scale;
         let n = usize::from(self.header.n_albedo);
         // taps_on clamps the position into [0, N_a − 1].
         taps_on(s, self.recip.albedo_last, n)

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::accuracy::{Errors, Plan, measure};
+use crate::accuracy::{DensePlan, Errors, Plan, measure, measure_dense};
 use crate::atomic::write_atomic;
 use crate::bake::spec_from_header;
 use crate::goodness::{ChiSquare, SplitMix, chi_square};
@@ -27,6 +27,8 @@ use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 pub struct Effort {
     /// Accuracy plan for the summary table.
     pub plan: Plan,
+    /// The dense scans (every radius, albedos between every pair of rows, α' to 1).
+    pub dense: DensePlan,
     /// Samples per albedo in the chi-square table.
     pub chi_samples: u64,
     /// Samples per histogram panel.
@@ -41,6 +43,7 @@ impl Effort {
     /// What the issue asks for: thorough plan, 10⁷ chi-square samples, 10⁶ histogram samples.
     pub const FULL: Effort = Effort {
         plan: Plan::THOROUGH,
+        dense: DensePlan::SUITE,
         chi_samples: 10_000_000,
         histogram_samples: 1_000_000,
         map: (140, 120),
@@ -49,6 +52,7 @@ impl Effort {
     /// A fast smoke run (tests).
     pub const QUICK: Effort = Effort {
         plan: Plan::QUICK,
+        dense: DensePlan::QUICK,
         chi_samples: 200_000,
         histogram_samples: 200_000,
         map: (24, 20),
@@ -71,6 +75,8 @@ pub struct Findings {
     pub describe: String,
     /// Worst errors.
     pub errors: Errors,
+    /// Worst errors on the dense scans.
+    pub dense: Errors,
     /// Chi-square results at [`ALBEDOS`].
     pub chi: Vec<ChiSquare>,
 }
@@ -102,6 +108,9 @@ pub fn write_report(
         rho_plot(&t, model.as_ref(), effort.rho_points)?,
     )?;
     let errors = measure(model.as_ref(), &t, &effort.plan);
+    // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
+    // the adaptive one would take ~15 min per dense scan.
+    let dense = measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense);
     let chi: Vec<ChiSquare> = ALBEDOS
         .iter()
         .map(|&a| chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, 0x5EED_2026))
@@ -118,6 +127,7 @@ pub fn write_report(
         name: name.to_string(),
         describe,
         errors,
+        dense,
         chi,
     };
     let mut md = markdown(&findings, &t, bytes.len(), effort);
@@ -196,6 +206,27 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
             s,
             "| {line} | {:.3e} | {:.6} | {:.4} |",
             w.error, w.albedo, w.at
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nDense scans ({} radii per decade from {:e} to r_end; α' = 0 and 1, 1 − α' log-spaced from 1e-12 as absorption fractions and from 2⁻²⁴ as f32 α', {} albedos inside every row interval; {} u from 1e-7 to 1 − 1e-6):\n",
+        effort.dense.per_decade,
+        effort.dense.r_min,
+        effort.dense.per_row_interval,
+        effort.dense.us().len()
+    );
+    let _ = writeln!(
+        s,
+        "| quantity | worst error | at α' | at 1 − α' | at r (or u, ρ) |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    for (line, w) in f.dense.lines() {
+        let line = line.replace('|', "\\|");
+        let _ = writeln!(
+            s,
+            "| {line} | {:.3e} | {:.9} | {:.2e} | {:.5} |",
+            w.error, w.albedo, w.absorption, w.at
         );
     }
     let _ = writeln!(
@@ -644,9 +675,43 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
     Ok(c)
 }
 
-/// One line per table for a cross-table summary (Markdown table rows).
+/// One line per table for a cross-table summary (Markdown table rows): the quantile plan, then
+/// the dense scans.
 pub fn summary(findings: &[Findings]) -> String {
     let mut s = String::new();
+    summary_quantiles(findings, &mut s);
+    let _ = writeln!(
+        s,
+        "\nDense scans (every radius from 1e-5 to r_end at 64 per decade, albedos between every pair of rows, α' up to 1 and 1 − α' down to 1e-12; worst error, then where):\n"
+    );
+    let _ = writeln!(
+        s,
+        "| table | profile ≥1e-3 peak | profile ≥1e-6 peak | cdf | sample | sample u > 0.999 | ρ_eff | inversion | r_max |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
+    for f in findings {
+        let e = &f.dense;
+        let cell = |w: &crate::accuracy::Worst| {
+            format!("{:.2e} (1−α'={:.0e}, {:.3})", w.error, w.absorption, w.at)
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            f.name,
+            cell(&e.profile_core),
+            cell(&e.profile_tail),
+            cell(&e.cdf),
+            cell(&e.sample),
+            cell(&e.sample_top),
+            cell(&e.rho_eff),
+            cell(&e.albedo_roundtrip),
+            cell(&e.r_max)
+        );
+    }
+    s
+}
+
+fn summary_quantiles(findings: &[Findings], s: &mut String) {
     let _ = writeln!(
         s,
         "| table | model | profile ≥1e-3 peak | profile ≥1e-6 peak | pdf ≥1e-3 peak | sample | ρ_eff | inversion | r_max | χ² rms discrepancy (worst α') |"
@@ -677,5 +742,4 @@ pub fn summary(findings: &[Findings]) -> String {
             chi
         );
     }
-    s
 }
