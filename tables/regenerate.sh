@@ -22,3 +22,9 @@ run dipole-eta1.5         --model dipole --eta 1.5
 run pbd-eta1.3            --model pbd --eta 1.3
 run pbd-eta1.5            --model pbd --eta 1.5
 run mc-eta1.33            --model mc --eta 1.33
+# The runtime package ships one default table for its doc examples and example (crates.io gets
+# no tables/): regenerating in place refreshes that copy; CI checks it is identical.
+if [ "$out" = "$here" ]; then
+  cp "$here/pbd-eta1.3.bssrdf" "$here/../runtime/data/pbd-eta1.3.bssrdf"
+  echo "copied pbd-eta1.3 to runtime/data/"
+fi

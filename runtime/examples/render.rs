@@ -17,7 +17,7 @@ use bssrdf_runtime::probe::Frame;
 use bssrdf_runtime::{Material, Preset, Table};
 use glam::{Vec2, Vec3};
 
-static TABLE: &[u8] = include_bytes!("../../tables/pbd-eta1.3.bssrdf");
+static TABLE: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
 
 const HALF_WIDTH: f32 = 30.0;
 const DEPTH: f32 = 12.0;

@@ -275,12 +275,11 @@ impl Table<'_> {
     /// (no default table is).
     ///
     /// ```
-    /// # fn demo(t: &bssrdf_runtime::Table<'_>) {
-    /// if let Some(c) = t.channel(0.99) {
-    ///     let r = c.sample(0.5);
-    ///     assert!((r - t.sample(0.99, 0.5)).abs() <= 1e-5 * r);
-    /// }
-    /// # }
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// # let t = bssrdf_runtime::Table::from_bytes(BYTES).unwrap();
+    /// let c = t.channel(0.99).expect("the default grid's rows fit ROW_CAP");
+    /// let r = c.sample(0.5);
+    /// assert!((r - t.sample(0.99, 0.5)).abs() <= 1e-5 * r);
     /// ```
     pub fn channel(&self, albedo: f32) -> Option<Channel> {
         let (profile, forward, inverse, c) = self.blend(albedo)?;

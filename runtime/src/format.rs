@@ -292,6 +292,11 @@ pub fn checksum(bytes: &[u8]) -> u64 {
 }
 
 /// Parses and range-checks the header (not the payload).
+///
+/// # Errors
+///
+/// A [`FormatError`] naming the first header check that fails (length, magic, version, a field
+/// out of range, a section offset that disagrees with the layout); never panics.
 pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if bytes.len() < HEADER_LEN {
         return Err(FormatError::TooShort { len: bytes.len() });

@@ -29,12 +29,14 @@ impl Material<'_> {
     /// ⌊i/3⌋). No allocation; 4 table queries per tap.
     ///
     /// ```
-    /// # fn demo(m: &bssrdf_runtime::Material<'_>) {
-    /// let mut taps = [bssrdf_runtime::KernelTap::default(); 24];
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// # let t = bssrdf_runtime::Table::from_bytes(BYTES).unwrap();
+    /// use bssrdf_runtime::{KernelTap, Material, Preset, glam::Vec3};
+    /// let m = Material::from_preset(t, Preset::by_name("skin1").unwrap());
+    /// let mut taps = [KernelTap::default(); 24];
     /// m.kernel_taps(&mut taps);
-    /// let total: glam::Vec3 = taps.iter().map(|t| t.weight).sum();
-    /// assert!((total - glam::Vec3::ONE).abs().max_element() < 1e-4);
-    /// # }
+    /// let total: Vec3 = taps.iter().map(|t| t.weight).sum();
+    /// assert!((total - Vec3::ONE).abs().max_element() < 1e-4);
     /// ```
     pub fn kernel_taps(&self, taps: &mut [KernelTap]) {
         let n = taps.len();

@@ -1,6 +1,6 @@
 //! Reader and sampler for baked BSSRDF tables: `no_std`, no allocation, no panics.
 //!
-//! A table (see `FORMAT.md`) holds, for one diffusion model, the normalised radial profile,
+//! A table (see [`format`]) holds, for one diffusion model, the normalised radial profile,
 //! its CDF and inverse CDF over reduced albedo α' and optical radius r·σ't, plus the effective
 //! albedo per row. [`Table::from_bytes`] validates the bytes in place (any alignment, so
 //! `include_bytes!` works as is); every query is then a handful of multiply-adds. For many
@@ -8,14 +8,38 @@
 //! [`Table::channel`] for one albedo) precomputes everything that depends on the albedo, so a
 //! lookup no longer touches the albedo axis at all.
 //!
-//! ```no_run
-//! static BYTES: &[u8] = include_bytes!("../../tables/pbd-eta1.33.bssrdf");
-//! let t = bssrdf_runtime::Table::from_bytes(BYTES).expect("valid table");
-//! let albedo = t.albedo_from_rho_eff(0.8);     // artist colour → α'
-//! let r = t.sample(albedo, 0.37);              // importance-sample a radius
-//! let weight = t.profile(albedo, r) / t.pdf(albedo, r);
-//! # let _ = weight;
+//! Tables are baked by `bssrdf-bake` (crate `bssrdf-generator`); this crate ships one,
+//! `data/pbd-eta1.3.bssrdf` (photon beam diffusion, η = 1.3, the default grid), which the
+//! examples here use.
+//!
 //! ```
+//! static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+//! let t = bssrdf_runtime::Table::from_bytes(BYTES)?;
+//! let albedo = t.albedo_from_rho_eff(0.8);     // artist colour → α'
+//! assert!((t.rho_eff(albedo) - 0.8).abs() < 1e-3);
+//! let r = t.sample(albedo, 0.37);              // importance-sample a radius
+//! assert!((t.cdf(albedo, r) - 0.37).abs() < 1e-3);
+//! let weight = t.profile(albedo, r) * 2.0 * core::f32::consts::PI * r / t.pdf(albedo, r);
+//! assert!((weight - t.rho_eff(albedo)).abs() < 1e-3); // 2πr R / pdf = ρ_eff
+//! # Ok::<(), bssrdf_runtime::FormatError>(())
+//! ```
+//!
+//! # Features
+//!
+//! No feature is on by default, and every combination builds, with or without `std`.
+//!
+//! - **`std`**: `std`-only conveniences (the table writer `format::write_table` the baker
+//!   uses) and glam's `std` feature, so glam's vector maths uses the platform's `std` maths.
+//! - **`libm`**: glam's `libm` feature: its vector maths goes through the `libm` crate even
+//!   when something in the build enables glam's `std` (bit-identical results on every target).
+//!   Cargo features are additive, so this applies to every crate in the build that shares this
+//!   glam — an engine's own glam maths too; leave it off unless that is what you want.
+//!
+//! Without either, glam is built with `nostd-libm`: `libm` maths when nothing in the build
+//! enables glam's `std`, the `std` maths otherwise, so depending on this crate never changes
+//! how an engine's own glam computes. The scalar arithmetic of this crate (its `exp`, `sqrt`,
+//! `pow`) always goes through the `libm` crate, so a table answers the same on every target
+//! whatever the features.
 #![no_std]
 #![forbid(unsafe_code)]
 
@@ -25,6 +49,7 @@ extern crate std;
 pub mod axis;
 mod channel;
 pub mod checksum;
+#[doc = include_str!("../FORMAT.md")]
 pub mod format;
 pub mod fresnel;
 pub mod interp;

@@ -14,17 +14,20 @@
 //! | r_max | `r_max()` | r_max(α', 0.999) / σ't |
 //!
 //! ```
-//! # fn demo(bytes: &[u8]) -> Result<(), bssrdf_runtime::FormatError> {
 //! use bssrdf_runtime::{Material, Preset, Table};
-//! use glam::Vec3;
-//! let table = Table::from_bytes(bytes)?;
+//! use bssrdf_runtime::glam::Vec3;
+//! static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+//! let table = Table::from_bytes(BYTES)?;
 //! // Measured skin, in mm:
 //! let skin = Material::from_preset(table, Preset::by_name("skin1").unwrap());
 //! // Or an artist's colour with a 1 mm mean free path in every channel:
 //! let paint = Material::from_color(table, Vec3::new(0.8, 0.5, 0.3), Vec3::splat(1.0), 1.3);
 //! let (channel, r) = skin.sample_radius(0.42); // MIS over channels
 //! let weight = skin.profile(r) / skin.pdf_radius(r); // per channel, for a radial estimator
-//! # let _ = (paint, channel, weight); Ok(()) }
+//! assert!(channel < 3 && r > 0.0 && weight.is_finite());
+//! // The colour comes back as the material's effective albedo:
+//! assert!((paint.rho_eff() - Vec3::new(0.8, 0.5, 0.3)).abs().max_element() < 1e-3);
+//! # Ok::<(), bssrdf_runtime::FormatError>(())
 //! ```
 
 use crate::channel::Channel;

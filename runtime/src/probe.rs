@@ -19,16 +19,19 @@
 //! per axis exactly (the energy beyond r_max, 0.1 % per channel, is not sampled).
 //!
 //! ```
-//! # fn demo(m: &bssrdf_runtime::Material<'_>) {
 //! use bssrdf_runtime::probe::Frame;
-//! use glam::{Vec2, Vec3};
+//! use bssrdf_runtime::glam::{Vec2, Vec3};
+//! use bssrdf_runtime::{Material, Preset, Table};
+//! static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+//! let m = Material::from_preset(Table::from_bytes(BYTES)?, Preset::by_name("skin1").unwrap());
 //! let frame = Frame::from_normal(Vec3::Z);
 //! let probe = m.sample_probe(&frame, Vec3::ZERO, 0.3, Vec2::new(0.6, 0.1));
 //! // ... intersect the scene with probe.origin + t·probe.direction, t ∈ [0, probe.length];
 //! // for a hit at p with normal n:
 //! let (p, n) = (probe.origin + 0.5 * probe.length * probe.direction, Vec3::Z);
 //! let weight = m.profile(p.length()) / m.probe_pdf(&frame, p, n);
-//! # let _ = weight; }
+//! assert!(probe.length > 0.0 && weight.is_finite());
+//! # Ok::<(), bssrdf_runtime::FormatError>(())
 //! ```
 
 use crate::material::{Material, component};

@@ -21,11 +21,13 @@ pub const R_MAX_QUANTILE: f32 = 0.999;
 /// A validated table borrowed from its bytes.
 ///
 /// ```
-/// # fn demo(bytes: &[u8]) -> Result<(), bssrdf_runtime::FormatError> {
-/// let t = bssrdf_runtime::Table::from_bytes(bytes)?;
-/// let r = t.sample(0.99, 0.5); // radius, in mean free paths
+/// static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+/// let t = bssrdf_runtime::Table::from_bytes(BYTES)?;
+/// let r = t.sample(0.99, 0.5); // the median radius, in mean free paths
+/// assert!((t.cdf(0.99, r) - 0.5).abs() < 1e-3);
 /// let weight = t.profile(0.99, r) / t.pdf(0.99, r);
-/// # let _ = weight; Ok(()) }
+/// assert!(weight.is_finite() && weight > 0.0);
+/// # Ok::<(), bssrdf_runtime::FormatError>(())
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Table<'a> {
@@ -70,6 +72,15 @@ impl<'a> Table<'a> {
     /// Checks, in order: length, magic, version, header fields, section offsets, total length,
     /// checksum, then every value (finite; non-negative where it must be) and the monotonicity
     /// of the CDF data. Never panics.
+    ///
+    /// # Errors
+    ///
+    /// The first check that fails, as a [`FormatError`]: [`TooShort`](FormatError::TooShort),
+    /// [`BadMagic`](FormatError::BadMagic), an unsupported version, a header field out of range,
+    /// [`BadLength`](FormatError::BadLength) when `bytes` is not exactly the length the header
+    /// implies, [`ChecksumMismatch`](FormatError::ChecksumMismatch), then
+    /// [`BadValue`](FormatError::BadValue) or [`NotMonotone`](FormatError::NotMonotone) for the
+    /// payload.
     pub fn from_bytes(bytes: &'a [u8]) -> Result<Table<'a>, FormatError> {
         let header = format::parse_header(bytes)?;
         let l = header.layout();
@@ -343,12 +354,12 @@ impl<'a> Table<'a> {
     /// scalar call, bit for bit; one loop the compiler can unroll and pipeline.
     ///
     /// ```
-    /// # fn demo(t: &bssrdf_runtime::Table<'_>) {
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// # let t = bssrdf_runtime::Table::from_bytes(BYTES).unwrap();
     /// let (albedo, u) = ([0.9f32, 0.99, 0.999], [0.1f32, 0.5, 0.9]);
     /// let mut r = [0.0f32; 3];
     /// t.sample_into(&albedo, &u, &mut r);
     /// assert_eq!(r[1], t.sample(0.99, 0.5));
-    /// # }
     /// ```
     pub fn sample_into(&self, albedo: &[f32], u: &[f32], out: &mut [f32]) {
         for ((o, &a), &u) in out.iter_mut().zip(albedo).zip(u) {
