@@ -433,8 +433,12 @@ mod write {
         pub inverse: &'a [f64],
     }
 
-    /// Serialises a table. Panics if a section's length disagrees with the header (a bug in
-    /// the caller, not bad input).
+    /// Serialises a table (with the `std` feature).
+    ///
+    /// # Panics
+    ///
+    /// If a section's length disagrees with the header's counts (a bug in the caller, not bad
+    /// input).
     pub fn write_table(h: &Header, s: &Sections<'_>) -> Vec<u8> {
         let l = h.layout();
         let (na, nr, nu) = (
