@@ -54,11 +54,23 @@ fn damaged_tables_get_the_runtimes_verdict() {
 fn every_status_has_its_own_name() {
     let names: Vec<String> = (BSSRDF_OK..=BSSRDF_INTERNAL_ERROR)
         // SAFETY: bssrdf_status_name returns a static NUL-terminated string.
-        .map(|s| unsafe { CStr::from_ptr(bssrdf_status_name(s)) }.to_str().unwrap().to_owned())
+        .map(|s| {
+            unsafe { CStr::from_ptr(bssrdf_status_name(s)) }
+                .to_str()
+                .unwrap()
+                .to_owned()
+        })
         .collect();
     for (i, n) in names.iter().enumerate() {
-        assert!(n.starts_with("BSSRDF_") && n != "BSSRDF_UNKNOWN_STATUS", "{n}");
-        assert_eq!(names.iter().filter(|m| *m == n).count(), 1, "{n} twice (code {i})");
+        assert!(
+            n.starts_with("BSSRDF_") && n != "BSSRDF_UNKNOWN_STATUS",
+            "{n}"
+        );
+        assert_eq!(
+            names.iter().filter(|m| *m == n).count(),
+            1,
+            "{n} twice (code {i})"
+        );
     }
 }
 
@@ -67,7 +79,10 @@ fn queries_are_the_runtimes() {
     let t = Table::from_bytes(BYTES).unwrap();
     let mut h: *mut BssrdfTable = std::ptr::null_mut();
     // SAFETY: BYTES is 'static; `h` is a valid out-pointer.
-    assert_eq!(unsafe { bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h) }, BSSRDF_OK);
+    assert_eq!(
+        unsafe { bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h) },
+        BSSRDF_OK
+    );
     for i in 0..=200 {
         let a = 1.0 - (i as f32 / 200.0).powi(2);
         let x = i as f32 * 0.037;
@@ -75,7 +90,10 @@ fn queries_are_the_runtimes() {
         // SAFETY: `h` is a live handle; the out-pointers are valid floats.
         unsafe {
             assert_eq!(bssrdf_table_pdf(h, a, x, &mut p), BSSRDF_OK);
-            assert_eq!(bssrdf_table_sample(h, a, (x / 8.0).min(1.0), &mut s), BSSRDF_OK);
+            assert_eq!(
+                bssrdf_table_sample(h, a, (x / 8.0).min(1.0), &mut s),
+                BSSRDF_OK
+            );
         }
         assert_eq!(p.to_bits(), t.pdf(a, x).to_bits());
         assert_eq!(s.to_bits(), t.sample(a, (x / 8.0).min(1.0)).to_bits());
