@@ -154,7 +154,8 @@ thread_local! {
 /// Records `message` as this thread's last error and returns `status`.
 pub(crate) fn fail(status: BssrdfStatus, message: &dyn core::fmt::Display) -> BssrdfStatus {
     use core::fmt::Write;
-    LAST_ERROR.with(|e| {
+    // try_with: during thread teardown the message is dropped rather than panicking.
+    let _ = LAST_ERROR.try_with(|e| {
         if let Ok(mut e) = e.try_borrow_mut() {
             e.clear();
             let _ = write!(e, "{message}");
@@ -173,18 +174,20 @@ pub(crate) fn fail(status: BssrdfStatus, message: &dyn core::fmt::Display) -> Bs
 /// `buf` must be NULL or valid for writing `capacity` bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn bssrdf_last_error_message(buf: *mut c_char, capacity: usize) -> usize {
-    LAST_ERROR.with(|e| {
-        let Ok(e) = e.try_borrow() else { return 0 };
-        let bytes = e.as_bytes();
-        if !buf.is_null() && capacity > 0 {
-            let n = bytes.len().min(capacity - 1);
-            // SAFETY: the caller guarantees `buf` is valid for `capacity` bytes and
-            // n + 1 ≤ capacity; `bytes` is our own string, which cannot overlap C's buffer.
-            unsafe {
-                core::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), n);
-                buf.add(n).write(0);
+    LAST_ERROR
+        .try_with(|e| {
+            let Ok(e) = e.try_borrow() else { return 0 };
+            let bytes = e.as_bytes();
+            if !buf.is_null() && capacity > 0 {
+                let n = bytes.len().min(capacity - 1);
+                // SAFETY: the caller guarantees `buf` is valid for `capacity` bytes and
+                // n + 1 ≤ capacity; `bytes` is our own string, which cannot overlap C's buffer.
+                unsafe {
+                    core::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), n);
+                    buf.add(n).write(0);
+                }
             }
-        }
-        bytes.len()
-    })
+            bytes.len()
+        })
+        .unwrap_or(0)
 }
