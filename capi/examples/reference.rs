@@ -54,6 +54,14 @@ fn main() {
         p(&format!("table.sample_many(0.95)[{i}]"), *r);
     }
 
+    let c = t.channel(0.97).expect("default rows fit ROW_CAP");
+    p("channel(0.97).rho_eff", c.rho_eff());
+    p("channel(0.97).r_end", c.r_end());
+    p("channel(0.97).pdf(1)", c.pdf(1.0));
+    p("channel(0.97).profile(1)", c.profile(1.0));
+    p("channel(0.97).cdf(1)", c.cdf(1.0));
+    p("channel(0.97).sample(0.5)", c.sample(0.5));
+
     let m = Material::from_preset(t, Preset::by_name("skin1").expect("skin1 preset"));
     v3("skin1.rho_eff", m.rho_eff());
     v3("skin1.r_max", m.r_max());

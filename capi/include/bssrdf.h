@@ -22,6 +22,11 @@
 // Most taps [`bssrdf_material_kernel_taps`] fills in one call.
 #define BSSRDF_MAX_KERNEL_TAPS 65536
 
+// A table's rows blended at one albedo (opaque; free with [`bssrdf_channel_free`]). It
+// borrows the table's bytes, not the table handle. For a table whose rows are too long to
+// prepare (no default table), it answers through the table at the same albedo.
+typedef struct BssrdfChannel BssrdfChannel;
+
 // A prepared material (opaque, ≈ 66 KB; free with [`bssrdf_material_free`]). It borrows the
 // table's bytes, not the table handle.
 typedef struct BssrdfMaterial BssrdfMaterial;
@@ -194,6 +199,73 @@ typedef struct BssrdfTableInfo {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// Blends `table`'s rows at `albedo` (clamped into [0, 1], NaN → 0) and writes the new handle
+// to `*out`.
+//
+// # Safety
+//
+// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+BssrdfStatus bssrdf_table_channel(const struct BssrdfTable *table,
+                                  float albedo,
+                                  struct BssrdfChannel **out);
+
+// Frees a channel (NULL does nothing).
+//
+// # Safety
+//
+// `channel` must be NULL or a handle from [`bssrdf_table_channel`] not freed yet.
+void bssrdf_channel_free(struct BssrdfChannel *channel);
+
+// The albedo the rows were blended at, ρ_eff there and the last radius r_end.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; the three out-pointers NULL or valid for writing a float.
+BssrdfStatus bssrdf_channel_info(const struct BssrdfChannel *channel,
+                                 float *albedo,
+                                 float *rho_eff,
+                                 float *r_end);
+
+// The channel's radial pdf at optical radius `r`.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_channel_pdf(const struct BssrdfChannel *channel, float r, float *out);
+
+// The channel's profile R(r) per unit area at optical radius `r`.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_channel_profile(const struct BssrdfChannel *channel, float r, float *out);
+
+// The channel's CDF at optical radius `r`.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_channel_cdf(const struct BssrdfChannel *channel, float r, float *out);
+
+// The channel's radius with cdf = `u`.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_channel_sample(const struct BssrdfChannel *channel, float u, float *out);
+
+// `out[i]` = [`bssrdf_channel_sample`] at `u[i]` for i < `count`; `count` = 0 does nothing
+// (the pointers may then be NULL); `u` and `out` may overlap.
+//
+// # Safety
+//
+// `channel` NULL or a live handle; `u` NULL or valid for reading `count` floats; `out` NULL
+// or valid for writing `count` floats.
+BssrdfStatus bssrdf_channel_sample_many(const struct BssrdfChannel *channel,
+                                        const float *u,
+                                        float *out,
+                                        size_t count);
 
 // Fills `taps[0..count]` with stratified radii and balance-heuristic weights (each channel's
 // weights sum to 1; tap i belongs to channel i mod 3). `count` = 0 does nothing; above

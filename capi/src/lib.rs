@@ -23,6 +23,7 @@
 //! Albedos are plain `float` reduced albedos α', as in [`bssrdf_runtime::Table`].
 #![warn(missing_docs)]
 
+mod channel;
 mod guard;
 mod kernel;
 mod material;
@@ -32,6 +33,7 @@ mod status;
 mod table;
 mod types;
 
+pub use channel::*;
 pub use kernel::*;
 pub use material::*;
 pub use probe::*;

@@ -183,6 +183,30 @@ int main(int argc, char **argv) {
     for (int i = 0; i < N; i++) { float v; bssrdf_table_sample(t, sa[i], sx[i], &v); agree &= v == so[i]; }
     check(agree, "slice queries work in place");
 
+    /* --- a prepared channel (one albedo's rows blended once) --- */
+    BssrdfChannel *chan = NULL;
+    expect_status(bssrdf_table_channel(t, 0.97f, &chan), BSSRDF_OK, "channel");
+    float ca = -1, crho = -1, cend = -1, cv = -1;
+    expect_status(bssrdf_channel_info(chan, &ca, &crho, &cend), BSSRDF_OK, "channel info");
+    check(ca == 0.97f, "channel albedo");
+    same("channel(0.97).rho_eff", crho);
+    same("channel(0.97).r_end", cend);
+    bssrdf_channel_pdf(chan, 1.0f, &cv); same("channel(0.97).pdf(1)", cv);
+    bssrdf_channel_profile(chan, 1.0f, &cv); same("channel(0.97).profile(1)", cv);
+    bssrdf_channel_cdf(chan, 1.0f, &cv); same("channel(0.97).cdf(1)", cv);
+    expect_status(bssrdf_channel_sample(chan, 0.5f, &cv), BSSRDF_OK, "channel sample");
+    same("channel(0.97).sample(0.5)", cv);
+    float cu[3] = {0.1f, 0.5f, 0.9f}, cr[3];
+    expect_status(bssrdf_channel_sample_many(chan, cu, cr, 3), BSSRDF_OK, "channel sample_many");
+    check(cr[1] == cv, "channel sample_many = sample");
+    expect_status(bssrdf_table_channel(NULL, 0.97f, &chan), BSSRDF_NULL_POINTER, "NULL table (channel)");
+    expect_status(bssrdf_table_channel(t, 0.97f, NULL), BSSRDF_NULL_POINTER, "NULL out (channel)");
+    expect_status(bssrdf_channel_pdf(NULL, 1.0f, &cv), BSSRDF_NULL_POINTER, "NULL channel");
+    expect_status(bssrdf_channel_info(chan, &ca, NULL, &cend), BSSRDF_NULL_POINTER, "NULL out (channel info)");
+    expect_status(bssrdf_channel_sample_many(chan, NULL, cr, 3), BSSRDF_NULL_POINTER, "NULL channel slice");
+    bssrdf_channel_free(chan);
+    bssrdf_channel_free(NULL);
+
     /* --- materials --- */
     BssrdfMaterial *skin = NULL;
     expect_status(bssrdf_material_from_preset(t, "skin1", &skin), BSSRDF_OK, "skin1 preset");
