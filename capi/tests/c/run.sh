@@ -29,3 +29,11 @@ c++ -std=c++17 -Wall -Wextra -Werror -pedantic -Icapi/include -Icapi/tests/c \
   capi/tests/c/example.cpp "${libs[@]}" -o "$out/example"
 "$out/test" "$table" "$out/reference.txt"
 "$out/example" "$table" "$out/reference.txt"
+# Again under AddressSanitizer (+ leak check) and UndefinedBehaviorSanitizer: the C side of
+# every call, error paths included, is free of memory errors, UB and leaked handles.
+san=(-g -fsanitize=address,undefined -fno-sanitize-recover=all)
+cc -std=c11 "${san[@]}" -Icapi/include capi/tests/c/test.c "${libs[@]}" -o "$out/test-san"
+c++ -std=c++17 "${san[@]}" -Icapi/include capi/tests/c/example.cpp "${libs[@]}" -o "$out/example-san"
+echo "under ASan + UBSan:"
+"$out/test-san" "$table" "$out/reference.txt"
+"$out/example-san" "$table" "$out/reference.txt"
