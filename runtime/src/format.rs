@@ -295,6 +295,11 @@ pub fn checksum(bytes: &[u8]) -> u64 {
 }
 
 /// Parses and range-checks the header (not the payload).
+///
+/// # Errors
+///
+/// A [`FormatError`] naming the first header check that fails (length, magic, version, a field
+/// out of range, a section offset that disagrees with the layout); never panics.
 pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if bytes.len() < HEADER_LEN {
         return Err(FormatError::TooShort { len: bytes.len() });
@@ -439,8 +444,12 @@ mod write {
         pub inverse: &'a [f64],
     }
 
-    /// Serialises a table. Panics if a section's length disagrees with the header (a bug in
-    /// the caller, not bad input).
+    /// Serialises a table (with the `std` feature).
+    ///
+    /// # Panics
+    ///
+    /// If a section's length disagrees with the header's counts (a bug in the caller, not bad
+    /// input).
     pub fn write_table(h: &Header, s: &Sections<'_>) -> Vec<u8> {
         let l = h.layout();
         let (na, nr, nu) = (
