@@ -1,22 +1,20 @@
 //! Every default table against its exact model on the dense scans (`DensePlan::SUITE`): 64
 //! radii per decade from 1e-5 to r_end, albedos between every pair of rows plus α' ∈ {0, 1} and
-//! 1 − α' log-spaced from 2⁻²⁴, u to 1 − 1e-6. Prints each line's worst error and where.
+//! 1 − α' log-spaced from 1e-12, u to 1 − 1e-6. Prints each line's worst error and where.
 //!
 //! `cargo run --release -p bssrdf-tests --example dense_scan [TABLE...]`
 
 use bssrdf_generator::accuracy::{DensePlan, measure_dense};
 use bssrdf_generator::bake::spec_from_header;
 use bssrdf_runtime::Table;
-use bssrdf_tests::{DEFAULT_TABLES, MONTE_CARLO_TABLE, read_table};
+use bssrdf_tests::{DEFAULT_TABLES, read_table};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let names: Vec<String> = if args.is_empty() {
-        DEFAULT_TABLES
-            .iter()
-            .chain([&MONTE_CARLO_TABLE])
-            .map(|s| s.to_string())
-            .collect()
+        // The Monte Carlo table's model re-weights its whole photon run for every albedo: a dense
+        // scan of it takes tens of minutes (name it to run it anyway).
+        DEFAULT_TABLES.iter().map(|s| s.to_string()).collect()
     } else {
         args
     };

@@ -75,8 +75,9 @@ pub struct Findings {
     pub describe: String,
     /// Worst errors.
     pub errors: Errors,
-    /// Worst errors on the dense scans.
-    pub dense: Errors,
+    /// Worst errors on the dense scans (`None` for Monte Carlo, whose model re-weights its
+    /// whole photon run per albedo: a dense scan takes tens of minutes).
+    pub dense: Option<Errors>,
     /// Chi-square results at [`ALBEDOS`].
     pub chi: Vec<ChiSquare>,
 }
@@ -110,7 +111,8 @@ pub fn write_report(
     let errors = measure(model.as_ref(), &t, &effort.plan);
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
     // the adaptive one would take ~15 min per dense scan.
-    let dense = measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense);
+    let dense = (spec.kind != crate::models::ModelKind::MonteCarlo)
+        .then(|| measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense));
     let chi: Vec<ChiSquare> = ALBEDOS
         .iter()
         .map(|&a| chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, 0x5EED_2026))
@@ -208,26 +210,28 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
             w.error, w.albedo, w.at
         );
     }
-    let _ = writeln!(
-        s,
-        "\nDense scans ({} radii per decade from {:e} to r_end; α' = 0 and 1, 1 − α' log-spaced from 1e-12 as absorption fractions and from 2⁻²⁴ as f32 α', {} albedos inside every row interval; {} u from 1e-7 to 1 − 1e-6):\n",
-        effort.dense.per_decade,
-        effort.dense.r_min,
-        effort.dense.per_row_interval,
-        effort.dense.us().len()
-    );
-    let _ = writeln!(
-        s,
-        "| quantity | worst error | at α' | at 1 − α' | at r (or u, ρ) |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|");
-    for (line, w) in f.dense.lines() {
-        let line = line.replace('|', "\\|");
+    if let Some(dense) = &f.dense {
         let _ = writeln!(
             s,
-            "| {line} | {:.3e} | {:.9} | {:.2e} | {:.5} |",
-            w.error, w.albedo, w.absorption, w.at
+            "\nDense scans ({} radii per decade from {:e} to r_end; α' = 0 and 1, 1 − α' log-spaced from 1e-12 as absorption fractions and from 2⁻²⁴ as f32 α', {} albedos inside every row interval; {} u from 1e-7 to 1 − 1e-6):\n",
+            effort.dense.per_decade,
+            effort.dense.r_min,
+            effort.dense.per_row_interval,
+            effort.dense.us().len()
         );
+        let _ = writeln!(
+            s,
+            "| quantity | worst error | at α' | at 1 − α' | at r (or u, ρ) |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|");
+        for (line, w) in dense.lines() {
+            let line = line.replace('|', "\\|");
+            let _ = writeln!(
+                s,
+                "| {line} | {:.3e} | {:.9} | {:.2e} | {:.5} |",
+                w.error, w.albedo, w.absorption, w.at
+            );
+        }
     }
     let _ = writeln!(
         s,
@@ -690,7 +694,7 @@ pub fn summary(findings: &[Findings]) -> String {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for f in findings {
-        let e = &f.dense;
+        let Some(e) = &f.dense else { continue };
         let cell = |w: &crate::accuracy::Worst| {
             format!("{:.2e} (1−α'={:.0e}, {:.3})", w.error, w.absorption, w.at)
         };
