@@ -461,17 +461,22 @@ pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(
 pub fn simulate(setup: &Setup, bins: &Bins, progress: &(dyn Fn(u64) + Sync)) -> Tally {
     let chunks = setup.photons.div_ceil(CHUNK);
     let nb = bins.edges.len() - 1;
-    let parts: Vec<Sums> = (0..chunks)
-        .into_par_iter()
-        .map(|c| {
-            let n = CHUNK.min(setup.photons - c * CHUNK);
-            let s = chunk(setup, bins, c, n);
-            progress(n);
-            s
-        })
-        .collect();
-    // Summed in chunk order: the same bits for any thread count.
-    let sums = parts.iter().fold(Sums::new(nb), |acc, s| acc.add(s));
+    // Chunks run in batches of BATCH (memory stays at BATCH tallies for any budget) and are
+    // summed in chunk order: the same bits for any thread count.
+    const BATCH: u64 = 1024;
+    let mut sums = Sums::new(nb);
+    for start in (0..chunks).step_by(BATCH as usize) {
+        let parts: Vec<Sums> = (start..chunks.min(start + BATCH))
+            .into_par_iter()
+            .map(|c| {
+                let n = CHUNK.min(setup.photons - c * CHUNK);
+                let s = chunk(setup, bins, c, n);
+                progress(n);
+                s
+            })
+            .collect();
+        sums = parts.iter().fold(sums, |acc, s| acc.add(s));
+    }
     let n = setup.photons.max(1) as f64;
     let mean_se = |sum: f64, sq: f64| {
         let mean = sum / n;
@@ -493,7 +498,8 @@ pub fn simulate(setup: &Setup, bins: &Bins, progress: &(dyn Fn(u64) + Sync)) -> 
     }
 }
 
-/// Photons for a target standard error of the reflectance, from a pilot run of 2¹⁶.
+/// Photons for a target standard error of the reflectance, from a pilot run of 2¹⁶ (at least
+/// 2¹⁶; not capped: the caller bounds it).
 pub fn photons_for_stderr(setup: &Setup, target: f64) -> u64 {
     let pilot = Setup {
         photons: 1 << 16,
@@ -501,7 +507,8 @@ pub fn photons_for_stderr(setup: &Setup, target: f64) -> u64 {
     };
     let t = simulate(&pilot, &Bins::log_linear(1, 1.0, 1.0), &|_| {});
     let per_photon_var = t.stderr * t.stderr * pilot.photons as f64;
-    ((per_photon_var / (target * target)).ceil() as u64).clamp(1 << 16, 1 << 36)
+    // Saturating (f64 → u64 casts clamp): callers compare with their own cap.
+    ((per_photon_var / (target * target)).ceil() as u64).max(1 << 16)
 }
 
 #[cfg(test)]

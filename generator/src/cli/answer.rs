@@ -6,6 +6,8 @@ use std::io::{BufRead, Write};
 
 use super::CliError;
 use super::args::{check_albedo, check_radius, check_rho_eff, check_u};
+use super::input::{LineError, read_line_capped};
+use super::limits::MAX_LINE_BYTES;
 
 /// One question: an albedo and optionally a radius, a random number and an effective albedo.
 #[derive(Clone, Copy, Debug, Default, Deserialize)]
@@ -42,7 +44,8 @@ impl Query {
 }
 
 /// The answer; absent fields were not asked for. Non-finite values (the profile of a 1/r model
-/// at r = 0, the sample at u = 1) print as `inf` in text and `null` in JSON.
+/// at r = 0, the sample at u = 1) print as `inf` in text and `null` in JSON, and make the
+/// command exit 2 (see [`non_finite`]).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Answer {
     /// The albedo asked about.
@@ -88,6 +91,21 @@ impl Answer {
         s
     }
 
+    /// The first value that is NaN or infinite, by key.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        [
+            ("rho_eff", Some(self.rho_eff)),
+            ("r_max", Some(self.r_max)),
+            ("profile", self.profile),
+            ("pdf", self.pdf),
+            ("cdf", self.cdf),
+            ("sample", self.sample),
+            ("albedo_from_rho_eff", self.albedo_from_rho_eff),
+        ]
+        .into_iter()
+        .find_map(|(k, v)| v.filter(|x| !x.is_finite()).map(|x| (k, x)))
+    }
+
     /// One JSON object (full f64 precision; shortest round-trip representation).
     pub fn json(&self) -> String {
         serde_json::to_string(self).unwrap_or_default()
@@ -100,6 +118,27 @@ pub trait Answerer {
     fn answer(&mut self, q: &Query) -> Answer;
 }
 
+/// The error for a non-finite answer to `q` (`line` for a batch), naming the key and value.
+pub fn non_finite(q: &Query, line: Option<usize>, key: &str, v: f64) -> CliError {
+    let at = match line {
+        Some(n) => format!("line {n}: "),
+        None => String::new(),
+    };
+    let mut asked = format!("albedo {}", q.albedo);
+    if let Some(r) = q.radius {
+        asked.push_str(&format!(", radius {r}"));
+    }
+    if let Some(u) = q.u {
+        asked.push_str(&format!(", u {u}"));
+    }
+    if let Some(x) = q.rho_eff {
+        asked.push_str(&format!(", rho_eff {x}"));
+    }
+    CliError::NotFinite(format!(
+        "{at}{key} is {v} at {asked} (not a finite answer; printed as null/inf)"
+    ))
+}
+
 /// Answers one query from the command line.
 pub fn single(
     a: &mut dyn Answerer,
@@ -110,19 +149,32 @@ pub fn single(
     q.validate().map_err(CliError::Usage)?;
     let ans = a.answer(q);
     let text = if json { ans.json() + "\n" } else { ans.text() };
-    out.write_all(text.as_bytes()).map_err(CliError::io)
+    out.write_all(text.as_bytes()).map_err(CliError::io)?;
+    match ans.first_non_finite() {
+        Some((k, v)) => Err(non_finite(q, None, k, v)),
+        None => Ok(()),
+    }
 }
 
-/// JSON Lines in, JSON Lines out; blank lines are skipped. The first bad line stops the batch
-/// with an error naming its line number (answers already written stay written).
+/// JSON Lines in, JSON Lines out; blank lines are skipped, lines are at most
+/// [`MAX_LINE_BYTES`]. The first bad line stops the batch with an error naming its line number
+/// (answers already written stay written); a non-finite answer is written and the batch goes
+/// on, then ends with an error naming the first such line.
 pub fn batch(
     a: &mut dyn Answerer,
     input: &mut dyn BufRead,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    for (i, line) in input.lines().enumerate() {
-        let n = i + 1;
-        let line = line.map_err(|e| CliError::Usage(format!("line {n}: {e}")))?;
+    let mut first_bad = None;
+    let mut n = 0;
+    loop {
+        n += 1;
+        let line = match read_line_capped(input, MAX_LINE_BYTES) {
+            Ok(Some(l)) => l,
+            Ok(None) => break,
+            Err(LineError::Io(e)) => return Err(CliError::Io(format!("stdin line {n}: {e}"))),
+            Err(e) => return Err(CliError::Usage(format!("line {n}: {e}"))),
+        };
         if line.trim().is_empty() {
             continue;
         }
@@ -130,8 +182,15 @@ pub fn batch(
             .map_err(|e| CliError::Usage(format!("line {n}: malformed query: {e}")))?;
         q.validate()
             .map_err(|e| CliError::Usage(format!("line {n}: {e}")))?;
-        let text = a.answer(&q).json() + "\n";
-        out.write_all(text.as_bytes()).map_err(CliError::io)?;
+        let ans = a.answer(&q);
+        out.write_all((ans.json() + "\n").as_bytes())
+            .map_err(CliError::io)?;
+        if first_bad.is_none() {
+            first_bad = ans
+                .first_non_finite()
+                .map(|(k, v)| non_finite(&q, Some(n), k, v));
+        }
     }
-    out.flush().map_err(CliError::io)
+    out.flush().map_err(CliError::io)?;
+    first_bad.map_or(Ok(()), Err)
 }

@@ -4,9 +4,9 @@
 use clap::Args;
 use std::path::PathBuf;
 
+use super::output::OutputSet;
 use super::{CliError, ModelArgs};
 use crate::accuracy::{Plan, measure};
-use crate::atomic::write_atomic;
 use crate::bake::{BakeSpec, GridSpec, Master, bake};
 use crate::models::{Model, ModelKind, MonteCarloModel};
 use bssrdf_runtime::{Precision, Table};
@@ -59,26 +59,26 @@ pub struct BakeArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Albedo rows.
-    #[arg(long, default_value_t = GridSpec::default().n_albedo, value_parser = parse_axis)]
+    #[arg(long, default_value_t = GridSpec::default().n_albedo, value_parser = parse_axis, allow_hyphen_values = true)]
     pub albedo_rows: u16,
     /// Radial nodes per row (profile and CDF).
-    #[arg(long, default_value_t = GridSpec::default().n_radius, value_parser = parse_axis)]
+    #[arg(long, default_value_t = GridSpec::default().n_radius, value_parser = parse_axis, allow_hyphen_values = true)]
     pub radius_nodes: u16,
     /// Inverse-CDF nodes per row.
-    #[arg(long, default_value_t = GridSpec::default().n_u, value_parser = parse_axis)]
+    #[arg(long, default_value_t = GridSpec::default().n_u, value_parser = parse_axis, allow_hyphen_values = true)]
     pub u_nodes: u16,
     /// Entries of the effective-albedo inverse.
-    #[arg(long, default_value_t = GridSpec::default().n_rho, value_parser = parse_axis)]
+    #[arg(long, default_value_t = GridSpec::default().n_rho, value_parser = parse_axis, allow_hyphen_values = true)]
     pub rho_nodes: u16,
     /// Also write the f64 master grid and bake spec (bincode) for `export`.
     #[arg(long)]
     pub archive: Option<PathBuf>,
-    /// Worker threads (default: all cores); the output is identical for any count.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// Worker threads (default: all cores, at most 1024); the output is identical for any count.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024), allow_hyphen_values = true)]
+    pub threads: Option<u16>,
     /// Monte Carlo: choose the photons (a power of two) so that the relative standard error
     /// of ρ_eff is at most this on every albedo row (sized by a 2¹⁴-photon pilot run).
-    #[arg(long, conflicts_with = "mc_photons_log2", value_parser = super::args::finite)]
+    #[arg(long, conflicts_with = "mc_photons_log2", value_parser = super::args::finite, allow_hyphen_values = true)]
     pub mc_target_rel_stderr: Option<f64>,
     /// Output options.
     #[command(flatten)]
@@ -178,6 +178,7 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             spec.model.mc_photons_log2
         );
     }
+    let outputs = reserve(&a.out, a.archive.as_deref(), &[])?;
     let started = std::time::Instant::now();
     let run = || {
         if spec.model.kind == ModelKind::MonteCarlo {
@@ -191,26 +192,48 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
     };
     let master = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(usize::from(n))
             .build()
             .map_err(|e| CliError::Io(e.to_string()))?
             .install(run),
         None => run(),
     };
     let elapsed = started.elapsed();
-    if let Some(path) = &a.archive {
-        let bytes = bincode::serde::encode_to_vec(&master, bincode::config::standard())
-            .map_err(|e| CliError::Io(format!("archive: {e}")))?;
-        write_atomic(path, &bytes).map_err(|e| CliError::Io(format!("{}: {e}", path.display())))?;
-    }
+    let archive = match &a.archive {
+        Some(_) => Some(
+            bincode::serde::encode_to_vec(&master, bincode::config::standard())
+                .map_err(|e| CliError::Io(format!("archive: {e}")))?,
+        ),
+        None => None,
+    };
     eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
-    emit(&master, &a.out)
+    emit(&master, &a.out, outputs, archive)
+}
+
+/// Checks and reserves the table (`-o`), `--exr` and `--archive` outputs, in that order.
+fn reserve(
+    out: &OutputArgs,
+    archive: Option<&std::path::Path>,
+    inputs: &[&std::path::Path],
+) -> Result<OutputSet, CliError> {
+    let mut list: Vec<(&str, &std::path::Path)> = vec![("-o", out.output.as_path())];
+    if let Some(e) = &out.exr {
+        list.push(("--exr", e.as_path()));
+    }
+    if let Some(p) = archive {
+        list.push(("--archive", p));
+    }
+    OutputSet::reserve(&list, inputs)
 }
 
 /// Runs `export`.
 pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
-    let bytes = std::fs::read(&a.archive)
-        .map_err(|e| CliError::Io(format!("{}: {e}", a.archive.display())))?;
+    let outputs = reserve(&a.out, None, &[a.archive.as_path()])?;
+    let bytes = super::input::read_capped(
+        &a.archive,
+        super::limits::max_archive_bytes(),
+        "bake archive",
+    )?;
     let (master, _): (Master, usize) =
         bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).map_err(|e| {
             CliError::Usage(format!(
@@ -218,28 +241,87 @@ pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
                 a.archive.display()
             ))
         })?;
-    if master.rows.len()
-        != usize::from(master.spec.grid.n_albedo) * bssrdf_runtime::format::ROW_FIELDS
-    {
-        return Err(CliError::Usage(format!(
-            "{} is an inconsistent archive",
-            a.archive.display()
-        )));
-    }
-    emit(&master, &a.out)
+    check_archive(&master, a.out.precision)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", a.archive.display())))?;
+    emit(&master, &a.out, outputs, None)
 }
 
-/// Encodes, writes and reports.
-fn emit(master: &Master, out: &OutputArgs) -> Result<(), CliError> {
+/// Whether a decoded archive is one the baker could have written: axes in range, every
+/// section the length its grid implies, every value finite, a model spec inside its range, and
+/// an encoding the runtime accepts.
+fn check_archive(m: &Master, precision: Precision) -> Result<(), String> {
+    let g = &m.spec.grid;
+    let axis = 4..=bssrdf_runtime::format::MAX_AXIS;
+    for (name, n) in [
+        ("albedo rows", g.n_albedo),
+        ("radius nodes", g.n_radius),
+        ("u nodes", g.n_u),
+        ("rho nodes", g.n_rho),
+    ] {
+        if !axis.contains(&n) {
+            return Err(format!("{name} {n} outside {axis:?}"));
+        }
+    }
+    let (na, nr, nu) = (
+        usize::from(g.n_albedo),
+        usize::from(g.n_radius),
+        usize::from(g.n_u),
+    );
+    for (name, len, want) in [
+        (
+            "rows",
+            m.rows.len(),
+            na * bssrdf_runtime::format::ROW_FIELDS,
+        ),
+        (
+            "inverse_albedo",
+            m.inverse_albedo.len(),
+            usize::from(g.n_rho),
+        ),
+        ("profile", m.profile.len(), na * nr),
+        ("forward", m.forward.len(), na * nr),
+        ("inverse", m.inverse.len(), na * nu),
+    ] {
+        if len != want {
+            return Err(format!(
+                "inconsistent archive: {name} has {len} values, the grid needs {want}"
+            ));
+        }
+    }
+    let all = [
+        &m.rows,
+        &m.inverse_albedo,
+        &m.profile,
+        &m.forward,
+        &m.inverse,
+    ];
+    if !m.rho_max.is_finite() || all.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+        return Err("the archive holds non-finite values".into());
+    }
+    m.spec.model.check_range().map_err(|e| e.to_string())?;
+    Table::from_bytes(&m.encode(precision))
+        .map(|_| ())
+        .map_err(|e| format!("encodes to an invalid table: {e}"))
+}
+
+/// Encodes, writes every output of `outputs` together (table, EXR, archive) and reports.
+fn emit(
+    master: &Master,
+    out: &OutputArgs,
+    outputs: OutputSet,
+    archive: Option<Vec<u8>>,
+) -> Result<(), CliError> {
     let bytes = master.encode(out.precision);
     let table = Table::from_bytes(&bytes)
         .map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
-    if let Some(exr) = &out.exr {
-        let image = crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?;
-        write_atomic(exr, &image).map_err(|e| CliError::Io(format!("{}: {e}", exr.display())))?;
-    }
-    write_atomic(&out.output, &bytes)
-        .map_err(|e| CliError::Io(format!("{}: {e}", out.output.display())))?;
+    let image = match &out.exr {
+        Some(_) => Some(crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?),
+        None => None,
+    };
+    let mut contents: Vec<&[u8]> = vec![&bytes];
+    contents.extend(image.as_deref());
+    contents.extend(archive.as_deref());
+    outputs.commit(&contents)?;
     let h = table.header();
     println!(
         "wrote {} ({} bytes = {:.1} KiB): {} η={} g={} {} grid {}×{} (+{} inverse), {} ρ_eff inverse",

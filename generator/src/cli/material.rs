@@ -134,7 +134,28 @@ pub fn answer(
     })
 }
 
-/// Prints `ans` as text or one JSON object.
+impl MaterialAnswer {
+    /// The first value that is NaN or infinite: key, channel, value.
+    pub fn first_non_finite(&self) -> Option<(&'static str, usize, f64)> {
+        [
+            ("sigma_t_prime", Some(self.sigma_t_prime)),
+            ("albedo", Some(self.albedo)),
+            ("rho_eff", Some(self.rho_eff)),
+            ("r_max", Some(self.r_max)),
+            ("profile", self.profile),
+            ("pdf", self.pdf),
+            ("cdf", self.cdf),
+            ("sample", self.sample),
+        ]
+        .into_iter()
+        .find_map(|(k, v)| {
+            let v = v?;
+            (0..3).find(|&c| !v[c].is_finite()).map(|c| (k, c, v[c]))
+        })
+    }
+}
+
+/// Prints `ans` as text or one JSON object; a non-finite value then makes it an error.
 pub fn print(ans: &MaterialAnswer, json: bool) -> Result<(), CliError> {
     let text = if json {
         serde_json::to_string(ans).unwrap_or_default() + "\n"
@@ -145,5 +166,13 @@ pub fn print(ans: &MaterialAnswer, json: bool) -> Result<(), CliError> {
     let mut out = stdout.lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
-        .map_err(CliError::io)
+        .map_err(CliError::io)?;
+    match ans.first_non_finite() {
+        Some((k, c, v)) => Err(CliError::NotFinite(format!(
+            "{k} of {} channel {} is {v} (not a finite answer; printed as null/inf)",
+            ans.material,
+            ["R", "G", "B"][c]
+        ))),
+        None => Ok(()),
+    }
 }

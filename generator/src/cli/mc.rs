@@ -4,21 +4,23 @@ use clap::Args;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
 
-use super::args::{check_albedo, check_eta, check_g, check_radius, check_u};
-use super::{CliError, DEFAULT_ETA, ExactArgs};
+use super::args::{check_albedo, check_radius, check_u};
+use super::limits::MAX_PHOTONS;
+use super::{CliError, ExactArgs};
 use crate::monte_carlo::{Bins, Setup, Tally, photons_for_stderr, simulate};
 
 /// Monte Carlo options.
 #[derive(Args, Debug, Clone)]
 pub struct McArgs {
-    /// Photon budget (default: enough for --target-stderr, from a pilot run).
-    #[arg(long)]
+    /// Photon budget, at most 2^34 (default: enough for --target-stderr, from a pilot run).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=super::limits::MAX_PHOTONS), allow_hyphen_values = true)]
     pub photons: Option<u64>,
-    /// Target standard error of ρ_eff when --photons is not given [default: 1e-3].
-    #[arg(long)]
+    /// Target standard error of ρ_eff when --photons is not given [default: 1e-3]; refused
+    /// when it needs more than 2^34 photons.
+    #[arg(long, value_parser = super::args::finite, allow_hyphen_values = true)]
     pub target_stderr: Option<f64>,
     /// Seed of the deterministic random streams [default: 1].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<u64>,
 }
 
@@ -102,8 +104,8 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
         ));
     }
     let albedo = check_albedo(q.albedo.unwrap_or(f64::NAN)).map_err(CliError::Usage)?;
-    let eta = check_eta(a.model.eta.unwrap_or(DEFAULT_ETA)).map_err(CliError::Usage)?;
-    let g = check_g(a.model.g).map_err(CliError::Usage)?;
+    let spec = a.model.spec()?;
+    let (eta, g) = (spec.eta, spec.g);
     if let Some(r) = q.radius {
         check_radius(r).map_err(CliError::Usage)?;
     }
@@ -113,7 +115,7 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let target = a.mc.target_stderr.unwrap_or(1e-3);
     if !(target.is_finite() && target > 0.0) {
         return Err(CliError::Usage(format!(
-            "target-stderr {target} must be finite and > 0"
+            "--target-stderr {target} must be finite and > 0"
         )));
     }
     let mut setup = Setup {
@@ -125,9 +127,17 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
         analog: true,
     };
     setup.photons = match a.mc.photons {
-        Some(0) => return Err(CliError::Usage("photons must be > 0".into())),
+        Some(0) => return Err(CliError::Usage("--photons 0 must be > 0".into())),
         Some(n) => n,
-        None => photons_for_stderr(&setup, target),
+        None => {
+            let n = photons_for_stderr(&setup, target);
+            if n > MAX_PHOTONS {
+                return Err(CliError::Usage(format!(
+                    "--target-stderr {target} needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target"
+                )));
+            }
+            n
+        }
     };
     // Bins: fine near the origin, out to where α' = 1 still holds most of the energy.
     let bins = Bins::log_linear(400, 0.01, 2000.0);
@@ -196,5 +206,15 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let mut out = stdout.lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
-        .map_err(CliError::io)
+        .map_err(CliError::io)?;
+    let values = serde_json::to_value(&ans).unwrap_or_default();
+    match values
+        .as_object()
+        .and_then(|m| m.iter().find(|(_, v)| v.is_null()))
+    {
+        Some((k, _)) => Err(CliError::NotFinite(format!(
+            "{k} is not finite (printed as null)"
+        ))),
+        None => Ok(()),
+    }
 }

@@ -3,54 +3,46 @@
 pub mod answer;
 pub mod args;
 pub mod bake;
+pub mod error;
 pub mod exact;
+pub mod input;
+pub mod limits;
+pub mod lock;
 pub mod material;
 pub mod mc;
+pub mod output;
 pub mod report_cmd;
+pub mod signals;
 pub mod table_cmds;
+
+pub use error::CliError;
 
 use clap::{Args, Parser, Subcommand};
 use std::io::Write;
 
 use crate::models::{BurleyFit, ModelKind, ModelSpec};
 use answer::Query;
-use args::{check_eta, check_g, finite};
+use args::finite;
 
-/// Errors that end a command: bad input (exit 2) or I/O failure (exit 1).
-#[derive(Debug)]
-pub enum CliError {
-    /// The user gave a bad value; the message names it.
-    Usage(String),
-    /// Reading or writing failed.
-    Io(String),
-}
+/// What `--help` says about exit codes and valid ranges (the README's rule).
+pub const AFTER_HELP: &str = "\
+Exit codes: 0 when every output is complete and every answer finite; 2 for anything given \
+wrong (a bad option or value, a value outside the model's range, a missing, unreadable or \
+invalid input file, an output that cannot be written or aliases an input or another output, \
+a non-finite answer: JSON null is never success); 1 for an I/O failure that could not be \
+foreseen, or outputs locked by another running bake; 130 when stopped by SIGINT/SIGTERM \
+(temporaries removed, nothing replaced).
 
-impl CliError {
-    /// Wraps an I/O error.
-    pub fn io(e: std::io::Error) -> CliError {
-        CliError::Io(e.to_string())
-    }
-
-    /// The process exit code for this error.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            CliError::Usage(_) => 2,
-            CliError::Io(_) => 1,
-        }
-    }
-}
-
-impl std::fmt::Display for CliError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            CliError::Usage(m) | CliError::Io(m) => f.write_str(m),
-        }
-    }
-}
+Valid ranges (checked before any work): dipole eta [0.3, 3.5]; better-dipole and burley eta \
+[0.01, 100]; pbd eta [0.5, 3.5], g [-0.95, 0.95] and rho_eff(albedo 1) <= 1.1; mc eta \
+[0.5, 3.5], g [-0.9, 0.9]; g of the other models is only recorded: [-0.9999, 0.9999]. \
+exact --model mc: at most 2^34 photons (--photons, or what --target-stderr needs). \
+Input tables are read up to the largest legal table (201 MB); --stdin lines up to 64 KiB. \
+-o through a symlink replaces the file it points to.";
 
 /// Bakes and queries BSSRDF lookup tables; evaluates the exact diffusion models.
 #[derive(Parser, Debug)]
-#[command(name = "bssrdf-bake", version, about)]
+#[command(name = "bssrdf-bake", version, about, after_help = AFTER_HELP)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -84,13 +76,13 @@ pub struct ModelArgs {
     #[arg(long, value_parser = parse_model)]
     pub model: ModelKind,
     /// Monte Carlo: log₂ of the photons of the white run behind every albedo [default: 20].
-    #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34))]
+    #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34), allow_hyphen_values = true)]
     pub mc_photons_log2: Option<u8>,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_parser = finite, allow_hyphen_values = true)]
     pub eta: Option<f64>,
     /// Henyey–Greenstein anisotropy (PBD single scattering).
-    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_hyphen_values = true)]
     pub g: f64,
     /// Normalized-diffusion s(A) fit: searchlight, transmission or mfp.
     #[arg(long, default_value = "transmission", value_parser = parse_fit)]
@@ -105,18 +97,17 @@ impl ModelArgs {
 
     /// The validated model spec, with `eta` where `--eta` was not given.
     pub fn spec_with_default_eta(&self, eta: f64) -> Result<ModelSpec, CliError> {
-        let eta = self.eta.unwrap_or(eta);
-        check_eta(eta).map_err(CliError::Usage)?;
-        check_g(self.g).map_err(CliError::Usage)?;
-        Ok(ModelSpec {
+        let spec = ModelSpec {
             kind: self.model,
-            eta,
+            eta: self.eta.unwrap_or(eta),
             g: self.g,
             burley_fit: self.burley_fit,
             mc_photons_log2: self
                 .mc_photons_log2
                 .unwrap_or(crate::models::DEFAULT_MC_PHOTONS_LOG2),
-        })
+        };
+        spec.check_range()?;
+        Ok(spec)
     }
 }
 
@@ -124,20 +115,20 @@ impl ModelArgs {
 #[derive(Args, Debug, Clone)]
 pub struct QueryArgs {
     /// Reduced albedo α' ∈ [0, 1] (required unless --stdin or --material).
-    #[arg(long, value_parser = finite, required_unless_present_any = ["stdin", "material"], allow_negative_numbers = true)]
+    #[arg(long, value_parser = finite, required_unless_present_any = ["stdin", "material"], allow_hyphen_values = true)]
     pub albedo: Option<f64>,
     /// A measured material (skin1, marble, ...): answers per R, G, B channel in mm, with the
     /// material's η unless --eta is given.
     #[arg(long, conflicts_with_all = ["albedo", "rho_eff", "stdin"])]
     pub material: Option<String>,
     /// Optical radius r·σ't for profile, pdf and cdf (with --material: physical radius, mm).
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_parser = finite, allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// Random number u ∈ [0, 1] for sample.
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_parser = finite, allow_hyphen_values = true)]
     pub u: Option<f64>,
     /// Effective albedo to invert (albedo_from_rho_eff).
-    #[arg(long = "rho-eff", value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long = "rho-eff", value_parser = finite, allow_hyphen_values = true)]
     pub rho_eff: Option<f64>,
     /// Print one JSON object instead of `key value` lines.
     #[arg(long)]
@@ -223,9 +214,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
                 print!("{e}");
                 return 0;
             }
-            // One line: clap's first line names the argument and the bad value.
-            let msg = e.render().to_string();
-            eprintln!("{}", msg.lines().next().unwrap_or("error: bad arguments"));
+            eprintln!("{}", one_line(&e.render().to_string()));
             return 2;
         }
     };
@@ -235,6 +224,23 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
             eprintln!("error: {e}");
             e.exit_code()
         }
+    }
+}
+
+/// clap's message on one line: its lines (the argument names of a missing-argument error
+/// included) joined, without the usage and "for more information" lines.
+fn one_line(msg: &str) -> String {
+    let parts: Vec<&str> = msg
+        .lines()
+        .map(str::trim)
+        .filter(|l| {
+            !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+        })
+        .collect();
+    if parts.is_empty() {
+        "error: bad arguments".into()
+    } else {
+        parts.join(" ")
     }
 }
 

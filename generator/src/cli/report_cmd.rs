@@ -4,8 +4,10 @@ use clap::Args;
 use std::path::PathBuf;
 
 use super::CliError;
-use crate::atomic::write_atomic;
-use crate::report::{Effort, summary, write_report};
+use super::input::read_capped;
+use super::limits::max_table_bytes;
+use super::output::OutputSet;
+use crate::report::{Effort, render_report, summary};
 
 /// `report` arguments.
 #[derive(Args, Debug)]
@@ -25,55 +27,117 @@ pub struct ReportArgs {
     #[arg(long)]
     pub model_error: bool,
     /// η of the model-error section.
-    #[arg(long, default_value_t = 1.33, value_parser = super::args::finite)]
+    #[arg(long, default_value_t = 1.33, value_parser = super::args::finite, allow_hyphen_values = true)]
     pub eta: f64,
-    /// Photons per Monte Carlo run of the model-error section.
-    #[arg(long, default_value_t = 1 << 20)]
+    /// Photons per Monte Carlo run of the model-error section (at most 2^34).
+    #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=super::limits::MAX_PHOTONS), allow_hyphen_values = true)]
     pub mc_photons: u64,
 }
 
-/// Runs `report`.
+/// The file names each table's report writes.
+const REPORT_FILES: [&str; 5] = [
+    "profile.png",
+    "error_map.png",
+    "histogram.png",
+    "rho_eff.png",
+    "report.md",
+];
+
+/// Runs `report`: every output directory and file is checked and reserved first, every report
+/// computed in memory, then all files land together (see [`super::output`]).
 pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
+    if a.out.is_file() {
+        return Err(CliError::output(
+            &a.out,
+            "-o is a file; it needs a directory",
+        ));
+    }
     if a.model_error {
         super::args::check_eta(a.eta).map_err(CliError::Usage)?;
-        if a.mc_photons == 0 {
-            return Err(CliError::Usage("mc-photons must be > 0".into()));
-        }
-        let dir = a.out.join("model-error");
-        crate::report::model_error::write_model_error(&dir, a.eta, a.mc_photons)
-            .map_err(CliError::Io)?;
-        eprintln!("wrote {}", dir.join("model_error.md").display());
     }
-    if a.tables.is_empty() {
-        return Ok(());
-    }
-    let effort = if a.quick { Effort::QUICK } else { Effort::FULL };
-    let mut all = Vec::new();
+    // Each table's directory: DIR, or DIR/<stem> with several; two tables of the same name
+    // would share one.
+    let mut dirs: Vec<(PathBuf, String)> = Vec::new();
     for path in &a.tables {
-        let bytes =
-            std::fs::read(path).map_err(|e| CliError::Io(format!("{}: {e}", path.display())))?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| path.display().to_string());
+            .ok_or_else(|| CliError::input(path, "not a file name"))?;
         let dir = if a.tables.len() == 1 {
             a.out.clone()
         } else {
             a.out.join(name.trim_end_matches(".bssrdf"))
         };
-        let f = write_report(&name, &bytes, &dir, &effort).map_err(CliError::Usage)?;
-        eprintln!("wrote {}", dir.join("report.md").display());
-        all.push(f);
+        if let Some((_, other)) = dirs.iter().find(|(d, _)| *d == dir) {
+            return Err(CliError::Usage(format!(
+                "{} and {other} would both be reported in {}; rename one",
+                path.display(),
+                dir.display()
+            )));
+        }
+        dirs.push((dir, name));
     }
-    let table = summary(&all);
-    if a.tables.len() > 1 {
-        let path = a.out.join("summary.md");
-        let text = format!(
-            "# Accuracy of the tables against their exact models\n\nRegenerate: `cargo run --release -p bssrdf-generator --bin bssrdf-bake -- report tables/*.bssrdf -o docs/report`\n\n{table}"
-        );
-        write_atomic(&path, text.as_bytes()).map_err(CliError::io)?;
-        eprintln!("wrote {}", path.display());
+    let mut created = Vec::new();
+    let result = (|| {
+        let mut files: Vec<(String, PathBuf)> = Vec::new();
+        for (dir, _) in &dirs {
+            if !dir.exists() {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| CliError::output(dir, format!("-o: {e}")))?;
+                created.push(dir.clone());
+            }
+            for f in REPORT_FILES {
+                files.push(("-o".into(), dir.join(f)));
+            }
+        }
+        if a.tables.len() > 1 {
+            files.push(("-o".into(), a.out.join("summary.md")));
+        }
+        let list: Vec<(&str, &std::path::Path)> = files
+            .iter()
+            .map(|(o, p)| (o.as_str(), p.as_path()))
+            .collect();
+        let inputs: Vec<&std::path::Path> = a.tables.iter().map(PathBuf::as_path).collect();
+        let outputs = OutputSet::reserve(&list, &inputs)?;
+        let effort = if a.quick { Effort::QUICK } else { Effort::FULL };
+        let mut all = Vec::new();
+        let mut contents: Vec<Vec<u8>> = Vec::new();
+        for (path, (_, name)) in a.tables.iter().zip(&dirs) {
+            let bytes = read_capped(path, max_table_bytes(), "table")?;
+            let (f, report) = render_report(name, &bytes, &effort).map_err(CliError::Usage)?;
+            for (file, (got, data)) in REPORT_FILES.iter().zip(report) {
+                debug_assert_eq!(*file, got);
+                contents.push(data);
+            }
+            all.push(f);
+        }
+        let table = summary(&all);
+        if a.tables.len() > 1 {
+            contents.push(format!(
+                "# Accuracy of the tables against their exact models\n\nRegenerate: `cargo run --release -p bssrdf-generator --bin bssrdf-bake -- report tables/*.bssrdf -o docs/report`\n\n{table}"
+            ).into_bytes());
+        }
+        if a.model_error {
+            let dir = a.out.join("model-error");
+            crate::report::model_error::write_model_error(&dir, a.eta, a.mc_photons)
+                .map_err(CliError::Io)?;
+            eprintln!("wrote {}", dir.join("model_error.md").display());
+        }
+        let refs: Vec<&[u8]> = contents.iter().map(Vec::as_slice).collect();
+        outputs.commit(&refs)?;
+        for (dir, _) in &dirs {
+            eprintln!("wrote {}", dir.join("report.md").display());
+        }
+        if !a.tables.is_empty() {
+            print!("{table}");
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        // Directories this run created stay only if something landed in them.
+        for d in created.iter().rev() {
+            let _ = std::fs::remove_dir(d);
+        }
     }
-    print!("{table}");
-    Ok(())
+    result
 }

@@ -29,7 +29,7 @@ pub struct QueryCmdArgs {
 }
 
 fn read(path: &PathBuf) -> Result<Vec<u8>, CliError> {
-    std::fs::read(path).map_err(|e| CliError::Io(format!("{}: {e}", path.display())))
+    super::input::read_capped(path, super::limits::max_table_bytes(), "table")
 }
 
 /// Runs `inspect`: what the header says, and whether the whole file validates.

@@ -13,6 +13,8 @@ mod monte_carlo;
 mod pbd;
 mod pbd_fast;
 mod single_scattering;
+mod total;
+mod valid_range;
 
 pub use better_dipole::BetterDipole;
 pub use burley::{Burley, BurleyFit};
@@ -21,6 +23,8 @@ pub use monte_carlo::{COLLISION_CAP, McProfile, MonteCarloModel};
 pub use pbd::PhotonBeamDiffusion;
 pub use pbd_fast::{FastPbdProfile, FastPhotonBeamDiffusion};
 pub use single_scattering::SingleScattering;
+pub use total::{Total, TotalModel};
+pub use valid_range::{HEADER_ETA, HEADER_G, PBD_MAX_WHITE_RHO_EFF, Range, RangeError};
 
 use crate::quad::{illinois, solve_increasing};
 
@@ -104,15 +108,23 @@ impl ModelSpec {
     /// The model the baker tabulates: [`build`](Self::build), except that photon beam
     /// diffusion is evaluated on fixed-order rules ([`FastPhotonBeamDiffusion`], within 1e-9
     /// of the adaptive model over the table domain) instead of nested adaptive quadrature.
+    /// Its profiles are [`Total`].
     pub fn build_for_bake(&self) -> Box<dyn Model> {
         match self.kind {
-            ModelKind::Pbd => Box::new(FastPhotonBeamDiffusion::new(self.eta, self.g)),
+            ModelKind::Pbd => Box::new(TotalModel(Box::new(FastPhotonBeamDiffusion::new(
+                self.eta, self.g,
+            )))),
             _ => self.build(),
         }
     }
 
-    /// Instantiates the model (exact: adaptive quadrature where there is no closed form).
+    /// Instantiates the model (exact: adaptive quadrature where there is no closed form); its
+    /// profiles are [`Total`] (any f64 argument, NaN and ±∞ included).
     pub fn build(&self) -> Box<dyn Model> {
+        Box::new(TotalModel(self.build_raw()))
+    }
+
+    fn build_raw(&self) -> Box<dyn Model> {
         match self.kind {
             ModelKind::Dipole => Box::new(Dipole::new(self.eta)),
             ModelKind::BetterDipole => Box::new(BetterDipole::new(self.eta)),

@@ -164,10 +164,10 @@ impl PbdProfile {
         self.ss.r_ss(r)
     }
 
-    /// Index k of the panel [r_k, r_{k+1}) holding r (None past the last knot).
+    /// Index k of the panel [r_k, r_{k+1}) holding r (None past the last knot, or for NaN).
     fn panel(&self, r: f64) -> Option<usize> {
         let k = self.knots.partition_point(|&x| x <= r);
-        (k < self.knots.len()).then(|| k - 1)
+        (k >= 1 && k < self.knots.len()).then(|| k - 1)
     }
 }
 
@@ -176,7 +176,7 @@ impl Profile for PbdProfile {
         self.albedo
     }
     fn profile(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return f64::INFINITY;
         }
         self.albedo * self.r_shape(r) / r
@@ -185,13 +185,13 @@ impl Profile for PbdProfile {
         self.total
     }
     fn pdf(&self, r: f64) -> f64 {
-        if r < 0.0 {
+        if !(r >= 0.0) {
             return 0.0;
         }
         2.0 * PI * self.r_shape(r) / self.total
     }
     fn cdf(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return 0.0;
         }
         let f = |x: f64| 2.0 * PI * self.r_shape(x);
@@ -201,7 +201,7 @@ impl Profile for PbdProfile {
         }
     }
     fn ccdf(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return 1.0;
         }
         let f = |x: f64| 2.0 * PI * self.r_shape(x);

@@ -437,10 +437,10 @@ impl<'a> FastPbdProfile<'a> {
         2.0 * PI * r_ss + self.albedo * ms
     }
 
-    /// Index k of the panel [r_k, r_{k+1}) holding r (None past the last knot).
+    /// Index k of the panel [r_k, r_{k+1}) holding r (None past the last knot, or for NaN).
     fn panel(&self, r: f64) -> Option<usize> {
         let k = self.knots.partition_point(|&x| x <= r);
-        (k < self.knots.len()).then(|| k - 1)
+        (k >= 1 && k < self.knots.len()).then(|| k - 1)
     }
 
     /// (2πr MS/α'², ∫_{r_k}^r, ∫_r^{r_{k+1}}) from panel k's series.
@@ -484,7 +484,7 @@ impl Profile for FastPbdProfile<'_> {
         self.albedo
     }
     fn profile(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return f64::INFINITY;
         }
         self.albedo * self.density(r) / (2.0 * PI * r)
@@ -493,13 +493,13 @@ impl Profile for FastPbdProfile<'_> {
         self.total
     }
     fn pdf(&self, r: f64) -> f64 {
-        if r < 0.0 {
+        if !(r >= 0.0) {
             return 0.0;
         }
         self.density(r) / self.total
     }
     fn cdf(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return 0.0;
         }
         match self.panel(r) {
@@ -512,7 +512,7 @@ impl Profile for FastPbdProfile<'_> {
         }
     }
     fn ccdf(&self, r: f64) -> f64 {
-        if r <= 0.0 {
+        if !(r > 0.0) {
             return 1.0;
         }
         let (_, _, tail_ss) = self.model.angular.sums(self.sigma_t, r);

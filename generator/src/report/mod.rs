@@ -12,10 +12,8 @@ pub mod plot;
 use plotters::prelude::*;
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::path::Path;
 
 use crate::accuracy::{Errors, Plan, measure};
-use crate::atomic::write_atomic;
 use crate::bake::spec_from_header;
 use crate::goodness::{ChiSquare, SplitMix, chi_square};
 use crate::models::Model;
@@ -75,33 +73,94 @@ pub struct Findings {
     pub chi: Vec<ChiSquare>,
 }
 
-/// Writes the report for `bytes` (named `name`) into `dir`.
-pub fn write_report(
+/// The files of one report, by name (`report.md` and the four PNGs), in memory.
+pub type Files = Vec<(&'static str, Vec<u8>)>;
+
+/// The first non-finite answer of `t` on a grid of albedos, radii and u (what the report's
+/// plots and statistics would otherwise carry into NaN axes or a panic), named.
+pub fn first_non_finite(t: &Table<'_>) -> Option<String> {
+    let radii = |a: f32| {
+        let end = t.r_max(a, 0.999) * 4.0;
+        (0..=48).map(move |k| end * (k as f32 / 48.0).powi(2))
+    };
+    for i in 0..=32 {
+        let a = i as f32 / 32.0;
+        let a = 1.0 - (1.0 - a) * (1.0 - a);
+        for (name, v) in [("rho_eff", t.rho_eff(a)), ("r_max", t.r_max(a, 0.999))] {
+            if !v.is_finite() {
+                return Some(format!("{name}(α'={a}) = {v}"));
+            }
+        }
+        for r in radii(a) {
+            for (name, v) in [("pdf", t.pdf(a, r)), ("cdf", t.cdf(a, r))] {
+                if !v.is_finite() {
+                    return Some(format!("{name}(α'={a}, r={r}) = {v}"));
+                }
+            }
+            if r > 0.0 && !t.profile(a, r).is_finite() {
+                return Some(format!("profile(α'={a}, r={r}) = {}", t.profile(a, r)));
+            }
+        }
+        for k in 0..=64 {
+            let u = (k as f32 / 64.0).min(0.999_999);
+            let v = t.sample(a, u);
+            if !v.is_finite() {
+                return Some(format!("sample(α'={a}, u={u}) = {v}"));
+            }
+        }
+        let x = t.albedo_from_rho_eff(a);
+        if !x.is_finite() {
+            return Some(format!("albedo_from_rho_eff({a}) = {x}"));
+        }
+    }
+    None
+}
+
+/// Computes the report for `bytes` (named `name`): its findings and its files, nothing written
+/// yet. A table that does not validate, whose model has no exact counterpart or is outside its
+/// valid range, or that answers NaN/∞, is refused here (before the costly part), as is a
+/// report whose statistics come out non-finite.
+pub fn render_report(
     name: &str,
     bytes: &[u8],
-    dir: &Path,
     effort: &Effort,
-) -> Result<Findings, String> {
+) -> Result<(Findings, Files), String> {
     let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
     let spec = spec_from_header(t.header())
         .ok_or_else(|| format!("{name}: no exact model for this table's model"))?;
+    spec.check_range()
+        .map_err(|e| format!("{name}: the table's {e}"))?;
+    if let Some(bad) = first_non_finite(&t) {
+        return Err(format!("{name}: the table answers {bad}"));
+    }
     let model = spec.build();
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let save = |file: &str, c: Canvas| -> Result<(), String> {
-        let path = dir.join(file);
-        write_atomic(&path, &c.png()?).map_err(|e| format!("{}: {e}", path.display()))
-    };
-    save("profile.png", profile_plot(&t, model.as_ref())?)?;
-    save("error_map.png", error_map(&t, model.as_ref(), effort.map)?)?;
-    save(
-        "histogram.png",
-        histogram(&t, model.as_ref(), effort.histogram_samples)?,
-    )?;
-    save(
-        "rho_eff.png",
-        rho_plot(&t, model.as_ref(), effort.rho_points)?,
-    )?;
+    let png = |c: Canvas| c.png();
+    let mut files: Files = vec![
+        ("profile.png", png(profile_plot(&t, model.as_ref())?)?),
+        (
+            "error_map.png",
+            png(error_map(&t, model.as_ref(), effort.map)?)?,
+        ),
+        (
+            "histogram.png",
+            png(histogram(&t, model.as_ref(), effort.histogram_samples)?)?,
+        ),
+        (
+            "rho_eff.png",
+            png(rho_plot(&t, model.as_ref(), effort.rho_points)?)?,
+        ),
+    ];
     let errors = measure(model.as_ref(), &t, &effort.plan);
+    if let Some((line, w)) = errors
+        .lines()
+        .into_iter()
+        .find(|(_, w)| !w.error.is_finite())
+    {
+        return Err(format!(
+            "{name}: {line} error is {} (at α'={}, r|u={})",
+            w.error, w.albedo, w.at
+        ));
+    }
     let chi: Vec<ChiSquare> = ALBEDOS
         .iter()
         .map(|&a| chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, 0x5EED_2026))
@@ -124,8 +183,8 @@ pub fn write_report(
     if spec.kind == crate::models::ModelKind::MonteCarlo {
         md.push_str(&monte_carlo_noise(&spec));
     }
-    write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(|e| e.to_string())?;
-    Ok(findings)
+    files.push(("report.md", md.into_bytes()));
+    Ok((findings, files))
 }
 
 /// The statistical side of a Monte Carlo table: what the errors above (table against its own

@@ -1,0 +1,108 @@
+//! The errors that end a command, and the one exit-code rule.
+//!
+//! - **2**: anything the user gave wrong — a bad option or value, a value outside a model's
+//!   range, a missing, unreadable or invalid input file, an output path that cannot be written
+//!   (missing or read-only directory, a directory, `.` or `/`), outputs that alias an input or
+//!   each other, a table or query whose answer is not finite.
+//! - **1**: an I/O failure the user could not foresee (a write or rename failing mid-way, a
+//!   disk full), or the outputs being locked by another running bake.
+//! - **0**: every output is complete and every answer is finite.
+//! - **130 / 143**: stopped by SIGINT / SIGTERM (temporaries removed, nothing replaced).
+
+use std::path::{Path, PathBuf};
+
+/// Errors that end a command.
+#[derive(Debug)]
+pub enum CliError {
+    /// The user gave a bad value; the message names the option and the value.
+    Usage(String),
+    /// An input file the user named cannot be used.
+    Input {
+        /// The path as given.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// An output path the user named cannot be written, or aliases another path.
+    Output {
+        /// The path as given.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// An answer is NaN or infinite.
+    NotFinite(String),
+    /// Another bake holds the lock on an output.
+    Locked {
+        /// The output.
+        path: PathBuf,
+        /// The process holding it.
+        pid: u32,
+    },
+    /// Reading or writing failed after the checks passed.
+    Io(String),
+}
+
+impl CliError {
+    /// Wraps an I/O error.
+    pub fn io(e: std::io::Error) -> CliError {
+        CliError::Io(e.to_string())
+    }
+
+    /// An I/O error on `path`.
+    pub fn io_at(path: &Path, e: std::io::Error) -> CliError {
+        CliError::Io(format!("{}: {e}", path.display()))
+    }
+
+    /// An unusable input file.
+    pub fn input(path: &Path, reason: impl Into<String>) -> CliError {
+        CliError::Input {
+            path: path.to_path_buf(),
+            reason: reason.into(),
+        }
+    }
+
+    /// An unusable output path.
+    pub fn output(path: &Path, reason: impl Into<String>) -> CliError {
+        CliError::Output {
+            path: path.to_path_buf(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The process exit code for this error (see the module docs).
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Usage(_)
+            | CliError::Input { .. }
+            | CliError::Output { .. }
+            | CliError::NotFinite(_) => 2,
+            CliError::Locked { .. } | CliError::Io(_) => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CliError::Usage(m) | CliError::Io(m) | CliError::NotFinite(m) => f.write_str(m),
+            CliError::Input { path, reason } => write!(f, "input {}: {reason}", path.display()),
+            CliError::Output { path, reason } => {
+                write!(f, "output {}: {reason}", path.display())
+            }
+            CliError::Locked { path, pid } => write!(
+                f,
+                "output {} is being written by another bssrdf-bake (pid {pid}); try again when it ends",
+                path.display()
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
+
+impl From<crate::models::RangeError> for CliError {
+    fn from(e: crate::models::RangeError) -> CliError {
+        CliError::Usage(e.to_string())
+    }
+}
