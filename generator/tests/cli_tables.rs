@@ -168,7 +168,7 @@ fn corrupt_or_missing_tables_fail_cleanly() {
     assert_eq!(rc, 2);
     assert!(err.contains("checksum"), "{err}");
     let (rc, _, err) = bake_cmd(&["query", s(&d.join("nope.bssrdf")), "--albedo", "0.5"]);
-    assert_eq!(rc, 1);
+    assert_eq!(rc, 2, "a missing input is the user's error");
     assert!(err.contains("nope.bssrdf"), "{err}");
     std::fs::write(&t, b"short").unwrap();
     let (rc, _, err) = bake_cmd(&["inspect", s(&t)]);
@@ -197,7 +197,8 @@ fn bad_bake_arguments_name_the_value() {
         assert_eq!(rc, 2, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
-    // An unwritable output is an I/O error (exit 1) and names the path.
+    // An output in a missing directory is the user's error (exit 2), found before the bake,
+    // and names the path.
     let (rc, _, err) = bake_cmd(&[
         "bake",
         "--model",
@@ -208,7 +209,7 @@ fn bad_bake_arguments_name_the_value() {
         "/nonexistent-dir/t.bssrdf",
         "--no-check",
     ]);
-    assert_eq!(rc, 1);
+    assert_eq!(rc, 2);
     assert!(err.contains("/nonexistent-dir/t.bssrdf"), "{err}");
 }
 

@@ -126,7 +126,7 @@ pub fn non_finite(q: &Query, line: Option<usize>, key: &str, v: f64) -> CliError
     };
     let mut asked = format!("albedo {}", q.albedo);
     if let Some(r) = q.radius {
-        asked.push_str(&format!(", radius {r}"));
+        asked.push_str(&format!(", radius {}", crate::models::show_number(r)));
     }
     if let Some(u) = q.u {
         asked.push_str(&format!(", u {u}"));

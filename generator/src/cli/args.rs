@@ -1,5 +1,7 @@
 //! Argument checks shared by every subcommand: each names the bad value.
 
+use crate::models::show_number;
+
 /// Parses a finite float (clap value parser).
 pub fn finite(s: &str) -> Result<f64, String> {
     let v: f64 = s.trim().parse().map_err(|_| "not a number".to_string())?;
@@ -14,7 +16,7 @@ fn in_unit(name: &str, v: f64) -> Result<f64, String> {
     if v.is_finite() && (0.0..=1.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("{name} {v} is outside [0, 1]"))
+        Err(format!("{name} {} is outside [0, 1]", show_number(v)))
     }
 }
 
@@ -38,7 +40,7 @@ pub fn check_radius(v: f64) -> Result<f64, String> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(format!("radius {v} must be finite and ≥ 0"))
+        Err(format!("radius {} must be finite and ≥ 0", show_number(v)))
     }
 }
 
@@ -47,7 +49,7 @@ pub fn check_eta(v: f64) -> Result<f64, String> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(format!("eta {v} must be finite and > 0"))
+        Err(format!("eta {} must be finite and > 0", show_number(v)))
     }
 }
 
@@ -56,6 +58,6 @@ pub fn check_g(v: f64) -> Result<f64, String> {
     if v.is_finite() && v > -1.0 && v < 1.0 {
         Ok(v)
     } else {
-        Err(format!("g {v} is outside (-1, 1)"))
+        Err(format!("g {} is outside (-1, 1)", show_number(v)))
     }
 }

@@ -2,6 +2,7 @@
 //! atomically, then report its size and measured errors.
 
 use clap::Args;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use super::output::OutputSet;
@@ -322,8 +323,10 @@ fn emit(
     contents.extend(image.as_deref());
     contents.extend(archive.as_deref());
     outputs.commit(&contents)?;
+    let mut text = String::new();
     let h = table.header();
-    println!(
+    let _ = writeln!(
+        text,
         "wrote {} ({} bytes = {:.1} KiB): {} η={} g={} {} grid {}×{} (+{} inverse), {} ρ_eff inverse",
         out.output.display(),
         bytes.len(),
@@ -340,13 +343,18 @@ fn emit(
     if !out.no_check {
         let model = master.spec.model.build();
         let e = measure(model.as_ref(), &table, &Plan::QUICK);
-        println!("errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):");
+        let _ = writeln!(
+            text,
+            "errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):"
+        );
         for (name, w) in e.lines() {
-            println!(
+            let _ = writeln!(
+                text,
                 "  {name:28} {:10.3e}   (worst at α'={:.6}, r|u={:.4})",
                 w.error, w.albedo, w.at
             );
         }
     }
+    super::stdout(&text)?;
     Ok(())
 }

@@ -7,6 +7,7 @@ use std::io::{IsTerminal, Write};
 use super::args::{check_albedo, check_radius, check_u};
 use super::limits::MAX_PHOTONS;
 use super::{CliError, ExactArgs};
+use crate::models::show_number;
 use crate::monte_carlo::{Bins, Setup, Tally, photons_for_stderr, simulate};
 
 /// Monte Carlo options.
@@ -115,7 +116,8 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let target = a.mc.target_stderr.unwrap_or(1e-3);
     if !(target.is_finite() && target > 0.0) {
         return Err(CliError::Usage(format!(
-            "--target-stderr {target} must be finite and > 0"
+            "--target-stderr {} must be finite and > 0",
+            show_number(target)
         )));
     }
     let mut setup = Setup {
@@ -133,7 +135,8 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
             let n = photons_for_stderr(&setup, target);
             if n > MAX_PHOTONS {
                 return Err(CliError::Usage(format!(
-                    "--target-stderr {target} needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target"
+                    "--target-stderr {} needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target",
+                    show_number(target)
                 )));
             }
             n

@@ -78,10 +78,12 @@ pub struct ModelArgs {
     /// Monte Carlo: log₂ of the photons of the white run behind every albedo [default: 20].
     #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34), allow_hyphen_values = true)]
     pub mc_photons_log2: Option<u8>,
-    /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's].
+    /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's];
+    /// each model's valid range is listed below.
     #[arg(long, value_parser = finite, allow_hyphen_values = true)]
     pub eta: Option<f64>,
-    /// Henyey–Greenstein anisotropy (PBD single scattering).
+    /// Henyey–Greenstein anisotropy (PBD single scattering, Monte Carlo; recorded only by the
+    /// other models); each model's valid range is listed below.
     #[arg(long, default_value_t = 0.0, value_parser = finite, allow_hyphen_values = true)]
     pub g: f64,
     /// Normalized-diffusion s(A) fit: searchlight, transmission or mfp.
@@ -211,7 +213,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
+                let _ = write!(std::io::stdout(), "{e}");
                 return 0;
             }
             eprintln!("{}", one_line(&e.render().to_string()));
@@ -225,6 +227,15 @@ pub fn main_with_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> i32
             e.exit_code()
         }
     }
+}
+
+/// Writes `text` to stdout and flushes; a closed pipe or a full disk is an I/O error (exit 1),
+/// never a panic.
+pub fn stdout(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| CliError::Io(format!("stdout: {e}")))
 }
 
 /// clap's message on one line: its lines (the argument names of a missing-argument error

@@ -68,9 +68,10 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         } else {
             a.out.join(name.trim_end_matches(".bssrdf"))
         };
-        if let Some((_, other)) = dirs.iter().find(|(d, _)| *d == dir) {
+        if let Some(k) = dirs.iter().position(|(d, _)| *d == dir) {
             return Err(CliError::Usage(format!(
-                "{} and {other} would both be reported in {}; rename one",
+                "{} and {} would both be reported in {}; rename one",
+                a.tables[k].display(),
                 path.display(),
                 dir.display()
             )));
@@ -129,7 +130,7 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
             eprintln!("wrote {}", dir.join("report.md").display());
         }
         if !a.tables.is_empty() {
-            print!("{table}");
+            super::stdout(&table)?;
         }
         Ok(())
     })();

@@ -1,6 +1,7 @@
 //! `inspect` and `query`: read a table file with the runtime crate.
 
 use clap::Args;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use super::answer::{Answer, Answerer, Query};
@@ -57,43 +58,60 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
         "valid": status.is_ok(),
         "error": status.err().map(|e| e.to_string()),
     });
+    let mut text = String::new();
     if a.json {
-        println!("{v}");
+        let _ = writeln!(text, "{v}");
     } else {
-        println!("file        {} ({} bytes)", a.table.display(), bytes.len());
-        println!(
+        let _ = writeln!(
+            text,
+            "file        {} ({} bytes)",
+            a.table.display(),
+            bytes.len()
+        );
+        let _ = writeln!(
+            text,
             "model       {} (variant {}) eta={} g={}",
             h.model.name(),
             h.variant,
             h.eta,
             h.g
         );
-        println!("precision   {}", h.precision.name());
-        println!(
+        let _ = writeln!(text, "precision   {}", h.precision.name());
+        let _ = writeln!(
+            text,
             "albedo      {} rows, x = (1 - albedo^{})^{}",
             h.n_albedo, h.albedo_axis.inner, h.albedo_axis.power
         );
-        println!(
+        let _ = writeln!(
+            text,
             "radius      {} nodes, w = plog2(1 + r/{}) + {}·r/r_end, r_end = {}·r_max(0.999), origin order {}",
             h.n_radius, h.radius_warp.r0, h.radius_warp.k, h.tail_factor, h.origin_order
         );
-        println!(
+        let _ = writeln!(
+            text,
             "u           {} nodes, nu = sqrt(tau(u)/{}), tau = pseudo -log2(1-u)",
             h.n_u, h.tau_top
         );
-        println!(
+        let _ = writeln!(
+            text,
             "rho_eff     {} inverse entries up to {}",
             h.n_rho, h.rho_max
         );
-        println!(
+        let _ = writeln!(
+            text,
             "checksum    {stored:#018x} ({})",
             if stored == computed { "ok" } else { "MISMATCH" }
         );
         match &v["error"] {
-            serde_json::Value::String(e) => println!("valid       no: {e}"),
-            _ => println!("valid       yes"),
+            serde_json::Value::String(e) => {
+                let _ = writeln!(text, "valid       no: {e}");
+            }
+            _ => {
+                let _ = writeln!(text, "valid       yes");
+            }
         }
     }
+    super::stdout(&text)?;
     if v["valid"] == serde_json::Value::Bool(true) {
         Ok(())
     } else {

@@ -24,7 +24,9 @@ pub use pbd::PhotonBeamDiffusion;
 pub use pbd_fast::{FastPbdProfile, FastPhotonBeamDiffusion};
 pub use single_scattering::SingleScattering;
 pub use total::{Total, TotalModel};
-pub use valid_range::{HEADER_ETA, HEADER_G, PBD_MAX_WHITE_RHO_EFF, Range, RangeError};
+pub use valid_range::{
+    HEADER_ETA, HEADER_G, PBD_MAX_WHITE_RHO_EFF, Range, RangeError, show_number,
+};
 
 use crate::quad::{illinois, solve_increasing};
 

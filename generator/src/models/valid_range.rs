@@ -24,6 +24,16 @@
 
 use super::{Model, ModelKind, ModelSpec};
 
+/// `v` for a message: plain decimal for ordinary magnitudes, scientific for the others (so
+/// `1e300` is not printed as 301 digits).
+pub fn show_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// A closed interval of accepted values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
@@ -103,7 +113,8 @@ impl std::fmt::Display for RangeError {
                 range,
             } => write!(
                 f,
-                "--eta {value} is outside the {} model's valid range {range}",
+                "--eta {} is outside the {} model's valid range {range}",
+                show_number(*value),
                 model.name()
             ),
             RangeError::G {
@@ -112,7 +123,8 @@ impl std::fmt::Display for RangeError {
                 range,
             } => write!(
                 f,
-                "--g {value} is outside the {} model's valid range {range}",
+                "--g {} is outside the {} model's valid range {range}",
+                show_number(*value),
                 model.name()
             ),
             RangeError::Energy {
