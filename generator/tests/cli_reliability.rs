@@ -625,6 +625,7 @@ fn a_report_on_a_non_finite_table_is_an_error_naming_it() {
     std::fs::write(&t, hostile_table()).unwrap();
     let started = Instant::now();
     let (rc, out, err) = run(&["report", s(&t), "-o", s(&d.join("rep")), "--quick"]);
+    eprintln!("report on the hostile table: {}", err.trim());
     assert_eq!(rc, 2, "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.contains("hostile.bssrdf"), "{err}");
@@ -646,6 +647,7 @@ fn a_report_on_a_non_finite_table_is_an_error_naming_it() {
     assert_eq!(listing(&d), ["hostile.bssrdf"]);
     // `query` at the point: not a success either.
     let (rc, _, err) = run(&["query", s(&t), "--albedo", "1", "--radius", "0", "--json"]);
+    eprintln!("query on the hostile table: {}", err.trim());
     assert_eq!(rc, 2, "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -4,9 +4,30 @@
 //! table (a NaN or infinite sample) used to reach them and panic in an index computation (issue
 //! 14, `PbdProfile::panel(NaN)`). [`Total`] answers the arguments outside the formulas' domain
 //! itself — NaN → NaN, r < 0 → the r = 0 limit of cdf/ccdf and 0 density, r = +∞ → the tail
-//! limits, u outside [0, 1] clamped — and hands the rest to the model.
+//! limits (also past [`FAR`]), 0 < r < [`NEAR`] as r = `NEAR`, u outside [0, 1] clamped — and hands the rest to the model.
 
 use super::{Model, Profile};
+
+/// Beyond this optical radius every profile is its r → ∞ limit to within 1e-26 absolute (the
+/// slowest tail, α' = 1, has ccdf ≈ 2.6e3/r), while the models misbehave further out (the
+/// dipole's r² overflows near 1e154 into NaN; adaptive PBD at α' = 1 does not finish at
+/// r = 1e99): [`Total`] answers the limits there.
+pub const FAR: f64 = 1e30;
+
+/// Below this optical radius (but above 0) [`Total`] answers at `NEAR` itself: cdf, ccdf and
+/// pdf are then within 1e-100 absolute of their r → 0 limits, and the profile of a 1/r model
+/// is that at 1e-100 (≈ 1e100) instead of overflowing the models' integrands (α' r·MS(r)
+/// at α' = 0 gave 0·∞ = NaN at r = 2.2e-308).
+pub const NEAR: f64 = 1e-100;
+
+/// `r` moved up to [`NEAR`] when it is in (0, NEAR); 0 and everything else unchanged.
+fn near(r: f64) -> f64 {
+    if r > 0.0 && r < NEAR {
+        NEAR
+    } else {
+        r.max(0.0)
+    }
+}
 
 /// A profile that is total in its argument.
 pub struct Total<'a>(pub Box<dyn Profile + Send + 'a>);
@@ -18,10 +39,12 @@ impl Profile for Total<'_> {
     fn profile(&self, r: f64) -> f64 {
         if r.is_nan() {
             f64::NAN
-        } else if r == f64::INFINITY {
+        } else if r > FAR || self.0.albedo() == 0.0 {
+            // R ∝ α' (every model): identically 0 at α' = 0, also at r = 0 where a 1/r
+            // model's formula gives 0·∞.
             0.0
         } else {
-            self.0.profile(r.max(0.0))
+            self.0.profile(near(r))
         }
     }
     fn rho_eff_per_albedo(&self) -> f64 {
@@ -33,10 +56,10 @@ impl Profile for Total<'_> {
     fn pdf(&self, r: f64) -> f64 {
         if r.is_nan() {
             f64::NAN
-        } else if r < 0.0 || r == f64::INFINITY {
+        } else if r < 0.0 || r > FAR {
             0.0
         } else {
-            self.0.pdf(r)
+            self.0.pdf(near(r))
         }
     }
     fn cdf(&self, r: f64) -> f64 {
@@ -44,10 +67,10 @@ impl Profile for Total<'_> {
             f64::NAN
         } else if r <= 0.0 {
             0.0
-        } else if r == f64::INFINITY {
+        } else if r > FAR {
             1.0
         } else {
-            self.0.cdf(r)
+            self.0.cdf(near(r))
         }
     }
     fn ccdf(&self, r: f64) -> f64 {
@@ -55,10 +78,10 @@ impl Profile for Total<'_> {
             f64::NAN
         } else if r <= 0.0 {
             1.0
-        } else if r == f64::INFINITY {
+        } else if r > FAR {
             0.0
         } else {
-            self.0.ccdf(r)
+            self.0.ccdf(near(r))
         }
     }
     fn length_scale(&self) -> f64 {
@@ -68,14 +91,16 @@ impl Profile for Total<'_> {
         if u.is_nan() {
             f64::NAN
         } else {
-            self.0.sample(u.clamp(0.0, 1.0))
+            // Rounding can put a closed-form inverse a hair below 0 (Burley at u = 2.2e-308:
+            // −2.5e-32); radii are ≥ 0.
+            self.0.sample(u.clamp(0.0, 1.0)).max(0.0)
         }
     }
     fn r_max(&self, q: f64) -> f64 {
         if q.is_nan() {
             f64::NAN
         } else {
-            self.0.r_max(q.clamp(0.0, 1.0))
+            self.0.r_max(q.clamp(0.0, 1.0)).max(0.0)
         }
     }
 }
@@ -116,6 +141,8 @@ mod tests {
             0.0,
             f64::MIN_POSITIVE,
             1e-300,
+            1e10,
+            1e29,
             1e300,
             f64::MAX,
         ];
