@@ -361,7 +361,7 @@ fn bad_paths_exit_2_before_any_work_and_create_nothing() {
     std::fs::create_dir(&ro).unwrap();
     let mut perm = std::fs::metadata(&ro).unwrap().permissions();
     perm.set_readonly(true);
-    std::fs::set_permissions(&ro, perm.clone()).unwrap();
+    std::fs::set_permissions(&ro, perm).unwrap();
     if std::fs::write(ro.join("probe"), b"x").is_err() {
         let (rc, _, err) = small_bake("dipole", &ro.join("t.bssrdf"), &[]);
         assert_eq!(rc, 2, "{err}");
@@ -369,8 +369,8 @@ fn bad_paths_exit_2_before_any_work_and_create_nothing() {
     } else {
         let _ = std::fs::remove_file(ro.join("probe"));
     }
-    perm.set_readonly(false);
-    std::fs::set_permissions(&ro, perm).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
     std::fs::remove_dir(&ro).unwrap();
     // report -o FILE.
     std::fs::write(d.join("file"), b"x").unwrap();

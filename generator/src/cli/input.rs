@@ -107,7 +107,7 @@ mod tests {
             got.push(l);
         }
         assert_eq!(got, ["ab", "cdef", "", "xyz"]);
-        let long = vec![b'x'; 100];
+        let long = [b'x'; 100];
         let mut r = std::io::BufReader::with_capacity(16, &long[..]);
         assert!(matches!(
             read_line_capped(&mut r, 50),

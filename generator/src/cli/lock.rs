@@ -89,13 +89,11 @@ pub fn remove_stale_temporaries(target: &Path) {
     let prefix = format!(".{name}.tmp-");
     for e in entries.flatten() {
         let file = e.file_name().to_string_lossy().into_owned();
-        if let Some(pid) = file
+        let pid = file
             .strip_prefix(&prefix)
-            .and_then(|p| p.parse::<u32>().ok())
-        {
-            if !pid_alive(pid) {
-                let _ = std::fs::remove_file(e.path());
-            }
+            .and_then(|p| p.parse::<u32>().ok());
+        if pid.is_some_and(|pid| !pid_alive(pid)) {
+            let _ = std::fs::remove_file(e.path());
         }
     }
 }

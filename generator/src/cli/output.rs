@@ -204,14 +204,14 @@ impl OutputSet {
         signals::uninterrupted(|| {
             let mut result = Ok(());
             for item in items.iter().rev() {
-                if result.is_ok() {
-                    if let Err(e) = std::fs::rename(&item.tmp, &item.target) {
-                        result = Err(CliError::Io(format!(
-                            "{} {}: {e}",
-                            item.option,
-                            item.given.display()
-                        )));
-                    }
+                if result.is_ok()
+                    && let Err(e) = std::fs::rename(&item.tmp, &item.target)
+                {
+                    result = Err(CliError::Io(format!(
+                        "{} {}: {e}",
+                        item.option,
+                        item.given.display()
+                    )));
                 }
             }
             for item in &items {

@@ -29,7 +29,7 @@ pub struct QueryCmdArgs {
     pub query: QueryArgs,
 }
 
-fn read(path: &PathBuf) -> Result<Vec<u8>, CliError> {
+fn read(path: &std::path::Path) -> Result<Vec<u8>, CliError> {
     super::input::read_capped(path, super::limits::max_table_bytes(), "table")
 }
 

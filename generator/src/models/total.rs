@@ -56,7 +56,7 @@ impl Profile for Total<'_> {
     fn pdf(&self, r: f64) -> f64 {
         if r.is_nan() {
             f64::NAN
-        } else if r < 0.0 || r > FAR {
+        } else if !(0.0..=FAR).contains(&r) {
             0.0
         } else {
             self.0.pdf(near(r))
