@@ -75,7 +75,8 @@ pub struct ModelArgs {
     /// Model: dipole, better-dipole, pbd, burley, or mc (Monte Carlo transport).
     #[arg(long, value_parser = parse_model)]
     pub model: ModelKind,
-    /// Monte Carlo: log₂ of the photons of the white run behind every albedo [default: 20].
+    /// Monte Carlo: log₂ of the photons of the white run behind every albedo, 12..=34
+    /// [default: 20]; the white run costs ≈ 27 s × 2^(K − 20) on 2 cores.
     #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34), allow_hyphen_values = true)]
     pub mc_photons_log2: Option<u8>,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's];

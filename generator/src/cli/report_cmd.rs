@@ -53,7 +53,14 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         ));
     }
     if a.model_error {
-        super::args::check_eta(a.eta).map_err(CliError::Usage)?;
+        // Every compared model (and Monte Carlo) must accept this η.
+        for kind in crate::models::ModelKind::ALL {
+            crate::models::ModelSpec {
+                eta: a.eta,
+                ..crate::models::ModelSpec::new(kind)
+            }
+            .check_range()?;
+        }
     }
     // Each table's directory: DIR, or DIR/<stem> with several; two tables of the same name
     // would share one.
@@ -94,6 +101,17 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         if a.tables.len() > 1 {
             files.push(("-o".into(), a.out.join("summary.md")));
         }
+        let model_dir = a.out.join("model-error");
+        if a.model_error {
+            if !model_dir.exists() {
+                std::fs::create_dir_all(&model_dir)
+                    .map_err(|e| CliError::output(&model_dir, format!("-o: {e}")))?;
+                created.push(model_dir.clone());
+            }
+            for f in crate::report::model_error::FILES {
+                files.push(("-o".into(), model_dir.join(f)));
+            }
+        }
         let list: Vec<(&str, &std::path::Path)> = files
             .iter()
             .map(|(o, p)| (o.as_str(), p.as_path()))
@@ -119,15 +137,17 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
             ).into_bytes());
         }
         if a.model_error {
-            let dir = a.out.join("model-error");
-            crate::report::model_error::write_model_error(&dir, a.eta, a.mc_photons)
+            let section = crate::report::model_error::render_model_error(a.eta, a.mc_photons)
                 .map_err(CliError::Io)?;
-            eprintln!("wrote {}", dir.join("model_error.md").display());
+            contents.extend(section.into_iter().map(|(_, bytes)| bytes));
         }
         let refs: Vec<&[u8]> = contents.iter().map(Vec::as_slice).collect();
         outputs.commit(&refs)?;
         for (dir, _) in &dirs {
             eprintln!("wrote {}", dir.join("report.md").display());
+        }
+        if a.model_error {
+            eprintln!("wrote {}", model_dir.join("model_error.md").display());
         }
         if !a.tables.is_empty() {
             super::stdout(&table)?;

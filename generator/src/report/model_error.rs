@@ -25,10 +25,23 @@ const MODELS: [ModelKind; 4] = [
     ModelKind::Burley,
 ];
 
+/// The files [`render_model_error`] returns, in order.
+pub const FILES: [&str; 3] = ["model_rho_eff.png", "model_profiles.png", "model_error.md"];
+
 /// Writes `model_error.md`, `model_rho_eff.png` and `model_profiles.png` into `dir`, for η and
 /// g = 0, with `photons` per Monte Carlo run. Returns the Markdown.
 pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, String> {
+    let files = render_model_error(eta, photons)?;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for (name, bytes) in &files {
+        write_atomic(&dir.join(name), bytes).map_err(|e| e.to_string())?;
+    }
+    Ok(String::from_utf8_lossy(&files[2].1).into_owned())
+}
+
+/// The model-error section's [`FILES`] in memory, nothing written.
+pub fn render_model_error(eta: f64, photons: u64) -> Result<Vec<(&'static str, Vec<u8>)>, String> {
+    let mut files = Vec::new();
     let build = |k: ModelKind| {
         let mut s = ModelSpec::new(k);
         s.eta = eta;
@@ -214,7 +227,7 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
         legend(&mut ch, SeriesLabelPosition::LowerLeft, 14)?;
         root.present().map_err(err)?;
     }
-    write_atomic(&dir.join("model_rho_eff.png"), &c.png()?).map_err(|e| e.to_string())?;
+    files.push((FILES[0], c.png()?));
 
     // Profiles: 2πr R(r) per model and MC points, one panel per albedo.
     let mut c = Canvas::new(1260, 440);
@@ -278,7 +291,7 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, S
         }
         root.present().map_err(err)?;
     }
-    write_atomic(&dir.join("model_profiles.png"), &c.png()?).map_err(|e| e.to_string())?;
-    write_atomic(&dir.join("model_error.md"), md.as_bytes()).map_err(|e| e.to_string())?;
-    Ok(md)
+    files.push((FILES[1], c.png()?));
+    files.push((FILES[2], md.into_bytes()));
+    Ok(files)
 }
