@@ -275,6 +275,24 @@ fn messages_name_the_option_and_value_and_negative_numbers_parse() {
             &["--seed", "-3"],
         ),
         (
+            &[
+                "bake",
+                "--model",
+                "mc",
+                "-o",
+                "x.bssrdf",
+                "--albedo-rows",
+                "8",
+                "--mc-target-rel-stderr",
+                "1e-320",
+            ],
+            &["--mc-target-rel-stderr", "1e-320", "2^34"],
+        ),
+        (
+            &["report", "-o", "r", "--model-error", "--eta", "4"],
+            &["--eta", "4", "dipole"],
+        ),
+        (
             &["report", "t.bssrdf", "-o", "r", "--mc-photons", "-5"],
             &["--mc-photons", "-5"],
         ),

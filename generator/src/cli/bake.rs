@@ -87,8 +87,13 @@ pub struct BakeArgs {
 }
 
 /// log₂ of the photons that bring the largest relative standard error of ρ_eff over the rows
-/// of `grid` to `target`, from a pilot run (the error falls like 1/√photons).
-fn photons_log2_for(spec: &crate::models::ModelSpec, grid: &GridSpec, target: f64) -> u8 {
+/// of `grid` to `target`, from a pilot run (the error falls like 1/√photons); at least 12,
+/// `Err(needed log₂)` above 34 (the `--mc-photons-log2` cap).
+fn photons_log2_for(
+    spec: &crate::models::ModelSpec,
+    grid: &GridSpec,
+    target: f64,
+) -> Result<u8, f64> {
     const PILOT: u8 = 14;
     let pilot = MonteCarloModel::new(spec.eta, spec.g, 1 << PILOT);
     let worst = (0..usize::from(grid.n_albedo))
@@ -96,8 +101,15 @@ fn photons_log2_for(spec: &crate::models::ModelSpec, grid: &GridSpec, target: f6
         .filter(|&a| a > 0.0)
         .map(|a| pilot.rho_eff_stderr(a) / pilot.rho_eff(a).max(f64::MIN_POSITIVE))
         .fold(0.0, f64::max);
-    let needed = (worst / target).powi(2) * f64::from(1u32 << PILOT);
-    (needed.max(1.0).log2().ceil() as i64).clamp(12, 34) as u8
+    let needed = ((worst / target).powi(2) * f64::from(1u32 << PILOT))
+        .max(1.0)
+        .log2()
+        .ceil();
+    if needed > 34.0 || needed.is_nan() {
+        Err(needed)
+    } else {
+        Ok((needed as i64).clamp(12, 34) as u8)
+    }
 }
 
 /// The white run of a Monte Carlo bake, with a photons/s progress bar (the model is cached, so
@@ -170,10 +182,17 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
         }
         if !(target > 0.0 && target < 1.0) {
             return Err(CliError::Usage(format!(
-                "mc-target-rel-stderr {target} must be in (0, 1)"
+                "--mc-target-rel-stderr {} must be in (0, 1)",
+                crate::models::show_number(target)
             )));
         }
-        spec.model.mc_photons_log2 = photons_log2_for(&spec.model, &spec.grid, target);
+        spec.model.mc_photons_log2 =
+            photons_log2_for(&spec.model, &spec.grid, target).map_err(|k| {
+                CliError::Usage(format!(
+                    "--mc-target-rel-stderr {} needs 2^{k} photons, more than the cap 2^34",
+                    crate::models::show_number(target)
+                ))
+            })?;
         eprintln!(
             "mc: 2^{} photons for a relative standard error of rho_eff <= {target}",
             spec.model.mc_photons_log2
