@@ -669,3 +669,33 @@ fn a_report_on_a_non_finite_table_is_an_error_naming_it() {
     assert_eq!(rc, 2, "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn help_states_the_exit_rule_and_the_ranges_the_code_checks() {
+    use bssrdf_generator::models::ModelKind;
+    for sub in ["exact", "bake", "report"] {
+        let (rc, out, _) = run(&[sub, "--help"]);
+        assert_eq!(rc, 0);
+        let flat = out.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            flat.contains("Exit codes: 0 when every output is complete"),
+            "{sub}"
+        );
+        for kind in ModelKind::ALL {
+            let eta = kind.eta_range().to_string();
+            assert!(
+                flat.contains(&eta),
+                "{sub}: {} η {eta} not in help",
+                kind.name()
+            );
+            if matches!(kind, ModelKind::Pbd | ModelKind::MonteCarlo) {
+                let g = kind.g_range().to_string();
+                assert!(
+                    flat.contains(&g),
+                    "{sub}: {} g {g} not in help",
+                    kind.name()
+                );
+            }
+        }
+    }
+}

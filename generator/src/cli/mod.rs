@@ -53,16 +53,22 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Print the exact model's values (f64) for one query or a JSON Lines batch.
+    #[command(after_help = AFTER_HELP)]
     Exact(ExactArgs),
     /// Tabulate a model into a table file (and optionally EXR and an f64 archive).
+    #[command(after_help = AFTER_HELP)]
     Bake(bake::BakeArgs),
     /// Re-encode a `bake --archive` file without evaluating the model again.
+    #[command(after_help = AFTER_HELP)]
     Export(bake::ExportArgs),
     /// Print a table's header, axes, size and checksum status.
+    #[command(after_help = AFTER_HELP)]
     Inspect(table_cmds::InspectArgs),
     /// Answer queries from a table (same keys and batch interface as `exact`).
+    #[command(after_help = AFTER_HELP)]
     Query(table_cmds::QueryCmdArgs),
     /// Write accuracy reports (Markdown + PNG plots) of tables against their exact models.
+    #[command(after_help = AFTER_HELP)]
     Report(report_cmd::ReportArgs),
 }
 
