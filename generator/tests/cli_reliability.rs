@@ -289,6 +289,19 @@ fn messages_name_the_option_and_value_and_negative_numbers_parse() {
             &["--mc-target-rel-stderr", "1e-320", "2^34"],
         ),
         (
+            // The photon cap alone would allow months at α' = 1 (walks of ~6500 collisions).
+            &[
+                "exact",
+                "--model",
+                "mc",
+                "--albedo",
+                "1",
+                "--photons",
+                "17179869184",
+            ],
+            &["--photons", "17179869184", "collisions", "2^37"],
+        ),
+        (
             &["report", "-o", "r", "--model-error", "--eta", "4"],
             &["--eta", "4", "dipole"],
         ),

@@ -5,7 +5,7 @@ use serde::Serialize;
 use std::io::{IsTerminal, Write};
 
 use super::args::{check_albedo, check_radius, check_u};
-use super::limits::MAX_PHOTONS;
+use super::limits::{MAX_COLLISIONS, MAX_PHOTONS};
 use super::{CliError, ExactArgs};
 use crate::models::show_number;
 use crate::monte_carlo::{Bins, Setup, Tally, photons_for_stderr, simulate};
@@ -95,6 +95,36 @@ fn invert(t: &Tally, cum: &[f64], u: f64) -> f64 {
     t.bins.edges[k] + f * (t.bins.edges[k + 1] - t.bins.edges[k])
 }
 
+/// Refuses a run whose work, in collisions (what the time is proportional to), exceeds
+/// [`MAX_COLLISIONS`]: collisions per photon are measured on a pilot of at most 2¹² photons of
+/// the same setup (another seed), then multiplied by the budget.
+fn check_cost(setup: &Setup, photons_given: bool, target: f64) -> Result<(), CliError> {
+    let pilot = Setup {
+        photons: setup.photons.min(1 << 12),
+        seed: setup.seed ^ 0x5EED_C057,
+        ..*setup
+    };
+    let t = simulate(&pilot, &Bins::log_linear(1, 1.0, 1.0), &|_| {});
+    let per_photon = t.collisions as f64 / pilot.photons as f64;
+    let total = per_photon * setup.photons as f64;
+    if total <= MAX_COLLISIONS as f64 {
+        return Ok(());
+    }
+    let asked = if photons_given {
+        format!("--photons {}", setup.photons)
+    } else {
+        format!(
+            "--target-stderr {} ({} photons)",
+            show_number(target),
+            setup.photons
+        )
+    };
+    Err(CliError::Usage(format!(
+        "{asked} at albedo {} needs ≈ {total:.2e} collisions ({per_photon:.0} per photon), more than the cap 2^37 (≈ 90 min); ask for fewer photons",
+        setup.albedo
+    )))
+}
+
 /// Runs `exact --model mc`.
 pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let q = &a.query;
@@ -142,6 +172,7 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
             n
         }
     };
+    check_cost(&setup, a.mc.photons.is_some(), target)?;
     // Bins: fine near the origin, out to where α' = 1 still holds most of the energy.
     let bins = Bins::log_linear(400, 0.01, 2000.0);
     let bar = if std::io::stderr().is_terminal() {
