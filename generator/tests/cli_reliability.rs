@@ -302,6 +302,17 @@ fn messages_name_the_option_and_value_and_negative_numbers_parse() {
             &["--photons", "17179869184", "collisions", "2^37"],
         ),
         (
+            &[
+                "report",
+                "-o",
+                "r",
+                "--model-error",
+                "--mc-photons",
+                "16777217",
+            ],
+            &["--mc-photons", "16777217"],
+        ),
+        (
             &["report", "-o", "r", "--model-error", "--eta", "4"],
             &["--eta", "4", "dipole"],
         ),

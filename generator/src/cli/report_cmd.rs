@@ -29,8 +29,9 @@ pub struct ReportArgs {
     /// η of the model-error section.
     #[arg(long, default_value_t = 1.33, value_parser = super::args::finite, allow_hyphen_values = true)]
     pub eta: f64,
-    /// Photons per Monte Carlo run of the model-error section (at most 2^34).
-    #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=super::limits::MAX_PHOTONS), allow_hyphen_values = true)]
+    /// Photons per Monte Carlo run of the model-error section, at most 2^24: the section costs
+    /// ≈ 11 s + 1.4e-4 s per photon on 2 cores (2^20: ≈ 2.6 min, 2^24: ≈ 40 min).
+    #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=1 << 24), allow_hyphen_values = true)]
     pub mc_photons: u64,
 }
 
