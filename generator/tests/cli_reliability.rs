@@ -557,6 +557,7 @@ fn leftovers_of_dead_runs_are_removed_and_live_locks_respected() {
     let dead = dead_pid();
     std::fs::write(d.join(format!(".t.bssrdf.tmp-{dead}")), vec![0u8; 4096]).unwrap();
     std::fs::write(d.join(".t.bssrdf.lock"), dead.to_string()).unwrap();
+    std::fs::write(d.join(format!(".t.bssrdf.lock.{dead}")), dead.to_string()).unwrap();
     let (rc, _, err) = small_bake("dipole", &t, &[]);
     assert_eq!(rc, 0, "{err}");
     assert_eq!(listing(&d), ["t.bssrdf"]);

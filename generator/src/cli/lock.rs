@@ -77,7 +77,8 @@ fn owner(lock: &Path) -> Option<u32> {
     std::fs::read_to_string(lock).ok()?.trim().parse().ok()
 }
 
-/// Removes the temporaries `.NAME.tmp-PID` beside `target` whose PID is not running.
+/// Removes the temporaries `.NAME.tmp-PID` (and `.NAME.lock.PID`, a lock being made) beside
+/// `target` whose PID is not running.
 pub fn remove_stale_temporaries(target: &Path) {
     let Some(name) = target.file_name().map(|n| n.to_string_lossy().into_owned()) else {
         return;
@@ -86,11 +87,12 @@ pub fn remove_stale_temporaries(target: &Path) {
     let Ok(entries) = std::fs::read_dir(dir.unwrap_or(Path::new("."))) else {
         return;
     };
-    let prefix = format!(".{name}.tmp-");
+    let prefixes = [format!(".{name}.tmp-"), format!(".{name}.lock.")];
     for e in entries.flatten() {
         let file = e.file_name().to_string_lossy().into_owned();
-        let pid = file
-            .strip_prefix(&prefix)
+        let pid = prefixes
+            .iter()
+            .find_map(|p| file.strip_prefix(p.as_str()))
             .and_then(|p| p.parse::<u32>().ok());
         if pid.is_some_and(|pid| !pid_alive(pid)) {
             let _ = std::fs::remove_file(e.path());
