@@ -150,8 +150,8 @@ fn bad_values_exit_2_with_one_line_naming_them() {
             "1.01",
         ),
         (
-            vec!["--model", "dipole", "--albedo", "0.5", "--rho-eff", "2"],
-            "2",
+            vec!["--model", "dipole", "--albedo", "0.5", "--rho-eff", "5"],
+            "5",
         ),
         (vec!["--model", "wax", "--albedo", "0.5"], "wax"),
         (
@@ -440,4 +440,36 @@ fn monte_carlo_estimates_with_standard_errors() {
         None,
     );
     assert_eq!(rc, 2, "{err}");
+}
+
+/// Photon beam diffusion is not energy conserving: ρ_eff(α' = 1) ≈ 1.033 at η = 1.33, so a
+/// ρ_eff above 1 is a legal request (issue 13), answered below α' = 1; above ρ_eff(1) the
+/// answer is α' = 1.
+#[test]
+fn rho_eff_above_one_is_answered_up_to_the_models_maximum() {
+    let albedo = |rho: &str| {
+        let (code, out, err) = bake(
+            &[
+                "exact",
+                "--model",
+                "pbd",
+                "--albedo",
+                "1",
+                "--rho-eff",
+                rho,
+                "--json",
+            ],
+            None,
+        );
+        assert_eq!(code, 0, "{err}");
+        let v = json(&out);
+        (
+            v["rho_eff"].as_f64().unwrap(),
+            v["albedo_from_rho_eff"].as_f64().unwrap(),
+        )
+    };
+    let (rho_max, a) = albedo("1.02");
+    assert!(rho_max > 1.02, "ρ_eff(1) = {rho_max}");
+    assert!(a > 0.99 && a < 1.0, "{a}");
+    assert_eq!(albedo("1.2").1, 1.0);
 }

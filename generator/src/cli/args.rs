@@ -30,9 +30,20 @@ pub fn check_u(v: f64) -> Result<f64, String> {
     in_unit("u", v)
 }
 
-/// Effective albedo ∈ [0, 1].
+/// Effective albedo ∈ [0, 4].
+///
+/// Not capped at 1: photon beam diffusion's ρ_eff(α' = 1) is 1.033 at η = 1.33. Any ρ_eff up to
+/// 4 (the largest ρ_max a table may hold) is accepted; at or above the model's (or table's)
+/// ρ_eff(α' = 1) the albedo that answers it is 1, and below ρ_eff(0) = 0 it is 0.
 pub fn check_rho_eff(v: f64) -> Result<f64, String> {
-    in_unit("rho_eff", v)
+    if v.is_finite() && (0.0..=4.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "rho_eff {} must be finite and in [0, 4] (albedo 1 answers any rho_eff at or above the model's rho_eff(1))",
+            show_number(v)
+        ))
+    }
 }
 
 /// Radius ≥ 0, finite.
