@@ -241,7 +241,11 @@ fn measured() -> &'static [[Errors; 2]; 2] {
         let bytes = read_table("pbd-eta1.33.bssrdf");
         let ours = Table::from_bytes(&bytes).unwrap();
         let tables: [&dyn Queries; 2] = [pbrt, &ours];
+        // The peer's own domain: its albedo grid ends at 1 but its radial grid at r₆₃ ≈ 203,
+        // so above α' = 0.9999 most of its answers are truncation (ours are measured there by
+        // the accuracy suite's dense scans). The bounds below are for α' ≤ 0.9999.
         let mut albedos = PLAN.albedo_points();
+        albedos.retain(|&a| a <= 0.9999);
         albedos.push(0.05);
         let per_albedo: Vec<(f64, Vec<Errors>)> = albedos
             .into_par_iter()
