@@ -366,7 +366,7 @@ impl<'a> Table<'a> {
     /// let (albedo, u) = ([0.9f32, 0.99, 0.999], [0.1f32, 0.5, 0.9]);
     /// let mut r = [0.0f32; 3];
     /// t.sample_into(&albedo, &u, &mut r);
-    /// assert_eq!(r[1], t.sample(0.99, 0.5));
+    /// assert_eq!(r[1], t.sample(0.99f32, 0.5)); // an f32 α', like the slice
     /// ```
     pub fn sample_into(&self, albedo: &[f32], u: &[f32], out: &mut [f32]) {
         for ((o, &a), &u) in out.iter_mut().zip(albedo).zip(u) {
