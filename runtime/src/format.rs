@@ -385,7 +385,11 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if !in_range(h.radius_warp.k, 0.0, 1e3) {
         return bad("k");
     }
-    if !in_range(h.origin_scale, h.radius_warp.r0, 1e3) {
+    if !in_range(
+        h.origin_scale,
+        h.radius_warp.r0,
+        1e3f32.min(1e4 * h.radius_warp.r0),
+    ) {
         return bad("origin_scale");
     }
     if !in_range(h.rho_max, 1e-6, 4.0) {

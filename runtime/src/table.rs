@@ -19,6 +19,20 @@ pub const INVERSE_SCALE: f32 = 32768.0;
 /// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
 pub const R_MAX_QUANTILE: f32 = 0.999;
 
+/// Bounds on stored values (FORMAT.md, "Validation"): ln r_end ∈ [−10, 20] (r_end from 4.5e-5
+/// to 4.9e8 mean free paths; the default tables span 0.6–11).
+const LN_R_END_MIN: f32 = -10.0;
+const LN_R_END_MAX: f32 = 20.0;
+/// T = −ln(1 − cdf) is capped at 80 by the baker.
+const T_MAX: f32 = 80.0;
+/// 1/w(r_end) ≤ 1e4 (w(r_end) ≥ 1e-4; the default tables' w(r_end) ≥ 5).
+const INV_W_END_MAX: f32 = 1e4;
+/// The profile grid holds a density in ŵ ∈ [0, 1] times a factor ≤ r₁/r₀ ≤ 1e4 (default
+/// tables: below 40).
+const PROFILE_MAX: f32 = 1e6;
+/// Y = 2¹⁵ (r/r_end)² ≤ 2¹⁵, with one f16 rounding unit of slack.
+const INVERSE_MAX: f32 = INVERSE_SCALE * (1.0 + 1.0 / 512.0);
+
 /// A validated table borrowed from its bytes.
 ///
 /// ```
@@ -131,16 +145,15 @@ impl<'a> Table<'a> {
         for i in 0..na {
             let [ln_r_end, t_end, rho, r999, inv_w_end] =
                 core::array::from_fn(|f| self.rows.get(i * ROW_FIELDS + f));
-            let ok = ln_r_end.is_finite()
-                && ln_r_end < 80.0
-                && t_end.is_finite()
-                && t_end > 0.0
-                && rho.is_finite()
-                && rho >= 0.0
-                && r999.is_finite()
-                && r999 >= 0.0
-                && inv_w_end.is_finite()
-                && inv_w_end > 0.0;
+            // Physical ranges (FORMAT.md, "Validation"), so no interpolation of them can
+            // overflow: r_end ∈ [e^−10, e^20] keeps k/r_end, r_end/r₀ and exp of an
+            // overshooting Catmull-Rom blend finite; ρ_eff/α' ≤ 4 as ρ_max is.
+            let in_range = |v: f32, lo: f32, hi: f32| v.is_finite() && v >= lo && v <= hi;
+            let ok = in_range(ln_r_end, LN_R_END_MIN, LN_R_END_MAX)
+                && in_range(t_end, f32::MIN_POSITIVE, T_MAX)
+                && in_range(rho, 0.0, 4.0)
+                && in_range(r999, 0.0, f32::MAX)
+                && in_range(inv_w_end, f32::MIN_POSITIVE, INV_W_END_MAX);
             if !ok {
                 return Err(FormatError::BadValue {
                     section: "rows",
@@ -173,17 +186,26 @@ impl<'a> Table<'a> {
             (&self.inverse, "inverse", true, over_nu2),
         ] {
             let cols = grid.len() / na.max(1);
+            let nu_first = 1.0 / (cols.max(2) - 1) as f32;
             for row in 0..na {
                 let mut prev = 0.0f32;
                 for col in 0..cols {
                     let v = grid.get_checked(row * cols + col);
-                    if !(v.is_finite() && v >= 0.0) {
+                    let nu = col as f32 / (cols.max(2) - 1) as f32;
+                    // Upper bounds: what a normalised density, T = −ln(1 − cdf) ≤ 80 and
+                    // Y ≤ 2¹⁵ can be (Y/ν² ≤ 2¹⁵/ν², counting the node at ν = 0 as the next).
+                    let max = match name {
+                        "profile" => PROFILE_MAX,
+                        "forward" => T_MAX,
+                        _ if times_nu2 => INVERSE_MAX / (nu * nu).max(nu_first * nu_first),
+                        _ => INVERSE_MAX,
+                    };
+                    if !(v.is_finite() && v >= 0.0 && v <= max) {
                         return Err(FormatError::BadValue {
                             section: name,
                             index: row * cols + col,
                         });
                     }
-                    let nu = col as f32 / (cols.max(2) - 1) as f32;
                     // Y = G·ν² from rounded G may step back by a rounding unit where Y is flat
                     // (clamped at r_end in the α' = 1 tail): allow that much, no more.
                     let (y, slack) = if times_nu2 {

@@ -217,3 +217,79 @@ fn queries_are_total_on_special_values() {
     assert_eq!(t.albedo_from_rho_eff(f32::NAN), 0.0);
     assert_eq!(t.albedo_from_rho_eff(5.0), 1.0);
 }
+
+/// The minimal hostile tables of issue 14 §1: one legal-looking edit of a real table, checksum
+/// recomputed. Each made a query answer inf or NaN before the loader bounded stored magnitudes;
+/// each is now refused with a named error.
+#[test]
+fn extreme_but_finite_stored_values_are_rejected() {
+    let f32_at = |b: &[u8], at: usize| f32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]);
+    let edit = |name: &str, at: fn(&Table<'_>) -> usize, value: f32| {
+        let mut b = read_table(name);
+        let at = at(&Table::from_bytes(&b).unwrap());
+        b[at..at + 4].copy_from_slice(&value.to_le_bytes());
+        reseal(&mut b);
+        b
+    };
+    let rows = |t: &Table<'_>| t.header().layout().rows;
+    let cases: [(&str, Vec<u8>); 4] = [
+        // Row 0's ρ_eff/α' = 1e38: profile(1, 0) was inf.
+        (
+            "rho_eff/albedo 1e38",
+            edit("burley.bssrdf", |t| t.header().layout().rows + 8, 1e38),
+        ),
+        // Row 0's ln r_end = −100 (with any k): k/r_end overflowed, pdf(1, 0) was NaN.
+        ("ln r_end -100", edit("dipole-eta1.33.bssrdf", rows, -100.0)),
+        // ln r_end = 79.999 (was legal, < 80): a material's r_max was inf.
+        ("ln r_end 79.999", edit("burley.bssrdf", rows, 79.999)),
+        // 1/w(r_end) = 1e30.
+        (
+            "1/w_end 1e30",
+            edit(
+                "dipole-eta1.33.bssrdf",
+                |t| t.header().layout().rows + 16,
+                1e30,
+            ),
+        ),
+    ];
+    for (what, b) in &cases {
+        match Table::from_bytes(b) {
+            Err(FormatError::BadValue { section, .. }) => assert_eq!(section, "rows", "{what}"),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+    // The originals are what was edited (the offsets above are the right fields).
+    let good = read_table("burley.bssrdf");
+    let t = Table::from_bytes(&good).unwrap();
+    let rho0 = f32_at(&good, t.header().layout().rows + 8);
+    assert!((f64::from(rho0) - f64::from(t.rho_eff(1.0f32))).abs() < 1e-3);
+}
+
+/// An f32 table whose inverse-CDF rows hold f32::MAX (monotone, finite): sample was NaN.
+#[test]
+fn inverse_grid_values_beyond_two_to_the_fifteen_are_rejected() {
+    use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
+    use bssrdf_generator::models::{ModelKind, ModelSpec};
+    let spec = BakeSpec {
+        model: ModelSpec::new(ModelKind::Dipole),
+        grid: GridSpec {
+            n_albedo: 8,
+            ..GridSpec::default()
+        },
+    };
+    let mut b = bake(&spec, &|| {}).encode(bssrdf_runtime::Precision::F32);
+    let t = Table::from_bytes(&b).unwrap();
+    let (inv, nu) = (t.header().layout().inverse, usize::from(t.header().n_u));
+    assert!(t.sample(0.99999f32, 0.5).is_finite());
+    for i in 0..4 * nu {
+        b[inv + 4 * i..inv + 4 * i + 4].copy_from_slice(&f32::MAX.to_le_bytes());
+    }
+    reseal(&mut b);
+    assert!(matches!(
+        Table::from_bytes(&b),
+        Err(FormatError::BadValue {
+            section: "inverse",
+            ..
+        })
+    ));
+}
