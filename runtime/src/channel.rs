@@ -192,7 +192,10 @@ impl Channel {
     #[inline(always)]
     fn radius_at(&self, s: f32) -> f32 {
         let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
+        // Radii are interpolated directly: keep them in [0, r_end] as the table's are.
         select(s >= 1.0, self.radius.at(s), first)
+            .max(0.0)
+            .min(self.c.r_end)
     }
 
     /// ν in inverse-CDF node units.
@@ -227,7 +230,9 @@ impl Channel {
         let stored = self.profile.at(w * self.r_nodes).max(0.0);
         // The grid stores the density times (r + r₁)/(r + r₀) · ((r + r₀)/r)^m.
         let factor = select(self.c.order_one, r, r + self.c.r0) / (r + self.c.r1);
-        select(inside, stored * factor * dw, 0.0)
+        // max: a table's row constants blended across rows (1/w_end) may overshoot below 0
+        // when neighbouring rows differ wildly; a density is never negative.
+        select(inside, (stored * factor * dw).max(0.0), 0.0)
     }
 
     /// Diffuse reflectance R(r) per unit area: ρ_eff · pdf / (2πr), r raised to

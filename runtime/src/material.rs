@@ -319,7 +319,7 @@ impl<'a> Material<'a> {
     /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
-        component(self.rho_eff, channel) * self.pdf_area_channel(channel, r)
+        (component(self.rho_eff, channel) * self.pdf_area_channel(channel, r)).min(f32::MAX)
     }
 
     /// R/ρ_eff = pdf/(2πr) of one channel, r raised to [`MIN_PROFILE_RADIUS`]/σ't (NaN reads
@@ -330,7 +330,9 @@ impl<'a> Material<'a> {
         let s = component(self.sigma_t, channel);
         let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS)
             * component(self.inv_sigma_t, channel);
-        self.pdf_channel(channel, r) / (2.0 * PI * r)
+        // Saturates rather than overflowing: only a table with extreme (legal) values at an
+        // extreme σ't gets near f32::MAX here.
+        (self.pdf_channel(channel, r) / (2.0 * PI * r)).min(f32::MAX)
     }
 
     /// Radial density of [`sample`](Self::sample) per channel (per unit length):

@@ -113,6 +113,11 @@ impl Intervals {
             }
             next += n;
         }
+        // A source with extreme values (a hostile but legal table at an extreme σ't) can give
+        // coefficients beyond f32: no LUT then, the caller keeps the exact path.
+        if out.coef[..next].iter().flatten().any(|c| !c.is_finite()) {
+            return None;
+        }
         Some(out)
     }
 
@@ -327,6 +332,7 @@ impl SampleLut {
             biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize
         };
         let m = select(small && !high, 0.0, m);
-        self.lut.at(o, m)
+        // max: a cubic between wildly different nodes of a hostile table may dip below 0.
+        self.lut.at(o, m).max(0.0)
     }
 }

@@ -303,7 +303,9 @@ impl<'a> Table<'a> {
         } else {
             r + self.header.radius_warp.r0
         };
-        stored * num / (r + self.header.origin_scale) * dw
+        // max: dŵ/dr from row constants blended across rows (1/w_end) may overshoot below 0
+        // when neighbouring rows differ wildly; a density is never negative.
+        (stored * num / (r + self.header.origin_scale) * dw).max(0.0)
     }
 
     /// Diffuse reflectance R(r) per unit area (optical units): ρ_eff · pdf / (2πr).
