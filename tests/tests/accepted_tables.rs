@@ -68,7 +68,7 @@ fn random_table(rng: &mut Rng) -> Vec<u8> {
         albedo_axis: AlbedoAxis {
             d: rng.edgy(1.0, 1e9, true) as f32,
             k: rng.edgy(0.0, 1e3, false) as f32,
-            b: if rng.next() % 3 == 0 {
+            b: if rng.next().is_multiple_of(3) {
                 0.0
             } else {
                 rng.edgy(1e-3, 1e9, true) as f32
@@ -161,7 +161,7 @@ fn random_f32(rng: &mut Rng) -> f32 {
         0 => rng.pick(&SPECIAL),
         1 => rng.unit() as f32,
         2 => 1.0 - rng.log(1e-12, 1.0) as f32,
-        _ => (rng.log(1e-40, 1e38) * if rng.next() % 5 == 0 { -1.0 } else { 1.0 }) as f32,
+        _ => (rng.log(1e-40, 1e38) * if rng.next().is_multiple_of(5) { -1.0 } else { 1.0 }) as f32,
     }
 }
 
@@ -169,7 +169,7 @@ fn check(t: &Table<'_>, rng: &mut Rng, queries: usize) -> Result<usize, String> 
     let mut n = 0;
     let bad = |what: &str, a: Albedo, x: f32, v: f32| format!("{what}({a:?}, {x:e}) = {v}");
     for _ in 0..queries {
-        let a = if rng.next() % 3 == 0 {
+        let a = if rng.next().is_multiple_of(3) {
             Albedo::from_absorption(random_f32(rng))
         } else {
             Albedo::new(random_f32(rng))
