@@ -207,6 +207,8 @@ impl Material<'_> {
     pub fn disk_pdf(&self, r: f32) -> Vec3 {
         // NaN r compares false: density 0.
         let inside = Vec3::splat(r).cmplt(self.r_max());
-        Vec3::select(inside, self.pdf_area(r) / self.kept(), Vec3::ZERO)
+        // min: saturate rather than overflow (only extreme legal tables get near f32::MAX).
+        let density = (self.pdf_area(r) / self.kept()).min(Vec3::splat(f32::MAX));
+        Vec3::select(inside, density, Vec3::ZERO)
     }
 }

@@ -10,8 +10,8 @@
 
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
 use bssrdf_runtime::format::{Header, ModelKind, ROW_FIELDS, Sections, write_table};
-use bssrdf_runtime::glam::Vec3;
-use bssrdf_runtime::{Albedo, Material, Precision, Table};
+use bssrdf_runtime::glam::{Vec2, Vec3};
+use bssrdf_runtime::{Albedo, Frame, KernelTap, Material, Precision, Table};
 
 /// xorshift64*.
 struct Rng(u64);
@@ -161,7 +161,14 @@ fn random_f32(rng: &mut Rng) -> f32 {
         0 => rng.pick(&SPECIAL),
         1 => rng.unit() as f32,
         2 => 1.0 - rng.log(1e-12, 1.0) as f32,
-        _ => (rng.log(1e-40, 1e38) * if rng.next().is_multiple_of(5) { -1.0 } else { 1.0 }) as f32,
+        _ => {
+            (rng.log(1e-40, 1e38)
+                * if rng.next().is_multiple_of(5) {
+                    -1.0
+                } else {
+                    1.0
+                }) as f32
+        }
     }
 }
 
@@ -229,8 +236,38 @@ fn check(t: &Table<'_>, rng: &mut Rng, queries: usize) -> Result<usize, String> 
             return Err(format!("material: {v} at r={r:e} u={u:e}"));
         }
         n += vals.len();
+        // Probe rays and their pdf, from a frame at the origin.
+        let frame = Frame::from_normal(Vec3::Z);
+        let p = m.sample_probe(&frame, Vec3::ZERO, u, Vec2::new(random_f32(rng), u));
+        let pdf = m.probe_pdf(&frame, p.origin + p.direction * (0.5 * p.length), Vec3::Z);
+        let probe = [p.length, p.radius, pdf, m.disk_pdf(r).max_element()];
+        let finite = p.origin.is_finite() && p.direction.is_finite();
+        if !finite || probe.iter().any(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(format!("probe: {p:?}, pdf {pdf} at u={u:e}"));
+        }
+        n += probe.len() + 2;
     }
-    Ok(n)
+    // sample_many (the channel's 4-lane path) and kernel taps.
+    let us: Vec<f32> = (0..37).map(|_| random_f32(rng)).collect();
+    let mut out = vec![0.0f32; us.len()];
+    let a = Albedo::new(random_f32(rng));
+    t.sample_many(a, &us, &mut out);
+    let r_end = t.r_end(a);
+    if let Some(v) = out.iter().find(|v| !(**v >= 0.0 && **v <= r_end)) {
+        return Err(format!("sample_many({a:?}) = {v} (r_end {r_end})"));
+    }
+    let mut taps = [KernelTap {
+        radius: 0.0,
+        weight: Vec3::ZERO,
+    }; 9];
+    m.kernel_taps(&mut taps);
+    if let Some(k) = taps
+        .iter()
+        .find(|k| !(k.radius.is_finite() && k.radius >= 0.0 && k.weight.is_finite()))
+    {
+        return Err(format!("kernel tap {k:?}"));
+    }
+    Ok(n + out.len() + taps.len())
 }
 
 #[test]
