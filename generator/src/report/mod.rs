@@ -498,7 +498,7 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
             .map_err(err)?;
         ch.configure_mesh()
             .disable_mesh()
-            .x_desc("albedo α' (table axis x = (1 − α'^q)^p)")
+            .x_desc("albedo α' (on the table's albedo axis: every decade of 1 − α' its share)")
             .y_desc("normalised warped radius ŵ")
             .x_label_formatter(&fmt_a)
             .x_labels(8)
