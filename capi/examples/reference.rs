@@ -54,7 +54,7 @@ fn main() {
         p(&format!("table.sample_many(0.95)[{i}]"), *r);
     }
 
-    let c = t.channel(0.97).expect("default rows fit ROW_CAP");
+    let c = t.channel(0.97f32).expect("default rows fit ROW_CAP");
     p("channel(0.97).rho_eff", c.rho_eff());
     p("channel(0.97).r_end", c.r_end());
     p("channel(0.97).pdf(1)", c.pdf(1.0));
