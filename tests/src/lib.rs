@@ -6,6 +6,7 @@
 //! that harness shares ([`speed`]; `benches/queries.rs`, `examples/throughput.rs`).
 
 pub mod pbrt_style;
+pub mod rng;
 pub mod speed;
 
 use bssrdf_generator::accuracy::Errors;

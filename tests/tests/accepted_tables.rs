@@ -12,38 +12,7 @@ use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
 use bssrdf_runtime::format::{Header, ModelKind, ROW_FIELDS, Sections, write_table};
 use bssrdf_runtime::glam::{Vec2, Vec3};
 use bssrdf_runtime::{Albedo, Frame, KernelTap, Material, Precision, Table};
-
-/// xorshift64*.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn log(&mut self, lo: f64, hi: f64) -> f64 {
-        lo * (hi / lo).powf(self.unit())
-    }
-    fn pick<T: Copy>(&mut self, v: &[T]) -> T {
-        v[(self.next() % v.len() as u64) as usize]
-    }
-    /// A value in [lo, hi], often one of the ends.
-    fn edgy(&mut self, lo: f64, hi: f64, log: bool) -> f64 {
-        match self.next() % 4 {
-            0 => lo,
-            1 => hi,
-            _ if log && lo > 0.0 => self.log(lo, hi),
-            _ => self.range(lo, hi),
-        }
-    }
-}
+use bssrdf_tests::rng::Rng;
 
 fn random_table(rng: &mut Rng) -> Vec<u8> {
     let precision = rng.pick(&[Precision::F16, Precision::F32]);

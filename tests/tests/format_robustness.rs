@@ -4,20 +4,7 @@
 use bssrdf_runtime::format::{HEADER_LEN, checksum};
 use bssrdf_runtime::{FormatError, Table};
 use bssrdf_tests::read_table;
-
-/// xorshift64*: a fixed-seed generator so failures reproduce.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+use bssrdf_tests::rng::Rng;
 
 fn reseal(b: &mut [u8]) {
     let c = checksum(b);
