@@ -44,13 +44,7 @@ impl CubicRow {
         v[n + 1] = 3.0 * v[n] - 3.0 * v[n - 1] + v[n - 2];
         let mut c = [[0.0; 4]; ROW_CAP];
         for (i, ci) in c.iter_mut().enumerate().take(n - 1) {
-            let (p0, p1, p2, p3) = (v[i], v[i + 1], v[i + 2], v[i + 3]);
-            *ci = [
-                p1,
-                0.5 * (p2 - p0),
-                0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3),
-                0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3),
-            ];
+            *ci = crate::interp::interval_cubic(v[i], v[i + 1], v[i + 2], v[i + 3]);
         }
         CubicRow {
             c,

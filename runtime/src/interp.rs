@@ -69,6 +69,30 @@ pub(crate) fn taps_run_on(s: f32, last_f: f32, n: usize) -> (usize, [f32; 4]) {
     }
 }
 
+/// Coefficients [a, b, c, d] of the Catmull-Rom cubic a + t(b + t(c + t d)) between p1
+/// (t = 0) and p2 (t = 1), its neighbours p0 and p3: the same function as the weights of
+/// [`taps`] applied to the four values.
+#[inline]
+pub fn interval_cubic(p0: f32, p1: f32, p2: f32, p3: f32) -> [f32; 4] {
+    [
+        p1,
+        0.5 * (p2 - p0),
+        0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3),
+        0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3),
+    ]
+}
+
+/// Coefficients [a, b, c, d] (f32) of the cubic a + t(b + t(c + t d)) through the values `f` at
+/// t = 0, ⅓, ⅔, 1 (values only: no finite differences, whose rounding would dominate).
+pub(crate) fn cubic_through_thirds([f0, f1, f2, f3]: [f64; 4]) -> [f32; 4] {
+    [
+        f0 as f32,
+        (0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3)) as f32,
+        (4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3)) as f32,
+        (4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3)) as f32,
+    ]
+}
+
 /// f16 bits to f32, exact for zero, subnormal and normal values (validation rules out ∞ and
 /// NaN): the bits move to f32 position and the exponent bias is fixed by one multiply by 2¹¹²
 /// (about twice as fast as a general conversion, which must branch on the class).

@@ -48,6 +48,7 @@ extern crate std;
 
 mod albedo;
 pub mod axis;
+mod bit_warp;
 mod channel;
 pub mod checksum;
 #[doc = include_str!("../FORMAT.md")]
@@ -57,6 +58,7 @@ pub mod interp;
 pub mod kernel;
 pub mod material;
 mod math;
+mod prepared;
 pub mod presets;
 pub mod probe;
 mod radial_lut;
@@ -70,6 +72,7 @@ pub use channel::{CHANNEL_BYTES, Channel, ROW_CAP};
 pub use format::{FormatError, Header, ModelKind, Precision};
 pub use kernel::KernelTap;
 pub use material::Material;
+pub use prepared::{Cubic, PreparedTable, StorageTooSmall};
 pub use presets::{PRESET_UNIT, PRESETS, Preset};
 pub use probe::{Frame, Probe};
 pub use radial_lut::{LUT_INTERVALS, RadialLut, SampleLut};

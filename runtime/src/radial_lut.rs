@@ -100,16 +100,9 @@ impl Intervals {
             out.offset[e] = lo as f32;
             out.last[e] = (n - 1) as u16;
             for j in 0..n {
-                // The cubic through t = 0, ⅓, ⅔, 1 (values only: no finite differences of
-                // an f32 function, whose rounding would dominate).
-                let [f0, f1, f2, f3] = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+                let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
                     .map(|t| f(e, lo + (j as f64 + t) / n as f64 * span));
-                out.coef[next + j] = [
-                    f0 as f32,
-                    (0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3)) as f32,
-                    (4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3)) as f32,
-                    (4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3)) as f32,
-                ];
+                out.coef[next + j] = crate::interp::cubic_through_thirds(v);
             }
             next += n;
         }

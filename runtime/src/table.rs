@@ -527,6 +527,27 @@ impl<'a> Table<'a> {
         Albedo::from_absorption(y * y)
     }
 
+    /// Field `i` of the row records (row · ROW_FIELDS + field), for [`PreparedTable`].
+    ///
+    /// [`PreparedTable`]: crate::PreparedTable
+    pub(crate) fn row_field(&self, i: usize) -> f32 {
+        self.rows.get(i)
+    }
+
+    /// Node (row, col) of grid 0 (profile), 1 (forward CDF) or 2 (inverse CDF), as stored.
+    pub(crate) fn grid_value(&self, grid: usize, row: usize, col: usize) -> f32 {
+        match grid {
+            0 => self.profile.at(row, col),
+            1 => self.forward.at(row, col),
+            _ => self.inverse.at(row, col),
+        }
+    }
+
+    /// Node `j` of the inverse-albedo section.
+    pub(crate) fn inverse_albedo_value(&self, j: usize) -> f32 {
+        self.inverse_albedo.get(j)
+    }
+
     /// The last tabulated radius r_end(α').
     pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
         self.row_params(albedo.into()).r_end

@@ -24,7 +24,7 @@
 //! machine (load average 7 on 2 cores), with 2 sweeps and 61 passes by ≤ 2 % over five runs
 //! but one outlier (15 %, once).
 
-use bssrdf_runtime::{Material, Table};
+use bssrdf_runtime::{Material, PreparedTable, Table};
 use bssrdf_tests::pbrt_style::PbrtStyleTable;
 use bssrdf_tests::speed::{N, burley_d, burley_sample_f32, inputs};
 use glam::Vec3;
@@ -127,6 +127,46 @@ fn main() {
         |i| pbrt.r_max(black_box(x.albedo[i]), 0.999),
     );
 
+    // The same table decoded once into f32 cubics (PreparedTable): a random albedo per call.
+    let mut storage = vec![[0.0f32; 4]; PreparedTable::storage_len(&t)];
+    let mut prep = f64::INFINITY;
+    for _ in 0..20 {
+        let start = Instant::now();
+        black_box(
+            t.prepare(black_box(&mut storage))
+                .expect("storage_len cubics"),
+        );
+        prep = prep.min(start.elapsed().as_secs_f64() * 1e9);
+    }
+    println!("ns.prepared_build {prep:.0}");
+    println!("bytes.prepared {}", storage.len() * 16);
+    let p = t.prepare(&mut storage).expect("storage_len cubics");
+    vs_pbrt(
+        "prepared_sample",
+        |i| p.sample(black_box(x.albedo[i]), black_box(x.u[i])),
+        |i| pbrt.sample(black_box(x.albedo[i]), black_box(x.u[i])),
+    );
+    vs_pbrt(
+        "prepared_profile",
+        |i| p.profile(black_box(x.albedo[i]), black_box(x.r[i])),
+        |i| pbrt.profile(black_box(x.albedo[i]), black_box(x.r[i])),
+    );
+    vs_pbrt(
+        "prepared_pdf",
+        |i| p.pdf(black_box(x.albedo[i]), black_box(x.r[i])),
+        |i| pbrt.pdf(black_box(x.albedo[i]), black_box(x.r[i])),
+    );
+    vs_pbrt(
+        "prepared_albedo_from_rho_eff",
+        |i| p.albedo_from_rho_eff(black_box(x.rho[i])),
+        |i| pbrt.albedo_from_rho_eff(black_box(x.rho[i])),
+    );
+    vs_pbrt(
+        "prepared_r_max",
+        |i| p.r_max(black_box(x.albedo[i]), 0.999),
+        |i| pbrt.r_max(black_box(x.albedo[i]), 0.999),
+    );
+
     // A material built once: three albedos near 1, σ't = 1 (radii in the baseline's optical
     // units); the baseline answers at the channel's fixed albedo.
     let albedo = [0.99f32, 0.999, 0.9999];
@@ -202,6 +242,16 @@ fn main() {
         "burley_closed_form",
         compare(
             per_call(|i| tb.sample(black_box(xb.albedo[i]), black_box(xb.u[i]))),
+            per_call(|i| burley_sample_f32(black_box(d[i]), black_box(xb.u[i]))),
+        ),
+    );
+    let mut storage = vec![[0.0f32; 4]; PreparedTable::storage_len(&tb)];
+    let pb = tb.prepare(&mut storage).expect("storage_len cubics");
+    report(
+        "burley_prepared_sample_vs_closed_form",
+        "burley_closed_form",
+        compare(
+            per_call(|i| pb.sample(black_box(xb.albedo[i]), black_box(xb.u[i]))),
             per_call(|i| burley_sample_f32(black_box(d[i]), black_box(xb.u[i]))),
         ),
     );
