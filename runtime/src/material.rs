@@ -104,7 +104,7 @@ pub struct Material<'a> {
     channels: Option<[Channel; 3]>,
     /// Each channel's physical pdf on bit-indexed intervals ([`RadialLut`]): the `pdf`,
     /// `profile` and RGB-pdf hot path.
-    luts: Option<[RadialLut; 3]>,
+    lut: Option<RadialLut>,
     /// Each channel's physical inverse CDF on bit-indexed octaves of u and 1 − u
     /// ([`SampleLut`]): the `sample` hot path.
     sample_luts: Option<[SampleLut; 3]>,
@@ -162,16 +162,18 @@ impl<'a> Material<'a> {
             kept: Vec3::from_array(kept),
             lobe: Directional::new(eta),
             inv_sigma_t: Vec3::ONE / sigma_t,
-            luts: channels.and_then(|ch| {
-                all_channels(|c| {
-                    let (s, ch) = (component(sigma_t, c), &ch[c]);
-                    RadialLut::fit(
-                        |r| s * ch.pdf(r * s),
-                        |r| ch.radial_nodes(r * s),
-                        ch.r0() / s,
-                        ch.r_end() / s,
-                    )
-                })
+            lut: channels.and_then(|ch| {
+                // The smallest physical warp scale of the three serves them all.
+                let s = |c: usize| component(sigma_t, c);
+                let r0 = (0..3)
+                    .map(|c| ch[c].r0() / s(c))
+                    .fold(f32::INFINITY, f32::min);
+                RadialLut::fit(
+                    |c, r| s(c) * ch[c].pdf(r * s(c)),
+                    |c, r| ch[c].radial_nodes(r * s(c)),
+                    r0,
+                    core::array::from_fn(|c| ch[c].r_end() / s(c)),
+                )
             }),
             sample_luts: channels.and_then(|ch| {
                 all_channels(|c| {
@@ -339,6 +341,11 @@ impl<'a> Material<'a> {
     /// σ't · pdf(α', r σ't). 0 for r < 0, NaN, or beyond the last radius.
     #[inline]
     pub fn pdf(&self, r: f32) -> Vec3 {
+        if let Some(l) = &self.lut {
+            // All three channels from one 4-wide lookup.
+            let [x, y, z, _] = l.pdf3(r);
+            return Vec3::new(x, y, z);
+        }
         Vec3::new(
             self.pdf_channel(0, r),
             self.pdf_channel(1, r),
@@ -349,8 +356,8 @@ impl<'a> Material<'a> {
     /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
-        if let Some(l) = &self.luts {
-            return l[channel.min(2)].pdf(r);
+        if let Some(l) = &self.lut {
+            return l.pdf(channel, r);
         }
         let s = component(self.sigma_t, channel);
         let r = r * s;
@@ -378,7 +385,7 @@ impl<'a> Material<'a> {
     }
 
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
         if let Some(l) = &self.sample_luts {
             return l[channel.min(2)].sample(u);
@@ -395,19 +402,15 @@ impl<'a> Material<'a> {
     #[inline]
     pub fn select_channel(u: f32) -> (usize, f32) {
         let u3 = clamp_or(u, 0.0, 1.0, 0.0) * 3.0;
-        let c = if u3 < 1.0 {
-            0
-        } else if u3 < 2.0 {
-            1
-        } else {
-            2
-        };
+        // Counted, not branched on: the channel of a random u is unpredictable.
+        let c = usize::from(u3 >= 1.0) + usize::from(u3 >= 2.0);
         (c, (u3 - c as f32).clamp(0.0, 1.0))
     }
 
     /// One-sample MIS over channels: picks a channel with `u`, then samples its radius with the
     /// same number rescaled. The density of the returned radius is
     /// [`pdf_radius`](Self::pdf_radius), the average of the three channels' pdfs.
+    #[inline]
     pub fn sample_radius(&self, u: f32) -> (usize, f32) {
         let (c, u) = Self::select_channel(u);
         (c, self.sample(c, u))
@@ -415,6 +418,7 @@ impl<'a> Material<'a> {
 
     /// Density of [`sample_radius`](Self::sample_radius): the mean over channels of
     /// [`pdf`](Self::pdf). Divide a per-channel radial integrand by this (balance heuristic).
+    #[inline]
     pub fn pdf_radius(&self, r: f32) -> f32 {
         let p = self.pdf(r);
         (p.x + p.y + p.z) / 3.0

@@ -20,11 +20,12 @@ pub(crate) fn exp(x: f32) -> f32 {
     let x = x.clamp(-87.0, 88.0);
     let n = (x * LOG2_E + ROUND) - ROUND;
     let r = (x - n * LN2_HI) - n * LN2_LO;
-    let p = 1.0
-        + r * (1.0
-            + r * (0.5
-                + r * (0.166_665_16
-                    + r * (0.041_666_26 + r * (0.008_369_152 + r * 0.001_394_644_7)))));
+    // Estrin's scheme: three levels of multiply-adds instead of Horner's six (the exp sits on
+    // the dependency chain of every table query).
+    let r2 = r * r;
+    let p = (1.0 + r)
+        + r2 * ((0.5 + r * 0.166_665_16)
+            + r2 * ((0.041_666_26 + r * 0.008_369_152) + r2 * 0.001_394_644_7));
     let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
     p * scale
 }
@@ -56,6 +57,19 @@ pub(crate) fn floor_index(s: f32) -> usize {
 #[allow(clippy::manual_clamp)]
 pub(crate) fn unit(x: f32) -> f32 {
     x.max(0.0).min(1.0)
+}
+
+/// max(a, b) as one `maxss`: `b` when either is NaN (so NaN `a` gives `b`). Rust's `f32::max`
+/// must return the non-NaN operand whichever it is, which costs three more instructions.
+#[inline(always)]
+pub(crate) fn max_or_b(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// min(a, b) as one `minss`: `b` when either is NaN.
+#[inline(always)]
+pub(crate) fn min_or_b(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
 }
 
 /// Maps NaN to `nan_to`, then clamps into `[lo, hi]`.

@@ -27,10 +27,11 @@
 use crate::Albedo;
 use crate::axis::UAxis;
 use crate::bit_warp::{self, WARP_LEN};
+use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
 use crate::interp::interval_cubic;
-use crate::math::unit;
 use crate::math::{clamp_or, exp, exp_m1, floor_index, select, sqrt};
+use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use core::f32::consts::PI;
 
@@ -79,10 +80,11 @@ pub struct PreparedTable<'s> {
     header: Header,
     /// Padded rows: [ln r_end, ρ_eff/α', 1/w(r_end), 0], ghost rows at both ends.
     rows: &'s [Cubic],
-    /// Padded rows × (N_r − 1) intervals.
+    /// (N_r − 1) intervals × padded rows, interval-major: the four rows one query blends are
+    /// adjacent (one bounds check, one or two cache lines).
     profile: &'s [Cubic],
     forward: &'s [Cubic],
-    /// Padded rows × (N_u − 1) intervals.
+    /// (N_u − 1) intervals × padded rows.
     inverse: &'s [Cubic],
     /// N_ρ − 1 intervals of √(1 − α') over σ = √(ρ/ρ_max).
     inverse_albedo: &'s [Cubic],
@@ -96,6 +98,8 @@ pub struct PreparedTable<'s> {
 /// Header values in the form the queries use them.
 #[derive(Clone, Copy, Debug)]
 struct Consts {
+    /// N_a + 2 (rows per interval in the grids).
+    padded: usize,
     albedo_last: f32,
     albedo_last_interval: usize,
     radius_last: f32,
@@ -193,10 +197,12 @@ impl<'s> PreparedTable<'s> {
         ] {
             for p in 0..padded {
                 let node = |j: usize| ghost(&|i| table.grid_value(grid, i, j), p);
-                fill_intervals(&node, n, &mut out[p * (n - 1)..(p + 1) * (n - 1)]);
+                fill_intervals(&node, n, &mut |j, c| out[j * padded + p] = c);
             }
         }
-        fill_intervals(&|j| table.inverse_albedo_value(j), nrho, inverse_albedo);
+        fill_intervals(&|j| table.inverse_albedo_value(j), nrho, &mut |j, c| {
+            inverse_albedo[j] = c;
+        });
         // Positions in node units, fitted to the exact (f64) warps the baker placed nodes with.
         let axis = h.albedo_axis;
         let rows_last = (na - 1) as f64;
@@ -222,6 +228,7 @@ impl<'s> PreparedTable<'s> {
         );
 
         let c = Consts {
+            padded,
             albedo_last: (na - 1) as f32,
             albedo_last_interval: na - 2,
             radius_last: (nr - 1) as f32,
@@ -264,7 +271,7 @@ impl<'s> PreparedTable<'s> {
         let high = albedo.absorption() > 0.5;
         let x = select(high, albedo.albedo(), albedo.absorption());
         let warp = &self.albedo_warp[usize::from(high) * WARP_LEN..];
-        let s = bit_warp::eval(warp, x).max(0.0).min(self.c.albedo_last);
+        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.albedo_last);
         let i = floor_index(s).min(self.c.albedo_last_interval);
         let t = s - i as f32;
         let (t2, t3) = (t * t, t * t * t);
@@ -275,7 +282,7 @@ impl<'s> PreparedTable<'s> {
             0.5 * (-t2 + t3),
         ];
         // Table row i − 1 is padded row i.
-        let r = blend(self.rows, i, 1, &w);
+        let r = blend(self.rows, i, &w);
         At {
             row: i,
             w,
@@ -288,11 +295,11 @@ impl<'s> PreparedTable<'s> {
     /// Value of `grid` (rows of `intervals` cubics) at position `s` along the row, blended
     /// across the four rows of `a`.
     #[inline(always)]
-    fn grid_at(grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
-        let s = s.max(0.0).min(last);
+    fn grid_at(&self, grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
+        let s = min_or_b(max_or_b(s, 0.0), last);
         let j = floor_index(s).min(intervals - 1);
         let t = s - j as f32;
-        let [p, q, r, u] = blend(grid, a.row * intervals + j, intervals, &a.w);
+        let [p, q, r, u] = blend(grid, j * self.c.padded + a.row, &a.w);
         (p + t * q) + (t * t) * (r + t * u)
     }
 
@@ -323,14 +330,15 @@ impl<'s> PreparedTable<'s> {
         // Sanitised so the arithmetic stays finite; the answer is masked at the end.
         let r = select(inside, r, 0.0);
         let (w, dw) = crate::table::radial(r, self.c.inv_r0, self.c.k, inv_r_end, a.inv_w_end);
-        let stored = Self::grid_at(
-            self.profile,
-            self.c.radius_intervals,
-            self.c.radius_last,
-            a,
-            w * self.c.radius_last,
-        )
-        .max(0.0);
+        let stored = self
+            .grid_at(
+                self.profile,
+                self.c.radius_intervals,
+                self.c.radius_last,
+                a,
+                w * self.c.radius_last,
+            )
+            .max(0.0);
         let num = select(self.c.order_one, r, r + self.c.r0);
         select(inside, (stored * num / (r + self.c.r1) * dw).max(0.0), 0.0)
     }
@@ -357,14 +365,15 @@ impl<'s> PreparedTable<'s> {
         }
         let (w, _) =
             crate::table::radial(r, self.c.inv_r0, self.c.k, exp(-a.ln_r_end), a.inv_w_end);
-        let t = Self::grid_at(
-            self.forward,
-            self.c.radius_intervals,
-            self.c.radius_last,
-            &a,
-            w * self.c.radius_last,
-        )
-        .max(0.0);
+        let t = self
+            .grid_at(
+                self.forward,
+                self.c.radius_intervals,
+                self.c.radius_last,
+                &a,
+                w * self.c.radius_last,
+            )
+            .max(0.0);
         -exp_m1(-t)
     }
 
@@ -372,26 +381,72 @@ impl<'s> PreparedTable<'s> {
     #[inline]
     pub fn sample(&self, albedo: impl Into<Albedo>, u: f32) -> f32 {
         let a = self.at(albedo.into());
-        let u = unit(u);
-        let high = u > 0.5;
-        // u below ½, 1 − u above (exact in f32): each keeps its relative precision.
-        let x = select(high, 1.0 - u, u);
-        let warp = &self.u_warp[usize::from(high) * WARP_LEN..];
-        let s = bit_warp::eval(warp, x).max(0.0).min(self.c.u_last);
-        let nu = s * self.c.inv_u_last;
-        let nu2 = nu * nu;
+        let (s, nu2) = self.column(u);
         // The table's first interval is the power law G(1)·s² (see Table::sample); without a
         // branch, which random u would mispredict.
-        let g = Self::grid_at(
+        let g = self.grid_at(
             self.inverse,
             self.c.u_intervals,
             self.c.u_last,
             &a,
             s.max(1.0),
         );
+        self.radius(g, s, nu2, exp(a.ln_r_end))
+    }
+
+    /// Many radii at one albedo (a kernel, a batch of probe rays, a slice of a path tracer's
+    /// wavefront): `out[i]` = [`sample`](Self::sample)`(albedo, u[i])`, bit for bit, for i
+    /// below the shorter length. The albedo's four rows are blended once into one row of
+    /// cubics (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer
+    /// rows answer through `sample`), so each u costs its position, one cubic and a square root.
+    pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
+        let albedo = albedo.into();
+        let n = self.c.u_intervals;
+        if n > ROW_CAP {
+            for (o, &u) in out.iter_mut().zip(u) {
+                *o = self.sample(albedo, u);
+            }
+            return;
+        }
+        let a = self.at(albedo);
+        let r_end = exp(a.ln_r_end);
+        let mut row = [[0.0f32; 4]; ROW_CAP];
+        for (j, c) in row.iter_mut().enumerate().take(n) {
+            *c = blend(self.inverse, j * self.c.padded + a.row, &a.w);
+        }
+        for (o, &u) in out.iter_mut().zip(u) {
+            let (s, nu2) = self.column(u);
+            // grid_at's arithmetic on the pre-blended row.
+            let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
+            let j = floor_index(sc).min(n - 1);
+            let t = sc - j as f32;
+            let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
+            let g = (p + t * q) + (t * t) * (r + t * w);
+            *o = self.radius(g, s, nu2, r_end);
+        }
+    }
+
+    /// Inverse-CDF column position s = ν (N_u − 1) and ν² of `u` (clamped into [0, 1], NaN →
+    /// 0), from the bits of u (u ≤ ½) or of 1 − u.
+    #[inline(always)]
+    fn column(&self, u: f32) -> (f32, f32) {
+        // NaN → 0 (max_or_b), then into [0, 1].
+        let u = min_or_b(max_or_b(u, 0.0), 1.0);
+        let high = u > 0.5;
+        // u below ½, 1 − u above (exact in f32): each keeps its relative precision.
+        let x = select(high, 1.0 - u, u);
+        let warp = &self.u_warp[usize::from(high) * WARP_LEN..];
+        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.u_last);
+        let nu = s * self.c.inv_u_last;
+        (s, nu * nu)
+    }
+
+    /// The radius from the inverse-CDF cubic's value `g` at max(s, 1), as `Table::sample`.
+    #[inline(always)]
+    fn radius(&self, g: f32, s: f32, nu2: f32, r_end: f32) -> f32 {
         let stored = select(s >= 1.0, g, g * (s * s));
         let y = select(self.c.order_one, stored, stored * nu2);
-        sqrt(y.clamp(0.0, INVERSE_SCALE) * (1.0 / INVERSE_SCALE)) * exp(a.ln_r_end)
+        sqrt(y.clamp(0.0, INVERSE_SCALE) * (1.0 / INVERSE_SCALE)) * r_end
     }
 
     /// The radius holding fraction `q` of the energy, as [`Table::r_max`].
@@ -462,8 +517,8 @@ fn dims(h: &Header) -> (usize, usize, usize, usize) {
 }
 
 /// The n − 1 interval cubics of the Catmull-Rom interpolation through `node(0..n)` with the
-/// table's quadratic end ghosts.
-fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, out: &mut [Cubic]) {
+/// table's quadratic end ghosts, handed to `put(interval, cubic)`.
+fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, put: &mut dyn FnMut(usize, Cubic)) {
     let v = |j: isize| -> f32 {
         if j < 0 {
             3.0 * node(0) - 3.0 * node(1) + node(2)
@@ -473,17 +528,20 @@ fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, out: &mut [Cubic]) {
             node(j as usize)
         }
     };
-    for (i, c) in out.iter_mut().enumerate().take(n - 1) {
-        let i = i as isize;
-        *c = interval_cubic(v(i - 1), v(i), v(i + 1), v(i + 2));
+    for j in 0..n - 1 {
+        let i = j as isize;
+        put(j, interval_cubic(v(i - 1), v(i), v(i + 1), v(i + 2)));
     }
 }
 
-/// Σₖ w[k] · grid[first + k·stride], componentwise (four 4-wide multiply-adds); out-of-range
-/// indices (never for a storage built by `new`) read zeros.
+/// Σₖ w[k] · grid[first + k], componentwise (four 4-wide multiply-adds); a run beyond the
+/// grid (never for a storage built by `new`) reads zeros.
 #[inline(always)]
-fn blend(grid: &[Cubic], first: usize, stride: usize, w: &[f32; 4]) -> Cubic {
-    let row = |k: usize| grid.get(first + k * stride).copied().unwrap_or_default();
-    let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
-    core::array::from_fn(|q| (w[0] * r0[q] + w[1] * r1[q]) + (w[2] * r2[q] + w[3] * r3[q]))
+fn blend(grid: &[Cubic], first: usize, w: &[f32; 4]) -> Cubic {
+    match grid.get(first..first + 4) {
+        Some(&[r0, r1, r2, r3]) => {
+            core::array::from_fn(|q| (w[0] * r0[q] + w[1] * r1[q]) + (w[2] * r2[q] + w[3] * r3[q]))
+        }
+        _ => [0.0; 4],
+    }
 }

@@ -23,14 +23,15 @@
 //! its peak).
 
 use crate::axis::UAxis;
-use crate::math::{floor_index, select, unit};
+use crate::math::{floor_index, max_or_b, min_or_b, select};
 
-/// Intervals one table holds (the last is the zero interval).
+/// Intervals a [`SampleLut`] holds (the last is the zero interval).
 pub const LUT_INTERVALS: usize = 448;
+/// Intervals a [`RadialLut`] holds: three channels whose length scales may differ by orders
+/// of magnitude share them, so each octave gets the finest of the three channels' needs.
+pub const RGB_LUT_INTERVALS: usize = 1024;
 /// Octaves covered.
 const OCTAVES: usize = 48;
-/// The all-zero interval.
-const ZERO: usize = LUT_INTERVALS - 1;
 /// Fewest and most sub-intervals per octave, as powers of two.
 const K_MIN: u32 = 2;
 const K_MAX: u32 = 8;
@@ -40,10 +41,12 @@ const EFOLDS_PER_INTERVAL: f32 = 0.15;
 /// Intervals per interval of the source's own grid (its cubics are only C¹ at its nodes).
 const PER_SOURCE_INTERVAL: f32 = 3.0;
 
-/// Cubics on bit-indexed sub-intervals of octaves (see the module docs).
+/// Cubics on bit-indexed sub-intervals of octaves (see the module docs), `L` functions (lanes)
+/// on the same intervals: interval i holds coefficient k of lane l at `coef[i][k][l]`, so a
+/// lookup of all lanes is four L-wide loads and three L-wide multiply-adds.
 #[derive(Clone, Copy, Debug)]
-struct Intervals {
-    coef: [[f32; 4]; LUT_INTERVALS],
+struct Intervals<const L: usize, const N: usize> {
+    coef: [[[f32; L]; 4]; N],
     /// First interval of octave e (unused octaves: the zero interval).
     start: [u16; OCTAVES + 1],
     /// 2^Kₑ / (m_hi − m_lo) as f32.
@@ -54,7 +57,10 @@ struct Intervals {
     last: [u16; OCTAVES + 1],
 }
 
-impl Intervals {
+impl<const L: usize, const N: usize> Intervals<L, N> {
+    /// The all-zero interval (the last).
+    const ZERO: usize = N - 1;
+
     /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) with 2^Kₑ intervals per
     /// octave, Kₑ = ⌈log₂ need(e)⌉ clamped into [floor(e), K_MAX] and lowered (finest first)
     /// until the total fits; `None` when it cannot. Octave e's intervals partition
@@ -64,8 +70,8 @@ impl Intervals {
         range: impl Fn(usize) -> (f64, f64),
         need: impl Fn(usize) -> f32,
         floor: impl Fn(usize) -> u32,
-        f: impl Fn(usize, f64) -> f64,
-    ) -> Option<Intervals> {
+        f: impl Fn(usize, f64) -> [f64; L],
+    ) -> Option<Intervals<L, N>> {
         if octaves > OCTAVES {
             return None;
         }
@@ -76,7 +82,7 @@ impl Intervals {
         }
         let total =
             |k: &[u32; OCTAVES]| -> usize { k[..octaves].iter().map(|&x| 1usize << x).sum() };
-        while total(&k) > ZERO {
+        while total(&k) > Self::ZERO {
             let i = (0..octaves).max_by_key(|&i| k[i])?;
             if k[i] == 0 {
                 return None;
@@ -84,8 +90,8 @@ impl Intervals {
             k[i] -= 1;
         }
         let mut out = Intervals {
-            coef: [[0.0; 4]; LUT_INTERVALS],
-            start: [ZERO as u16; OCTAVES + 1],
+            coef: [[[0.0; L]; 4]; N],
+            start: [Self::ZERO as u16; OCTAVES + 1],
             scale: [1.0; OCTAVES + 1],
             offset: [0.0; OCTAVES + 1],
             last: [0; OCTAVES + 1],
@@ -102,29 +108,55 @@ impl Intervals {
             for j in 0..n {
                 let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
                     .map(|t| f(e, lo + (j as f64 + t) / n as f64 * span));
-                out.coef[next + j] = crate::interp::cubic_through_thirds(v);
+                for l in 0..L {
+                    let c = crate::interp::cubic_through_thirds(v.map(|x| x[l]));
+                    for (k, ck) in c.into_iter().enumerate() {
+                        out.coef[next + j][k][l] = ck;
+                    }
+                }
             }
             next += n;
         }
         // A source with extreme values (a hostile but legal table at an extreme σ't) can give
         // coefficients beyond f32: no LUT then, the caller keeps the exact path.
-        if out.coef[..next].iter().flatten().any(|c| !c.is_finite()) {
+        if out.coef[..next]
+            .iter()
+            .flatten()
+            .flatten()
+            .any(|c| !c.is_finite())
+        {
             return None;
         }
         Some(out)
     }
 
-    /// The cubic of octave `e` (clamped) at fraction `m` ∈ [0, 1].
+    /// Interval and fraction of octave `e` (clamped) at fraction `m` ∈ [0, 1].
     #[inline(always)]
-    fn at(&self, e: usize, m: f32) -> f32 {
+    fn locate(&self, e: usize, m: f32) -> (usize, f32) {
         let e = e.min(OCTAVES);
-        let u = ((m - self.offset[e]) * self.scale[e]).max(0.0);
+        let u = max_or_b((m - self.offset[e]) * self.scale[e], 0.0);
         let j = floor_index(u).min(usize::from(self.last[e]));
         let t = u - j as f32;
-        let i = (usize::from(self.start[e]) + j).min(ZERO);
-        let [a, b, c, d] = self.coef[i];
-        // Estrin's scheme: a shorter chain than Horner.
-        (a + t * b) + (t * t) * (c + t * d)
+        ((usize::from(self.start[e]) + j).min(Self::ZERO), t)
+    }
+
+    /// Lane `l` (clamped) alone: four scalar loads, no work on the other lanes.
+    #[inline(always)]
+    fn at_lane(&self, e: usize, m: f32, l: usize) -> f32 {
+        let (i, t) = self.locate(e, m);
+        let l = l.min(L - 1);
+        let [a, b, c, d] = &self.coef[i];
+        (a[l] + t * b[l]) + (t * t) * (c[l] + t * d[l])
+    }
+
+    /// The lanes' cubics of octave `e` (clamped) at fraction `m` ∈ [0, 1].
+    #[inline(always)]
+    fn at(&self, e: usize, m: f32) -> [f32; L] {
+        let (i, t) = self.locate(e, m);
+        let [a, b, c, d] = &self.coef[i];
+        let t2 = t * t;
+        // Estrin's scheme, lane by lane (one SIMD register for L = 4).
+        core::array::from_fn(|l| (a[l] + t * b[l]) + t2 * (c[l] + t * d[l]))
     }
 }
 
@@ -154,42 +186,55 @@ fn efolds(values: impl Iterator<Item = f32>) -> f32 {
     sum
 }
 
-/// One channel's physical pdf on bit-indexed intervals of x = 1 + r σ't/r₀ (module docs).
+/// The three channels' physical pdfs on shared bit-indexed intervals of x = 1 + r/r₀ (module
+/// docs), r₀ the smallest of the channels' physical warp scales: one index computation and
+/// one 4-wide cubic answer all three (the RGB step's three-channel pdf in one lookup).
 #[derive(Clone, Copy, Debug)]
 pub struct RadialLut {
-    lut: Intervals,
-    /// σ't/r₀: physical radius → x − 1.
+    lut: Intervals<4, RGB_LUT_INTERVALS>,
+    /// 1/r₀: physical radius → x − 1.
     x_per_r: f32,
-    /// Physical r_end: the pdf is 0 from here on.
-    r_end: f32,
+    /// Each channel's physical r_end (its pdf is 0 from there on); lane 3 unused (−1).
+    r_end: [f32; 4],
 }
 
 impl RadialLut {
-    /// Fits `pdf` (physical density on [0, r_end), 0 beyond) with warp scale `r0` (physical).
-    /// `nodes(r)` is r's position on the source's grid in node units. `None` when r_end/r₀
-    /// needs more octaves or intervals than the type holds (the caller keeps the exact path).
+    /// Fits `pdf(c, r)` (channel c's physical density on [0, r_end[c]), 0 beyond) with warp
+    /// scale `r0` (physical, at most every channel's own). `nodes(c, r)` is r's position on
+    /// channel c's source grid in node units. `None` when the radii need more octaves or
+    /// intervals than the type holds (the caller keeps the exact path).
     pub(crate) fn fit(
-        pdf: impl Fn(f32) -> f32,
-        nodes: impl Fn(f32) -> f32,
+        pdf: impl Fn(usize, f32) -> f32,
+        nodes: impl Fn(usize, f32) -> f32,
         r0: f32,
-        r_end: f32,
+        r_end: [f32; 3],
     ) -> Option<RadialLut> {
-        if !(r0 > 0.0 && r_end > 0.0 && r_end.is_finite()) {
+        let ok = |x: f32| x > 0.0 && x.is_finite();
+        if !(ok(r0) && r_end.iter().all(|&r| ok(r))) {
             return None;
         }
-        let x_end = 1.0 + f64::from(r_end) / f64::from(r0);
+        let r_max = r_end.iter().fold(0.0f32, |a, &b| a.max(b));
+        let x_end = 1.0 + f64::from(r_max) / f64::from(r0);
         let octaves = libm::floor(libm::log2(x_end)) as usize + 1;
-        let end = f64::from(r_end) * (1.0 - 1e-6);
-        let r_of =
-            |e: usize, m: f64| (f64::from(r0) * (libm::exp2(e as f64) * (1.0 + m) - 1.0)).min(end);
+        // Each channel is fitted up to just inside its r_end and held constant beyond (the
+        // lookup masks it to 0 there), so its cubics stay smooth.
+        let end = r_end.map(|r| f64::from(r) * (1.0 - 1e-6));
+        let r_of = |e: usize, m: f64| f64::from(r0) * (libm::exp2(e as f64) * (1.0 + m) - 1.0);
+        let at = |c: usize, e: usize, m: f64| r_of(e, m).min(end[c]).max(0.0) as f32;
         let need = |e: usize| {
-            let tail = efolds((0..=16).map(|j| pdf(r_of(e, f64::from(j) / 16.0) as f32)));
-            let source = (nodes(r_of(e, 1.0) as f32) - nodes(r_of(e, 0.0) as f32)).abs();
-            (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
+            (0..3)
+                .map(|c| {
+                    let tail = efolds((0..=16).map(|j| pdf(c, at(c, e, f64::from(j) / 16.0))));
+                    let source = (nodes(c, at(c, e, 1.0)) - nodes(c, at(c, e, 0.0))).abs();
+                    (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
+                })
+                .fold(0.0f32, f32::max)
         };
-        // The first octaves, r < 3r₀, hold the origin's structure (the factor r/(r + r₀) of
-        // origin order 1, the 1/r models' r ln r): a cubic's error there is ∝ h³ relative,
-        // measured 1e-4 with 16 intervals in the first octave.
+        // The first octaves of each channel, r < 3r₀,c, hold the origin's structure (the
+        // factor r/(r + r₀) of origin order 1, the 1/r models' r ln r): a cubic's error there
+        // is ∝ h³ relative, measured 1e-4 with 16 intervals in the first octave. A channel
+        // whose r₀ is 2^k times the shared one has its origin k octaves up, where the
+        // octaves are proportionally finer.
         let floor = |e: usize| match e {
             0 => 6,
             1 => 5,
@@ -204,18 +249,39 @@ impl RadialLut {
             }
         };
         let lut = Intervals::fit(octaves, range, need, floor, |e, m| {
-            f64::from(pdf(r_of(e, m).max(0.0) as f32))
+            let v = |c: usize| f64::from(pdf(c, at(c, e, m)));
+            [v(0), v(1), v(2), 0.0]
         })?;
         Some(RadialLut {
             lut,
             x_per_r: 1.0 / r0,
-            r_end,
+            r_end: [r_end[0], r_end[1], r_end[2], -1.0],
         })
     }
 
-    /// The physical pdf at physical radius `r`: 0 for r < 0, r ≥ r_end and NaN.
+    /// The three physical pdfs (lanes 0–2; lane 3 is 0) at physical radius `r`: 0 for r < 0,
+    /// r ≥ the channel's r_end and NaN.
     #[inline(always)]
-    pub(crate) fn pdf(&self, r: f32) -> f32 {
+    pub(crate) fn pdf3(&self, r: f32) -> [f32; 4] {
+        let (e, m) = self.position(r);
+        let v = self.lut.at(e, m);
+        // max_or_b: a cubic between wildly different nodes of a hostile table may dip below 0.
+        core::array::from_fn(|c| select(r >= 0.0 && r < self.r_end[c], max_or_b(v[c], 0.0), 0.0))
+    }
+
+    /// Channel `c`'s (clamped into 0..=2) physical pdf at physical radius `r`, reading that
+    /// channel's coefficients only.
+    #[inline(always)]
+    pub(crate) fn pdf(&self, c: usize, r: f32) -> f32 {
+        let c = c.min(2);
+        let (e, m) = self.position(r);
+        let v = self.lut.at_lane(e, m, c);
+        select(r >= 0.0 && r < self.r_end[c], max_or_b(v, 0.0), 0.0)
+    }
+
+    /// Octave and fraction of physical radius `r`.
+    #[inline(always)]
+    fn position(&self, r: f32) -> (usize, f32) {
         let y = r * self.x_per_r;
         let (biased, m) = split(1.0 + y);
         let first = y < 1.0;
@@ -227,8 +293,7 @@ impl RadialLut {
         } else {
             biased.wrapping_sub(127) as usize
         };
-        let v = self.lut.at(e, select(first, y, m));
-        select(r >= 0.0 && r < self.r_end, v.max(0.0), 0.0)
+        (e, select(first, y, m))
     }
 }
 
@@ -237,7 +302,7 @@ impl RadialLut {
 /// no τ polynomial at all.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleLut {
-    lut: Intervals,
+    lut: Intervals<1, LUT_INTERVALS>,
     /// 1 − u at the table's last quantile (smaller 1 − u reads there).
     w_top: f32,
 }
@@ -302,7 +367,7 @@ impl SampleLut {
             range,
             need,
             |_| 3,
-            |o, m| f64::from(radius(nu_of(o, m))),
+            |o, m| [f64::from(radius(nu_of(o, m)))],
         )?;
         Some(SampleLut { lut, w_top })
     }
@@ -311,21 +376,23 @@ impl SampleLut {
     /// table's last quantile reads the last node).
     #[inline(always)]
     pub(crate) fn sample(&self, u: f32) -> f32 {
-        let u = unit(u);
+        // NaN → 0, then into [0, 1], one maxss and one minss.
+        let u = min_or_b(max_or_b(u, 0.0), 1.0);
         let high = u > 0.5;
         // Both sides exact in f32: u itself, and 1 − u for u > ½ (Sterbenz).
-        let w = select(high, (1.0 - u).max(self.w_top), u);
+        let w = select(high, max_or_b(1.0 - u, self.w_top), u);
         let (biased, m) = split(w);
         // Low side: octave e + 24 for e ∈ [−24, −1] (u = ½ is m = 0 of the last; below 2⁻²⁴
-        // the first node); high side: 24 + (−2 − e) for e ∈ [e_top, −2].
+        // the first node); high side: 24 + (−2 − e) for e ∈ [e_top, −2]. Both computed and
+        // one picked without a branch: `high` is a coin flip for random u, and a mispredicted
+        // branch cost more than this whole lookup.
         let small = biased < 127 - LOW_OCTAVES as u32;
-        let o = if high {
-            LOW_OCTAVES + 125u32.saturating_sub(biased) as usize
-        } else {
-            biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize
-        };
+        let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased) as usize;
+        let o_low = biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize;
+        let mask = usize::from(high).wrapping_neg();
+        let o = (o_high & mask) | (o_low & !mask);
         let m = select(small && !high, 0.0, m);
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
-        self.lut.at(o, m).max(0.0)
+        max_or_b(self.lut.at(o, m)[0], 0.0)
     }
 }

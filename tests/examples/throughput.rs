@@ -232,6 +232,18 @@ fn main() {
         }
     };
     report("slice_sample", "pbrt_slice_sample", compare(ours, base));
+    let ours = |out: &mut [f32]| p.sample_many(black_box(a), black_box(&x.u), out);
+    let base = |out: &mut [f32]| {
+        let a = black_box(a);
+        for (o, &u) in out.iter_mut().zip(black_box(&x.u)) {
+            *o = pbrt.sample(a, u);
+        }
+    };
+    report(
+        "prepared_slice_sample",
+        "pbrt_prepared_slice_sample",
+        compare(ours, base),
+    );
 
     // Burley: the table's sample against the closed form at each input's d = 1/s(A(α')).
     let tb = Table::from_bytes(BURLEY).expect("embedded table is valid");

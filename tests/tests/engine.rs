@@ -60,41 +60,62 @@ const RESAMPLED: f32 = 1e-4;
 
 #[test]
 fn material_pdf_is_the_channel_resampled() {
-    // Dense log-radius scans (64 per decade from 1e-6 to r_end) at random albedos and σ't:
-    // the material's pdf against the channel's (which equals the table's to rounding).
+    // Dense log-radius scans (64 per decade from 1e-6 to r_end) at random albedos and σ't,
+    // different per channel (σ't up to 100× apart: the three channels share one set of
+    // intervals, RadialLut): each channel's material pdf against its channel's (which equals
+    // the table's to rounding), read one channel at a time and all three at once.
     let mut rng = Rng::new(23);
     for (name, t) in tables() {
         let (mut worst_core, mut worst_tail, mut worst_sample) = (0.0f32, 0.0f32, 0.0f32);
         for k in 0..120 {
-            let a = if k < 60 {
-                rng.next()
-            } else {
-                1.0 - 1e-5 * rng.next() - rng.next().powi(4)
+            let albedo = |rng: &mut Rng| {
+                let a = if k < 60 {
+                    rng.next()
+                } else {
+                    1.0 - 1e-5 * rng.next() - rng.next().powi(4)
+                };
+                a.clamp(0.0, 1.0)
             };
-            let a = a.clamp(0.0, 1.0);
+            let a3 = [albedo(&mut rng), albedo(&mut rng), albedo(&mut rng)];
             let s = 10f32.powf(-2.0 + 4.0 * rng.next());
-            let m = Material::from_albedo(t, Vec3::splat(a), Vec3::splat(s), 1.33);
-            let ch = t.channel(a).unwrap();
-            let decades = (ch.r_end() / 1e-6).log10();
-            let n = (64.0 * decades) as usize;
-            let want: Vec<f32> = (0..n)
-                .map(|i| s * ch.pdf(1e-6 * 10f32.powf(i as f32 / 64.0)))
-                .collect();
-            let peak = want.iter().fold(0.0f32, |p, &x| p.max(x));
-            for (i, &w) in want.iter().enumerate() {
-                let r = 1e-6 * 10f32.powf(i as f32 / 64.0) / s;
-                let got = m.pdf_channel(0, r);
-                let rel = (got - w).abs() / w.max(1e-30);
-                if w >= 1e-3 * peak {
-                    worst_core = worst_core.max(rel);
-                } else if w >= 1e-6 * peak {
-                    worst_tail = worst_tail.max(rel);
+            let s3 = [
+                s,
+                s * 10f32.powf(2.0 * rng.next() - 1.0),
+                s * 10f32.powf(-rng.next()),
+            ];
+            let m = Material::from_albedo(t, Vec3::from_array(a3), Vec3::from_array(s3), 1.33);
+            for c in 0..3 {
+                let (a, s) = (a3[c], s3[c]);
+                let ch = t.channel(a).unwrap();
+                let decades = (ch.r_end() / 1e-6).log10();
+                let n = (64.0 * decades) as usize;
+                let want: Vec<f32> = (0..n)
+                    .map(|i| s * ch.pdf(1e-6 * 10f32.powf(i as f32 / 64.0)))
+                    .collect();
+                let peak = want.iter().fold(0.0f32, |p, &x| p.max(x));
+                for (i, &w) in want.iter().enumerate() {
+                    let r = 1e-6 * 10f32.powf(i as f32 / 64.0) / s;
+                    let got = m.pdf_channel(c, r);
+                    assert_eq!(got.to_bits(), m.pdf(r)[c].to_bits(), "one lookup or three");
+                    let rel = (got - w).abs() / w.max(1e-30);
+                    if w >= 1e-3 * peak {
+                        worst_core = worst_core.max(rel);
+                    } else if w >= 1e-6 * peak {
+                        worst_tail = worst_tail.max(rel);
+                    }
+                    assert!(
+                        (got - w).abs() <= RESAMPLED * w.max(1e-3 * peak) || w < 1e-6 * peak,
+                        "{name} channel {c} α'={a3:?} σ't={s3:?} r={r}: {got} vs {w}"
+                    );
                 }
-                assert!(
-                    (got - w).abs() <= RESAMPLED * w.max(1e-3 * peak) || w < 1e-6 * peak,
-                    "{name} α'={a} σ't={s} r={r}: {got} vs {w}"
-                );
+                // Outside [0, r_end): 0, also for NaN and ∞.
+                for r in [-1.0, ch.r_end() / s * 1.0001, f32::NAN, f32::INFINITY, -0.0] {
+                    let p = m.pdf_channel(c, r);
+                    assert!(p == 0.0 || (r == 0.0 && p.is_finite()), "{name} r={r}: {p}");
+                }
             }
+            let (a, s) = (a3[0], s3[0]);
+            let ch = t.channel(a).unwrap();
             // Sampling: the material's radius (bit-indexed resampling over τ(u)) against the
             // channel's, over u dense near both ends.
             for i in 0..=2000 {
@@ -110,11 +131,6 @@ fn material_pdf_is_the_channel_resampled() {
                     );
                     assert!(got.is_finite() && got >= 0.0);
                 }
-            }
-            // Outside [0, r_end): 0, also for NaN and ∞.
-            for r in [-1.0, ch.r_end() / s * 1.0001, f32::NAN, f32::INFINITY, -0.0] {
-                let p = m.pdf_channel(0, r);
-                assert!(p == 0.0 || (r == 0.0 && p.is_finite()), "{name} r={r}: {p}");
             }
         }
         println!(

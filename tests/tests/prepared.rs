@@ -219,3 +219,25 @@ fn prepare_needs_its_storage() {
         "storage beyond storage_len is left as is"
     );
 }
+
+#[test]
+fn sample_many_is_the_scalar_sample() {
+    // One albedo's rows blended once, then every u: the same arithmetic as `sample`, so the
+    // same bits, at every albedo edge and for every kind of u.
+    let mut rng = Rng(0x51_1ce5);
+    for name in DEFAULT_TABLES {
+        let bytes = read_table(name);
+        let t = Table::from_bytes(&bytes).unwrap();
+        let mut storage = vec![[0.0f32; 4]; PreparedTable::storage_len(&t)];
+        let p = t.prepare(&mut storage).unwrap();
+        for a in albedos(&mut rng, 20) {
+            let u = unit_numbers(&mut rng, 600);
+            let mut out = vec![-1.0f32; u.len() + 2];
+            p.sample_many(a, &u, &mut out);
+            for (i, &ui) in u.iter().enumerate() {
+                assert_eq!(out[i].to_bits(), p.sample(a, ui).to_bits(), "{name} {a:?} u={ui}");
+            }
+            assert_eq!(out[u.len()..], [-1.0, -1.0], "beyond the inputs, out is untouched");
+        }
+    }
+}
