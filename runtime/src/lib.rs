@@ -6,7 +6,9 @@
 //! `include_bytes!` works as is); every query is then a handful of multiply-adds. For many
 //! queries at fixed albedos — a material in a path tracer's inner loop — [`Material`] (and
 //! [`Table::channel`] for one albedo) precomputes everything that depends on the albedo, so a
-//! lookup no longer touches the albedo axis at all.
+//! lookup no longer touches the albedo axis at all. For queries at a free albedo per call
+//! (textured materials), [`PreparedTable`] decodes the table once into f32 cubics in storage
+//! the caller owns and answers the same queries 2–11× faster than reading the bytes in place.
 //!
 //! Tables are baked by `bssrdf-bake` (crate `bssrdf-generator`); this crate ships one,
 //! `data/pbd-eta1.3.bssrdf` (photon beam diffusion, η = 1.3, the default grid), which the

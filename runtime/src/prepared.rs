@@ -325,7 +325,9 @@ impl<'s> PreparedTable<'s> {
     #[inline(always)]
     fn pdf_at(&self, a: &At, r: f32) -> f32 {
         let r_end = exp(a.ln_r_end);
-        let inv_r_end = exp(-a.ln_r_end);
+        // One division instead of a second exp (r_end ∈ [e^−10, e^20]: no overflow); within
+        // a few ulps of the table's exp(−ln r_end).
+        let inv_r_end = 1.0 / r_end;
         let inside = r >= 0.0 && r < r_end;
         // Sanitised so the arithmetic stays finite; the answer is masked at the end.
         let r = select(inside, r, 0.0);
@@ -363,8 +365,7 @@ impl<'s> PreparedTable<'s> {
         if r >= r_end {
             return 1.0;
         }
-        let (w, _) =
-            crate::table::radial(r, self.c.inv_r0, self.c.k, exp(-a.ln_r_end), a.inv_w_end);
+        let (w, _) = crate::table::radial(r, self.c.inv_r0, self.c.k, 1.0 / r_end, a.inv_w_end);
         let t = self
             .grid_at(
                 self.forward,

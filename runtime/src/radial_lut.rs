@@ -1,4 +1,4 @@
-//! A channel's radial pdf and inverse CDF resampled onto intervals indexed by the bits of a
+//! A material's radial pdfs and inverse CDFs resampled onto intervals indexed by the bits of a
 //! float: the material's hot path for `pdf`, `profile`, `sample` and the RGB step.
 //!
 //! [`Channel::pdf`](crate::Channel::pdf) maps r to the table's warp ŵ (a pseudo-logarithm, the
@@ -11,9 +11,11 @@
 //! equally spaced values of the physical quantity. A lookup is integer bit operations, one
 //! small table read, four coefficients and three multiply-adds.
 //!
-//! - [`RadialLut`]: the physical pdf over x = 1 + r σ't/r₀ (octaves of x ≥ 1; in the first
-//!   octave the mantissa is taken as r σ't/r₀ itself, which keeps the relative precision of
-//!   tiny radii). Negative radii, NaN and radii beyond r_end land in an all-zero interval.
+//! - [`RadialLut`]: the three channels' physical pdfs over x = 1 + r/r₀ on shared intervals
+//!   (r₀ the smallest channel's physical warp scale; octaves of x ≥ 1; in the first octave
+//!   the mantissa is taken as r/r₀ itself, which keeps the relative precision of tiny radii),
+//!   four lanes per interval. Negative radii, NaN and radii beyond r_end land in an all-zero
+//!   interval; each lane is also masked beyond its own channel's r_end.
 //! - [`SampleLut`]: the physical radius over octaves of u below ½ (2⁻²⁴ … ½) and of 1 − u
 //!   above (½ … the table's last quantile), both exact in f32, so the lookup needs no τ
 //!   polynomial; u below 2⁻²⁴ reads the first node, u beyond the last quantile the last.

@@ -235,9 +235,17 @@ fn sample_many_is_the_scalar_sample() {
             let mut out = vec![-1.0f32; u.len() + 2];
             p.sample_many(a, &u, &mut out);
             for (i, &ui) in u.iter().enumerate() {
-                assert_eq!(out[i].to_bits(), p.sample(a, ui).to_bits(), "{name} {a:?} u={ui}");
+                assert_eq!(
+                    out[i].to_bits(),
+                    p.sample(a, ui).to_bits(),
+                    "{name} {a:?} u={ui}"
+                );
             }
-            assert_eq!(out[u.len()..], [-1.0, -1.0], "beyond the inputs, out is untouched");
+            assert_eq!(
+                out[u.len()..],
+                [-1.0, -1.0],
+                "beyond the inputs, out is untouched"
+            );
         }
     }
 }
