@@ -242,6 +242,56 @@ impl<'a> Material<'a> {
         Self::from_albedos(table, albedo, sigma_t, eta)
     }
 
+    /// From OpenPBR's subsurface parameters (OpenPBR Surface 1.1, "Subsurface"):
+    /// `subsurface_color`, the multiple-scattering albedo the volume shows — ρ_eff here, per
+    /// channel, clamped into [0, 1]; `subsurface_radius` × `subsurface_radius_scale`, the mean
+    /// free path ℓ = 1/σt per channel (of the *unreduced* extinction: NaN → 1, ≤ 0 → the
+    /// shortest); and `subsurface_scatter_anisotropy`, the Henyey–Greenstein g (clamped into
+    /// [−0.999, 0.999], NaN → 0).
+    ///
+    /// α' is the table's inversion of the colour, as in [`from_color`](Self::from_color); with
+    /// the absorption fraction a = 1 − α' and σs' = (1 − g)σs, the reduced extinction is
+    /// σ't = σt (1 − g) / (1 − g·a) (from α' = σs(1 − g)/(σt − gσs)), so the unreduced
+    /// σa + σs of the material is 1/ℓ again. g = 0 is exactly `from_color(color, ℓ)`.
+    ///
+    /// ```
+    /// use bssrdf_runtime::{Material, Table, glam::Vec3};
+    /// static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// let t = Table::from_bytes(BYTES)?;
+    /// // OpenPBR's defaults: colour 0.8, radius 1, radius scale (1, 0.5, 0.25), g = 0.
+    /// let m = Material::from_openpbr(t, Vec3::splat(0.8), 1.0, Vec3::new(1.0, 0.5, 0.25), 0.0, 1.3);
+    /// assert!((m.rho_eff() - Vec3::splat(0.8)).abs().max_element() < 2e-4);
+    /// let sigma_t = m.sigma_a() + m.sigma_s_prime(); // g = 0: σ't = σt
+    /// assert!((sigma_t - Vec3::new(1.0, 2.0, 4.0)).abs().max_element() < 1e-5);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
+    pub fn from_openpbr(
+        table: Table<'a>,
+        subsurface_color: Vec3,
+        subsurface_radius: f32,
+        subsurface_radius_scale: Vec3,
+        subsurface_scatter_anisotropy: f32,
+        eta: f32,
+    ) -> Self {
+        let g = clamp_or(subsurface_scatter_anisotropy, -0.999, 0.999, 0.0);
+        let albedo = subsurface_color
+            .to_array()
+            .map(|r| table.albedo_for_rho_eff(clamp_or(r, 0.0, 1.0, 0.0)));
+        let mfp = subsurface_radius_scale * subsurface_radius;
+        let sigma_t = Vec3::from_array(core::array::from_fn(|c| {
+            let l = component(mfp, c);
+            let sigma = if l.is_nan() {
+                1.0
+            } else if l > 0.0 {
+                1.0 / l
+            } else {
+                SIGMA_T_MAX
+            };
+            sigma * (1.0 - g) / (1.0 - g * albedo[c].absorption())
+        }));
+        Self::from_albedos(table, albedo, sigma_t, eta)
+    }
+
     /// A measured [`Preset`], with its η; lengths in mm ([`PRESET_UNIT`](crate::PRESET_UNIT)).
     pub fn from_preset(table: Table<'a>, preset: &Preset) -> Self {
         Self::from_reduced(

@@ -167,6 +167,32 @@ fn main() {
         |i| pbrt.r_max(black_box(x.albedo[i]), 0.999),
     );
 
+    // Per texel (colour from a texture at every hit, so no Material can be built): invert the
+    // three colours, pick a channel, sample it, and the three-channel pdf of that radius, in
+    // physical units (mean free paths 1, 0.5, 0.25). Ours on the prepared table, the
+    // baseline's on its own inversion and queries.
+    let mfp = [1.0f32, 0.5, 0.25];
+    let texel = |i: usize| [x.rho[i], x.rho[(i + 1) % N], x.rho[(i + 2) % N]];
+    vs_pbrt(
+        "texel_rgb_step",
+        |i| {
+            let rho = black_box(texel(i));
+            let a = rho.map(|r| p.albedo_for_rho_eff(r));
+            let u3 = black_box(x.u[i]) * 3.0;
+            let c = usize::from(u3 >= 1.0) + usize::from(u3 >= 2.0);
+            let r = p.sample(a[c], u3 - c as f32) * mfp[c];
+            (0..3).map(|k| p.pdf(a[k], r / mfp[k]) / mfp[k]).sum::<f32>() / 3.0
+        },
+        |i| {
+            let rho = black_box(texel(i));
+            let a = rho.map(|r| pbrt.albedo_from_rho_eff(r));
+            let u3 = black_box(x.u[i]) * 3.0;
+            let c = (u3 as usize).min(2);
+            let r = pbrt.sample(a[c], u3 - c as f32) * mfp[c];
+            (0..3).map(|k| pbrt.pdf(a[k], r / mfp[k]) / mfp[k]).sum::<f32>() / 3.0
+        },
+    );
+
     // A material built once: three albedos near 1, σ't = 1 (radii in the baseline's optical
     // units); the baseline answers at the channel's fixed albedo.
     let albedo = [0.99f32, 0.999, 0.9999];

@@ -554,3 +554,39 @@ fn kernel_taps_integrate_smooth_functions() {
         m.kernel_taps(&mut empty);
     }
 }
+
+#[test]
+fn openpbr_parameters_round_trip() {
+    // OpenPBR's subsurface: colour = the multiple-scattering albedo (ρ_eff), radius × scale =
+    // the mean free path 1/σt of the unreduced extinction, g the phase function's anisotropy.
+    // The material must show the colour back, and its σa + σs (σs = σ's/(1 − g)) must be 1/ℓ.
+    for (name, t) in tables() {
+        for &g in &[0.0f32, 0.3, 0.8, 0.9, -0.5] {
+            for color in [
+                Vec3::new(0.8, 0.5, 0.3),
+                Vec3::new(0.95, 0.9, 0.7),
+                Vec3::new(0.2, 0.05, 0.01),
+            ] {
+                let (radius, scale) = (2.5f32, Vec3::new(1.0, 0.5, 0.25));
+                let m = Material::from_openpbr(t, color, radius, scale, g, 1.33);
+                let rho = m.rho_eff();
+                assert!(
+                    (rho - color).abs().max_element() < 2e-4,
+                    "{name} g={g}: ρ_eff {rho} vs colour {color}"
+                );
+                let sigma_t = m.sigma_a() + m.sigma_s_prime() / (1.0 - g);
+                let want = Vec3::ONE / (scale * radius);
+                let rel = ((sigma_t - want) / want).abs().max_element();
+                assert!(
+                    rel < 1e-5,
+                    "{name} g={g} {color}: σt {sigma_t} vs 1/ℓ {want}"
+                );
+                if g == 0.0 {
+                    let c = Material::from_color(t, color, scale * radius, 1.33);
+                    assert_eq!(c.sigma_t_prime(), m.sigma_t_prime());
+                    assert_eq!(c.albedo(), m.albedo());
+                }
+            }
+        }
+    }
+}
