@@ -31,6 +31,11 @@ typedef struct BssrdfChannel BssrdfChannel;
 // table's bytes, not the table handle.
 typedef struct BssrdfMaterial BssrdfMaterial;
 
+// A table decoded into storage this handle owns (≈ 300 KB for a default table; opaque; free
+// with [`bssrdf_prepared_free`]). It keeps no reference to the table handle, only to the
+// table's bytes, which it no longer reads.
+typedef struct BssrdfPreparedTable BssrdfPreparedTable;
+
 // A validated table borrowing the caller's bytes (opaque; free with [`bssrdf_table_free`]).
 typedef struct BssrdfTable BssrdfTable;
 
@@ -326,6 +331,21 @@ BssrdfStatus bssrdf_material_from_color(const struct BssrdfTable *table,
                                         float eta,
                                         struct BssrdfMaterial **out);
 
+// A material from OpenPBR's subsurface parameters: `subsurface_color` (the multiple-scattering
+// albedo), `subsurface_radius` × `subsurface_radius_scale` (the mean free path 1/σt per
+// channel) and `subsurface_scatter_anisotropy` (the runtime's `Material::from_openpbr`).
+//
+// # Safety
+//
+// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+BssrdfStatus bssrdf_material_from_openpbr(const struct BssrdfTable *table,
+                                          struct BssrdfVec3 subsurface_color,
+                                          float subsurface_radius,
+                                          struct BssrdfVec3 subsurface_radius_scale,
+                                          float subsurface_scatter_anisotropy,
+                                          float eta,
+                                          struct BssrdfMaterial **out);
+
 // A measured preset by name (`"skin1"`, `"marble"`, ...; ASCII case-insensitive), lengths in
 // mm. Unknown names give [`BSSRDF_UNKNOWN_PRESET`], non-UTF-8 [`BSSRDF_INVALID_UTF8`].
 //
@@ -500,6 +520,102 @@ float bssrdf_fresnel_transmittance(float cos_theta, float eta);
 
 // First Fresnel moment of internal reflection at `eta`.
 float bssrdf_fresnel_first_moment(float eta);
+
+// Decodes `table` once into a prepared table (the runtime's `Table::prepare`).
+//
+// # Safety
+//
+// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+BssrdfStatus bssrdf_prepared_new(const struct BssrdfTable *table, struct BssrdfPreparedTable **out);
+
+// Frees a prepared table from [`bssrdf_prepared_new`] (NULL does nothing).
+//
+// # Safety
+//
+// `prepared` must be NULL or a handle from [`bssrdf_prepared_new`] not freed yet.
+void bssrdf_prepared_free(struct BssrdfPreparedTable *prepared);
+
+// Effective albedo ρ_eff(α').
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_rho_eff(const struct BssrdfPreparedTable *prepared,
+                                     float albedo,
+                                     float *out);
+
+// Radial density 2πr R(r)/ρ_eff at optical radius `r`.
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_pdf(const struct BssrdfPreparedTable *prepared,
+                                 float albedo,
+                                 float r,
+                                 float *out);
+
+// Diffuse reflectance R(r) per unit area (optical units).
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_profile(const struct BssrdfPreparedTable *prepared,
+                                     float albedo,
+                                     float r,
+                                     float *out);
+
+// ∫₀^r pdf.
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_cdf(const struct BssrdfPreparedTable *prepared,
+                                 float albedo,
+                                 float r,
+                                 float *out);
+
+// The optical radius with cdf = `u` (importance sampling).
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_sample(const struct BssrdfPreparedTable *prepared,
+                                    float albedo,
+                                    float u,
+                                    float *out);
+
+// The radius holding fraction `q` of the energy.
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_r_max(const struct BssrdfPreparedTable *prepared,
+                                   float albedo,
+                                   float q,
+                                   float *out);
+
+// The albedo α' whose ρ_eff is `rho`.
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `out` NULL or valid for writing a float.
+BssrdfStatus bssrdf_prepared_albedo_from_rho_eff(const struct BssrdfPreparedTable *prepared,
+                                                 float rho,
+                                                 float *out);
+
+// Many radii for one albedo: `out[i]` = `sample(albedo, u[i])` bit for bit, for i < `count`
+// (the runtime's `PreparedTable::sample_many`). `count` = 0 does nothing (the pointers may
+// then be NULL); `u` and `out` may be the same array.
+//
+// # Safety
+//
+// `prepared` NULL or a live handle; `u` NULL or valid for reading `count` floats; `out` NULL
+// or valid for writing `count` floats.
+BssrdfStatus bssrdf_prepared_sample_many(const struct BssrdfPreparedTable *prepared,
+                                         float albedo,
+                                         const float *u,
+                                         float *out,
+                                         size_t count);
 
 // An orthonormal frame around `normal` (normalised; zero, NaN or infinite give +Z).
 //

@@ -145,6 +145,38 @@ pub unsafe extern "C" fn bssrdf_material_from_color(
     }
 }
 
+/// A material from OpenPBR's subsurface parameters: `subsurface_color` (the multiple-scattering
+/// albedo), `subsurface_radius` × `subsurface_radius_scale` (the mean free path 1/σt per
+/// channel) and `subsurface_scatter_anisotropy` (the runtime's `Material::from_openpbr`).
+///
+/// # Safety
+///
+/// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn bssrdf_material_from_openpbr(
+    table: *const BssrdfTable,
+    subsurface_color: BssrdfVec3,
+    subsurface_radius: f32,
+    subsurface_radius_scale: BssrdfVec3,
+    subsurface_scatter_anisotropy: f32,
+    eta: f32,
+    out: *mut *mut BssrdfMaterial,
+) -> BssrdfStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        build(table, out, |t| {
+            Ok(Material::from_openpbr(
+                t,
+                subsurface_color.into(),
+                subsurface_radius,
+                subsurface_radius_scale.into(),
+                subsurface_scatter_anisotropy,
+                eta,
+            ))
+        })
+    }
+}
+
 /// A measured preset by name (`"skin1"`, `"marble"`, ...; ASCII case-insensitive), lengths in
 /// mm. Unknown names give [`BSSRDF_UNKNOWN_PRESET`], non-UTF-8 [`BSSRDF_INVALID_UTF8`].
 ///

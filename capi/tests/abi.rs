@@ -110,3 +110,123 @@ fn queries_are_the_runtimes() {
     // SAFETY: `h` came from bssrdf_table_load and is freed once.
     unsafe { bssrdf_table_free(h) };
 }
+
+#[test]
+fn prepared_tables_are_the_runtimes() {
+    let t = Table::from_bytes(BYTES).unwrap();
+    let mut storage = vec![[0.0f32; 4]; bssrdf_runtime::PreparedTable::storage_len(&t)];
+    let want = t.prepare(&mut storage).unwrap();
+    let (mut h, mut p): (*mut BssrdfTable, *mut BssrdfPreparedTable) =
+        (std::ptr::null_mut(), std::ptr::null_mut());
+    // SAFETY: BYTES is 'static; `h` and `p` are valid out-pointers.
+    unsafe {
+        assert_eq!(
+            bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h),
+            BSSRDF_OK
+        );
+        assert_eq!(bssrdf_prepared_new(h, &mut p), BSSRDF_OK);
+        // The prepared table outlives its table handle (it keeps its own decoded copy).
+        bssrdf_table_free(h);
+    }
+    for i in 0..=300 {
+        let a = 1.0 - (i as f32 / 300.0).powi(3);
+        let (x, u) = (i as f32 * 0.041, i as f32 / 300.0);
+        let mut v = [f32::NAN; 7];
+        // SAFETY: `p` is live; the out-pointers are valid floats.
+        unsafe {
+            assert_eq!(bssrdf_prepared_pdf(p, a, x, &mut v[0]), BSSRDF_OK);
+            assert_eq!(bssrdf_prepared_profile(p, a, x, &mut v[1]), BSSRDF_OK);
+            assert_eq!(bssrdf_prepared_cdf(p, a, x, &mut v[2]), BSSRDF_OK);
+            assert_eq!(bssrdf_prepared_sample(p, a, u, &mut v[3]), BSSRDF_OK);
+            assert_eq!(bssrdf_prepared_rho_eff(p, a, &mut v[4]), BSSRDF_OK);
+            assert_eq!(bssrdf_prepared_r_max(p, a, 0.999, &mut v[5]), BSSRDF_OK);
+            assert_eq!(
+                bssrdf_prepared_albedo_from_rho_eff(p, u, &mut v[6]),
+                BSSRDF_OK
+            );
+        }
+        let r = [
+            want.pdf(a, x),
+            want.profile(a, x),
+            want.cdf(a, x),
+            want.sample(a, u),
+            want.rho_eff(a),
+            want.r_max(a, 0.999),
+            want.albedo_from_rho_eff(u),
+        ];
+        for (got, want) in v.iter().zip(r) {
+            assert_eq!(got.to_bits(), want.to_bits(), "α'={a} x={x} u={u}");
+        }
+    }
+    // Slices, in place (u and out the same array), longer than the internal chunk.
+    let mut buf: Vec<f32> = (0..1000).map(|i| i as f32 / 1000.0).collect();
+    let u = buf.clone();
+    // SAFETY: `p` live; `buf` holds 1000 floats, read and written.
+    let st = unsafe { bssrdf_prepared_sample_many(p, 0.93, buf.as_ptr(), buf.as_mut_ptr(), 1000) };
+    assert_eq!(st, BSSRDF_OK);
+    for (got, &u) in buf.iter().zip(&u) {
+        assert_eq!(got.to_bits(), want.sample(0.93f32, u).to_bits());
+    }
+    // Error paths: NULL handle, NULL out, NULL slice with a count.
+    let mut out = 0.0f32;
+    // SAFETY: NULL pointers are reported, never dereferenced.
+    unsafe {
+        assert_eq!(
+            bssrdf_prepared_sample(std::ptr::null(), 0.5, 0.5, &mut out),
+            BSSRDF_NULL_POINTER
+        );
+        assert_eq!(
+            bssrdf_prepared_sample(p, 0.5, 0.5, std::ptr::null_mut()),
+            BSSRDF_NULL_POINTER
+        );
+        let st = bssrdf_prepared_sample_many(p, 0.5, std::ptr::null(), &mut out, 1);
+        assert_eq!(st, BSSRDF_NULL_POINTER);
+        assert_eq!(
+            bssrdf_prepared_new(std::ptr::null(), &mut std::ptr::null_mut()),
+            BSSRDF_NULL_POINTER
+        );
+        bssrdf_prepared_free(p);
+        bssrdf_prepared_free(std::ptr::null_mut());
+    }
+}
+
+#[test]
+fn openpbr_material_is_the_runtimes() {
+    let t = Table::from_bytes(BYTES).unwrap();
+    let want = bssrdf_runtime::Material::from_openpbr(
+        t,
+        bssrdf_runtime::glam::Vec3::new(0.8, 0.5, 0.3),
+        2.0,
+        bssrdf_runtime::glam::Vec3::new(1.0, 0.5, 0.25),
+        0.7,
+        1.3,
+    );
+    let (mut h, mut m): (*mut BssrdfTable, *mut BssrdfMaterial) =
+        (std::ptr::null_mut(), std::ptr::null_mut());
+    let v = |x: f32, y: f32, z: f32| BssrdfVec3 { x, y, z };
+    // SAFETY: BYTES is 'static; out-pointers valid; handles freed once.
+    unsafe {
+        assert_eq!(
+            bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h),
+            BSSRDF_OK
+        );
+        let st = bssrdf_material_from_openpbr(
+            h,
+            v(0.8, 0.5, 0.3),
+            2.0,
+            v(1.0, 0.5, 0.25),
+            0.7,
+            1.3,
+            &mut m,
+        );
+        assert_eq!(st, BSSRDF_OK);
+        let mut r = 0.0f32;
+        for i in 0..50 {
+            let u = i as f32 / 50.0;
+            assert_eq!(bssrdf_material_sample(m, 1, u, &mut r), BSSRDF_OK);
+            assert_eq!(r.to_bits(), want.sample(1, u).to_bits());
+        }
+        bssrdf_material_free(m);
+        bssrdf_table_free(h);
+    }
+}

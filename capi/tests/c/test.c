@@ -183,6 +183,29 @@ int main(int argc, char **argv) {
     for (int i = 0; i < N; i++) { float v; bssrdf_table_sample(t, sa[i], sx[i], &v); agree &= v == so[i]; }
     check(agree, "slice queries work in place");
 
+    /* --- a prepared table (decoded once): the table's answers within 3e-5 --- */
+    BssrdfPreparedTable *pt = NULL;
+    expect_status(bssrdf_prepared_new(t, &pt), BSSRDF_OK, "prepared_new");
+    expect_status(bssrdf_prepared_new(NULL, &pt), BSSRDF_NULL_POINTER, "prepared_new(NULL)");
+    int close = 1;
+    for (int i = 0; i < N; i++) {
+        float a = sa[i], x = sx[i] * 3.0f, pv, tv;
+        bssrdf_prepared_pdf(pt, a, x, &pv); bssrdf_table_pdf(t, a, x, &tv);
+        close &= fabsf(pv - tv) <= 3e-5f * tv + 1e-30f;
+        bssrdf_prepared_sample(pt, a, sx[i], &pv); bssrdf_table_sample(t, a, sx[i], &tv);
+        close &= fabsf(pv - tv) <= 4e-6f * tv + 1e-30f;
+        bssrdf_prepared_rho_eff(pt, a, &pv); bssrdf_table_rho_eff(t, a, &tv);
+        close &= fabsf(pv - tv) <= 1e-6f;
+    }
+    check(close, "prepared queries agree with the table's");
+    float pu[3] = {0.1f, 0.5f, 0.9f}, pres[3], p1 = -1;
+    expect_status(bssrdf_prepared_sample_many(pt, 0.95f, pu, pres, 3), BSSRDF_OK, "prepared sample_many");
+    bssrdf_prepared_sample(pt, 0.95f, 0.5f, &p1);
+    check(pres[1] == p1, "prepared sample_many is the scalar sample");
+    expect_status(bssrdf_prepared_sample(pt, 0.5f, 0.5f, NULL), BSSRDF_NULL_POINTER, "prepared NULL out");
+    bssrdf_prepared_free(pt);
+    bssrdf_prepared_free(NULL);
+
     /* --- a prepared channel (one albedo's rows blended once) --- */
     BssrdfChannel *chan = NULL;
     expect_status(bssrdf_table_channel(t, 0.97f, &chan), BSSRDF_OK, "channel");
