@@ -106,10 +106,15 @@ fn batch_answers_each_line_and_names_the_bad_one() {
     let input = "{\"albedo\":0.9,\"radius\":1.5,\"u\":0.3}\n\n{\"albedo\":0.5}\n{\"albedo\":1.5}\n";
     let (rc, out, err) = bake(&["exact", "--model", "burley", "--stdin"], Some(input));
     assert_eq!(rc, 2);
-    assert_eq!(out.lines().count(), 2);
-    let first = json(out.lines().next().unwrap());
+    // One output line per question (the blank line is not one): two answers, one error record.
+    let lines: Vec<_> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    let first = json(lines[0]);
     let u = first["cdf"].as_f64().unwrap();
     assert!(u > 0.0 && u < 1.0);
+    let bad = json(lines[2]);
+    assert_eq!(bad["line"].as_u64(), Some(4));
+    assert!(bad["error"].as_str().unwrap().contains("1.5"), "{bad}");
     assert!(err.contains("line 4") && err.contains("1.5"), "{err}");
     let (rc, _, err) = bake(
         &["exact", "--model", "dipole", "--stdin"],
@@ -123,6 +128,51 @@ fn batch_answers_each_line_and_names_the_bad_one() {
     );
     assert_eq!(rc, 2, "unknown field must be rejected");
     assert!(err.contains("radiu"), "{err}");
+}
+
+#[test]
+fn batch_goes_on_past_bad_lines_unless_fail_fast() {
+    let input = "{\"albedo\":2}\n{\"albedo\":0.5}\n{albedo\n{\"albedo\":0.9,\"u\":0.5}\n";
+    let (rc, out, err) = bake(&["exact", "--model", "dipole", "--stdin"], Some(input));
+    assert_eq!(rc, 2, "any failed line fails the batch");
+    let lines: Vec<_> = out.lines().map(json).collect();
+    assert_eq!(lines.len(), 4);
+    assert_eq!(lines[0]["line"].as_u64(), Some(1));
+    assert!(lines[1]["rho_eff"].as_f64().unwrap() > 0.0);
+    assert_eq!(lines[2]["line"].as_u64(), Some(3));
+    assert!(lines[3]["sample"].as_f64().unwrap() > 0.0);
+    assert!(
+        err.contains("2 of 4 lines failed") && err.contains("line 1"),
+        "{err}"
+    );
+    // --fail-fast: the first bad line stops the batch, nothing after it is answered.
+    let (rc, out, err) = bake(
+        &["exact", "--model", "dipole", "--stdin", "--fail-fast"],
+        Some(input),
+    );
+    assert_eq!(rc, 2);
+    assert_eq!(out.lines().count(), 0, "{out}");
+    assert!(err.contains("line 1"), "{err}");
+    // All good: exit 0.
+    let (rc, out, _) = bake(
+        &["exact", "--model", "dipole", "--stdin"],
+        Some("{\"albedo\":0.5}\n{\"albedo\":0.7}\n"),
+    );
+    assert_eq!((rc, out.lines().count()), (0, 2));
+    // --fail-fast needs --stdin.
+    let (rc, _, err) = bake(
+        &[
+            "exact",
+            "--model",
+            "dipole",
+            "--albedo",
+            "0.5",
+            "--fail-fast",
+        ],
+        None,
+    );
+    assert_eq!(rc, 2);
+    assert!(err.contains("--stdin"), "{err}");
 }
 
 #[test]

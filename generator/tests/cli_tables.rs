@@ -138,6 +138,30 @@ fn bake_export_inspect_query_round_trip() {
         .unwrap();
     assert!(out.status.success());
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
+    // Table answers are f32: printed with the shortest digits that give the f32 back, in text
+    // and JSON alike (not the 17 digits of the f64 widening).
+    let bytes = std::fs::read(&t).unwrap();
+    let table = bssrdf_runtime::Table::from_bytes(&bytes).unwrap();
+    let want = table.sample(0.95f32, 0.5f32);
+    for json in [false, true] {
+        let mut args = vec!["query", s(&t), "--albedo", "0.95", "--u", "0.5"];
+        if json {
+            args.push("--json");
+        }
+        let (rc, out, _) = bake_cmd(&args);
+        assert_eq!(rc, 0);
+        let printed = if json {
+            let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+            v["sample"].to_string()
+        } else {
+            out.lines()
+                .find_map(|l| l.strip_prefix("sample "))
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(printed.parse::<f32>().unwrap(), want, "{printed}");
+        assert_eq!(printed, format!("{want}"), "shortest round-trip digits");
+    }
     std::fs::remove_dir_all(&d).unwrap();
 }
 

@@ -181,7 +181,10 @@ fn main() {
             let u3 = black_box(x.u[i]) * 3.0;
             let c = usize::from(u3 >= 1.0) + usize::from(u3 >= 2.0);
             let r = p.sample(a[c], u3 - c as f32) * mfp[c];
-            (0..3).map(|k| p.pdf(a[k], r / mfp[k]) / mfp[k]).sum::<f32>() / 3.0
+            (0..3)
+                .map(|k| p.pdf(a[k], r / mfp[k]) / mfp[k])
+                .sum::<f32>()
+                / 3.0
         },
         |i| {
             let rho = black_box(texel(i));
@@ -189,7 +192,10 @@ fn main() {
             let u3 = black_box(x.u[i]) * 3.0;
             let c = (u3 as usize).min(2);
             let r = pbrt.sample(a[c], u3 - c as f32) * mfp[c];
-            (0..3).map(|k| pbrt.pdf(a[k], r / mfp[k]) / mfp[k]).sum::<f32>() / 3.0
+            (0..3)
+                .map(|k| pbrt.pdf(a[k], r / mfp[k]) / mfp[k])
+                .sum::<f32>()
+                / 3.0
         },
     );
 

@@ -157,40 +157,76 @@ pub fn single(
 }
 
 /// JSON Lines in, JSON Lines out; blank lines are skipped, lines are at most
-/// [`MAX_LINE_BYTES`]. The first bad line stops the batch with an error naming its line number
-/// (answers already written stay written); a non-finite answer is written and the batch goes
-/// on, then ends with an error naming the first such line.
+/// [`MAX_LINE_BYTES`]. Every other line gets exactly one output line, so answers stay aligned
+/// with questions: its answer, or for a bad line (malformed, an unknown key, a value out of
+/// range) `{"line": N, "error": "..."}`, also reported on stderr. The batch goes on and ends
+/// with an error counting the failed lines and naming the first (non-finite answers count as
+/// failed too: they are written, as `null`); with `fail_fast` it stops at the first bad line
+/// instead (answers already written stay written). A read error, or a line longer than the
+/// cap (after which the next line's start is unknown), stops the batch.
 pub fn batch(
     a: &mut dyn Answerer,
     input: &mut dyn BufRead,
     out: &mut dyn Write,
+    fail_fast: bool,
 ) -> Result<(), CliError> {
-    let mut first_bad = None;
+    let mut first_bad: Option<CliError> = None;
+    let (mut failed, mut lines) = (0usize, 0usize);
     let mut n = 0;
     loop {
         n += 1;
         let line = match read_line_capped(input, MAX_LINE_BYTES) {
-            Ok(Some(l)) => l,
+            Ok(Some(l)) => Ok(l),
             Ok(None) => break,
             Err(LineError::Io(e)) => return Err(CliError::Io(format!("stdin line {n}: {e}"))),
-            Err(e) => return Err(CliError::Usage(format!("line {n}: {e}"))),
+            // Where the next line starts is unknown once one is cut at the cap: stop.
+            Err(e @ LineError::TooLong(_)) => {
+                return Err(CliError::Usage(format!("line {n}: {e}")));
+            }
+            Err(e) => Err(format!("line {n}: {e}")),
         };
-        if line.trim().is_empty() {
+        if matches!(&line, Ok(l) if l.trim().is_empty()) {
             continue;
         }
-        let q: Query = serde_json::from_str(&line)
-            .map_err(|e| CliError::Usage(format!("line {n}: malformed query: {e}")))?;
-        q.validate()
-            .map_err(|e| CliError::Usage(format!("line {n}: {e}")))?;
+        lines += 1;
+        let asked = line.and_then(|l| {
+            let q: Query =
+                serde_json::from_str(&l).map_err(|e| format!("line {n}: malformed query: {e}"))?;
+            q.validate().map_err(|e| format!("line {n}: {e}"))?;
+            Ok(q)
+        });
+        let q = match asked {
+            Ok(q) => q,
+            Err(message) => {
+                if fail_fast {
+                    return Err(CliError::Usage(message));
+                }
+                eprintln!("error: {message}");
+                let record = serde_json::json!({ "line": n, "error": message });
+                out.write_all(format!("{record}\n").as_bytes())
+                    .map_err(CliError::io)?;
+                failed += 1;
+                first_bad.get_or_insert(CliError::Usage(message));
+                continue;
+            }
+        };
         let ans = a.answer(&q);
         out.write_all((ans.json() + "\n").as_bytes())
             .map_err(CliError::io)?;
-        if first_bad.is_none() {
-            first_bad = ans
-                .first_non_finite()
-                .map(|(k, v)| non_finite(&q, Some(n), k, v));
+        if let Some((k, v)) = ans.first_non_finite() {
+            failed += 1;
+            first_bad.get_or_insert(non_finite(&q, Some(n), k, v));
         }
     }
     out.flush().map_err(CliError::io)?;
-    first_bad.map_or(Ok(()), Err)
+    match first_bad {
+        None => Ok(()),
+        Some(e) if failed == 1 => Err(e),
+        Some(CliError::NotFinite(m)) => Err(CliError::NotFinite(format!(
+            "{failed} of {lines} lines failed; first: {m}"
+        ))),
+        Some(e) => Err(CliError::Usage(format!(
+            "{failed} of {lines} lines failed; first: {e}"
+        ))),
+    }
 }

@@ -147,11 +147,21 @@ pub struct QueryArgs {
     /// object per line.
     #[arg(long, conflicts_with_all = ["albedo", "radius", "u", "rho_eff"])]
     pub stdin: bool,
+    /// With --stdin: stop at the first bad line (by default every bad line gets an
+    /// {"line":N,"error":...} record, the batch goes on, and the exit code says whether any
+    /// line failed).
+    #[arg(long)]
+    pub fail_fast: bool,
 }
 
 impl QueryArgs {
     /// Runs the query (or batch) against `a`.
     pub fn run(&self, a: &mut dyn answer::Answerer) -> Result<(), CliError> {
+        if self.fail_fast && !self.stdin {
+            return Err(CliError::Usage(
+                "--fail-fast applies to --stdin batches only".into(),
+            ));
+        }
         if let Some(name) = &self.material {
             // Callers with a material go through `run_material`.
             let p = material::preset(name)?;
@@ -161,7 +171,7 @@ impl QueryArgs {
         let mut out = std::io::BufWriter::new(stdout.lock());
         if self.stdin {
             let stdin = std::io::stdin();
-            answer::batch(a, &mut stdin.lock(), &mut out)?;
+            answer::batch(a, &mut stdin.lock(), &mut out, self.fail_fast)?;
         } else {
             let q = Query {
                 albedo: self.albedo.unwrap_or(f64::NAN),

@@ -122,7 +122,19 @@ pub fn run_inspect(a: &InspectArgs) -> Result<(), CliError> {
     }
 }
 
-/// Answers queries from a table through the runtime (f32 in, f32 out, printed as f64).
+/// The f32 `v` as the f64 of its shortest round-trip decimal (what `{}` prints for an f32), so
+/// answers print as `0.3`, not the 17 digits of its f64 widening `0.30000001192092896`; parsed
+/// as an f32, the printed value is `v` again. Non-finite values pass through.
+fn shortest(v: f32) -> f64 {
+    if v.is_finite() {
+        format!("{v}").parse().unwrap_or(f64::from(v))
+    } else {
+        f64::from(v)
+    }
+}
+
+/// Answers queries from a table through the runtime (f32 in, f32 out, printed with the
+/// shortest digits that give the f32 back).
 pub struct TableAnswerer<'a> {
     table: Table<'a>,
 }
@@ -133,15 +145,13 @@ impl Answerer for TableAnswerer<'_> {
         let a = q.albedo as f32;
         Answer {
             albedo: q.albedo,
-            rho_eff: f64::from(t.rho_eff(a)),
-            r_max: f64::from(t.r_max(a, 0.999)),
-            profile: q.radius.map(|r| f64::from(t.profile(a, r as f32))),
-            pdf: q.radius.map(|r| f64::from(t.pdf(a, r as f32))),
-            cdf: q.radius.map(|r| f64::from(t.cdf(a, r as f32))),
-            sample: q.u.map(|u| f64::from(t.sample(a, u as f32))),
-            albedo_from_rho_eff: q
-                .rho_eff
-                .map(|x| f64::from(t.albedo_from_rho_eff(x as f32))),
+            rho_eff: shortest(t.rho_eff(a)),
+            r_max: shortest(t.r_max(a, 0.999)),
+            profile: q.radius.map(|r| shortest(t.profile(a, r as f32))),
+            pdf: q.radius.map(|r| shortest(t.pdf(a, r as f32))),
+            cdf: q.radius.map(|r| shortest(t.cdf(a, r as f32))),
+            sample: q.u.map(|u| shortest(t.sample(a, u as f32))),
+            albedo_from_rho_eff: q.rho_eff.map(|x| shortest(t.albedo_from_rho_eff(x as f32))),
         }
     }
 }
