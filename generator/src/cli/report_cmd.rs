@@ -7,7 +7,7 @@ use super::CliError;
 use super::input::read_capped;
 use super::limits::max_table_bytes;
 use super::output::OutputSet;
-use crate::report::{Effort, render_report, summary};
+use crate::report::{Effort, REPORT_STAGES, render_report, summary};
 
 /// `report` arguments.
 #[derive(Args, Debug)]
@@ -33,6 +33,25 @@ pub struct ReportArgs {
     /// ≈ 11 s + 1.4e-4 s per photon on 2 cores (2^20: ≈ 2.6 min, 2^24: ≈ 40 min).
     #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=1 << 24), allow_hyphen_values = true)]
     pub mc_photons: u64,
+    /// No progress bar (there is none either when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// A bar over the report's stages (labelled, with ETA) on a terminal; hidden otherwise or with
+/// `--quiet`.
+fn progress_bar(steps: u64, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let b = indicatif::ProgressBar::new(steps);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "report [{bar:30}] {pos}/{len} stages, {elapsed} elapsed, eta {eta}: {msg}",
+    ) {
+        b.set_style(style.progress_chars("=> "));
+    }
+    b
 }
 
 /// The file names each table's report writes.
@@ -120,28 +139,38 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         let inputs: Vec<&std::path::Path> = a.tables.iter().map(PathBuf::as_path).collect();
         let outputs = OutputSet::reserve(&list, &inputs)?;
         let effort = if a.quick { Effort::QUICK } else { Effort::FULL };
+        let steps = a.tables.len() as u64 * REPORT_STAGES + u64::from(a.model_error);
+        let bar = progress_bar(steps, a.quiet);
         let mut all = Vec::new();
         let mut contents: Vec<Vec<u8>> = Vec::new();
         for (path, (_, name)) in a.tables.iter().zip(&dirs) {
             let bytes = read_capped(path, max_table_bytes(), "table")?;
-            let (f, report) = render_report(name, &bytes, &effort).map_err(CliError::Usage)?;
+            let step = |stage: &str| {
+                bar.set_message(format!("{name}: {stage}"));
+                bar.inc(1);
+            };
+            let (f, report) =
+                render_report(name, &bytes, &effort, &step).map_err(CliError::Usage)?;
             for (file, (got, data)) in REPORT_FILES.iter().zip(report) {
                 debug_assert_eq!(*file, got);
                 contents.push(data);
             }
             all.push(f);
         }
-        let table = summary(&all);
+        let table = summary(&all, a.tables.len() == 1);
         if a.tables.len() > 1 {
             contents.push(format!(
                 "# Accuracy of the tables against their exact models\n\nRegenerate: `cargo run --release -p bssrdf-generator --bin bssrdf-bake -- report tables/*.bssrdf -o docs/report`\n\n{table}"
             ).into_bytes());
         }
         if a.model_error {
+            bar.set_message(format!("model error ({} photons per run)", a.mc_photons));
+            bar.inc(1);
             let section = crate::report::model_error::render_model_error(a.eta, a.mc_photons)
                 .map_err(CliError::Io)?;
             contents.extend(section.into_iter().map(|(_, bytes)| bytes));
         }
+        bar.finish_and_clear();
         let refs: Vec<&[u8]> = contents.iter().map(Vec::as_slice).collect();
         outputs.commit(&refs)?;
         for (dir, _) in &dirs {

@@ -127,10 +127,16 @@ pub fn first_non_finite(t: &Table<'_>) -> Option<String> {
 /// yet. A table that does not validate, whose model has no exact counterpart or is outside its
 /// valid range, or that answers NaN/∞, is refused here (before the costly part), as is a
 /// report whose statistics come out non-finite.
+/// Stages one table's report announces to the `progress` callback of [`render_report`].
+pub const REPORT_STAGES: u64 = 7;
+
+/// Renders one table's report; `progress(stage)` is called as each of its
+/// [`REPORT_STAGES`] stages starts.
 pub fn render_report(
     name: &str,
     bytes: &[u8],
     effort: &Effort,
+    progress: &dyn Fn(&str),
 ) -> Result<(Findings, Files), String> {
     let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
     let spec = spec_from_header(t.header())
@@ -142,21 +148,21 @@ pub fn render_report(
     }
     let model = spec.build();
     let png = |c: Canvas| c.png();
+    progress("profile plot");
+    let profile = png(profile_plot(&t, model.as_ref())?)?;
+    progress("error map");
+    let map = png(error_map(&t, model.as_ref(), effort.map)?)?;
+    progress("histogram");
+    let hist = png(histogram(&t, model.as_ref(), effort.histogram_samples)?)?;
+    progress("ρ_eff plot");
+    let rho = png(rho_plot(&t, model.as_ref(), effort.rho_points)?)?;
     let mut files: Files = vec![
-        ("profile.png", png(profile_plot(&t, model.as_ref())?)?),
-        (
-            "error_map.png",
-            png(error_map(&t, model.as_ref(), effort.map)?)?,
-        ),
-        (
-            "histogram.png",
-            png(histogram(&t, model.as_ref(), effort.histogram_samples)?)?,
-        ),
-        (
-            "rho_eff.png",
-            png(rho_plot(&t, model.as_ref(), effort.rho_points)?)?,
-        ),
+        ("profile.png", profile),
+        ("error_map.png", map),
+        ("histogram.png", hist),
+        ("rho_eff.png", rho),
     ];
+    progress("accuracy plan");
     let errors = measure(model.as_ref(), &t, &effort.plan);
     if let Some((line, w)) = errors
         .lines()
@@ -170,11 +176,18 @@ pub fn render_report(
     }
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
     // the adaptive one would take ~15 min per dense scan.
+    progress("dense scan");
     let dense = (spec.kind != crate::models::ModelKind::MonteCarlo)
         .then(|| measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense));
+    progress("χ² of sample");
+    // Each albedo its own stream (one shared seed made the rows share their noise).
     let chi: Vec<ChiSquare> = ALBEDOS
         .iter()
-        .map(|&a| chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, 0x5EED_2026))
+        .enumerate()
+        .map(|(i, &a)| {
+            let seed = 0x5EED_2026 ^ (i as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            chi_square(&t, a as f32, effort.chi_samples, CHI_BINS, seed)
+        })
         .collect();
     let h = t.header();
     let describe = format!(
@@ -294,7 +307,7 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
     }
     let _ = writeln!(
         s,
-        "\nGoodness of fit of `sample` against the table's own `pdf`: {} samples per albedo, {} equal-probability bins (edges from quadrature of pdf), fixed seed. The rms discrepancy is √(max(0, χ² − dof)/N), the rms relative error of the bins' sampled mass that the χ² excess implies.\n",
+        "\nGoodness of fit of `sample` against the table's own `pdf`: {} samples per albedo, {} equal-probability bins (edges from quadrature of pdf), a fixed seed per albedo. The rms discrepancy is √(max(0, χ² − dof)/N), the rms relative error of the bins' sampled mass that the χ² excess implies.\n",
         effort.chi_samples, CHI_BINS
     );
     let _ = writeln!(
@@ -306,8 +319,13 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
     for c in &f.chi {
         let _ = writeln!(
             s,
-            "| {} | {:.1} | {:.2e} | {:.2e} | {:+.1} (bin {}) |",
-            c.albedo, c.statistic, c.p_value, c.rms_relative_discrepancy, c.worst.0, c.worst.1
+            "| {} | {:.1} | {:.2e} | {} | {:+.1} (bin {}) |",
+            c.albedo,
+            c.statistic,
+            c.p_value,
+            discrepancy(c),
+            c.worst.0,
+            c.worst.1
         );
     }
     let _ = writeln!(
@@ -315,6 +333,16 @@ fn markdown(f: &Findings, t: &Table<'_>, size: usize, effort: &Effort) -> String
         "\n![profile](profile.png)\n\n![error map](error_map.png)\n\n![histogram](histogram.png)\n\n![rho_eff](rho_eff.png)"
     );
     s
+}
+
+/// The rms discrepancy a χ² implies, or "not detectable" when χ² ≤ dof (the sampler's error is
+/// below what this many samples can resolve: printing 0.00e0 would claim it is exactly 0).
+fn discrepancy(c: &ChiSquare) -> String {
+    if c.statistic <= (CHI_BINS - 1) as f64 {
+        "not detectable".into()
+    } else {
+        format!("{:.1e}", c.rms_relative_discrepancy)
+    }
 }
 
 /// `n` log-spaced values over [lo, hi].
@@ -428,24 +456,11 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
     Ok(c)
 }
 
-/// Radius r ∈ [0, r_end] at normalised warped coordinate ŵ (bisection on the monotone warp).
-fn radius_at(t: &Table<'_>, r_end: f64, w_hat: f64) -> f64 {
-    let warp = t.header().radius_warp;
-    let total = warp.w_f64(r_end, r_end);
-    let (mut lo, mut hi) = (0.0, r_end);
-    for _ in 0..80 {
-        let mid = 0.5 * (lo + hi);
-        if warp.w_f64(mid, r_end) / total < w_hat {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Result<Canvas, String> {
     let axis = t.header().albedo_axis;
+    // Rows: radius in mean free paths on a log scale, from 1e-3 to the longest row's r_end
+    // (α' = 1); cells at or beyond a column's own r_end are grey like the far tail.
+    let (y_lo, y_hi) = (-3.0f64, f64::from(t.r_end(1.0f32)).log10());
     // Cell centres: off the table's rows and nodes.
     let cols: Vec<Vec<Option<f64>>> = (0..nx)
         .into_par_iter()
@@ -456,15 +471,15 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
             let r_end = f64::from(t.r_end(a));
             let cells: Vec<(f64, f64)> = (0..ny)
                 .map(|j| {
-                    let r = radius_at(t, r_end, (j as f64 + 0.5) / ny as f64);
-                    (r, p.pdf(r))
+                    let r = 10f64.powf(y_lo + (y_hi - y_lo) * (j as f64 + 0.5) / ny as f64);
+                    (r, if r < r_end { p.pdf(r) } else { 0.0 })
                 })
                 .collect();
             let peak = cells.iter().map(|c| c.1).fold(0.0, f64::max);
             cells
                 .iter()
                 .map(|&(r, pdf)| {
-                    (pdf >= 1e-6 * peak && a > 0.0).then(|| {
+                    (pdf >= 1e-6 * peak && pdf > 0.0 && a > 0.0).then(|| {
                         let exact = p.profile(r);
                         let tab = f64::from(t.profile(a, r as f32));
                         ((tab - exact) / exact).abs().max(1e-12).log10()
@@ -488,31 +503,33 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
         };
         let mut ch = ChartBuilder::on(&main)
             .caption(
-                "log10 |relative profile error| over albedo × radius (grey: 2πrR < 1e-6 peak)",
+                "log10 |relative profile error| over albedo × radius (grey: 2πrR < 1e-6 peak or r ≥ r_end)",
                 (FAMILY, 18),
             )
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..1.0f64, 0.0..1.0f64)
+            .build_cartesian_2d(0.0..1.0f64, y_lo..y_hi)
             .map_err(err)?;
+        let fmt_r = |y: &f64| format!("{:.0e}", 10f64.powf(*y));
         ch.configure_mesh()
             .disable_mesh()
             .x_desc("albedo α' (on the table's albedo axis: every decade of 1 − α' its share)")
-            .y_desc("normalised warped radius ŵ")
+            .y_desc("radius r·σ't (mean free paths, log scale)")
             .x_label_formatter(&fmt_a)
+            .y_label_formatter(&fmt_r)
             .x_labels(8)
             .label_style((FAMILY, 13))
             .draw()
             .map_err(err)?;
-        let (dx, dy) = (1.0 / nx as f64, 1.0 / ny as f64);
+        let (dx, dy) = (1.0 / nx as f64, (y_hi - y_lo) / ny as f64);
         ch.draw_series(cols.iter().enumerate().flat_map(|(i, col)| {
             col.iter().enumerate().map(move |(j, v)| {
                 let colour = match v {
                     Some(v) => ramp((v - vmin) / (vmax - vmin)),
                     None => RGBColor(200, 200, 200),
                 };
-                let (x0, y0) = (i as f64 * dx, j as f64 * dy);
+                let (x0, y0) = (i as f64 * dx, y_lo + j as f64 * dy);
                 Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], colour.filled())
             })
         }))
@@ -740,9 +757,9 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
 
 /// One line per table for a cross-table summary (Markdown table rows): the quantile plan, then
 /// the dense scans.
-pub fn summary(findings: &[Findings]) -> String {
+pub fn summary(findings: &[Findings], single: bool) -> String {
     let mut s = String::new();
-    summary_quantiles(findings, &mut s);
+    summary_quantiles(findings, single, &mut s);
     let _ = writeln!(
         s,
         "\nDense scans (every radius from 1e-5 to r_end at 64 per decade, albedos between every pair of rows, α' up to 1 and 1 − α' down to 1e-12; worst error, then where):\n"
@@ -774,7 +791,9 @@ pub fn summary(findings: &[Findings]) -> String {
     s
 }
 
-fn summary_quantiles(findings: &[Findings], s: &mut String) {
+/// `single`: the one table's report is DIR/report.md itself (the links point there), else
+/// DIR/<name>/report.md.
+fn summary_quantiles(findings: &[Findings], single: bool, s: &mut String) {
     let _ = writeln!(
         s,
         "| table | model | profile ≥1e-3 peak | profile ≥1e-6 peak | pdf ≥1e-3 peak | sample | ρ_eff | inversion | r_max | χ² rms discrepancy (worst α') |"
@@ -787,13 +806,17 @@ fn summary_quantiles(findings: &[Findings], s: &mut String) {
                 .total_cmp(&b.rms_relative_discrepancy)
         });
         let chi = worst_chi.map_or("–".into(), |c| {
-            format!("{:.1e} (α'={})", c.rms_relative_discrepancy, c.albedo)
+            format!("{} (α'={})", discrepancy(c), c.albedo)
         });
         let _ = writeln!(
             s,
-            "| [{}]({}/report.md) | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.1e} | {:.1e} | {:.1e} | {} |",
+            "| [{}]({}) | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.1e} | {:.1e} | {:.1e} | {} |",
             f.name,
-            f.name.trim_end_matches(".bssrdf"),
+            if single {
+                "report.md".to_string()
+            } else {
+                format!("{}/report.md", f.name.trim_end_matches(".bssrdf"))
+            },
             f.describe,
             e.profile_core.error,
             e.profile_tail.error,
