@@ -255,9 +255,16 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
 /// Tabulates `spec`; `tick` is called once per finished unit of work (rows, then inverse
 /// entries), from any thread.
 pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
-    let g = spec.grid;
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model).
     let model = spec.model.build_for_bake();
+    bake_model(spec, model.as_ref(), tick)
+}
+
+/// [`bake`] with the model given: `model` must be the one `spec.model` describes (`merge`
+/// passes the Monte Carlo model rebuilt from shard tallies; the spec is what the header
+/// records).
+pub fn bake_model(spec: &BakeSpec, model: &dyn Model, tick: &(dyn Fn() + Sync)) -> Master {
+    let g = spec.grid;
     let rows: Vec<Row> = (0..usize::from(g.n_albedo))
         .into_par_iter()
         .map(|i| {
@@ -271,7 +278,7 @@ pub fn bake(spec: &BakeSpec, tick: &(dyn Fn() + Sync)) -> Master {
         })
         .collect();
     let rho_max = model.rho_eff(1.0);
-    let inverse_albedo = inverse_albedo(model.as_ref(), &g, &rows, rho_max, tick);
+    let inverse_albedo = inverse_albedo(model, &g, &rows, rho_max, tick);
     let mut m = Master {
         spec: *spec,
         rho_max,

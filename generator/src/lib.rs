@@ -25,3 +25,4 @@ pub mod monte_carlo;
 pub mod quad;
 pub mod report;
 pub mod smoothing;
+pub mod tally;

@@ -390,6 +390,10 @@ pub fn white_run(
 /// [`white_run`] with walks stopped at `cap` collisions. In a non-absorbing half-space the
 /// number of collisions before exit has a k^(−3/2) tail, so the work per photon grows like
 /// √cap and the walks beyond the cap carry weight ≤ e^(−(1 − a)·cap) at albedo a.
+///
+/// The same as [`white_chunks`] over every chunk, assembled by [`WhiteRun::from_chunks`]: a
+/// run pieced together from chunks simulated anywhere (`bake --shard`, `merge`) has these
+/// bits.
 pub fn white_run_capped(
     eta: f64,
     g: f64,
@@ -398,6 +402,55 @@ pub fn white_run_capped(
     cap: u32,
     progress: &(dyn Fn(u64) + Sync),
 ) -> WhiteRun {
+    let all: Vec<u64> = (0..chunk_count(photons)).collect();
+    WhiteRun::from_chunks(
+        eta,
+        g,
+        photons,
+        white_chunks(eta, g, photons, seed, cap, &all, progress),
+    )
+}
+
+/// Chunks of [`CHUNK`] photons in a run of `photons` (the last one may be shorter).
+pub fn chunk_count(photons: u64) -> u64 {
+    photons.div_ceil(CHUNK)
+}
+
+/// Photons of chunk `index` in a run of `photons` (0 past the last chunk).
+pub fn chunk_photons(photons: u64, index: u64) -> u64 {
+    CHUNK.min(photons.saturating_sub(index.saturating_mul(CHUNK)))
+}
+
+/// The exits of one chunk of a white run: everything [`WhiteRun::from_chunks`] needs from it.
+/// A chunk's photons come from its own random stream, seeded by (seed, index), so a chunk is
+/// the same wherever and whenever it is simulated.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WhiteChunk {
+    /// Chunk index (photons index·[`CHUNK`] … of the run).
+    pub index: u64,
+    /// Photons simulated in the chunk ([`chunk_photons`]).
+    pub photons: u64,
+    /// Exits as (collisions, exit radius in unreduced mean free paths), in simulation order.
+    pub exits: Vec<(u32, f32)>,
+    /// Walks stopped at the collision cap.
+    pub truncated: u64,
+    /// Collisions simulated in the chunk.
+    pub collisions: u64,
+}
+
+/// Simulates the chunks `indices` of a white run of `photons` (walks stopped at `cap`
+/// collisions), in parallel on rayon, returned in the order of `indices`; each chunk's bits do
+/// not depend on the thread count or on which other chunks run. `progress` gets the photons
+/// of each finished chunk.
+pub fn white_chunks(
+    eta: f64,
+    g: f64,
+    photons: u64,
+    seed: u64,
+    cap: u32,
+    indices: &[u64],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Vec<WhiteChunk> {
     let setup = Setup {
         albedo: 1.0,
         eta,
@@ -412,44 +465,57 @@ pub fn white_run_capped(
     };
     // The walker's radii are in σ't units at α' = 1; σt r is in mean free paths.
     let mfp = walker.sigma_t;
-    // Per chunk: exits, truncated walks, collisions.
-    type Part = (Vec<(u32, f32)>, u64, u64);
-    let parts: Vec<Part> = (0..photons.div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|c| {
+    indices
+        .par_iter()
+        .map(|&c| {
             let mut rng = stream(seed, c);
-            let n = CHUNK.min(photons - c * CHUNK);
-            let mut exits = Vec::with_capacity(n as usize);
-            let (mut truncated, mut collisions) = (0, 0);
+            let n = chunk_photons(photons, c);
+            let mut chunk = WhiteChunk {
+                index: c,
+                photons: n,
+                exits: Vec::with_capacity(n as usize),
+                truncated: 0,
+                collisions: 0,
+            };
             for _ in 0..n {
                 let fate = walker.walk(&mut rng);
-                collisions += u64::from(fate.collisions);
-                truncated += u64::from(fate.truncated);
+                chunk.collisions += u64::from(fate.collisions);
+                chunk.truncated += u64::from(fate.truncated);
                 if let Some((r, _)) = fate.exit {
-                    exits.push((fate.collisions, (r * mfp) as f32));
+                    chunk.exits.push((fate.collisions, (r * mfp) as f32));
                 }
             }
             progress(n);
-            (exits, truncated, collisions)
+            chunk
         })
-        .collect();
-    let mut run = WhiteRun {
-        eta,
-        g,
-        photons,
-        exits: Vec::with_capacity(parts.iter().map(|p| p.0.len()).sum()),
-        truncated: 0,
-        collisions: 0,
-    };
-    for (e, t, c) in parts {
-        run.exits.extend(e);
-        run.truncated += t;
-        run.collisions += c;
+        .collect()
+}
+
+impl WhiteRun {
+    /// The run of `photons` made of `chunks` (every chunk of the run, each once, in any
+    /// order): exits concatenated in chunk order and sorted by a total order on their values,
+    /// counts summed as integers — the same bits however the chunks were scheduled, split
+    /// into shards or listed.
+    pub fn from_chunks(eta: f64, g: f64, photons: u64, mut chunks: Vec<WhiteChunk>) -> WhiteRun {
+        chunks.sort_by_key(|c| c.index);
+        let mut run = WhiteRun {
+            eta,
+            g,
+            photons,
+            exits: Vec::with_capacity(chunks.iter().map(|c| c.exits.len()).sum()),
+            truncated: 0,
+            collisions: 0,
+        };
+        for c in chunks {
+            run.exits.extend(c.exits);
+            run.truncated += c.truncated;
+            run.collisions += c.collisions;
+        }
+        // A total order on the values: the result does not depend on how chunks were scheduled.
+        run.exits
+            .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        run
     }
-    // A total order on the values: the result does not depend on how chunks were scheduled.
-    run.exits
-        .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
-    run
 }
 
 /// Collision counts of the exits of a white run of `photons` (see [`WhiteRun::counts`]).

@@ -81,6 +81,11 @@ pub struct BakeArgs {
     /// of ρ_eff is at most this on every albedo row (sized by a 2¹⁴-photon pilot run).
     #[arg(long, conflicts_with = "mc_photons_log2", value_parser = super::args::finite, allow_hyphen_values = true)]
     pub mc_target_rel_stderr: Option<f64>,
+    /// Monte Carlo: simulate only shard K of N (K = 0 … N − 1; chunk c of the white run is
+    /// shard c mod N) and write its partial tallies to -o; `merge` sums a complete set into
+    /// the table this bake would write without --shard, byte for byte.
+    #[arg(long, value_name = "K/N", value_parser = super::shard::parse_shard)]
+    pub shard: Option<super::shard::Shard>,
     /// Output options.
     #[command(flatten)]
     pub out: OutputArgs,
@@ -142,7 +147,8 @@ pub struct ExportArgs {
     pub out: OutputArgs,
 }
 
-fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
+/// The bake's progress bar (hidden when `quiet` or stderr is not a terminal).
+pub(crate) fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
@@ -192,6 +198,26 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             spec.model.mc_photons_log2
         );
     }
+    if let Some(shard) = a.shard {
+        for (option, given) in [
+            ("--exr", a.out.exr.is_some()),
+            ("--archive", a.archive.is_some()),
+        ] {
+            if given {
+                return Err(CliError::Usage(format!(
+                    "--shard writes a tally to -o; {option} belongs to `merge` (the table is made there)"
+                )));
+            }
+        }
+        return super::shard::run_shard(
+            &spec,
+            shard,
+            a.out.precision,
+            &a.out.output,
+            a.threads,
+            a.out.quiet,
+        );
+    }
     let outputs = reserve(&a.out, a.archive.as_deref(), &[])?;
     let started = std::time::Instant::now();
     let run = || {
@@ -221,7 +247,7 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
         None => None,
     };
     eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
-    emit(&master, &a.out, outputs, archive)
+    emit(&master, &a.out, outputs, archive, None)
 }
 
 /// Checks and reserves the table (`-o`), `--exr` and `--archive` outputs, in that order.
@@ -257,7 +283,7 @@ pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
         })?;
     check_archive(&master, a.out.precision)
         .map_err(|e| CliError::Usage(format!("{}: {e}", a.archive.display())))?;
-    emit(&master, &a.out, outputs, None)
+    emit(&master, &a.out, outputs, None, None)
 }
 
 /// Whether a decoded archive is one the baker could have written: axes in range, every
@@ -318,12 +344,14 @@ fn check_archive(m: &Master, precision: Precision) -> Result<(), String> {
         .map_err(|e| format!("encodes to an invalid table: {e}"))
 }
 
-/// Encodes, writes every output of `outputs` together (table, EXR, archive) and reports.
-fn emit(
+/// Encodes, writes every output of `outputs` together (table, EXR, archive) and reports; the
+/// check measures the table against `model`, or against the model its spec builds.
+pub(crate) fn emit(
     master: &Master,
     out: &OutputArgs,
     outputs: OutputSet,
     archive: Option<Vec<u8>>,
+    model: Option<&dyn Model>,
 ) -> Result<(), CliError> {
     let bytes = master.encode(out.precision);
     let table = Table::from_bytes(&bytes)
@@ -354,8 +382,15 @@ fn emit(
         h.n_rho
     );
     if !out.no_check {
-        let model = master.spec.model.build();
-        let e = measure(model.as_ref(), &table, &Plan::QUICK);
+        let built;
+        let model = match model {
+            Some(m) => m,
+            None => {
+                built = master.spec.model.build();
+                built.as_ref()
+            }
+        };
+        let e = measure(model, &table, &Plan::QUICK);
         let _ = writeln!(
             text,
             "errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):"

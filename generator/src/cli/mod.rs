@@ -12,6 +12,7 @@ pub mod material;
 pub mod mc;
 pub mod output;
 pub mod report_cmd;
+pub mod shard;
 pub mod signals;
 pub mod table_cmds;
 
@@ -59,6 +60,10 @@ pub enum Command {
     /// Tabulate a model into a table file (and optionally EXR and an f64 archive).
     #[command(after_help = AFTER_HELP)]
     Bake(bake::BakeArgs),
+    /// Assemble the shard tallies of a `bake --model mc --shard K/N` run into the table (and
+    /// EXR) the unsharded bake writes, byte for byte.
+    #[command(after_help = AFTER_HELP)]
+    Merge(shard::MergeArgs),
     /// Re-encode a `bake --archive` file without evaluating the model again.
     #[command(after_help = AFTER_HELP)]
     Export(bake::ExportArgs),
@@ -285,6 +290,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             a.query.run(&mut exact::ExactAnswerer::new(model.as_ref()))
         }
         Command::Bake(a) => bake::run_bake(&a),
+        Command::Merge(a) => shard::run_merge(&a),
         Command::Export(a) => bake::run_export(&a),
         Command::Inspect(a) => table_cmds::run_inspect(&a),
         Command::Query(a) => table_cmds::run_query(&a),

@@ -45,8 +45,8 @@ pub const BINS: usize = 128;
 const R0: f64 = 0.02;
 /// … up to R_TOP (optical radius).
 const R_TOP: f64 = 5000.0;
-/// Seed of the white run.
-const SEED: u64 = 0xC011;
+/// Seed of the white run behind every Monte Carlo table (recorded in shard tallies).
+pub const WHITE_RUN_SEED: u64 = 0xC011;
 
 /// The Monte Carlo model at one (η, g): a white run of `photons`.
 pub struct MonteCarloModel {
@@ -84,7 +84,7 @@ impl MonteCarloModel {
                 eta,
                 g,
                 photons,
-                SEED,
+                WHITE_RUN_SEED,
                 COLLISION_CAP,
                 progress,
             ));
@@ -102,6 +102,20 @@ impl MonteCarloModel {
             eta,
             g,
             run,
+            counts,
+        }
+    }
+
+    /// The model from a white run simulated elsewhere (the chunks of `bake --shard` tallies,
+    /// assembled by [`WhiteRun::from_chunks`]): the model of [`MonteCarloModel::new`] when the
+    /// run is the one it would simulate (same η, g, photons, [`WHITE_RUN_SEED`] and
+    /// [`COLLISION_CAP`]). Not cached.
+    pub fn from_run(run: WhiteRun) -> MonteCarloModel {
+        let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
+        MonteCarloModel {
+            eta: run.eta,
+            g: run.g,
+            run: Arc::new(run),
             counts,
         }
     }
