@@ -84,7 +84,7 @@ pub struct BakeArgs {
     /// Monte Carlo: simulate only shard K of N (K = 0 … N − 1; chunk c of the white run is
     /// shard c mod N) and write its partial tallies to -o; `merge` sums a complete set into
     /// the table this bake would write without --shard, byte for byte.
-    #[arg(long, value_name = "K/N", value_parser = super::shard::parse_shard)]
+    #[arg(long, value_name = "K/N", value_parser = super::shard::parse_shard, allow_hyphen_values = true)]
     pub shard: Option<super::shard::Shard>,
     /// Output options.
     #[command(flatten)]
