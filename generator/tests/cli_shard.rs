@@ -118,10 +118,17 @@ fn merged_shards_are_the_single_process_bake_byte_for_byte() {
         let mut args = vec!["merge"];
         args.extend(&listed);
         args.extend(["-o", s(&table), "--exr", s(&exr), "--quiet"]);
-        // The merge's own check (against the merged model) runs too.
+        // The merge's own check (against the merged model, ≈ 25 s) once.
+        if n != 1 {
+            args.push("--no-check");
+        }
         let (rc, out, err) = run(&args);
         assert_eq!(rc, 0, "N={n}: {err}");
-        assert!(out.contains("errors against the exact model"), "{out}");
+        assert_eq!(
+            out.contains("errors against the exact model"),
+            n == 1,
+            "{out}"
+        );
         assert!(
             std::fs::read(&table).unwrap() == want,
             "N={n}: merged table differs from the single-process bake"
@@ -189,19 +196,22 @@ fn incomplete_duplicated_mismatched_and_corrupted_sets_are_refused() {
     };
     let eta = shard1(&["--eta", "1.4"], "eta-");
     let g = shard1(&["--g", "0.3"], "g-");
-    let grid = shard1(&["--radius-nodes", "17"], "grid-");
-    let precision = shard1(&["--precision", "f32"], "f32-");
-    let photons = {
-        let mut args: Vec<String> = ["bake"].iter().map(|x| x.to_string()).collect();
-        let mut small: Vec<&str> = SMALL.to_vec();
-        small[3] = "17";
-        args.extend(small.iter().map(|x| x.to_string()));
-        let out = d.join("photons-part-1.tally");
+    // SMALL with one option's value replaced, shard 1/2.
+    let replaced = |option: &str, value: &str, tag: &str| -> String {
+        let mut small: Vec<String> = SMALL.iter().map(|x| x.to_string()).collect();
+        let at = small.iter().position(|x| x == option).unwrap() + 1;
+        small[at] = value.into();
+        let mut args = vec!["bake".to_string()];
+        args.extend(small);
+        let out = d.join(format!("{tag}part-1.tally"));
         args.extend(["--shard".into(), "1/2".into(), "-o".into(), s(&out).into()]);
         let o = spawn(&args).wait_with_output().unwrap();
-        assert!(o.status.success());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         s(&out).to_string()
     };
+    let grid = replaced("--radius-nodes", "17", "grid-");
+    let precision = shard1(&["--precision", "f32"], "f32-");
+    let photons = replaced("--mc-photons-log2", "17", "photons-");
     let of_three = s(&bake_shards(&d, 3, &[1], &[], "three-")[0]).to_string();
     let bytes = std::fs::read(&good[1]).unwrap();
     let corrupt = d.join("corrupt.tally");
