@@ -8,9 +8,10 @@
 #
 # Environment: JOBS (processes at once, default N), BAKE (the bssrdf-bake binary, default
 # bssrdf-bake on PATH), SHARDS_DIR (default OUT.shards), EXR (also write the table as EXR),
-# THREADS (--threads per shard, default: the bake's own, all cores), NO_PARALLEL=1 (use xargs).
+# THREADS (--threads per shard and for the merge, default: all cores), NO_PARALLEL=1 (use
+# xargs even if GNU parallel is installed), MERGE_ARGS (more merge options, e.g. --no-check).
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n '2,12p' "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,13p' "$0" >&2; exit 2; }
 n=$1 out=$2
 shift 2
 bake=${BAKE:-bssrdf-bake}
@@ -27,4 +28,5 @@ else
   seq 0 $((n - 1)) | xargs -P "$jobs" -I{} \
     "$bake" bake "$@" "${threads[@]}" --quiet --shard "{}/$n" -o "$dir/part-{}.tally"
 fi
-"$bake" merge "$dir"/part-*.tally -o "$out" ${EXR:+--exr "$EXR"} "${threads[@]}"
+# shellcheck disable=SC2086 # MERGE_ARGS is a list of options
+"$bake" merge "$dir"/part-*.tally -o "$out" ${EXR:+--exr "$EXR"} "${threads[@]}" ${MERGE_ARGS:-}
