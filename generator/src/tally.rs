@@ -563,6 +563,14 @@ mod tests {
                 .unwrap_err()
                 .contains("magic")
         );
+        // Another generator version's tally (checksum valid): refused, naming both versions.
+        let mut foreign = t.clone();
+        foreign.id.generator = "0.0.1-other".into();
+        let e = ShardTally::decode(&foreign.encode().unwrap()).unwrap_err();
+        assert!(
+            e.contains("0.0.1-other") && e.contains(env!("CARGO_PKG_VERSION")),
+            "{e}"
+        );
         // A checksum recomputed over a tally with a chunk missing: still refused.
         let mut short = t.clone();
         short.chunks.pop();
