@@ -543,6 +543,29 @@ mod tests {
     }
 
     #[test]
+    fn the_prefix_is_the_documented_layout() {
+        // TALLY.md: magic, u32 version, u64 payload length, u64 FNV-1a of the file with the
+        // checksum bytes zeroed, then the bincode payload (standard configuration).
+        let t = simulate_shard(&id(4), 2, &|_| {});
+        let bytes = t.encode().unwrap();
+        assert_eq!(&bytes[..8], b"BSSRDFmc");
+        assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 1);
+        let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap());
+        assert_eq!(len as usize, bytes.len() - 28);
+        let mut zeroed = bytes.clone();
+        zeroed[20..28].fill(0);
+        let mut h = Fnv1a::default();
+        h.update(&zeroed);
+        assert_eq!(
+            u64::from_le_bytes(bytes[20..28].try_into().unwrap()),
+            h.finish()
+        );
+        let (decoded, used): (ShardTally, usize) =
+            bincode::serde::decode_from_slice(&bytes[28..], bincode::config::standard()).unwrap();
+        assert_eq!((decoded, used), (t, len as usize));
+    }
+
+    #[test]
     fn corrupted_and_foreign_bytes_are_refused() {
         let t = simulate_shard(&id(4), 1, &|_| {});
         let bytes = t.encode().unwrap();

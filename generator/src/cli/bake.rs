@@ -137,6 +137,35 @@ fn run_white(spec: &crate::models::ModelSpec, quiet: bool) {
     bar.finish_and_clear();
 }
 
+/// The Monte Carlo run's own noise over the table's rows with α' > 0, one line for stderr:
+/// the worst relative standard error of ρ_eff, and of the raw profile bins holding ≥ 1e-3 and
+/// ≥ 1e-6 of the row's densest bin ([`MonteCarloModel::profile_noise`]), with where.
+pub(crate) fn mc_noise(m: &MonteCarloModel, grid: &GridSpec) -> String {
+    let rows: Vec<f64> = (0..usize::from(grid.n_albedo))
+        .map(|i| grid.row_albedo(i))
+        .filter(|&a| a > 0.0)
+        .collect();
+    let worst = |f: &dyn Fn(f64) -> f64| {
+        rows.iter()
+            .map(|&a| (f(a), a))
+            .fold((0.0, 0.0), |w, x| if x.0 > w.0 { x } else { w })
+    };
+    let rho = worst(&|a| m.rho_eff_stderr(a) / m.rho_eff(a).max(f64::MIN_POSITIVE));
+    let core = worst(&|a| m.profile_noise(a, 1e-3));
+    let tail = worst(&|a| m.profile_noise(a, 1e-6));
+    format!(
+        "mc noise of the run itself (worst over {} rows): rho_eff rel. stderr {:.2e} (α'={:.6}); \
+         profile bins >= 1e-3 of peak {:.2e} (α'={:.6}), >= 1e-6 of peak {:.2e} (α'={:.6})",
+        rows.len(),
+        rho.0,
+        rho.1,
+        core.0,
+        core.1,
+        tail.0,
+        tail.1
+    )
+}
+
 /// `export` arguments.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
@@ -247,6 +276,14 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
         None => None,
     };
     eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
+    if spec.model.kind == ModelKind::MonteCarlo {
+        let m = MonteCarloModel::new(
+            spec.model.eta,
+            spec.model.g,
+            1 << spec.model.mc_photons_log2,
+        );
+        eprintln!("{}", mc_noise(&m, &spec.grid));
+    }
     emit(&master, &a.out, outputs, archive, None)
 }
 

@@ -191,7 +191,9 @@ pub fn run_merge(a: &MergeArgs) -> Result<(), CliError> {
         .ok_or_else(|| CliError::input(&a.tallies[0], "unknown precision"))?;
     let started = std::time::Instant::now();
     let spec = id.spec;
-    let model = TotalModel(Box::new(MonteCarloModel::from_run(run)));
+    let mc = MonteCarloModel::from_run(run);
+    eprintln!("{}", super::bake::mc_noise(&mc, &spec.grid));
+    let model = TotalModel(Box::new(mc));
     let bar = super::bake::progress(Master::work(&spec), a.quiet);
     bar.set_message("baking mc (merged)");
     let master = with_threads(a.threads, || bake_model(&spec, &model, &|| bar.inc(1)))?;

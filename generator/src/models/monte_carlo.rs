@@ -170,6 +170,42 @@ impl MonteCarloModel {
             .collect()
     }
 
+    /// The run's own noise in the radial profile at α': the largest relative standard error
+    /// of a radial bin's energy (exact single scattering plus the raw k ≥ 2 tallies; only the
+    /// tallies are noisy) among the bins whose area density is at least `floor` × the row's
+    /// densest bin. The smoothed model is usually closer to the truth than the raw bins.
+    pub fn profile_noise(&self, albedo: f64, floor: f64) -> f64 {
+        let albedo = albedo.clamp(0.0, 1.0);
+        let t = self.tally(albedo);
+        let ss = SingleScattering::new(albedo, self.eta, self.g);
+        let n = self.run.photons as f64;
+        let e = &t.edges;
+        let area = |i: usize| PI * (e[i + 1] * e[i + 1] - e[i] * e[i]);
+        let ss_total = albedo * ss.total_per_albedo();
+        let bins: Vec<(f64, f64)> = (0..t.sum.len())
+            .map(|i| {
+                let mean = t.sum[i] / n;
+                let se = ((t.sum_sq[i] / n - mean * mean).max(0.0) / n).sqrt();
+                let single = albedo
+                    * integrate(
+                        |r| 2.0 * PI * ss.r_ss(r),
+                        e[i],
+                        e[i + 1],
+                        1e-8,
+                        1e-14 * ss_total,
+                    );
+                (mean + single, se)
+            })
+            .collect();
+        let peak = (0..bins.len())
+            .map(|i| bins[i].0 / area(i))
+            .fold(0.0, f64::max);
+        (0..bins.len())
+            .filter(|&i| bins[i].0 > 0.0 && bins[i].0 / area(i) >= floor * peak)
+            .map(|i| bins[i].1 / bins[i].0)
+            .fold(0.0, f64::max)
+    }
+
     /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
     fn tally(&self, albedo: f64) -> RowTally {
         let (a, sigma_t) = self.coefficients(albedo);
@@ -620,6 +656,31 @@ mod tests {
             // profile = ρ_eff pdf / 2πr, ρ_eff = the model's.
             let rho = m.rho_eff(albedo);
             assert!((p.rho_eff() - rho).abs() <= 1e-15 + 1e-12 * rho);
+        }
+    }
+
+    #[test]
+    fn stated_noise_falls_like_one_over_root_photons() {
+        // Runs of 2¹⁴ and 2¹⁶ photons (the larger holds the smaller's one chunk), each error
+        // estimated from its own run: 4× the photons halve the standard errors
+        // (ratios within 20 % of 2), on ρ_eff and on the profile bins ≥ 1e-3 of the peak.
+        let (a, b) = (
+            MonteCarloModel::new(1.33, 0.0, 1 << 14),
+            MonteCarloModel::new(1.33, 0.0, 1 << 16),
+        );
+        for albedo in [0.5, 0.9, 0.99] {
+            let rho = a.rho_eff_stderr(albedo) / b.rho_eff_stderr(albedo);
+            let bins = a.profile_noise(albedo, 1e-3) / b.profile_noise(albedo, 1e-3);
+            assert!(
+                (rho / 2.0 - 1.0).abs() < 0.2,
+                "α'={albedo}: ρ_eff ratio {rho}"
+            );
+            // The worst bin is the sparsest one, itself noisy: a wider band.
+            assert!(
+                (bins / 2.0 - 1.0).abs() < 0.35,
+                "α'={albedo}: bin ratio {bins}"
+            );
+            assert!(b.profile_noise(albedo, 1e-3) > 0.0);
         }
     }
 
