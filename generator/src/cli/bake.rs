@@ -81,6 +81,11 @@ pub struct BakeArgs {
     /// of ρ_eff is at most this on every albedo row (sized by a 2¹⁴-photon pilot run).
     #[arg(long, conflicts_with = "mc_photons_log2", value_parser = super::args::finite, allow_hyphen_values = true)]
     pub mc_target_rel_stderr: Option<f64>,
+    /// Monte Carlo: simulate only shard K of N (K = 0 … N − 1; chunk c of the white run is
+    /// shard c mod N) and write its partial tallies to -o; `merge` sums a complete set into
+    /// the table this bake would write without --shard, byte for byte.
+    #[arg(long, value_name = "K/N", value_parser = super::shard::parse_shard, allow_hyphen_values = true)]
+    pub shard: Option<super::shard::Shard>,
     /// Output options.
     #[command(flatten)]
     pub out: OutputArgs,
@@ -132,6 +137,35 @@ fn run_white(spec: &crate::models::ModelSpec, quiet: bool) {
     bar.finish_and_clear();
 }
 
+/// The Monte Carlo run's own noise over the table's rows with α' > 0, one line for stderr:
+/// the worst relative standard error of ρ_eff, and of the raw profile bins holding ≥ 1e-3 and
+/// ≥ 1e-6 of the row's densest bin ([`MonteCarloModel::profile_noise`]), with where.
+pub(crate) fn mc_noise(m: &MonteCarloModel, grid: &GridSpec) -> String {
+    let rows: Vec<f64> = (0..usize::from(grid.n_albedo))
+        .map(|i| grid.row_albedo(i))
+        .filter(|&a| a > 0.0)
+        .collect();
+    let worst = |f: &dyn Fn(f64) -> f64| {
+        rows.iter()
+            .map(|&a| (f(a), a))
+            .fold((0.0, 0.0), |w, x| if x.0 > w.0 { x } else { w })
+    };
+    let rho = worst(&|a| m.rho_eff_stderr(a) / m.rho_eff(a).max(f64::MIN_POSITIVE));
+    let core = worst(&|a| m.profile_noise(a, 1e-3));
+    let tail = worst(&|a| m.profile_noise(a, 1e-6));
+    format!(
+        "mc noise of the run itself (worst over {} rows): rho_eff rel. stderr {:.2e} (α'={:.6}); \
+         profile bins >= 1e-3 of peak {:.2e} (α'={:.6}), >= 1e-6 of peak {:.2e} (α'={:.6})",
+        rows.len(),
+        rho.0,
+        rho.1,
+        core.0,
+        core.1,
+        tail.0,
+        tail.1
+    )
+}
+
 /// `export` arguments.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
@@ -142,7 +176,8 @@ pub struct ExportArgs {
     pub out: OutputArgs,
 }
 
-fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
+/// The bake's progress bar (hidden when `quiet` or stderr is not a terminal).
+pub(crate) fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if quiet || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
@@ -192,6 +227,26 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             spec.model.mc_photons_log2
         );
     }
+    if let Some(shard) = a.shard {
+        for (option, given) in [
+            ("--exr", a.out.exr.is_some()),
+            ("--archive", a.archive.is_some()),
+        ] {
+            if given {
+                return Err(CliError::Usage(format!(
+                    "--shard writes a tally to -o; {option} belongs to `merge` (the table is made there)"
+                )));
+            }
+        }
+        return super::shard::run_shard(
+            &spec,
+            shard,
+            a.out.precision,
+            &a.out.output,
+            a.threads,
+            a.out.quiet,
+        );
+    }
     let outputs = reserve(&a.out, a.archive.as_deref(), &[])?;
     let started = std::time::Instant::now();
     let run = || {
@@ -221,7 +276,15 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
         None => None,
     };
     eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
-    emit(&master, &a.out, outputs, archive)
+    if spec.model.kind == ModelKind::MonteCarlo {
+        let m = MonteCarloModel::new(
+            spec.model.eta,
+            spec.model.g,
+            1 << spec.model.mc_photons_log2,
+        );
+        eprintln!("{}", mc_noise(&m, &spec.grid));
+    }
+    emit(&master, &a.out, outputs, archive, None)
 }
 
 /// Checks and reserves the table (`-o`), `--exr` and `--archive` outputs, in that order.
@@ -257,7 +320,7 @@ pub fn run_export(a: &ExportArgs) -> Result<(), CliError> {
         })?;
     check_archive(&master, a.out.precision)
         .map_err(|e| CliError::Usage(format!("{}: {e}", a.archive.display())))?;
-    emit(&master, &a.out, outputs, None)
+    emit(&master, &a.out, outputs, None, None)
 }
 
 /// Whether a decoded archive is one the baker could have written: axes in range, every
@@ -318,12 +381,14 @@ fn check_archive(m: &Master, precision: Precision) -> Result<(), String> {
         .map_err(|e| format!("encodes to an invalid table: {e}"))
 }
 
-/// Encodes, writes every output of `outputs` together (table, EXR, archive) and reports.
-fn emit(
+/// Encodes, writes every output of `outputs` together (table, EXR, archive) and reports; the
+/// check measures the table against `model`, or against the model its spec builds.
+pub(crate) fn emit(
     master: &Master,
     out: &OutputArgs,
     outputs: OutputSet,
     archive: Option<Vec<u8>>,
+    model: Option<&dyn Model>,
 ) -> Result<(), CliError> {
     let bytes = master.encode(out.precision);
     let table = Table::from_bytes(&bytes)
@@ -354,8 +419,15 @@ fn emit(
         h.n_rho
     );
     if !out.no_check {
-        let model = master.spec.model.build();
-        let e = measure(model.as_ref(), &table, &Plan::QUICK);
+        let built;
+        let model = match model {
+            Some(m) => m,
+            None => {
+                built = master.spec.model.build();
+                built.as_ref()
+            }
+        };
+        let e = measure(model, &table, &Plan::QUICK);
         let _ = writeln!(
             text,
             "errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):"
