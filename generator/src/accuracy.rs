@@ -163,8 +163,29 @@ pub fn measure(model: &dyn Model, table: &Table<'_>, plan: &Plan) -> Errors {
     measure_at(model, table, plan, &plan.albedo_points())
 }
 
+/// [`measure`], calling `done(1)` as each of the plan's albedos
+/// ([`Plan::albedo_points`]) is finished (a progress bar's tick; from any thread).
+pub fn measure_with_progress(
+    model: &dyn Model,
+    table: &Table<'_>,
+    plan: &Plan,
+    done: &(dyn Fn(u64) + Sync),
+) -> Errors {
+    measure_points(model, table, plan, &plan.albedo_points(), done)
+}
+
 /// Measures `table` against `model` at the given albedos (radii and u as in the plan).
 pub fn measure_at(model: &dyn Model, table: &Table<'_>, plan: &Plan, albedos: &[f64]) -> Errors {
+    measure_points(model, table, plan, albedos, &|_| {})
+}
+
+fn measure_points(
+    model: &dyn Model,
+    table: &Table<'_>,
+    plan: &Plan,
+    albedos: &[f64],
+    done: &(dyn Fn(u64) + Sync),
+) -> Errors {
     albedos
         .par_iter()
         .map(|&a| {
@@ -183,7 +204,9 @@ pub fn measure_at(model: &dyn Model, table: &Table<'_>, plan: &Plan, albedos: &[
             let us: Vec<f64> = (0..plan.us)
                 .map(|k| (k as f64 + 0.5) / plan.us as f64 * 0.999)
                 .collect();
-            measure_point(p.as_ref(), table, albedo, at, &radii, &us)
+            let e = measure_point(p.as_ref(), table, albedo, at, &radii, &us);
+            done(1);
+            e
         })
         .reduce(Errors::default, Errors::merge)
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use super::output::OutputSet;
 use super::{CliError, ModelArgs};
-use crate::accuracy::{Plan, measure};
+use crate::accuracy::{Plan, measure_with_progress};
 use crate::bake::{BakeSpec, GridSpec, Master, bake};
 use crate::models::{Model, ModelKind, MonteCarloModel};
 use bssrdf_runtime::{Precision, Table};
@@ -427,7 +427,12 @@ pub(crate) fn emit(
                 built.as_ref()
             }
         };
-        let e = measure(model, &table, &Plan::QUICK);
+        // Minutes for photon beam diffusion's adaptive model: show it on a terminal.
+        let plan = Plan::QUICK;
+        let bar = progress(plan.albedo_points().len() as u64, out.quiet);
+        bar.set_message("checking against the exact model (albedos)");
+        let e = measure_with_progress(model, &table, &plan, &|n| bar.inc(n));
+        bar.finish_and_clear();
         let _ = writeln!(
             text,
             "errors against the exact model at off-grid points (α' ∈ [0, 0.9999]):"

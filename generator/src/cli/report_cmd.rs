@@ -12,7 +12,7 @@ use crate::report::{Effort, REPORT_STAGES, render_report, summary};
 /// `report` arguments.
 #[derive(Args, Debug)]
 pub struct ReportArgs {
-    /// Table files. With one, the report goes into DIR; with several, into DIR/<name>/ each,
+    /// Table files. With one, the report goes into DIR; with several, into `DIR/<name>/` each,
     /// plus DIR/summary.md.
     #[arg(required_unless_present = "model_error")]
     pub tables: Vec<PathBuf>,
