@@ -60,6 +60,7 @@ mod math;
 pub mod presets;
 pub mod probe;
 mod radial_lut;
+pub mod shader;
 mod table;
 
 /// The `glam` this crate's vectors come from (so callers can match its version).

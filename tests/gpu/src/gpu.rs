@@ -1,0 +1,216 @@
+//! The runtime's WGSL batch kernel (`bssrdf_batch`) on a wgpu device.
+
+use bssrdf_runtime::shader::WGSL;
+use std::time::{Duration, Instant};
+
+/// One query record of the batch kernel (`BssrdfQuery` in the shader): an op and seven
+/// arguments as raw f32 bits.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Query {
+    /// `BSSRDF_OP_*`, plus [`ABSORPTION`] when the albedo argument is 1 − α'.
+    pub op: u32,
+    /// Arguments (f32 bits).
+    pub args: [u32; 7],
+}
+
+/// The shader's op codes.
+pub mod op {
+    /// (α') → ρ_eff
+    pub const RHO_EFF: u32 = 0;
+    /// (α', r) → pdf
+    pub const PDF: u32 = 1;
+    /// (α', r) → profile
+    pub const PROFILE: u32 = 2;
+    /// (α', r) → cdf
+    pub const CDF: u32 = 3;
+    /// (α', u) → sample
+    pub const SAMPLE: u32 = 4;
+    /// (α', q) → r_max
+    pub const R_MAX: u32 = 5;
+    /// (ρ) → (α', 1 − α')
+    pub const ALBEDO_FROM_RHO_EFF: u32 = 6;
+    /// (α') → r_end
+    pub const R_END: u32 = 7;
+    /// (α' ×3, σ't ×3, u) → (radius, channel)
+    pub const SAMPLE_RADIUS: u32 = 8;
+    /// (α' ×3, σ't ×3, r) → pdf_radius
+    pub const PDF_RADIUS: u32 = 9;
+}
+
+/// Op flag: the albedo argument is the absorption fraction.
+pub const ABSORPTION: u32 = 256;
+
+impl Query {
+    /// A query with arguments given as f32.
+    pub fn new(op: u32, args: &[f32]) -> Query {
+        let mut a = [0u32; 7];
+        for (d, s) in a.iter_mut().zip(args) {
+            *d = s.to_bits();
+        }
+        Query { op, args: a }
+    }
+}
+
+/// A device with the batch pipeline built.
+pub struct Gpu {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: wgpu::ComputePipeline,
+    /// What wgpu says the adapter is.
+    pub info: wgpu::AdapterInfo,
+    max_binding: u64,
+}
+
+/// A batch's results and how long the device took.
+pub struct Answers {
+    /// Per query: the two result words (f32 bits).
+    pub values: Vec<[u32; 2]>,
+    /// Wall time from submit to the results being mapped (excludes upload and pipeline build).
+    pub gpu_time: Duration,
+}
+
+impl Gpu {
+    /// The first Vulkan adapter (lavapipe on a machine without a GPU), with the pipeline built.
+    ///
+    /// # Errors
+    ///
+    /// Why no adapter, device or pipeline could be had.
+    pub fn new() -> Result<Gpu, String> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        }))
+        .map_err(|e| format!("no Vulkan adapter: {e}"))?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("bssrdf"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| format!("no device: {e}"))?;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("bssrdf.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(WGSL.into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("bssrdf_batch"),
+            layout: None,
+            module: &module,
+            entry_point: Some("bssrdf_batch"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(format!("pipeline: {e}"));
+        }
+        let max_binding =
+            u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+        Ok(Gpu {
+            device,
+            queue,
+            pipeline,
+            info,
+            max_binding,
+        })
+    }
+
+    /// Runs `queries` against `table` (the file's bytes, uploaded unchanged, zero padded to a
+    /// multiple of four). Splits into batches that fit the binding limits.
+    ///
+    /// # Errors
+    ///
+    /// A device or mapping failure.
+    pub fn run(&self, table: &[u8], queries: &[Query]) -> Result<Answers, String> {
+        use wgpu::util::DeviceExt;
+        let mut words = table.to_vec();
+        words.resize(table.len().div_ceil(4) * 4, 0);
+        let table_buf = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("table"),
+                contents: &words,
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        let per_batch = ((self.max_binding / 32) as usize).min(1 << 21).max(1);
+        let mut values = Vec::with_capacity(queries.len());
+        let mut gpu_time = Duration::ZERO;
+        for chunk in queries.chunks(per_batch) {
+            let n = chunk.len() as u64;
+            let q_buf = self
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("queries"),
+                    contents: bytemuck::cast_slice(chunk),
+                    usage: wgpu::BufferUsages::STORAGE,
+                });
+            let out = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("results"),
+                size: 8 * n,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let read = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: 8 * n,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: None,
+                layout: &self.pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: table_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: q_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: out.as_entire_binding(),
+                    },
+                ],
+            });
+            let mut enc = self.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = enc.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &bind, &[]);
+                pass.dispatch_workgroups((n.div_ceil(64)).min(65_535) as u32, 1, 1);
+            }
+            enc.copy_buffer_to_buffer(&out, 0, &read, 0, 8 * n);
+            let start = Instant::now();
+            self.queue.submit([enc.finish()]);
+            let slice = read.slice(..);
+            let (tx, rx) = std::sync::mpsc::channel();
+            slice.map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+            self.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| format!("poll: {e}"))?;
+            rx.recv()
+                .map_err(|e| e.to_string())?
+                .map_err(|e| format!("map: {e}"))?;
+            gpu_time += start.elapsed();
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| format!("mapped range: {e}"))?;
+            let w: &[u32] = bytemuck::cast_slice(&data);
+            values.extend(w.chunks_exact(2).map(|p| [p[0], p[1]]));
+            drop(data);
+            read.unmap();
+        }
+        Ok(Answers { values, gpu_time })
+    }
+}
