@@ -420,8 +420,8 @@ fn bssrdf_albedo_from_absorption(absorption: f32) -> BssrdfAlbedo {
 // Catmull-Rom taps (runtime/src/interp.rs).
 
 struct BssrdfTaps {
-    idx: array<u32, 4>,
-    w: array<f32, 4>,
+    idx: vec4<u32>,
+    w: vec4<f32>,
 }
 
 /// Taps at position s (node units) on n nodes, quadratic ghosts folded in at both ends; s is

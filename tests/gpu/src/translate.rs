@@ -180,18 +180,36 @@ pub fn translate_source(source: &str, lang: Lang) -> Result<Vec<u8>, String> {
     })
 }
 
-/// Parses and validates a translation with naga's own front ends where it has one (WGSL,
-/// GLSL is checked by glslangValidator, SPIR-V by spirv-val in CI; naga reads SPIR-V back).
+/// Reads a translation back with naga's front end for its language and validates the module
+/// (WGSL, GLSL and SPIR-V; naga has no HLSL or MSL front end, so those two are checked for
+/// the entry point only: CI compiles the HLSL with glslangValidator's HLSL front end).
 ///
 /// # Errors
 ///
 /// What naga reports.
 pub fn validate_output(lang: Lang, bytes: &[u8]) -> Result<(), String> {
-    match lang {
-        Lang::Wgsl => {
-            let s = core::str::from_utf8(bytes).map_err(|e| e.to_string())?;
-            parse(s).map(|_| ())
+    let text = || core::str::from_utf8(bytes).map_err(|e| e.to_string());
+    let module = match lang {
+        Lang::Wgsl => return parse(text()?).map(|_| ()),
+        Lang::Glsl => naga::front::glsl::Frontend::default()
+            .parse(&ShaderStage::Compute.into(), text()?)
+            .map_err(|e| format!("{e:?}"))?,
+        Lang::Spirv => naga::front::spv::parse_u8_slice(bytes, &Default::default())
+            .map_err(|e| e.to_string())?,
+        Lang::Hlsl | Lang::Msl => {
+            let t = text()?;
+            return if t.contains(ENTRY_POINT) {
+                Ok(())
+            } else {
+                Err(format!("no {ENTRY_POINT} in the {} output", lang.name()))
+            };
         }
-        _ => Ok(()),
-    }
+    };
+    Validator::new(
+        ValidationFlags::all(),
+        Capabilities::SHADER_FLOAT16_IN_FLOAT32,
+    )
+    .validate(&module)
+    .map(|_| ())
+    .map_err(|e| format!("{} output does not validate: {e:?}", lang.name()))
 }

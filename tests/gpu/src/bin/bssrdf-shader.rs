@@ -1,74 +1,50 @@
-//! Writes the runtime's WGSL shader, or a naga translation of it.
+//! Writes the runtime's WGSL shader translated by naga, and checks translations.
 //!
 //! ```text
-//! bssrdf-shader --lang {wgsl,hlsl,glsl,msl,spirv} -o FILE
-//! bssrdf-shader --check-dir DIR    # every translation equals DIR/<file> byte for byte
+//! bssrdf-shader --lang {wgsl,hlsl,glsl,msl,spirv} -o FILE   # one translation
+//! bssrdf-shader --out-dir DIR                               # all five, under their names
+//! bssrdf-shader --validate DIR                              # naga reads back DIR's files
 //! ```
 
-use bssrdf_gpu_tests::translate::{Lang, translate};
+use bssrdf_gpu_tests::translate::{Lang, translate, validate_output};
+use std::path::Path;
 use std::process::ExitCode;
+
+const USAGE: &str = "usage: bssrdf-shader --lang {wgsl,hlsl,glsl,msl,spirv} -o FILE | --out-dir DIR | --validate DIR";
+
+fn write(lang: Lang, path: &Path) -> Result<(), String> {
+    let bytes = translate(lang)?;
+    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut lang = None;
-    let mut out = None;
-    let mut check = None;
-    let mut i = 0;
-    while i < args.len() {
-        match (args[i].as_str(), args.get(i + 1)) {
-            ("--lang", Some(v)) => lang = Some(v.clone()),
-            ("-o", Some(v)) => out = Some(v.clone()),
-            ("--check-dir", Some(v)) => check = Some(v.clone()),
-            _ => {
-                eprintln!(
-                    "usage: bssrdf-shader --lang {{wgsl,hlsl,glsl,msl,spirv}} -o FILE | --check-dir DIR"
-                );
-                return ExitCode::from(2);
-            }
-        }
-        i += 2;
-    }
-    if let Some(dir) = check {
-        let mut ok = true;
-        for l in Lang::ALL {
-            let path = std::path::Path::new(&dir).join(l.file_name());
-            let want = match translate(l) {
-                Ok(b) => b,
-                Err(e) => {
-                    eprintln!("{}: {e}", l.name());
-                    return ExitCode::FAILURE;
-                }
-            };
-            match std::fs::read(&path) {
-                Ok(have) if have == want => println!("ok   {}", path.display()),
-                Ok(_) => {
-                    println!(
-                        "DIFF {} (run runtime/shaders/regenerate.sh)",
-                        path.display()
-                    );
-                    ok = false;
-                }
-                Err(e) => {
-                    println!("MISSING {}: {e}", path.display());
-                    ok = false;
-                }
-            }
-        }
-        return if ok {
-            ExitCode::SUCCESS
-        } else {
-            ExitCode::FAILURE
-        };
-    }
-    let (Some(lang), Some(out)) = (lang, out) else {
-        eprintln!("bssrdf-shader: --lang and -o are required");
-        return ExitCode::from(2);
+    let get = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
     };
-    let Some(l) = Lang::from_name(&lang) else {
-        eprintln!("bssrdf-shader: unknown language {lang}");
-        return ExitCode::from(2);
+    let result = if let Some(dir) = get("--out-dir") {
+        Lang::ALL
+            .into_iter()
+            .try_for_each(|l| write(l, &Path::new(&dir).join(l.file_name())))
+    } else if let Some(dir) = get("--validate") {
+        Lang::ALL.into_iter().try_for_each(|l| {
+            let path = Path::new(&dir).join(l.file_name());
+            let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            validate_output(l, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+            println!("naga ok  {}", path.display());
+            Ok(())
+        })
+    } else if let (Some(lang), Some(out)) = (get("--lang"), get("-o")) {
+        match Lang::from_name(&lang) {
+            Some(l) => write(l, Path::new(&out)),
+            None => Err(format!("unknown language {lang}\n{USAGE}")),
+        }
+    } else {
+        Err(USAGE.to_string())
     };
-    match translate(l).and_then(|b| std::fs::write(&out, b).map_err(|e| format!("{out}: {e}"))) {
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("bssrdf-shader: {e}");

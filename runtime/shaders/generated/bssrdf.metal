@@ -1,0 +1,1507 @@
+// language: metal2.0
+#include <metal_stdlib>
+#include <simd/simd.h>
+
+using metal::uint;
+
+struct _mslBufferSizes {
+    uint size0;
+    uint size1;
+    uint size2;
+};
+
+typedef uint type_1[1];
+struct BssrdfTable {
+    bool ok;
+    char _pad1[3];
+    uint grid_precision;
+    uint origin_order;
+    uint n_albedo;
+    uint n_radius;
+    uint n_u;
+    uint n_rho;
+    uint rows;
+    uint inverse_albedo;
+    uint profile;
+    uint forward;
+    uint inverse;
+    float albedo_d;
+    float albedo_k;
+    float albedo_b;
+    float r0_;
+    float k;
+    float r1_;
+    float albedo_last;
+    float albedo_w_one;
+    float albedo_scale;
+    float rho_last;
+    float radius_last;
+    float u_last;
+    float inv_rho_max;
+    float inv_tau_top;
+    float inv_tail_factor;
+    float inv_r0_;
+};
+struct BssrdfAlbedo {
+    float albedo;
+    float absorption;
+};
+struct BssrdfTaps {
+    metal::uint4 idx;
+    metal::float4 w;
+};
+struct BssrdfRow {
+    BssrdfTaps taps;
+    float r_end;
+    float inv_r_end;
+    float inv_w_end;
+    char _pad4[4];
+};
+struct BssrdfMaterial {
+    metal::float3 albedo;
+    metal::float3 absorption;
+    metal::float3 sigma_t;
+    metal::float3 inv_sigma_t;
+};
+struct BssrdfChannelU {
+    uint channel;
+    float u;
+};
+struct BssrdfChannelRadius {
+    uint channel;
+    float radius;
+};
+struct BssrdfQuery {
+    uint op;
+    uint a;
+    uint b;
+    uint c;
+    uint d;
+    uint e;
+    uint f;
+    uint g;
+};
+typedef BssrdfQuery type_9[1];
+typedef metal::uint2 type_11[1];
+constant uint BSSRDF_FORMAT_VERSION = 4u;
+constant uint BSSRDF_HEADER_LEN = 104u;
+constant uint BSSRDF_ROW_FIELDS = 5u;
+constant uint BSSRDF_MAGIC_0_ = 1381192514u;
+constant uint BSSRDF_MAGIC_1_ = 1651787332u;
+constant float BSSRDF_INVERSE_SCALE = 32768.0;
+constant float BSSRDF_INV_INVERSE_SCALE = 0.000030517578;
+constant float BSSRDF_MIN_PROFILE_RADIUS = 0.000001;
+constant float BSSRDF_R_MAX_QUANTILE = 0.999;
+constant float BSSRDF_TWO_PI = 6.2831855;
+constant float BSSRDF_SIGMA_T_MIN = 0.0000000001;
+constant float BSSRDF_SIGMA_T_MAX = 10000000000.0;
+constant uint BSSRDF_OP_RHO_EFF = 0u;
+constant uint BSSRDF_OP_PDF = 1u;
+constant uint BSSRDF_OP_PROFILE = 2u;
+constant uint BSSRDF_OP_CDF = 3u;
+constant uint BSSRDF_OP_SAMPLE = 4u;
+constant uint BSSRDF_OP_R_MAX = 5u;
+constant uint BSSRDF_OP_ALBEDO_FROM_RHO_EFF = 6u;
+constant uint BSSRDF_OP_R_END = 7u;
+constant uint BSSRDF_OP_SAMPLE_RADIUS = 8u;
+constant uint BSSRDF_OP_PDF_RADIUS = 9u;
+constant uint BSSRDF_OP_ABSORPTION = 256u;
+
+uint bssrdf_word(
+    uint i_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (i_1 < (1 + (_buffer_sizes.size0 - 0 - 4) / 4)) {
+        uint _e6 = bssrdf_table_words[i_1];
+        return _e6;
+    }
+    return 0u;
+}
+
+float bssrdf_f32_at(
+    uint i_2,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    uint _e1 = bssrdf_word(i_2, bssrdf_table_words, _buffer_sizes);
+    return as_type<float>(_e1);
+}
+
+bool bssrdf_is_nan(
+    float x
+) {
+    return (as_type<uint>(x) & 2147483647u) > 2139095040u;
+}
+
+bool bssrdf_is_finite(
+    float x_1
+) {
+    return (as_type<uint>(x_1) & 2147483647u) < 2139095040u;
+}
+
+float bssrdf_unit(
+    float x_2
+) {
+    bool _e1 = bssrdf_is_nan(x_2);
+    if (_e1) {
+        return 0.0;
+    }
+    bool _e3 = bssrdf_is_finite(x_2);
+    if (_e3) {
+        return metal::clamp(x_2, 0.0, 1.0);
+    }
+    return (x_2 > 0.0) ? 1.0 : 0.0;
+}
+
+float bssrdf_clamp_or(
+    float x_3,
+    float lo,
+    float hi,
+    float nan_to
+) {
+    bool _e4 = bssrdf_is_nan(x_3);
+    if (_e4) {
+        return nan_to;
+    }
+    bool _e5 = bssrdf_is_finite(x_3);
+    if (_e5) {
+        return metal::clamp(x_3, lo, hi);
+    }
+    return (x_3 > 0.0) ? hi : lo;
+}
+
+float bssrdf_div_rn(
+    float a,
+    float b
+) {
+    uint ma = {};
+    int e = {};
+    uint rem = {};
+    uint q = 0u;
+    uint i_3 = 0u;
+    bool local = {};
+    bool local_1 = {};
+    bool local_2 = {};
+    uint ba = as_type<uint>(a);
+    uint bb = as_type<uint>(b);
+    ma = (ba & 8388607u) | 8388608u;
+    uint mb = (bb & 8388607u) | 8388608u;
+    e = as_type<int>(as_type<uint>(as_type<int>(as_type<uint>(static_cast<int>((ba >> 23u) & 255u)) - as_type<uint>(static_cast<int>((bb >> 23u) & 255u)))) + as_type<uint>(127));
+    uint _e27 = ma;
+    if (_e27 < mb) {
+        uint _e29 = ma;
+        ma = _e29 << 1u;
+        int _e32 = e;
+        e = as_type<int>(as_type<uint>(_e32) - as_type<uint>(1));
+    }
+    uint _e35 = ma;
+    rem = _e35;
+    uint2 loop_bound = uint2(4294967295u);
+    bool loop_init = true;
+    while(true) {
+        if (metal::all(loop_bound == uint2(0u))) { break; }
+        loop_bound -= uint2(loop_bound.y == 0u, 1u);
+        if (!loop_init) {
+            uint _e58 = i_3;
+            i_3 = _e58 + 1u;
+        }
+        loop_init = false;
+        uint _e41 = i_3;
+        if (_e41 < 24u) {
+        } else {
+            break;
+        }
+        {
+            uint _e44 = q;
+            q = _e44 << 1u;
+            uint _e47 = rem;
+            if (_e47 >= mb) {
+                uint _e49 = rem;
+                rem = _e49 - mb;
+                uint _e51 = q;
+                q = _e51 | 1u;
+            }
+            uint _e54 = rem;
+            rem = _e54 << 1u;
+        }
+    }
+    uint _e60 = rem;
+    if (!((_e60 > mb))) {
+        uint _e65 = rem;
+        if (_e65 == mb) {
+            uint _e69 = q;
+            local_1 = (_e69 & 1u) == 1u;
+        } else {
+            local_1 = false;
+        }
+        bool _e75 = local_1;
+        local = _e75;
+    } else {
+        local = true;
+    }
+    bool _e77 = local;
+    if (_e77) {
+        uint _e78 = q;
+        q = _e78 + 1u;
+        uint _e81 = q;
+        if (_e81 == 16777216u) {
+            uint _e84 = q;
+            q = _e84 >> 1u;
+            int _e87 = e;
+            e = as_type<int>(as_type<uint>(_e87) + as_type<uint>(1));
+        }
+    }
+    int _e90 = e;
+    if (!((_e90 <= 0))) {
+        int _e96 = e;
+        local_2 = _e96 >= 255;
+    } else {
+        local_2 = true;
+    }
+    bool _e100 = local_2;
+    if (_e100) {
+        int _e101 = e;
+        return (_e101 >= 255) ? 340282350000000000000000000000000000000.0 : 0.0;
+    }
+    int _e107 = e;
+    uint _e111 = q;
+    return as_type<float>((static_cast<uint>(_e107) << 23u) | (_e111 & 8388607u));
+}
+
+int naga_f2i32(float value) {
+    return static_cast<int>(metal::clamp(value, -2147483600.0, 2147483500.0));
+}
+
+float bssrdf_exp(
+    float x_in
+) {
+    float x_7 = metal::clamp(x_in, -87.0, 88.0);
+    float n_2 = metal::rint(x_7 * 1.442695);
+    float r_8 = (x_7 - (n_2 * 0.69314575)) - (n_2 * 0.0000014286068);
+    float p_5 = 1.0 + (r_8 * (1.0 + (r_8 * (0.5 + (r_8 * (0.16666517 + (r_8 * (0.04166626 + (r_8 * (0.008369152 + (r_8 * 0.0013946447)))))))))));
+    float scale = as_type<float>(static_cast<uint>(as_type<int>(as_type<uint>(naga_f2i32(n_2)) + as_type<uint>(127))) << 23u);
+    return p_5 * scale;
+}
+
+float bssrdf_one_minus_exp_neg(
+    float t
+) {
+    float x_4 = {};
+    int k = 0;
+    float c = 0.0;
+    float hi_1 = {};
+    float lo_1 = {};
+    float e_1 = {};
+    x_4 = -(t);
+    float _e3 = x_4;
+    uint hx = as_type<uint>(_e3) & 2147483647u;
+    if (hx >= 1100331076u) {
+        return 1.0;
+    }
+    if (hx > 1051816472u) {
+        if (hx < 1065686418u) {
+            float _e20 = x_4;
+            hi_1 = _e20 + 0.6931381;
+            lo_1 = -0.000009058001;
+            k = -1;
+        } else {
+            float _e25 = x_4;
+            k = naga_f2i32((1.442695 * _e25) - 0.5);
+            int _e31 = k;
+            float tk = static_cast<float>(_e31);
+            float _e33 = x_4;
+            hi_1 = _e33 - (tk * 0.6931381);
+            lo_1 = tk * 0.000009058001;
+        }
+        float _e39 = hi_1;
+        float _e40 = lo_1;
+        x_4 = _e39 - _e40;
+        float _e42 = hi_1;
+        float _e43 = x_4;
+        float _e45 = lo_1;
+        c = (_e42 - _e43) - _e45;
+    } else {
+        if (hx < 855638016u) {
+            float _e49 = x_4;
+            return -(_e49);
+        }
+    }
+    float _e51 = x_4;
+    float hfx = 0.5 * _e51;
+    float _e54 = x_4;
+    float hxs = _e54 * hfx;
+    float r1_ = 1.0 + (hxs * (-0.033333212 + (hxs * 0.001580717)));
+    float t3_ = 3.0 - (r1_ * hfx);
+    float _e67 = x_4;
+    e_1 = hxs * ((r1_ - t3_) / (6.0 - (_e67 * t3_)));
+    int _e74 = k;
+    if (_e74 == 0) {
+        float _e77 = x_4;
+        float _e78 = x_4;
+        float _e79 = e_1;
+        return -((_e77 - ((_e78 * _e79) - hxs)));
+    }
+    float _e84 = x_4;
+    float _e85 = e_1;
+    float _e86 = c;
+    float _e89 = c;
+    e_1 = (_e84 * (_e85 - _e86)) - _e89;
+    float _e91 = e_1;
+    e_1 = _e91 - hxs;
+    int _e93 = k;
+    if (_e93 == -1) {
+        float _e96 = x_4;
+        float _e97 = e_1;
+        return -(((0.5 * (_e96 - _e97)) - 0.5));
+    }
+    int _e104 = k;
+    float twopk = as_type<float>(static_cast<uint>(as_type<int>(as_type<uint>(127) + as_type<uint>(_e104))) << 23u);
+    float _e111 = x_4;
+    float _e112 = e_1;
+    float y = ((_e111 - _e112) + 1.0) * twopk;
+    return -((y - 1.0));
+}
+
+float bssrdf_estrin8_(
+    float c0_,
+    float c1_,
+    float c2_,
+    float c3_,
+    float c4_,
+    float c5_,
+    float c6_,
+    float c7_,
+    float m
+) {
+    float m2_ = m * m;
+    float m4_ = m2_ * m2_;
+    float lo_3 = (c0_ + (c1_ * m)) + (m2_ * (c2_ + (c3_ * m)));
+    float hi_3 = (c4_ + (c5_ * m)) + (m2_ * (c6_ + (c7_ * m)));
+    return lo_3 + (m4_ * hi_3);
+}
+
+float bssrdf_mantissa_poly(
+    float m_1
+) {
+    float _e9 = bssrdf_estrin8_(1.4426941, -0.7212528, 0.47923604, -0.3488153, 0.24376634, -0.1383674, 0.05182799, -0.009088954, m_1);
+    return m_1 * _e9;
+}
+
+float bssrdf_plog2_(
+    float x_5
+) {
+    uint b_1 = as_type<uint>(x_5);
+    int e_2 = as_type<int>(as_type<uint>(static_cast<int>((b_1 >> 23u) & 255u)) - as_type<uint>(127));
+    float m_7 = as_type<float>((b_1 & 8388607u) | 1065353216u) - 1.0;
+    float _e17 = bssrdf_mantissa_poly(m_7);
+    return static_cast<float>(e_2) + _e17;
+}
+
+metal::float2 bssrdf_plog2_d(
+    float x_6
+) {
+    uint b_2 = as_type<uint>(x_6);
+    uint biased = (b_2 >> 23u) & 255u;
+    float m_8 = as_type<float>((b_2 & 8388607u) | 1065353216u) - 1.0;
+    float inv_scale = as_type<float>((biased <= 254u) ? ((254u - biased) << 23u) : 0u);
+    float _e30 = bssrdf_estrin8_(1.4426941, -1.4425056, 1.4377081, -1.3952612, 1.2188317, -0.83020437, 0.36279592, -0.07271163, m_8);
+    float _e35 = bssrdf_mantissa_poly(m_8);
+    return metal::float2(static_cast<float>(as_type<int>(as_type<uint>(static_cast<int>(biased)) - as_type<uint>(127))) + _e35, _e30 * inv_scale);
+}
+
+float bssrdf_tau(
+    float u
+) {
+    float _e9 = bssrdf_estrin8_(1.4426941, 0.7215479, 0.47430778, 0.44386813, -0.2250149, 1.92398, -2.6731062, 2.3267722, u);
+    float low = u * _e9;
+    float _e13 = bssrdf_plog2_(1.0 - u);
+    float high = -(_e13);
+    return (u <= 0.5) ? low : high;
+}
+
+bool bssrdf_in_range(
+    float v,
+    float lo_2,
+    float hi_2
+) {
+    bool local_3 = {};
+    bool local_4 = {};
+    bool _e3 = bssrdf_is_finite(v);
+    if (_e3) {
+        local_3 = v >= lo_2;
+    } else {
+        local_3 = false;
+    }
+    bool _e8 = local_3;
+    if (_e8) {
+        local_4 = v <= hi_2;
+    } else {
+        local_4 = false;
+    }
+    bool _e13 = local_4;
+    return _e13;
+}
+
+BssrdfTable bssrdf_finish_load(
+    BssrdfTable t_in,
+    float rho_max,
+    float tail_factor,
+    float tau_top
+) {
+    BssrdfTable t_1 = {};
+    t_1 = t_in;
+    uint _e7 = t_1.n_albedo;
+    t_1.albedo_last = static_cast<float>(_e7 - 1u);
+    float _e13 = t_1.albedo_b;
+    float _e16 = bssrdf_plog2_(1.0 + _e13);
+    t_1.albedo_w_one = -(_e16);
+    float _e19 = t_1.albedo_d;
+    float _e22 = bssrdf_plog2_(1.0 + _e19);
+    float _e24 = t_1.albedo_k;
+    float _e27 = t_1.albedo_b;
+    float _e30 = bssrdf_plog2_(1.0 + _e27);
+    float w_span = (_e22 + _e24) + _e30;
+    float _e34 = t_1.albedo_last;
+    float _e35 = bssrdf_div_rn(_e34, w_span);
+    t_1.albedo_scale = _e35;
+    uint _e38 = t_1.n_rho;
+    t_1.rho_last = static_cast<float>(_e38 - 1u);
+    uint _e44 = t_1.n_radius;
+    t_1.radius_last = static_cast<float>(_e44 - 1u);
+    uint _e50 = t_1.n_u;
+    t_1.u_last = static_cast<float>(_e50 - 1u);
+    float _e56 = bssrdf_div_rn(1.0, rho_max);
+    t_1.inv_rho_max = _e56;
+    float _e59 = bssrdf_div_rn(1.0, tau_top);
+    t_1.inv_tau_top = _e59;
+    float _e62 = bssrdf_div_rn(1.0, tail_factor);
+    t_1.inv_tail_factor = _e62;
+    float _e66 = t_1.r0_;
+    float _e67 = bssrdf_div_rn(1.0, _e66);
+    t_1.inv_r0_ = _e67;
+    BssrdfTable _e68 = t_1;
+    return _e68;
+}
+
+uint naga_div(uint lhs, uint rhs) {
+    return lhs / metal::select(rhs, 1u, rhs == 0u);
+}
+
+BssrdfTable bssrdf_load(
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    BssrdfTable t_2 = {};
+    bool local_5 = {};
+    bool local_6 = {};
+    bool local_7 = {};
+    bool local_8 = {};
+    bool local_9 = {};
+    bool ok = {};
+    bool local_10 = {};
+    bool local_11 = {};
+    bool local_12 = {};
+    bool local_13 = {};
+    bool local_14 = {};
+    bool local_15 = {};
+    bool local_16 = {};
+    bool local_17 = {};
+    bool local_18 = {};
+    bool local_19 = {};
+    bool local_20 = {};
+    bool local_21 = {};
+    bool local_22 = {};
+    bool local_23 = {};
+    bool local_24 = {};
+    bool local_25 = {};
+    bool local_26 = {};
+    bool local_27 = {};
+    uint _e2 = bssrdf_word(2u, bssrdf_table_words, _buffer_sizes);
+    uint _e4 = bssrdf_word(3u, bssrdf_table_words, _buffer_sizes);
+    uint _e6 = bssrdf_word(6u, bssrdf_table_words, _buffer_sizes);
+    uint _e8 = bssrdf_word(7u, bssrdf_table_words, _buffer_sizes);
+    t_2.grid_precision = (_e4 >> 16u) & 255u;
+    t_2.origin_order = (_e4 >> 24u) & 255u;
+    t_2.n_albedo = _e6 & 65535u;
+    t_2.n_radius = _e6 >> 16u;
+    t_2.n_u = _e8 & 65535u;
+    t_2.n_rho = _e8 >> 16u;
+    float _e33 = bssrdf_f32_at(8u, bssrdf_table_words, _buffer_sizes);
+    t_2.albedo_d = _e33;
+    float _e36 = bssrdf_f32_at(9u, bssrdf_table_words, _buffer_sizes);
+    t_2.r0_ = _e36;
+    float _e39 = bssrdf_f32_at(10u, bssrdf_table_words, _buffer_sizes);
+    t_2.k = _e39;
+    float _e41 = bssrdf_f32_at(11u, bssrdf_table_words, _buffer_sizes);
+    float _e43 = bssrdf_f32_at(12u, bssrdf_table_words, _buffer_sizes);
+    float _e46 = bssrdf_f32_at(19u, bssrdf_table_words, _buffer_sizes);
+    t_2.albedo_b = _e46;
+    float _e48 = bssrdf_f32_at(20u, bssrdf_table_words, _buffer_sizes);
+    float _e51 = bssrdf_f32_at(21u, bssrdf_table_words, _buffer_sizes);
+    t_2.albedo_k = _e51;
+    float _e54 = bssrdf_f32_at(24u, bssrdf_table_words, _buffer_sizes);
+    t_2.r1_ = _e54;
+    uint _e56 = bssrdf_word(0u, bssrdf_table_words, _buffer_sizes);
+    if (_e56 == BSSRDF_MAGIC_0_) {
+        uint _e62 = bssrdf_word(1u, bssrdf_table_words, _buffer_sizes);
+        local_5 = _e62 == BSSRDF_MAGIC_1_;
+    } else {
+        local_5 = false;
+    }
+    bool _e66 = local_5;
+    if (_e66) {
+        local_6 = _e2 == 6815748u;
+    } else {
+        local_6 = false;
+    }
+    bool _e72 = local_6;
+    if (_e72) {
+        uint _e76 = t_2.grid_precision;
+        if (!((_e76 == 1u))) {
+            uint _e83 = t_2.grid_precision;
+            local_8 = _e83 == 2u;
+        } else {
+            local_8 = true;
+        }
+        bool _e87 = local_8;
+        local_7 = _e87;
+    } else {
+        local_7 = false;
+    }
+    bool _e89 = local_7;
+    if (_e89) {
+        uint _e93 = t_2.origin_order;
+        local_9 = _e93 <= 1u;
+    } else {
+        local_9 = false;
+    }
+    bool _e97 = local_9;
+    ok = _e97;
+    uint _e100 = t_2.n_albedo;
+    uint _e102 = t_2.n_radius;
+    uint _e104 = t_2.n_u;
+    uint _e106 = t_2.n_rho;
+    metal::uint4 sizes = metal::uint4(_e100, _e102, _e104, _e106);
+    bool _e108 = ok;
+    if (_e108) {
+        local_10 = metal::all(sizes >= metal::uint4(4u));
+    } else {
+        local_10 = false;
+    }
+    bool _e116 = local_10;
+    if (_e116) {
+        local_11 = metal::all(sizes <= metal::uint4(4096u));
+    } else {
+        local_11 = false;
+    }
+    bool _e124 = local_11;
+    ok = _e124;
+    bool _e125 = ok;
+    if (_e125) {
+        float _e129 = t_2.albedo_d;
+        bool _e132 = bssrdf_in_range(_e129, 1.0, 1000000000.0);
+        local_12 = _e132;
+    } else {
+        local_12 = false;
+    }
+    bool _e134 = local_12;
+    if (_e134) {
+        float _e138 = t_2.albedo_k;
+        bool _e141 = bssrdf_in_range(_e138, 0.0, 1000.0);
+        local_13 = _e141;
+    } else {
+        local_13 = false;
+    }
+    bool _e143 = local_13;
+    if (_e143) {
+        float _e147 = t_2.albedo_b;
+        bool _e150 = bssrdf_in_range(_e147, 0.0, 1000000000.0);
+        local_14 = _e150;
+    } else {
+        local_14 = false;
+    }
+    bool _e152 = local_14;
+    if (_e152) {
+        float _e156 = t_2.r0_;
+        bool _e159 = bssrdf_in_range(_e156, 0.000001, 1000.0);
+        local_15 = _e159;
+    } else {
+        local_15 = false;
+    }
+    bool _e161 = local_15;
+    if (_e161) {
+        float _e165 = t_2.k;
+        bool _e168 = bssrdf_in_range(_e165, 0.0, 1000.0);
+        local_16 = _e168;
+    } else {
+        local_16 = false;
+    }
+    bool _e170 = local_16;
+    if (_e170) {
+        float _e174 = t_2.r1_;
+        float _e176 = t_2.r0_;
+        bool _e178 = bssrdf_in_range(_e174, _e176, 10000000.0);
+        local_17 = _e178;
+    } else {
+        local_17 = false;
+    }
+    bool _e180 = local_17;
+    if (_e180) {
+        bool _e185 = bssrdf_in_range(_e41, 0.000001, 4.0);
+        local_18 = _e185;
+    } else {
+        local_18 = false;
+    }
+    bool _e187 = local_18;
+    if (_e187) {
+        bool _e192 = bssrdf_in_range(_e43, 1.0, 1000.0);
+        local_19 = _e192;
+    } else {
+        local_19 = false;
+    }
+    bool _e194 = local_19;
+    if (_e194) {
+        bool _e199 = bssrdf_in_range(_e48, 0.1, 120.0);
+        local_20 = _e199;
+    } else {
+        local_20 = false;
+    }
+    bool _e201 = local_20;
+    ok = _e201;
+    uint _e205 = t_2.grid_precision;
+    uint p_6 = (_e205 == 1u) ? 2u : 4u;
+    uint _e211 = t_2.n_albedo;
+    uint inverse_albedo = BSSRDF_HEADER_LEN + ((_e211 * BSSRDF_ROW_FIELDS) * 4u);
+    uint _e218 = t_2.n_rho;
+    uint profile = inverse_albedo + (_e218 * 4u);
+    uint _e223 = t_2.n_albedo;
+    uint _e225 = t_2.n_radius;
+    uint forward = profile + ((_e223 * _e225) * p_6);
+    uint _e230 = t_2.n_albedo;
+    uint _e232 = t_2.n_radius;
+    uint inverse = forward + ((_e230 * _e232) * p_6);
+    uint _e237 = t_2.n_albedo;
+    uint _e239 = t_2.n_u;
+    uint len = inverse + ((_e237 * _e239) * p_6);
+    bool _e243 = ok;
+    if (_e243) {
+        uint _e247 = bssrdf_word(13u, bssrdf_table_words, _buffer_sizes);
+        local_21 = _e247 == BSSRDF_HEADER_LEN;
+    } else {
+        local_21 = false;
+    }
+    bool _e250 = local_21;
+    if (_e250) {
+        uint _e254 = bssrdf_word(14u, bssrdf_table_words, _buffer_sizes);
+        local_22 = _e254 == inverse_albedo;
+    } else {
+        local_22 = false;
+    }
+    bool _e257 = local_22;
+    if (_e257) {
+        uint _e261 = bssrdf_word(15u, bssrdf_table_words, _buffer_sizes);
+        local_23 = _e261 == profile;
+    } else {
+        local_23 = false;
+    }
+    bool _e264 = local_23;
+    if (_e264) {
+        uint _e268 = bssrdf_word(16u, bssrdf_table_words, _buffer_sizes);
+        local_24 = _e268 == forward;
+    } else {
+        local_24 = false;
+    }
+    bool _e271 = local_24;
+    if (_e271) {
+        uint _e275 = bssrdf_word(17u, bssrdf_table_words, _buffer_sizes);
+        local_25 = _e275 == inverse;
+    } else {
+        local_25 = false;
+    }
+    bool _e278 = local_25;
+    if (_e278) {
+        uint _e282 = bssrdf_word(18u, bssrdf_table_words, _buffer_sizes);
+        local_26 = _e282 == len;
+    } else {
+        local_26 = false;
+    }
+    bool _e285 = local_26;
+    if (_e285) {
+        local_27 = len <= (4u * (1 + (_buffer_sizes.size0 - 0 - 4) / 4));
+    } else {
+        local_27 = false;
+    }
+    bool _e294 = local_27;
+    ok = _e294;
+    bool _e296 = ok;
+    t_2.ok = _e296;
+    bool _e297 = ok;
+    if (!(_e297)) {
+        t_2.n_albedo = 4u;
+        t_2.n_radius = 4u;
+        t_2.n_u = 4u;
+        t_2.n_rho = 4u;
+        t_2.albedo_d = 1.0;
+        t_2.albedo_k = 0.0;
+        t_2.albedo_b = 0.0;
+        t_2.r0_ = 1.0;
+        t_2.k = 0.0;
+        t_2.r1_ = 1.0;
+        BssrdfTable _e319 = t_2;
+        BssrdfTable _e323 = bssrdf_finish_load(_e319, 1.0, 1.0, 1.0);
+        return _e323;
+    }
+    t_2.rows = naga_div(BSSRDF_HEADER_LEN, 4u);
+    t_2.inverse_albedo = naga_div(inverse_albedo, 4u);
+    t_2.profile = naga_div(profile, 4u);
+    t_2.forward = naga_div(forward, 4u);
+    t_2.inverse = naga_div(inverse, 4u);
+    BssrdfTable _e339 = t_2;
+    BssrdfTable _e340 = bssrdf_finish_load(_e339, _e41, _e43, _e48);
+    return _e340;
+}
+
+BssrdfAlbedo bssrdf_albedo(
+    float albedo
+) {
+    float _e1 = bssrdf_unit(albedo);
+    return BssrdfAlbedo {_e1, 1.0 - _e1};
+}
+
+BssrdfAlbedo bssrdf_albedo_from_absorption(
+    float absorption
+) {
+    float _e1 = bssrdf_unit(absorption);
+    return BssrdfAlbedo {1.0 - _e1, _e1};
+}
+
+uint naga_f2u32(float value) {
+    return static_cast<uint>(metal::clamp(value, 0.0, 4294967000.0));
+}
+
+BssrdfTaps bssrdf_taps(
+    float s_in,
+    float last_f,
+    uint n
+) {
+    BssrdfTaps r = {};
+    uint last = n - 1u;
+    float _e7 = bssrdf_clamp_or(s_in, 0.0, last_f, 0.0);
+    uint i_5 = metal::min(naga_f2u32(metal::rint(_e7 - 0.5)), last - 1u);
+    float t_24 = _e7 - static_cast<float>(i_5);
+    float t2_ = t_24 * t_24;
+    float t3_1 = (t_24 * t_24) * t_24;
+    r.w.x = 0.5 * ((-(t_24) + (2.0 * t2_)) - t3_1);
+    r.w.y = 0.5 * ((2.0 - (5.0 * t2_)) + (3.0 * t3_1));
+    r.w.z = 0.5 * ((t_24 + (4.0 * t2_)) - (3.0 * t3_1));
+    r.w.w = 0.5 * (-(t2_) + t3_1);
+    r.idx.x = (i_5 == 0u) ? 0u : (i_5 - 1u);
+    r.idx.y = i_5;
+    r.idx.z = i_5 + 1u;
+    r.idx.w = i_5 + 2u;
+    if (i_5 == 0u) {
+        float _e79 = r.w.y;
+        float _e82 = r.w.x;
+        r.w.y = _e79 + (3.0 * _e82);
+        float _e88 = r.w.z;
+        float _e91 = r.w.x;
+        r.w.z = _e88 - (3.0 * _e91);
+        float _e97 = r.w.w;
+        float _e100 = r.w.x;
+        r.w.w = _e97 + _e100;
+        r.w.x = 0.0;
+        r.idx.x = 0u;
+    }
+    if ((i_5 + 2u) > last) {
+        float _e113 = r.w.z;
+        float _e116 = r.w.w;
+        r.w.z = _e113 + (3.0 * _e116);
+        float _e122 = r.w.y;
+        float _e125 = r.w.w;
+        r.w.y = _e122 - (3.0 * _e125);
+        float _e131 = r.w.x;
+        float _e134 = r.w.w;
+        r.w.x = _e131 + _e134;
+        r.w.w = 0.0;
+        r.idx.w = last;
+    }
+    BssrdfTaps _e141 = r;
+    return _e141;
+}
+
+BssrdfTaps bssrdf_taps_run(
+    float s,
+    float last_f_1,
+    uint n_1
+) {
+    BssrdfTaps r_1 = {};
+    BssrdfTaps _e3 = bssrdf_taps(s, last_f_1, n_1);
+    if (_e3.idx.x == _e3.idx.y) {
+        r_1.idx.x = 0u;
+        r_1.w.x = _e3.w.y;
+        r_1.w.y = _e3.w.z;
+        r_1.w.z = _e3.w.w;
+        r_1.w.w = 0.0;
+    } else {
+        if (_e3.idx.w == _e3.idx.z) {
+            r_1.idx.x = (_e3.idx.x == 0u) ? 0u : (_e3.idx.x - 1u);
+            r_1.w.x = 0.0;
+            r_1.w.y = _e3.w.x;
+            r_1.w.z = _e3.w.y;
+            r_1.w.w = _e3.w.z;
+        } else {
+            r_1 = _e3;
+        }
+    }
+    BssrdfTaps _e60 = r_1;
+    return _e60;
+}
+
+float bssrdf_weighted(
+    uint base,
+    BssrdfTaps taps,
+    uint stride,
+    uint offset,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    float acc = 0.0;
+    uint k_1 = 0u;
+    uint2 loop_bound_1 = uint2(4294967295u);
+    bool loop_init_1 = true;
+    while(true) {
+        if (metal::all(loop_bound_1 == uint2(0u))) { break; }
+        loop_bound_1 -= uint2(loop_bound_1.y == 0u, 1u);
+        if (!loop_init_1) {
+            uint _e30 = k_1;
+            k_1 = _e30 + 1u;
+        }
+        loop_init_1 = false;
+        uint _e8 = k_1;
+        if (_e8 < 4u) {
+        } else {
+            break;
+        }
+        {
+            uint _e12 = k_1;
+            if (taps.w[_e12] != 0.0) {
+                float _e16 = acc;
+                uint _e18 = k_1;
+                uint _e21 = k_1;
+                float _e26 = bssrdf_f32_at((base + (taps.idx[_e21] * stride)) + offset, bssrdf_table_words, _buffer_sizes);
+                acc = _e16 + (taps.w[_e18] * _e26);
+            }
+        }
+    }
+    float _e32 = acc;
+    return _e32;
+}
+
+float bssrdf_half(
+    uint h
+) {
+    float normal = float2(as_type<half2>((h & 65535u))).x;
+    float sub = static_cast<float>(h & 1023u) * 0.000000059604645;
+    float v_1 = ((h & 31744u) == 0u) ? sub : normal;
+    return ((h & 32768u) != 0u) ? -(v_1) : v_1;
+}
+
+float bssrdf_grid(
+    BssrdfTable t_3,
+    uint base_1,
+    uint i_4,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (t_3.grid_precision == 1u) {
+        uint _e9 = bssrdf_word(base_1 + (i_4 >> 1u), bssrdf_table_words, _buffer_sizes);
+        float _e17 = bssrdf_half(((i_4 & 1u) == 1u) ? (_e9 >> 16u) : _e9);
+        return _e17;
+    }
+    float _e19 = bssrdf_f32_at(base_1 + i_4, bssrdf_table_words, _buffer_sizes);
+    return _e19;
+}
+
+float bssrdf_bicubic(
+    BssrdfTable t_4,
+    uint base_2,
+    uint cols,
+    BssrdfTaps rows,
+    float s_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    float acc_1 = 0.0;
+    uint k_2 = 0u;
+    BssrdfTaps _e8 = bssrdf_taps_run(s_1, static_cast<float>(cols - 1u), cols);
+    uint c0_1 = _e8.idx.x;
+    uint2 loop_bound_2 = uint2(4294967295u);
+    bool loop_init_2 = true;
+    while(true) {
+        if (metal::all(loop_bound_2 == uint2(0u))) { break; }
+        loop_bound_2 -= uint2(loop_bound_2.y == 0u, 1u);
+        if (!loop_init_2) {
+            uint _e57 = k_2;
+            k_2 = _e57 + 1u;
+        }
+        loop_init_2 = false;
+        uint _e15 = k_2;
+        if (_e15 < 4u) {
+        } else {
+            break;
+        }
+        {
+            uint _e19 = k_2;
+            float wr = rows.w[_e19];
+            if (wr == 0.0) {
+                continue;
+            }
+            uint _e24 = k_2;
+            uint first = (rows.idx[_e24] * cols) + c0_1;
+            float _e30 = bssrdf_grid(t_4, base_2, first, bssrdf_table_words, _buffer_sizes);
+            float _e36 = bssrdf_grid(t_4, base_2, first + 1u, bssrdf_table_words, _buffer_sizes);
+            float _e43 = bssrdf_grid(t_4, base_2, first + 2u, bssrdf_table_words, _buffer_sizes);
+            float _e50 = bssrdf_grid(t_4, base_2, first + 3u, bssrdf_table_words, _buffer_sizes);
+            float v_2 = (((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50);
+            float _e53 = acc_1;
+            acc_1 = _e53 + (wr * v_2);
+        }
+    }
+    float _e59 = acc_1;
+    return _e59;
+}
+
+BssrdfTaps bssrdf_row_taps(
+    BssrdfTable t_5,
+    BssrdfAlbedo a_1
+) {
+    float delta = metal::sqrt(a_1.absorption);
+    float _e8 = bssrdf_plog2_(1.0 + (t_5.albedo_d * delta));
+    float _e17 = bssrdf_plog2_(1.0 + (t_5.albedo_b * a_1.albedo));
+    float w = (_e8 + (t_5.albedo_k * delta)) - _e17;
+    BssrdfTaps _e25 = bssrdf_taps((w - t_5.albedo_w_one) * t_5.albedo_scale, t_5.albedo_last, t_5.n_albedo);
+    return _e25;
+}
+
+BssrdfRow bssrdf_row(
+    BssrdfTable t_6,
+    BssrdfAlbedo a_2,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    BssrdfRow p = {};
+    BssrdfTaps _e4 = bssrdf_row_taps(t_6, a_2);
+    p.taps = _e4;
+    BssrdfTaps _e7 = p.taps;
+    float _e10 = bssrdf_weighted(t_6.rows, _e7, BSSRDF_ROW_FIELDS, 0u, bssrdf_table_words, _buffer_sizes);
+    float _e12 = bssrdf_exp(_e10);
+    p.r_end = _e12;
+    float _e15 = bssrdf_exp(-(_e10));
+    p.inv_r_end = _e15;
+    BssrdfTaps _e19 = p.taps;
+    float _e22 = bssrdf_weighted(t_6.rows, _e19, BSSRDF_ROW_FIELDS, 4u, bssrdf_table_words, _buffer_sizes);
+    p.inv_w_end = _e22;
+    BssrdfRow _e23 = p;
+    return _e23;
+}
+
+metal::float2 bssrdf_radial(
+    BssrdfTable t_7,
+    float r_2,
+    BssrdfRow p_1
+) {
+    metal::float2 _e7 = bssrdf_plog2_d(1.0 + (r_2 * t_7.inv_r0_));
+    float w_1 = _e7.x + ((t_7.k * r_2) * p_1.inv_r_end);
+    float dw = (_e7.y * t_7.inv_r0_) + (t_7.k * p_1.inv_r_end);
+    return metal::float2(w_1 * p_1.inv_w_end, dw * p_1.inv_w_end);
+}
+
+float bssrdf_rho_eff_at(
+    BssrdfTable t_8,
+    BssrdfAlbedo a_3,
+    BssrdfTaps taps_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    float _e7 = bssrdf_weighted(t_8.rows, taps_1, BSSRDF_ROW_FIELDS, 2u, bssrdf_table_words, _buffer_sizes);
+    return metal::max(a_3.albedo * _e7, 0.0);
+}
+
+float bssrdf_rho_eff(
+    BssrdfTable t_9,
+    BssrdfAlbedo a_4,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_9.ok)) {
+        return 0.0;
+    }
+    BssrdfTaps _e5 = bssrdf_row_taps(t_9, a_4);
+    float _e6 = bssrdf_rho_eff_at(t_9, a_4, _e5, bssrdf_table_words, _buffer_sizes);
+    return _e6;
+}
+
+float bssrdf_pdf_at(
+    BssrdfTable t_10,
+    BssrdfRow p_2,
+    float r_3,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    bool local_28 = {};
+    bool local_29 = {};
+    bool _e3 = bssrdf_is_finite(r_3);
+    if (!(!(_e3))) {
+        if (r_3 >= 0.0) {
+            local_29 = r_3 < p_2.r_end;
+        } else {
+            local_29 = false;
+        }
+        bool _e15 = local_29;
+        local_28 = !(_e15);
+    } else {
+        local_28 = true;
+    }
+    bool _e18 = local_28;
+    if (_e18) {
+        return 0.0;
+    }
+    metal::float2 _e20 = bssrdf_radial(t_10, r_3, p_2);
+    float _e27 = bssrdf_bicubic(t_10, t_10.profile, t_10.n_radius, p_2.taps, _e20.x * t_10.radius_last, bssrdf_table_words, _buffer_sizes);
+    float stored_1 = metal::max(_e27, 0.0);
+    float num = (t_10.origin_order == 1u) ? r_3 : (r_3 + t_10.r0_);
+    return metal::max(((stored_1 * num) / (r_3 + t_10.r1_)) * _e20.y, 0.0);
+}
+
+float bssrdf_pdf(
+    BssrdfTable t_11,
+    BssrdfAlbedo a_5,
+    float r_4,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_11.ok)) {
+        return 0.0;
+    }
+    BssrdfRow _e6 = bssrdf_row(t_11, a_5, bssrdf_table_words, _buffer_sizes);
+    float _e7 = bssrdf_pdf_at(t_11, _e6, r_4, bssrdf_table_words, _buffer_sizes);
+    return _e7;
+}
+
+float bssrdf_profile(
+    BssrdfTable t_12,
+    BssrdfAlbedo a_6,
+    float r_in,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_12.ok)) {
+        return 0.0;
+    }
+    float _e9 = bssrdf_clamp_or(r_in, BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000.0, BSSRDF_MIN_PROFILE_RADIUS);
+    BssrdfRow _e10 = bssrdf_row(t_12, a_6, bssrdf_table_words, _buffer_sizes);
+    float _e11 = bssrdf_pdf_at(t_12, _e10, _e9, bssrdf_table_words, _buffer_sizes);
+    if (_e11 == 0.0) {
+        return 0.0;
+    }
+    float _e16 = bssrdf_rho_eff_at(t_12, a_6, _e10.taps, bssrdf_table_words, _buffer_sizes);
+    return (_e16 * _e11) / (BSSRDF_TWO_PI * _e9);
+}
+
+float bssrdf_cdf(
+    BssrdfTable t_13,
+    BssrdfAlbedo a_7,
+    float r_5,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    bool local_30 = {};
+    bool local_31 = {};
+    bool local_32 = {};
+    if (!(!(t_13.ok))) {
+        bool _e8 = bssrdf_is_nan(r_5);
+        local_30 = _e8;
+    } else {
+        local_30 = true;
+    }
+    bool _e10 = local_30;
+    if (!(_e10)) {
+        local_31 = !((r_5 > 0.0));
+    } else {
+        local_31 = true;
+    }
+    bool _e18 = local_31;
+    if (_e18) {
+        return 0.0;
+    }
+    BssrdfRow _e20 = bssrdf_row(t_13, a_7, bssrdf_table_words, _buffer_sizes);
+    bool _e21 = bssrdf_is_finite(r_5);
+    if (!(!(_e21))) {
+        local_32 = r_5 >= _e20.r_end;
+    } else {
+        local_32 = true;
+    }
+    bool _e29 = local_32;
+    if (_e29) {
+        return 1.0;
+    }
+    metal::float2 _e31 = bssrdf_radial(t_13, r_5, _e20);
+    float _e38 = bssrdf_bicubic(t_13, t_13.forward, t_13.n_radius, _e20.taps, _e31.x * t_13.radius_last, bssrdf_table_words, _buffer_sizes);
+    float tt = metal::max(_e38, 0.0);
+    float _e41 = bssrdf_one_minus_exp_neg(tt);
+    return _e41;
+}
+
+float bssrdf_sample_row(
+    BssrdfTable t_14,
+    BssrdfRow p_3,
+    float u_in,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    float stored = {};
+    float _e3 = bssrdf_unit(u_in);
+    float _e4 = bssrdf_tau(_e3);
+    float nu2_ = metal::min(_e4 * t_14.inv_tau_top, 1.0);
+    float s_2 = metal::sqrt(nu2_) * t_14.u_last;
+    if (s_2 >= 1.0) {
+        float _e18 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_2, bssrdf_table_words, _buffer_sizes);
+        stored = _e18;
+    } else {
+        float _e23 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, 1.0, bssrdf_table_words, _buffer_sizes);
+        stored = _e23 * (s_2 * s_2);
+    }
+    float _e26 = stored;
+    float _e28 = stored;
+    float y_1 = (t_14.origin_order == 1u) ? _e28 : (_e26 * nu2_);
+    return metal::sqrt(metal::clamp(y_1, 0.0, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE) * p_3.r_end;
+}
+
+float bssrdf_sample(
+    BssrdfTable t_15,
+    BssrdfAlbedo a_8,
+    float u_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_15.ok)) {
+        return 0.0;
+    }
+    BssrdfRow _e6 = bssrdf_row(t_15, a_8, bssrdf_table_words, _buffer_sizes);
+    float _e7 = bssrdf_sample_row(t_15, _e6, u_1, bssrdf_table_words, _buffer_sizes);
+    return _e7;
+}
+
+float bssrdf_r_max(
+    BssrdfTable t_16,
+    BssrdfAlbedo a_9,
+    float q_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_16.ok)) {
+        return 0.0;
+    }
+    BssrdfRow _e6 = bssrdf_row(t_16, a_9, bssrdf_table_words, _buffer_sizes);
+    if (q_1 == BSSRDF_R_MAX_QUANTILE) {
+        return _e6.r_end * t_16.inv_tail_factor;
+    }
+    float _e12 = bssrdf_sample_row(t_16, _e6, q_1, bssrdf_table_words, _buffer_sizes);
+    return _e12;
+}
+
+float bssrdf_r_end(
+    BssrdfTable t_17,
+    BssrdfAlbedo a_10,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    if (!(t_17.ok)) {
+        return 0.0;
+    }
+    BssrdfRow _e5 = bssrdf_row(t_17, a_10, bssrdf_table_words, _buffer_sizes);
+    return _e5.r_end;
+}
+
+BssrdfAlbedo bssrdf_albedo_for_rho_eff(
+    BssrdfTable t_18,
+    float rho,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    bool local_33 = {};
+    bool local_34 = {};
+    if (!(!(t_18.ok))) {
+        bool _e7 = bssrdf_is_nan(rho);
+        local_33 = _e7;
+    } else {
+        local_33 = true;
+    }
+    bool _e9 = local_33;
+    if (!(_e9)) {
+        local_34 = !((rho > 0.0));
+    } else {
+        local_34 = true;
+    }
+    bool _e17 = local_34;
+    if (_e17) {
+        return BssrdfAlbedo {0.0, 1.0};
+    }
+    bool _e21 = bssrdf_is_finite(rho);
+    if (!(_e21)) {
+        return BssrdfAlbedo {1.0, 0.0};
+    }
+    float s_3 = metal::sqrt(rho * t_18.inv_rho_max) * t_18.rho_last;
+    if (!((s_3 < t_18.rho_last))) {
+        return BssrdfAlbedo {1.0, 0.0};
+    }
+    BssrdfTaps _e40 = bssrdf_taps(s_3, t_18.rho_last, t_18.n_rho);
+    float _e43 = bssrdf_weighted(t_18.inverse_albedo, _e40, 1u, 0u, bssrdf_table_words, _buffer_sizes);
+    float y_2 = metal::clamp(_e43, 0.0, 1.0);
+    BssrdfAlbedo _e48 = bssrdf_albedo_from_absorption(y_2 * y_2);
+    return _e48;
+}
+
+float bssrdf_albedo_from_rho_eff(
+    BssrdfTable t_19,
+    float rho_1,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    BssrdfAlbedo _e2 = bssrdf_albedo_for_rho_eff(t_19, rho_1, bssrdf_table_words, _buffer_sizes);
+    return _e2.albedo;
+}
+
+BssrdfMaterial bssrdf_material(
+    metal::float3 albedo_1,
+    metal::float3 sigma_t_prime
+) {
+    BssrdfMaterial m_2 = {};
+    uint c_1 = 0u;
+    uint2 loop_bound_3 = uint2(4294967295u);
+    bool loop_init_3 = true;
+    while(true) {
+        if (metal::all(loop_bound_3 == uint2(0u))) { break; }
+        loop_bound_3 -= uint2(loop_bound_3.y == 0u, 1u);
+        if (!loop_init_3) {
+            uint _e34 = c_1;
+            c_1 = _e34 + 1u;
+        }
+        loop_init_3 = false;
+        uint _e5 = c_1;
+        if (_e5 < 3u) {
+        } else {
+            break;
+        }
+        {
+            uint _e8 = c_1;
+            BssrdfAlbedo _e10 = bssrdf_albedo(albedo_1[_e8]);
+            uint _e12 = c_1;
+            m_2.albedo[_e12] = _e10.albedo;
+            uint _e16 = c_1;
+            m_2.absorption[_e16] = _e10.absorption;
+            uint _e19 = c_1;
+            float _e24 = bssrdf_clamp_or(sigma_t_prime[_e19], BSSRDF_SIGMA_T_MIN, BSSRDF_SIGMA_T_MAX, 1.0);
+            uint _e26 = c_1;
+            m_2.sigma_t[_e26] = _e24;
+            uint _e29 = c_1;
+            float _e32 = bssrdf_div_rn(1.0, _e24);
+            m_2.inv_sigma_t[_e29] = _e32;
+        }
+    }
+    BssrdfMaterial _e36 = m_2;
+    return _e36;
+}
+
+BssrdfAlbedo bssrdf_material_albedo(
+    BssrdfMaterial m_3,
+    uint c_2
+) {
+    return BssrdfAlbedo {m_3.albedo[c_2], m_3.absorption[c_2]};
+}
+
+BssrdfChannelU bssrdf_select_channel(
+    float u_2
+) {
+    float _e4 = bssrdf_clamp_or(u_2, 0.0, 1.0, 0.0);
+    float u3_ = _e4 * 3.0;
+    uint c_4 = (u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u);
+    return BssrdfChannelU {c_4, metal::clamp(u3_ - static_cast<float>(c_4), 0.0, 1.0)};
+}
+
+BssrdfChannelRadius bssrdf_sample_radius(
+    BssrdfTable t_20,
+    BssrdfMaterial m_4,
+    float u_3,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    BssrdfChannelU _e3 = bssrdf_select_channel(u_3);
+    BssrdfAlbedo _e5 = bssrdf_material_albedo(m_4, _e3.channel);
+    float _e7 = bssrdf_sample(t_20, _e5, _e3.u, bssrdf_table_words, _buffer_sizes);
+    float r_9 = _e7 * m_4.inv_sigma_t[_e3.channel];
+    return BssrdfChannelRadius {_e3.channel, r_9};
+}
+
+metal::float3 bssrdf_pdf_rgb(
+    BssrdfTable t_21,
+    BssrdfMaterial m_5,
+    float r_6,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    metal::float3 p_4 = {};
+    uint c_3 = 0u;
+    uint2 loop_bound_4 = uint2(4294967295u);
+    bool loop_init_4 = true;
+    while(true) {
+        if (metal::all(loop_bound_4 == uint2(0u))) { break; }
+        loop_bound_4 -= uint2(loop_bound_4.y == 0u, 1u);
+        if (!loop_init_4) {
+            uint _e20 = c_3;
+            c_3 = _e20 + 1u;
+        }
+        loop_init_4 = false;
+        uint _e6 = c_3;
+        if (_e6 < 3u) {
+        } else {
+            break;
+        }
+        {
+            uint _e10 = c_3;
+            float s_4 = m_5.sigma_t[_e10];
+            uint _e12 = c_3;
+            uint _e14 = c_3;
+            BssrdfAlbedo _e15 = bssrdf_material_albedo(m_5, _e14);
+            float _e17 = bssrdf_pdf(t_21, _e15, r_6 * s_4, bssrdf_table_words, _buffer_sizes);
+            p_4[_e12] = s_4 * _e17;
+        }
+    }
+    metal::float3 _e22 = p_4;
+    return _e22;
+}
+
+float bssrdf_pdf_radius(
+    BssrdfTable t_22,
+    BssrdfMaterial m_6,
+    float r_7,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    metal::float3 _e3 = bssrdf_pdf_rgb(t_22, m_6, r_7, bssrdf_table_words, _buffer_sizes);
+    return ((_e3.x + _e3.y) + _e3.z) / 3.0;
+}
+
+metal::float2 bssrdf_run(
+    BssrdfTable t_23,
+    BssrdfQuery q_2,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    BssrdfAlbedo a_11 = {};
+    uint op = q_2.op & 255u;
+    float x_8 = as_type<float>(q_2.a);
+    float y_3 = as_type<float>(q_2.b);
+    BssrdfAlbedo _e9 = bssrdf_albedo(x_8);
+    a_11 = _e9;
+    if ((q_2.op & BSSRDF_OP_ABSORPTION) != 0u) {
+        BssrdfAlbedo _e16 = bssrdf_albedo_from_absorption(x_8);
+        a_11 = _e16;
+    }
+    switch(op) {
+        case 0u: {
+            BssrdfAlbedo _e17 = a_11;
+            float _e18 = bssrdf_rho_eff(t_23, _e17, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e18, 0.0);
+        }
+        case 1u: {
+            BssrdfAlbedo _e21 = a_11;
+            float _e22 = bssrdf_pdf(t_23, _e21, y_3, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e22, 0.0);
+        }
+        case 2u: {
+            BssrdfAlbedo _e25 = a_11;
+            float _e26 = bssrdf_profile(t_23, _e25, y_3, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e26, 0.0);
+        }
+        case 3u: {
+            BssrdfAlbedo _e29 = a_11;
+            float _e30 = bssrdf_cdf(t_23, _e29, y_3, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e30, 0.0);
+        }
+        case 4u: {
+            BssrdfAlbedo _e33 = a_11;
+            float _e34 = bssrdf_sample(t_23, _e33, y_3, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e34, 0.0);
+        }
+        case 5u: {
+            BssrdfAlbedo _e37 = a_11;
+            float _e38 = bssrdf_r_max(t_23, _e37, y_3, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e38, 0.0);
+        }
+        case 6u: {
+            BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_23, x_8, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e41.albedo, _e41.absorption);
+        }
+        case 7u: {
+            BssrdfAlbedo _e45 = a_11;
+            float _e46 = bssrdf_r_end(t_23, _e45, bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e46, 0.0);
+        }
+        case 8u:
+        case 9u: {
+            BssrdfMaterial _e59 = bssrdf_material(metal::float3(x_8, y_3, as_type<float>(q_2.c)), metal::float3(as_type<float>(q_2.d), as_type<float>(q_2.e), as_type<float>(q_2.f)));
+            if (op == 8u) {
+                BssrdfChannelRadius _e64 = bssrdf_sample_radius(t_23, _e59, as_type<float>(q_2.g), bssrdf_table_words, _buffer_sizes);
+                return metal::float2(_e64.radius, static_cast<float>(_e64.channel));
+            }
+            float _e71 = bssrdf_pdf_radius(t_23, _e59, as_type<float>(q_2.g), bssrdf_table_words, _buffer_sizes);
+            return metal::float2(_e71, 0.0);
+        }
+        default: {
+            return metal::float2(0.0, 0.0);
+        }
+    }
+}
+
+struct bssrdf_batchInput {
+};
+kernel void bssrdf_batch(
+  metal::uint3 gid [[thread_position_in_grid]]
+, metal::uint3 groups [[threadgroups_per_grid]]
+, device type_1 const& bssrdf_table_words [[user(fake0)]]
+, device type_9 const& bssrdf_queries [[user(fake0)]]
+, device type_11& bssrdf_results [[user(fake0)]]
+, constant _mslBufferSizes& _buffer_sizes [[user(fake0)]]
+) {
+    uint i = {};
+    BssrdfTable _e2 = bssrdf_load(bssrdf_table_words, _buffer_sizes);
+    uint n_3 = metal::min(1 + (_buffer_sizes.size1 - 0 - 32) / 32, 1 + (_buffer_sizes.size2 - 0 - 8) / 8);
+    uint stride_1 = groups.x * 64u;
+    i = gid.x;
+    uint2 loop_bound_5 = uint2(4294967295u);
+    bool loop_init_5 = true;
+    while(true) {
+        if (metal::all(loop_bound_5 == uint2(0u))) { break; }
+        loop_bound_5 -= uint2(loop_bound_5.y == 0u, 1u);
+        if (!loop_init_5) {
+            uint _e28 = i;
+            i = _e28 + stride_1;
+        }
+        loop_init_5 = false;
+        uint _e13 = i;
+        if (_e13 < n_3) {
+        } else {
+            break;
+        }
+        {
+            uint _e16 = i;
+            BssrdfQuery _e18 = bssrdf_queries[_e16];
+            metal::float2 _e19 = bssrdf_run(_e2, _e18, bssrdf_table_words, _buffer_sizes);
+            uint _e21 = i;
+            bssrdf_results[_e21] = metal::uint2(as_type<uint>(_e19.x), as_type<uint>(_e19.y));
+        }
+    }
+    return;
+}
