@@ -52,6 +52,30 @@ impl Query {
     }
 }
 
+/// Whether a SPIR-V module declares an entry point called `name` (OpEntryPoint's literal).
+fn spirv_has_entry(words: &[u32], name: &str) -> bool {
+    let mut i = 5;
+    while i < words.len() {
+        let (count, opcode) = ((words[i] >> 16) as usize, words[i] & 0xffff);
+        if count == 0 {
+            return false;
+        }
+        if opcode == 15 && i + 3 < words.len() {
+            let end = (i + count).min(words.len());
+            let bytes: Vec<u8> = words[i + 3..end]
+                .iter()
+                .flat_map(|w| w.to_le_bytes())
+                .collect();
+            let lit = bytes.split(|&b| b == 0).next().unwrap_or(&[]);
+            if lit == name.as_bytes() {
+                return true;
+            }
+        }
+        i += count;
+    }
+    false
+}
+
 /// A device with the batch pipeline built.
 pub struct Gpu {
     device: wgpu::Device,
@@ -71,12 +95,36 @@ pub struct Answers {
 }
 
 impl Gpu {
-    /// The first Vulkan adapter (lavapipe on a machine without a GPU), with the pipeline built.
+    /// The first Vulkan adapter (lavapipe on a machine without a GPU), with the pipeline built
+    /// from the runtime's WGSL.
     ///
     /// # Errors
     ///
     /// Why no adapter, device or pipeline could be had.
     pub fn new() -> Result<Gpu, String> {
+        Gpu::with_source(wgpu::ShaderSource::Wgsl(WGSL.into()), "bssrdf.wgsl")
+    }
+
+    /// The same with the kernel from a SPIR-V module (a translation: naga's `bssrdf.spv`, or
+    /// glslang's compilation of the GLSL or HLSL translation). wgpu reads it with naga's
+    /// SPIR-V front end; its entry point must be `bssrdf_batch`, or `main` (glslang's name for
+    /// a GLSL entry point).
+    ///
+    /// # Errors
+    ///
+    /// As [`new`](Self::new), and a module that is not SPIR-V.
+    pub fn with_spirv(bytes: &[u8], label: &str) -> Result<Gpu, String> {
+        if bytes.len() % 4 != 0 {
+            return Err(format!("{label}: not whole SPIR-V words"));
+        }
+        let words: Vec<u32> = bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        Gpu::with_source(wgpu::ShaderSource::SpirV(words.into()), label)
+    }
+
+    fn with_source(source: wgpu::ShaderSource<'_>, label: &str) -> Result<Gpu, String> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: wgpu::Backends::VULKAN,
             ..wgpu::InstanceDescriptor::new_without_display_handle()
@@ -96,15 +144,19 @@ impl Gpu {
         }))
         .map_err(|e| format!("no device: {e}"))?;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let entry = match &source {
+            wgpu::ShaderSource::SpirV(words) if spirv_has_entry(words, "main") => "main",
+            _ => "bssrdf_batch",
+        };
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("bssrdf.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(WGSL.into()),
+            label: Some(label),
+            source,
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("bssrdf_batch"),
             layout: None,
             module: &module,
-            entry_point: Some("bssrdf_batch"),
+            entry_point: Some(entry),
             compilation_options: Default::default(),
             cache: None,
         });

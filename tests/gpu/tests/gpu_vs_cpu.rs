@@ -257,7 +257,7 @@ fn edge_radii(r_end: f32) -> Vec<f32> {
 }
 
 /// Every query of one table: `N_RANDOM` random ones per kind, then the edges.
-fn queries(t: &Table<'_>, seed: u64) -> Vec<Query> {
+fn queries(t: &Table<'_>, seed: u64, n_random: usize) -> Vec<Query> {
     let mut rng = Rng(seed);
     let mut v = Vec::new();
     let rho_max = t.header().rho_max;
@@ -274,7 +274,7 @@ fn queries(t: &Table<'_>, seed: u64) -> Vec<Query> {
         }
     };
     for (kind, _) in KINDS {
-        for _ in 0..N_RANDOM {
+        for _ in 0..n_random {
             let (flag, a) = random_albedo(&mut rng);
             let al = cpu_albedo(flag, a);
             let q = match kind {
@@ -460,34 +460,39 @@ fn peak_pdf_uncached(t: &Table<'_>, a: Albedo) -> f32 {
         .fold(0.0, f32::max)
 }
 
-#[test]
-fn gpu_matches_cpu_on_every_table_and_query() {
-    let Some(gpu) = device() else { return };
-    eprintln!(
-        "adapter: {} ({:?}, {}, {})",
-        gpu.info.name, gpu.info.device_type, gpu.info.driver, gpu.info.driver_info
-    );
-    let mut names: Vec<&str> = DEFAULT_TABLES.to_vec();
-    names.push(MONTE_CARLO_TABLE);
-    let mut total: Vec<Worst32> = KINDS.iter().map(|_| Worst32::default()).collect();
-    let mut failures = Vec::new();
-    let mut queries_run = 0usize;
-    let mut gpu_seconds = 0.0;
-    for (k, name) in names.iter().enumerate() {
-        let bytes = read_table(name);
-        let t = Table::from_bytes(&bytes).expect("valid table");
-        let qs = queries(&t, 0x9e37_79b9_7f4a_7c15 ^ k as u64);
-        let answers = gpu.run(&bytes, &qs).expect("GPU run");
-        queries_run += qs.len();
-        gpu_seconds += answers.gpu_time.as_secs_f64();
+/// What a comparison found.
+struct Report {
+    worst: Vec<Worst32>,
+    failures: Vec<String>,
+    queries: usize,
+    seconds: f64,
+}
+
+/// Every query of `queries` (n_random per kind + edges) on each table, GPU against CPU.
+fn compare(gpu: &Gpu, tables: &[(String, Vec<u8>)], n_random: usize) -> Report {
+    let mut r = Report {
+        worst: KINDS.iter().map(|_| Worst32::default()).collect(),
+        failures: Vec::new(),
+        queries: 0,
+        seconds: 0.0,
+    };
+    for (k, (name, bytes)) in tables.iter().enumerate() {
+        let t = Table::from_bytes(bytes).expect("valid table");
+        let qs = queries(&t, 0x9e37_79b9_7f4a_7c15 ^ k as u64, n_random);
+        let answers = gpu.run(bytes, &qs).expect("GPU run");
+        r.queries += qs.len();
+        r.seconds += answers.gpu_time.as_secs_f64();
         assert_eq!(answers.values.len(), qs.len());
-        // Floors depend only on the albedo (and r for the profile): cache the peak pdf.
         for (q, g) in qs.iter().zip(&answers.values) {
             let c = cpu(&t, q);
             let g = [f32::from_bits(g[0]), f32::from_bits(g[1])];
             let kind = (q.op & 0xff) as usize;
-            let w = &mut total[kind];
+            let w = &mut r.worst[kind];
             w.n += 1;
+            if g[0].to_bits() == c[0].to_bits() && g[1].to_bits() == c[1].to_bits() {
+                w.identical += 1;
+                continue;
+            }
             // Totality: every GPU answer finite (the CPU's are, by its own tests).
             let finite = g[0].is_finite() && g[1].is_finite();
             let second_exact = match q.op & 0xff {
@@ -495,10 +500,6 @@ fn gpu_matches_cpu_on_every_table_and_query() {
                 op::ALBEDO_FROM_RHO_EFF => true,
                 _ => g[1] == 0.0,
             };
-            if g[0].to_bits() == c[0].to_bits() && g[1].to_bits() == c[1].to_bits() {
-                w.identical += 1;
-                continue;
-            }
             let fl = floor(&t, q);
             let mut ok = finite && second_exact;
             let pairs: &[(f32, f32)] = if q.op & 0xff == op::ALBEDO_FROM_RHO_EFF {
@@ -514,8 +515,8 @@ fn gpu_matches_cpu_on_every_table_and_query() {
                 }
                 ok &= d <= f64::from(REL) * f64::from(cv.abs()) + f64::from(fl);
             }
-            if !ok && failures.len() < 40 {
-                failures.push(format!(
+            if !ok && r.failures.len() < 40 {
+                r.failures.push(format!(
                     "{name} {}: op {:#x} args {:?} gpu {g:?} cpu {c:?} (floor {fl:e})",
                     KINDS[kind].1,
                     q.op,
@@ -524,7 +525,13 @@ fn gpu_matches_cpu_on_every_table_and_query() {
             }
         }
     }
-    for (w, (_, name)) in total.iter().zip(KINDS) {
+    r
+}
+
+/// Prints the report's figures and asserts it: every kind seen, no failure.
+fn assert_report(label: &str, r: &Report, min_per_kind: usize) {
+    eprintln!("== {label}");
+    for (w, (_, name)) in r.worst.iter().zip(KINDS) {
         eprintln!(
             "{name:20} {:>9} queries, {:>5.1}% bit-identical, worst {:.2} ulp rel, {:.3e} abs",
             w.n,
@@ -532,18 +539,192 @@ fn gpu_matches_cpu_on_every_table_and_query() {
             w.ulps,
             w.abs
         );
-        assert!(w.n >= N_RANDOM * names.len(), "{name}: too few queries");
+        assert!(w.n >= min_per_kind, "{label} {name}: too few queries");
     }
     eprintln!(
-        "{queries_run} queries on {} tables, {gpu_seconds:.2} s on the device ({:.3e} queries/s, all kinds mixed)",
-        names.len(),
-        queries_run as f64 / gpu_seconds
+        "{} queries, {:.2} s on the device ({:.3e} queries/s, all kinds mixed)",
+        r.queries,
+        r.seconds,
+        r.queries as f64 / r.seconds
     );
     assert!(
-        failures.is_empty(),
-        "GPU differs from CPU beyond rel {REL:e} + abs floor:\n{}",
-        failures.join("\n")
+        r.failures.is_empty(),
+        "{label}: GPU differs from CPU beyond rel {REL:e} + abs floor:\n{}",
+        r.failures.join("\n")
     );
+}
+
+/// The nine tables in `tables/`.
+fn default_tables() -> Vec<(String, Vec<u8>)> {
+    let mut names: Vec<&str> = DEFAULT_TABLES.to_vec();
+    names.push(MONTE_CARLO_TABLE);
+    names
+        .iter()
+        .map(|n| (n.to_string(), read_table(n)))
+        .collect()
+}
+
+#[test]
+fn gpu_matches_cpu_on_every_table_and_query() {
+    let Some(gpu) = device() else { return };
+    eprintln!(
+        "adapter: {} ({:?}, {}, {})",
+        gpu.info.name, gpu.info.device_type, gpu.info.driver, gpu.info.driver_info
+    );
+    let tables = default_tables();
+    assert_eq!(tables.len(), 9);
+    let r = compare(&gpu, &tables, N_RANDOM);
+    assert_report(
+        "WGSL, the nine tables in tables/",
+        &r,
+        N_RANDOM * tables.len(),
+    );
+}
+
+/// The f32 payload path: the default dipole (origin order 1) and Burley (order 0) grids
+/// re-baked at f32 precision (the default tables are all f16).
+#[test]
+fn gpu_matches_cpu_on_f32_tables() {
+    use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
+    use bssrdf_runtime::Precision;
+    let Some(gpu) = device() else { return };
+    let tables: Vec<(String, Vec<u8>)> = ["dipole-eta1.33.bssrdf", "burley.bssrdf"]
+        .iter()
+        .map(|name| {
+            let f16 = read_table(name);
+            let t = Table::from_bytes(&f16).expect("valid table");
+            let model = spec_from_header(t.header()).expect("diffusion model");
+            let grid = GridSpec::for_model(model.kind);
+            let bytes = bake(&BakeSpec { model, grid }, &|| {}).encode(Precision::F32);
+            let t32 = Table::from_bytes(&bytes).expect("valid f32 table");
+            assert_eq!(t32.precision(), Precision::F32);
+            assert_eq!(t32.header().origin_order, t.header().origin_order);
+            (format!("{name} at f32"), bytes)
+        })
+        .collect();
+    let r = compare(&gpu, &tables, 1 << 15);
+    assert_report("WGSL, f32 tables", &r, (1 << 15) * tables.len());
+}
+
+/// The committed translations run on the device and answer as the CPU does: naga's SPIR-V,
+/// and the GLSL translation compiled to SPIR-V by glslang (glslangValidator; under CI=true it
+/// must be installed). The HLSL translation is compiled by glslang's HLSL front end (which must
+/// accept it) but not run: wgpu reads SPIR-V through naga, whose SPIR-V front end rejects the
+/// mixed-signedness integer adds glslang emits for it (valid SPIR-V: CI runs spirv-val on it).
+#[test]
+fn translations_match_cpu_on_the_gpu() {
+    let dir = bssrdf_gpu_tests::generated_dir();
+    let mut modules = vec![(
+        "naga SPIR-V (generated/bssrdf.spv)".to_string(),
+        std::fs::read(dir.join("bssrdf.spv")).expect("generated/bssrdf.spv"),
+    )];
+    let tmp = std::env::temp_dir().join(format!("bssrdf-gpu-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).expect("temp dir");
+    for (label, file, args) in [
+        (
+            "GLSL 450 via glslang",
+            "bssrdf.comp.glsl",
+            &["-V", "-S", "comp"][..],
+        ),
+        (
+            "HLSL SM 6 via glslang",
+            "bssrdf.hlsl",
+            &["-D", "-V", "-S", "comp", "-e", "bssrdf_batch"][..],
+        ),
+    ] {
+        let out = tmp.join(format!("{file}.spv"));
+        let run = std::process::Command::new("glslangValidator")
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .arg(dir.join(file))
+            .output();
+        match run {
+            Ok(o) if o.status.success() => {
+                let spv = std::fs::read(&out).expect("glslang output");
+                assert!(spv.len() > 1000, "{label}: empty SPIR-V");
+                if file.ends_with(".glsl") {
+                    modules.push((label.to_string(), spv));
+                }
+            }
+            Ok(o) => panic!(
+                "glslangValidator rejects {file}: {}{}",
+                String::from_utf8_lossy(&o.stdout),
+                String::from_utf8_lossy(&o.stderr)
+            ),
+            Err(e) => {
+                assert!(
+                    std::env::var("CI").as_deref() != Ok("true"),
+                    "CI=true and no glslangValidator: {e}"
+                );
+                eprintln!(
+                    "!!! SKIPPED {label}: no glslangValidator ({e}; apt-get install glslang-tools)"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    if device().is_none() {
+        return;
+    }
+    let tables: Vec<(String, Vec<u8>)> = ["dipole-eta1.3.bssrdf", "pbd-eta1.3.bssrdf"]
+        .iter()
+        .map(|n| (n.to_string(), read_table(n)))
+        .collect();
+    for (label, spv) in modules {
+        let gpu = Gpu::with_spirv(&spv, &label).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let r = compare(&gpu, &tables, 1 << 14);
+        assert_report(&label, &r, (1 << 14) * tables.len());
+    }
+}
+
+/// A buffer that is not a version-4 table makes every query answer 0 (albedo_from_rho_eff:
+/// α' = 0), and never reads out of bounds: a wrong magic, a wrong version, a header whose
+/// sizes promise more than the buffer holds, and a buffer of one word.
+#[test]
+fn gpu_answers_zero_for_a_buffer_that_is_not_a_table() {
+    let Some(gpu) = device() else { return };
+    let good = read_table("dipole-eta1.3.bssrdf");
+    let mut bad_magic = good.clone();
+    bad_magic[0] ^= 1;
+    let mut bad_version = good.clone();
+    bad_version[8] = 3;
+    let truncated = good[..good.len() - 64].to_vec();
+    let mut huge = good.clone();
+    huge[24..26].copy_from_slice(&4096u16.to_le_bytes());
+    let tiny = vec![0x42u8, 0x53, 0x53, 0x52];
+    let qs: Vec<Query> = KINDS
+        .iter()
+        .flat_map(|&(kind, _)| {
+            [0.5f32, 0.99, f32::NAN].map(|a| Query::new(kind, &[a, 0.5, 0.9, 1.0, 1.0, 1.0, 0.5]))
+        })
+        .collect();
+    for (label, bytes) in [
+        ("bad magic", bad_magic),
+        ("bad version", bad_version),
+        ("truncated", truncated),
+        ("sizes beyond the buffer", huge),
+        ("one word", tiny),
+    ] {
+        let a = gpu.run(&bytes, &qs).expect("GPU run");
+        for (q, v) in qs.iter().zip(&a.values) {
+            // albedo_from_rho_eff: α' = 0 with absorption 1; sample_radius: radius 0 in the
+            // channel u = 0.5 selects (1); everything else 0.
+            let want = match q.op {
+                op::ALBEDO_FROM_RHO_EFF | op::SAMPLE_RADIUS => [0.0f32, 1.0],
+                _ => [0.0, 0.0],
+            };
+            assert_eq!(
+                [f32::from_bits(v[0]), f32::from_bits(v[1])],
+                want,
+                "{label}: op {}",
+                q.op
+            );
+        }
+    }
+    // The same queries on the intact table are not all zero (the check above can fail).
+    let a = gpu.run(&good, &qs).expect("GPU run");
+    assert!(a.values.iter().filter(|v| v[0] != 0).count() > qs.len() / 2);
 }
 
 /// Samples per second of the shader's `bssrdf_sample` and `bssrdf_sample_radius` on this

@@ -33,7 +33,11 @@ fn main() -> ExitCode {
             let path = Path::new(&dir).join(l.file_name());
             let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             validate_output(l, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-            println!("naga ok  {}", path.display());
+            let what = match l {
+                Lang::Hlsl | Lang::Msl => "entry point present (naga has no front end for it)",
+                _ => "naga reads it back, module valid",
+            };
+            println!("ok   {}: {what}", path.display());
             Ok(())
         })
     } else if let (Some(lang), Some(out)) = (get("--lang"), get("-o")) {
