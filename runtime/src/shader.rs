@@ -33,16 +33,18 @@ pub const FORMAT_VERSION: u16 = crate::format::VERSION;
 mod tests {
     use super::*;
 
-    /// The integer after `const NAME: u32 = ` in the shader.
-    fn shader_const(name: &str) -> u32 {
-        let key = "const ".to_owned() + name + ": u32 = ";
-        let at = WGSL
-            .find(&key)
+    /// The literal after `const NAME: u32 = ` in the shader (without its `u` suffix).
+    fn literal(name: &str) -> &'static str {
+        WGSL.lines()
+            .filter_map(|l| l.strip_prefix("const "))
+            .filter_map(|l| l.split_once(": u32 = "))
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.trim_end_matches(';').trim_end_matches('u'))
             .unwrap_or_else(|| panic!("{name} not in the shader"))
-            + key.len();
-        let digits: &str = &WGSL[at..];
-        let end = digits.find('u').expect("u32 literal");
-        digits[..end].parse().expect("decimal literal")
+    }
+
+    fn shader_const(name: &str) -> u32 {
+        literal(name).parse().expect("decimal literal")
     }
 
     #[test]
@@ -65,9 +67,8 @@ mod tests {
             u32::from_le_bytes([m[4 * i], m[4 * i + 1], m[4 * i + 2], m[4 * i + 3]])
         };
         let hex = |name: &str| {
-            let key = "const ".to_owned() + name + ": u32 = 0x";
-            let at = WGSL.find(&key).expect("magic constant") + key.len();
-            u32::from_str_radix(&WGSL[at..at + 8], 16).expect("hex")
+            let v = literal(name).strip_prefix("0x").expect("hex literal");
+            u32::from_str_radix(v, 16).expect("hex")
         };
         assert_eq!(hex("BSSRDF_MAGIC_0"), magic(0));
         assert_eq!(hex("BSSRDF_MAGIC_1"), magic(1));

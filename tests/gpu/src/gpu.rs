@@ -114,7 +114,7 @@ impl Gpu {
     ///
     /// As [`new`](Self::new), and a module that is not SPIR-V.
     pub fn with_spirv(bytes: &[u8], label: &str) -> Result<Gpu, String> {
-        if bytes.len() % 4 != 0 {
+        if !bytes.len().is_multiple_of(4) {
             return Err(format!("{label}: not whole SPIR-V words"));
         }
         let words: Vec<u32> = bytes
@@ -163,8 +163,9 @@ impl Gpu {
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(format!("pipeline: {e}"));
         }
-        let max_binding =
-            u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+        let max_binding = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
         Ok(Gpu {
             device,
             queue,
@@ -191,7 +192,7 @@ impl Gpu {
                 contents: &words,
                 usage: wgpu::BufferUsages::STORAGE,
             });
-        let per_batch = ((self.max_binding / 32) as usize).min(1 << 21).max(1);
+        let per_batch = ((self.max_binding / 32) as usize).clamp(1, 1 << 21);
         let mut values = Vec::with_capacity(queries.len());
         let mut gpu_time = Duration::ZERO;
         for chunk in queries.chunks(per_batch) {
@@ -238,7 +239,9 @@ impl Gpu {
                 let mut pass = enc.begin_compute_pass(&Default::default());
                 pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups((n.div_ceil(64)).min(65_535) as u32, 1, 1);
+                // Sixteen queries per invocation (the kernel loops with a grid stride), so the
+                // header is read once per sixteen.
+                pass.dispatch_workgroups(n.div_ceil(64 * 16).min(65_535) as u32, 1, 1);
             }
             enc.copy_buffer_to_buffer(&out, 0, &read, 0, 8 * n);
             let start = Instant::now();
