@@ -8,8 +8,8 @@
 // and answers the queries of the CPU `Table` with the CPU's arithmetic, operation for
 // operation: rho_eff, pdf, profile, cdf, sample, r_max, albedo_from_rho_eff, r_end, plus the
 // RGB channel-MIS step of `Material` (pick a channel and a radius from one u; the three-channel
-// pdf and its mean). Optical units (radius × σ't) for the table queries, physical units for
-// the material ones, as on the CPU.
+// pdf and its mean) and probe-ray sampling with its pdf (probe.rs). Optical units
+// (radius × σ't) for the table queries, physical units for the material ones, as on the CPU.
 //
 // Use:
 //   let t = bssrdf_load();                       // header + reciprocals, once per invocation
@@ -39,7 +39,8 @@
 // degree-6 polynomial) and libm's expm1f are reproduced here rather than calling WGSL's exp,
 // whose stated accuracy (3 + 2|x| ulp) is far looser; the reciprocals of header values are
 // correctly rounded divisions done in integers (bssrdf_div_rn), as the CPU's are IEEE
-// divisions. What remains implementation-defined: sqrt (WGSL: inherited from
+// divisions. Probe sampling's sin/cos are Cephes' f32 polynomials (a few ulp from libm's
+// sinf/cosf; WGSL's sin/cos promise only 2^-11 absolute). What remains implementation-defined: sqrt (WGSL: inherited from
 // 1/inverseSqrt, i.e. not necessarily correctly rounded), the divisions on the query path
 // (WGSL: 2.5 ulp) and the fusing of a*b + c into one rounding, which WGSL permits. The GPU
 // test (tests/gpu) measures the difference to the CPU on a real device.
@@ -769,21 +770,255 @@ fn bssrdf_pdf_radius(t: BssrdfTable, m: BssrdfMaterial, r: f32) -> f32 {
 }
 
 // ---------------------------------------------------------------------------------------
+// Probe-ray sampling (runtime/src/probe.rs): axis ½ normal, ¼ each tangent; channel ⅓ each;
+// radius from the channel's radial distribution truncated at its r_max, angle uniform.
+
+/// a / b correctly rounded for finite a and a normal b with a normal (or zero) quotient; |a|
+/// below the smallest normal counts as 0.
+fn bssrdf_div(a: f32, b: f32) -> f32 {
+    if !(abs(a) >= 1.1754943508222875e-38) {
+        return 0.0;
+    }
+    let q = bssrdf_div_rn(abs(a), abs(b));
+    return select(q, -q, (a < 0.0) != (b < 0.0));
+}
+
+/// a · b summed in the CPU's (glam's) order.
+fn bssrdf_dot(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
+
+fn bssrdf_all_finite(v: vec3<f32>) -> bool {
+    return bssrdf_is_finite(v.x) && bssrdf_is_finite(v.y) && bssrdf_is_finite(v.z);
+}
+
+/// v normalised, or `fallback` when it has no direction (zero, NaN, infinite); rescaled by
+/// its largest component first (probe.rs `unit_or`).
+fn bssrdf_unit_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    if !bssrdf_all_finite(v) {
+        return fallback;
+    }
+    let big = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    if !(big >= 1.1754943508222875e-38) {
+        return fallback;
+    }
+    let w = vec3<f32>(bssrdf_div(v.x, big), bssrdf_div(v.y, big), bssrdf_div(v.z, big));
+    let rcp = bssrdf_div(1.0, sqrt(bssrdf_dot(w, w)));
+    return w * rcp;
+}
+
+/// An orthonormal shading frame.
+struct BssrdfFrame {
+    tangent: vec3<f32>,
+    bitangent: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+/// The frame around `normal` (normalised; zero, NaN or infinite give +Z), tangents by Duff et
+/// al.'s construction (Frame::from_normal).
+fn bssrdf_frame(normal: vec3<f32>) -> BssrdfFrame {
+    let n = bssrdf_unit_or(normal, vec3<f32>(0.0, 0.0, 1.0));
+    let sgn = select(-1.0, 1.0, (bitcast<u32>(n.z) >> 31u) == 0u);
+    let a = bssrdf_div(-1.0, sgn + n.z);
+    let b = n.x * n.y * a;
+    var f: BssrdfFrame;
+    f.tangent = vec3<f32>(1.0 + sgn * n.x * n.x * a, sgn * b, -sgn * n.x);
+    f.bitangent = vec3<f32>(b, sgn + n.y * n.y * a, -n.y);
+    f.normal = n;
+    return f;
+}
+
+/// World vector v in frame coordinates.
+fn bssrdf_to_local(f: BssrdfFrame, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(bssrdf_dot(v, f.tangent), bssrdf_dot(v, f.bitangent), bssrdf_dot(v, f.normal));
+}
+
+/// sin and cos of x ∈ [0, 2π] (Cody–Waite reduction by π/2, Cephes' f32 polynomials; within
+/// a few ulp of libm's sinf/cosf, which the CPU calls).
+fn bssrdf_sincos(x: f32) -> vec2<f32> {
+    let k = round(x * 0.6366197723675814);
+    let r = ((x - k * 1.5703125) - k * 4.837512969970703e-4) - k * 7.549789954891882e-8;
+    let z = r * r;
+    let s = r + r * z * (-0.16666654611 + z * (0.0083321608736 + z * -0.00019515295891));
+    let c = 1.0 - 0.5 * z + z * z * (0.041666645683 + z * (-0.0013887316255 + z * 0.000024433157118));
+    switch u32(k) & 3u {
+        case 0u: {
+            return vec2<f32>(s, c);
+        }
+        case 1u: {
+            return vec2<f32>(c, -s);
+        }
+        case 2u: {
+            return vec2<f32>(-s, -c);
+        }
+        default: {
+            return vec2<f32>(-c, s);
+        }
+    }
+}
+
+/// An axis and the number left for reuse: normal for u < ½, then tangent, bitangent
+/// (probe::select_axis; 0 tangent, 1 bitangent, 2 normal).
+struct BssrdfAxisU {
+    axis: u32,
+    u: f32,
+}
+
+fn bssrdf_select_axis(u_in: f32) -> BssrdfAxisU {
+    let u = bssrdf_clamp_or(u_in, 0.0, 1.0, 0.0);
+    if u < 0.5 {
+        return BssrdfAxisU(2u, u * 2.0);
+    }
+    if u < 0.75 {
+        return BssrdfAxisU(0u, min((u - 0.5) * 4.0, 1.0));
+    }
+    return BssrdfAxisU(1u, clamp((u - 0.5 - 0.25) * 4.0, 0.0, 1.0));
+}
+
+/// Probability of projecting along axis i (0 tangent, 1 bitangent, 2 normal).
+fn bssrdf_axis_probability(i: u32) -> f32 {
+    return select(0.25, 0.5, i >= 2u);
+}
+
+/// A material with what probe sampling needs per channel: r_max = r_max(α', 0.999)/σ't and
+/// the table cdf there (the mass the truncated distributions keep, at least ½).
+struct BssrdfProbeMaterial {
+    m: BssrdfMaterial,
+    r_max: vec3<f32>,
+    kept: vec3<f32>,
+}
+
+fn bssrdf_probe_material(t: BssrdfTable, m: BssrdfMaterial) -> BssrdfProbeMaterial {
+    var pm: BssrdfProbeMaterial;
+    pm.m = m;
+    for (var c = 0u; c < 3u; c++) {
+        let a = bssrdf_material_albedo(m, c);
+        let r_opt = bssrdf_r_max(t, a, BSSRDF_R_MAX_QUANTILE);
+        pm.r_max[c] = bssrdf_div(r_opt, m.sigma_t[c]);
+        pm.kept[c] = max(bssrdf_cdf(t, a, r_opt), 0.5);
+    }
+    return pm;
+}
+
+/// A probe segment: search the scene along origin + t·direction, t ∈ [0, length].
+struct BssrdfProbe {
+    origin: vec3<f32>,
+    direction: vec3<f32>,
+    length: f32,
+    channel: u32,
+    axis: u32,
+    radius: f32,
+}
+
+/// Samples a probe around exit point p (Material::sample_probe): u_axis picks the axis,
+/// u_disk.x the channel and (rescaled) the radius, u_disk.y the angle. NaN numbers count as
+/// 0; a non-finite p gives a probe around the origin.
+fn bssrdf_sample_probe(t: BssrdfTable, pm: BssrdfProbeMaterial, f: BssrdfFrame, p_in: vec3<f32>,
+                       u_axis: f32, u_disk: vec2<f32>) -> BssrdfProbe {
+    let axis = bssrdf_select_axis(u_axis).axis;
+    let cu = bssrdf_select_channel(u_disk.x);
+    let c = cu.channel;
+    let u = bssrdf_clamp_or(cu.u, 0.0, 1.0, 0.0) * pm.kept[c];
+    let r = min(bssrdf_sample(t, bssrdf_material_albedo(pm.m, c), u) * pm.m.inv_sigma_t[c], pm.r_max[c]);
+    let r_max = pm.r_max[c];
+    let phi = BSSRDF_TWO_PI * bssrdf_clamp_or(u_disk.y, 0.0, 1.0, 0.0);
+    let sc = bssrdf_sincos(phi);
+    var a1 = f.tangent;
+    var a2 = f.bitangent;
+    var a3 = f.normal;
+    if axis == 0u {
+        a1 = f.bitangent;
+        a2 = f.normal;
+        a3 = f.tangent;
+    } else if axis == 1u {
+        a1 = f.normal;
+        a2 = f.tangent;
+        a3 = f.bitangent;
+    }
+    let half = sqrt(max(r_max * r_max - r * r, 0.0));
+    let p = select(vec3<f32>(0.0), p_in, bssrdf_all_finite(p_in));
+    var probe: BssrdfProbe;
+    probe.origin = p + r * (sc.y * a1 + sc.x * a2) - half * a3;
+    probe.direction = a3;
+    probe.length = 2.0 * half;
+    probe.channel = c;
+    probe.axis = axis;
+    probe.radius = r;
+    return probe;
+}
+
+/// Per-channel density on a probe disk (per unit area) at radius r: the truncated radial
+/// density over 2πr, r raised to 1e-6/σ't; 0 at and beyond the channel's r_max
+/// (Material::disk_pdf).
+fn bssrdf_disk_pdf(t: BssrdfTable, pm: BssrdfProbeMaterial, r: f32) -> vec3<f32> {
+    var d = vec3<f32>(0.0);
+    if !bssrdf_is_finite(r) {
+        return d;
+    }
+    for (var c = 0u; c < 3u; c++) {
+        if r < pm.r_max[c] {
+            let s = pm.m.sigma_t[c];
+            let rr = bssrdf_clamp_or(r * s, BSSRDF_MIN_PROFILE_RADIUS, 3.4028234663852886e38,
+                BSSRDF_MIN_PROFILE_RADIUS) * pm.m.inv_sigma_t[c];
+            let pdf = s * bssrdf_pdf(t, bssrdf_material_albedo(pm.m, c), rr * s);
+            let area = min(pdf / (BSSRDF_TWO_PI * rr), 3.4028234663852886e38);
+            d[c] = min(area / pm.kept[c], 3.4028234663852886e38);
+        }
+    }
+    return d;
+}
+
+/// Area density of finding a hit at offset = p_i − p_o with surface normal `normal` among the
+/// probe's hits, summed over the 3 axes and 3 channels (Material::probe_pdf); 0 for
+/// non-finite input.
+fn bssrdf_probe_pdf(t: BssrdfTable, pm: BssrdfProbeMaterial, f: BssrdfFrame, offset: vec3<f32>,
+                    normal: vec3<f32>) -> f32 {
+    if !bssrdf_all_finite(offset) || !bssrdf_all_finite(normal) {
+        return 0.0;
+    }
+    let d = bssrdf_to_local(f, offset);
+    let n = bssrdf_to_local(f, bssrdf_unit_or(normal, vec3<f32>(0.0)));
+    let projected = vec3<f32>(sqrt(d.y * d.y + d.z * d.z), sqrt(d.z * d.z + d.x * d.x),
+        sqrt(d.x * d.x + d.y * d.y));
+    let cosines = abs(n);
+    var pdf = 0.0;
+    for (var axis = 0u; axis < 3u; axis++) {
+        if cosines[axis] == 0.0 {
+            continue;
+        }
+        let disk = bssrdf_disk_pdf(t, pm, projected[axis]);
+        pdf += bssrdf_axis_probability(axis) * cosines[axis] * (disk.x + disk.y + disk.z) / 3.0;
+    }
+    return select(0.0, pdf, bssrdf_is_finite(pdf));
+}
+
+// ---------------------------------------------------------------------------------------
 // Batch kernel: one query per record (the GPU test's entry point; also what makes the
 // translations complete shaders). Arguments are raw f32 bits, so NaN payloads and ±inf arrive
 // unchanged; results are raw bits too.
 
 /// op (low 8 bits: the BSSRDF_OP_* below; + BSSRDF_OP_ABSORPTION: the albedo argument is the
-/// absorption fraction 1 − α') and seven arguments.
+/// absorption fraction 1 − α') and fifteen arguments (f32 bits).
+/// Sixteen words as four vectors (word 0 is the op): naga's GLSL front end cannot read a
+/// struct holding an array back from a buffer.
 struct BssrdfQuery {
-    op: u32,
-    a: u32,
-    b: u32,
-    c: u32,
-    d: u32,
-    e: u32,
-    f: u32,
-    g: u32,
+    w0: vec4<u32>,
+    w1: vec4<u32>,
+    w2: vec4<u32>,
+    w3: vec4<u32>,
+}
+
+/// Eight result words per query (f32 bits; unused ones 0).
+struct BssrdfResult {
+    lo: vec4<u32>,
+    hi: vec4<u32>,
+}
+
+/// Eight results as floats (two vectors, not an array: glslang's HLSL front end rejects the
+/// zero-initialised local arrays naga writes).
+struct BssrdfOut {
+    lo: vec4<f32>,
+    hi: vec4<f32>,
 }
 
 /// (a = α') → ρ_eff
@@ -806,18 +1041,63 @@ const BSSRDF_OP_R_END: u32 = 7u;
 const BSSRDF_OP_SAMPLE_RADIUS: u32 = 8u;
 /// (a, b, c = α' RGB; d, e, f = σ't RGB; g = r) → pdf_radius
 const BSSRDF_OP_PDF_RADIUS: u32 = 9u;
+/// (a, b, c = α' RGB; d, e, f = σ't RGB; frame normal ×3; p ×3; u_axis; u_disk ×2) →
+/// (origin ×3, direction ×3, length, radius), channel and axis in BSSRDF_OP_PROBE_INDICES
+const BSSRDF_OP_SAMPLE_PROBE: u32 = 10u;
+/// the same arguments → (channel, axis) of sample_probe
+const BSSRDF_OP_PROBE_INDICES: u32 = 11u;
+/// (α' ×3, σ't ×3, frame normal ×3, offset ×3, hit normal ×3) → probe_pdf
+const BSSRDF_OP_PROBE_PDF: u32 = 12u;
 /// Flag: the albedo argument is the absorption fraction.
 const BSSRDF_OP_ABSORPTION: u32 = 256u;
 
 @group(0) @binding(1) var<storage, read> bssrdf_queries: array<BssrdfQuery>;
-@group(0) @binding(2) var<storage, read_write> bssrdf_results: array<vec2<u32>>;
+@group(0) @binding(2) var<storage, read_write> bssrdf_results: array<BssrdfResult>;
+
+fn bssrdf_op(q: BssrdfQuery) -> u32 {
+    return q.w0.x;
+}
+
+/// Argument i (word i + 1) as f32.
+fn bssrdf_arg(q: BssrdfQuery, i: u32) -> f32 {
+    let j = min(i + 1u, 15u);
+    let v = select(select(select(q.w3, q.w2, j < 12u), q.w1, j < 8u), q.w0, j < 4u);
+    return bitcast<f32>(v[j & 3u]);
+}
+
+fn bssrdf_arg3(q: BssrdfQuery, i: u32) -> vec3<f32> {
+    return vec3<f32>(bssrdf_arg(q, i), bssrdf_arg(q, i + 1u), bssrdf_arg(q, i + 2u));
+}
+
+/// The probe queries: eight results.
+fn bssrdf_run_probe(t: BssrdfTable, q: BssrdfQuery) -> BssrdfOut {
+    var out = BssrdfOut(vec4<f32>(0.0), vec4<f32>(0.0));
+    let op = bssrdf_op(q) & 0xffu;
+    let m = bssrdf_material(bssrdf_arg3(q, 0u), bssrdf_arg3(q, 3u));
+    let pm = bssrdf_probe_material(t, m);
+    let f = bssrdf_frame(bssrdf_arg3(q, 6u));
+    if op == BSSRDF_OP_PROBE_PDF {
+        out.lo.x = bssrdf_probe_pdf(t, pm, f, bssrdf_arg3(q, 9u), bssrdf_arg3(q, 12u));
+        return out;
+    }
+    let p = bssrdf_sample_probe(t, pm, f, bssrdf_arg3(q, 9u), bssrdf_arg(q, 12u),
+        vec2<f32>(bssrdf_arg(q, 13u), bssrdf_arg(q, 14u)));
+    if op == BSSRDF_OP_PROBE_INDICES {
+        out.lo.x = f32(p.channel);
+        out.lo.y = f32(p.axis);
+        return out;
+    }
+    out.lo = vec4<f32>(p.origin, p.direction.x);
+    out.hi = vec4<f32>(p.direction.y, p.direction.z, p.length, p.radius);
+    return out;
+}
 
 fn bssrdf_run(t: BssrdfTable, q: BssrdfQuery) -> vec2<f32> {
-    let op = q.op & 0xffu;
-    let x = bitcast<f32>(q.a);
-    let y = bitcast<f32>(q.b);
+    let op = bssrdf_op(q) & 0xffu;
+    let x = bssrdf_arg(q, 0u);
+    let y = bssrdf_arg(q, 1u);
     var a = bssrdf_albedo(x);
-    if (q.op & BSSRDF_OP_ABSORPTION) != 0u {
+    if (bssrdf_op(q) & BSSRDF_OP_ABSORPTION) != 0u {
         a = bssrdf_albedo_from_absorption(x);
     }
     switch op {
@@ -847,14 +1127,12 @@ fn bssrdf_run(t: BssrdfTable, q: BssrdfQuery) -> vec2<f32> {
             return vec2<f32>(bssrdf_r_end(t, a), 0.0);
         }
         case 8u, 9u: {
-            let m = bssrdf_material(
-                vec3<f32>(x, y, bitcast<f32>(q.c)),
-                vec3<f32>(bitcast<f32>(q.d), bitcast<f32>(q.e), bitcast<f32>(q.f)));
+            let m = bssrdf_material(bssrdf_arg3(q, 0u), bssrdf_arg3(q, 3u));
             if op == 8u {
-                let s = bssrdf_sample_radius(t, m, bitcast<f32>(q.g));
+                let s = bssrdf_sample_radius(t, m, bssrdf_arg(q, 6u));
                 return vec2<f32>(s.radius, f32(s.channel));
             }
-            return vec2<f32>(bssrdf_pdf_radius(t, m, bitcast<f32>(q.g)), 0.0);
+            return vec2<f32>(bssrdf_pdf_radius(t, m, bssrdf_arg(q, 6u)), 0.0);
         }
         default: {
             return vec2<f32>(0.0, 0.0);
@@ -871,7 +1149,16 @@ fn bssrdf_batch(@builtin(global_invocation_id) gid: vec3<u32>,
     let n = min(arrayLength(&bssrdf_queries), arrayLength(&bssrdf_results));
     let stride = groups.x * 64u;
     for (var i = gid.x; i < n; i += stride) {
-        let r = bssrdf_run(t, bssrdf_queries[i]);
-        bssrdf_results[i] = vec2<u32>(bitcast<u32>(r.x), bitcast<u32>(r.y));
+        let q = bssrdf_queries[i];
+        var out = BssrdfOut(vec4<f32>(0.0), vec4<f32>(0.0));
+        let op = bssrdf_op(q) & 0xffu;
+        if op >= BSSRDF_OP_SAMPLE_PROBE && op <= BSSRDF_OP_PROBE_PDF {
+            out = bssrdf_run_probe(t, q);
+        } else {
+            let r = bssrdf_run(t, q);
+            out.lo = vec4<f32>(r, 0.0, 0.0);
+        }
+        let res = BssrdfResult(bitcast<vec4<u32>>(out.lo), bitcast<vec4<u32>>(out.hi));
+        bssrdf_results[i] = res;
     }
 }

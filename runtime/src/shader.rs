@@ -5,7 +5,9 @@
 //! with the same arithmetic — `bssrdf_rho_eff`, `bssrdf_pdf`, `bssrdf_profile`, `bssrdf_cdf`,
 //! `bssrdf_sample`, `bssrdf_r_max`, `bssrdf_albedo_from_rho_eff`, `bssrdf_r_end` — plus the
 //! RGB channel-MIS step of [`Material`](crate::Material) (`bssrdf_sample_radius`,
-//! `bssrdf_pdf_rgb`, `bssrdf_pdf_radius`). Its header comment states the bindings, the
+//! `bssrdf_pdf_rgb`, `bssrdf_pdf_radius`) and probe sampling ([`probe`](crate::probe):
+//! `bssrdf_frame`, `bssrdf_probe_material`, `bssrdf_sample_probe`, `bssrdf_probe_pdf`). Its
+//! header comment states the bindings, the
 //! totality rules (NaN and ±∞ handled by bit tests, every read bounded by `arrayLength`) and
 //! which operations WGSL leaves implementation-defined. HLSL (shader model 6), GLSL 450, MSL
 //! and SPIR-V translations made with naga ship beside it in `shaders/generated/`.

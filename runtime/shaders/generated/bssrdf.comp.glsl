@@ -61,15 +61,41 @@ struct BssrdfChannelRadius {
     uint channel;
     float radius;
 };
+struct BssrdfFrame {
+    vec3 tangent;
+    vec3 bitangent;
+    vec3 normal;
+};
+struct BssrdfAxisU {
+    uint axis;
+    float u;
+};
+struct BssrdfProbeMaterial {
+    BssrdfMaterial m;
+    vec3 r_max;
+    vec3 kept;
+};
+struct BssrdfProbe {
+    vec3 origin;
+    vec3 direction;
+    float length_;
+    uint channel;
+    uint axis;
+    float radius;
+};
 struct BssrdfQuery {
-    uint op;
-    uint a;
-    uint b;
-    uint c;
-    uint d;
-    uint e;
-    uint f;
-    uint g;
+    uvec4 w0_;
+    uvec4 w1_;
+    uvec4 w2_;
+    uvec4 w3_;
+};
+struct BssrdfResult {
+    uvec4 lo;
+    uvec4 hi;
+};
+struct BssrdfOut {
+    vec4 lo;
+    vec4 hi;
 };
 const uint BSSRDF_FORMAT_VERSION = 4u;
 const uint BSSRDF_HEADER_LEN = 104u;
@@ -93,13 +119,16 @@ const uint BSSRDF_OP_ALBEDO_FROM_RHO_EFF = 6u;
 const uint BSSRDF_OP_R_END = 7u;
 const uint BSSRDF_OP_SAMPLE_RADIUS = 8u;
 const uint BSSRDF_OP_PDF_RADIUS = 9u;
+const uint BSSRDF_OP_SAMPLE_PROBE = 10u;
+const uint BSSRDF_OP_PROBE_INDICES = 11u;
+const uint BSSRDF_OP_PROBE_PDF = 12u;
 const uint BSSRDF_OP_ABSORPTION = 256u;
 
 layout(std430, binding = 0) readonly buffer type_1_block_0Compute { uint _group_0_binding_0_cs[]; };
 
 layout(std430, binding = 1) readonly buffer type_9_block_1Compute { BssrdfQuery _group_0_binding_1_cs[]; };
 
-layout(std430, binding = 2) buffer type_11_block_2Compute { uvec2 _group_0_binding_2_cs[]; };
+layout(std430, binding = 2) buffer type_10_block_2Compute { BssrdfResult _group_0_binding_2_cs[]; };
 
 
 uint bssrdf_word(uint i_1) {
@@ -153,9 +182,9 @@ float bssrdf_div_rn(float a, float b) {
     uint rem = 0u;
     uint q = 0u;
     uint i_3 = 0u;
-    bool local = false;
     bool local_1 = false;
     bool local_2 = false;
+    bool local_3 = false;
     uint ba = floatBitsToUint(a);
     uint bb = floatBitsToUint(b);
     ma = ((ba & 8388607u) | 8388608u);
@@ -201,16 +230,16 @@ float bssrdf_div_rn(float a, float b) {
         uint _e65 = rem;
         if ((_e65 == mb)) {
             uint _e69 = q;
-            local_1 = ((_e69 & 1u) == 1u);
+            local_2 = ((_e69 & 1u) == 1u);
         } else {
-            local_1 = false;
+            local_2 = false;
         }
-        bool _e75 = local_1;
-        local = _e75;
+        bool _e75 = local_2;
+        local_1 = _e75;
     } else {
-        local = true;
+        local_1 = true;
     }
-    bool _e77 = local;
+    bool _e77 = local_1;
     if (_e77) {
         uint _e78 = q;
         q = (_e78 + 1u);
@@ -225,11 +254,11 @@ float bssrdf_div_rn(float a, float b) {
     int _e90 = e;
     if (!((_e90 <= 0))) {
         int _e96 = e;
-        local_2 = (_e96 >= 255);
+        local_3 = (_e96 >= 255);
     } else {
-        local_2 = true;
+        local_3 = true;
     }
-    bool _e100 = local_2;
+    bool _e100 = local_3;
     if (_e100) {
         int _e101 = e;
         return ((_e101 >= 255) ? 3.4028235e38 : 0.0);
@@ -240,10 +269,10 @@ float bssrdf_div_rn(float a, float b) {
 }
 
 float bssrdf_exp(float x_in) {
-    float x_7 = clamp(x_in, -87.0, 88.0);
-    float n_2 = roundEven((x_7 * 1.442695));
-    float r_8 = ((x_7 - (n_2 * 0.69314575)) - (n_2 * 1.4286068e-6));
-    float p_5 = (1.0 + (r_8 * (1.0 + (r_8 * (0.5 + (r_8 * (0.16666517 + (r_8 * (0.04166626 + (r_8 * (0.008369152 + (r_8 * 0.0013946447))))))))))));
+    float x_8 = clamp(x_in, -87.0, 88.0);
+    float n_2 = roundEven((x_8 * 1.442695));
+    float r_9 = ((x_8 - (n_2 * 0.69314575)) - (n_2 * 1.4286068e-6));
+    float p_5 = (1.0 + (r_9 * (1.0 + (r_9 * (0.5 + (r_9 * (0.16666517 + (r_9 * (0.04166626 + (r_9 * (0.008369152 + (r_9 * 0.0013946447))))))))))));
     float scale = uintBitsToFloat((uint((int(n_2) + 127)) << 23u));
     return (p_5 * scale);
 }
@@ -339,20 +368,20 @@ float bssrdf_mantissa_poly(float m_1) {
 }
 
 float bssrdf_plog2_(float x_5) {
-    uint b_1 = floatBitsToUint(x_5);
-    int e_2 = (int(((b_1 >> 23u) & 255u)) - 127);
-    float m_7 = (uintBitsToFloat(((b_1 & 8388607u) | 1065353216u)) - 1.0);
-    float _e17 = bssrdf_mantissa_poly(m_7);
+    uint b_3 = floatBitsToUint(x_5);
+    int e_2 = (int(((b_3 >> 23u) & 255u)) - 127);
+    float m_8 = (uintBitsToFloat(((b_3 & 8388607u) | 1065353216u)) - 1.0);
+    float _e17 = bssrdf_mantissa_poly(m_8);
     return (float(e_2) + _e17);
 }
 
 vec2 bssrdf_plog2_d(float x_6) {
-    uint b_2 = floatBitsToUint(x_6);
-    uint biased = ((b_2 >> 23u) & 255u);
-    float m_8 = (uintBitsToFloat(((b_2 & 8388607u) | 1065353216u)) - 1.0);
+    uint b_4 = floatBitsToUint(x_6);
+    uint biased = ((b_4 >> 23u) & 255u);
+    float m_9 = (uintBitsToFloat(((b_4 & 8388607u) | 1065353216u)) - 1.0);
     float inv_scale = uintBitsToFloat(((biased <= 254u) ? ((254u - biased) << 23u) : 0u));
-    float _e30 = bssrdf_estrin8_(1.4426941, -1.4425056, 1.4377081, -1.3952612, 1.2188317, -0.83020437, 0.36279592, -0.07271163, m_8);
-    float _e35 = bssrdf_mantissa_poly(m_8);
+    float _e30 = bssrdf_estrin8_(1.4426941, -1.4425056, 1.4377081, -1.3952612, 1.2188317, -0.83020437, 0.36279592, -0.07271163, m_9);
+    float _e35 = bssrdf_mantissa_poly(m_9);
     return vec2((float((int(biased) - 127)) + _e35), (_e30 * inv_scale));
 }
 
@@ -365,21 +394,21 @@ float bssrdf_tau(float u) {
 }
 
 bool bssrdf_in_range(float v, float lo_2, float hi_2) {
-    bool local_3 = false;
     bool local_4 = false;
+    bool local_5 = false;
     bool _e3 = bssrdf_is_finite(v);
     if (_e3) {
-        local_3 = (v >= lo_2);
-    } else {
-        local_3 = false;
-    }
-    bool _e8 = local_3;
-    if (_e8) {
-        local_4 = (v <= hi_2);
+        local_4 = (v >= lo_2);
     } else {
         local_4 = false;
     }
-    bool _e13 = local_4;
+    bool _e8 = local_4;
+    if (_e8) {
+        local_5 = (v <= hi_2);
+    } else {
+        local_5 = false;
+    }
+    bool _e13 = local_5;
     return _e13;
 }
 
@@ -421,13 +450,12 @@ BssrdfTable bssrdf_finish_load(BssrdfTable t_in, float rho_max, float tail_facto
 
 BssrdfTable bssrdf_load() {
     BssrdfTable t_2 = BssrdfTable(false, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    bool local_5 = false;
     bool local_6 = false;
     bool local_7 = false;
     bool local_8 = false;
     bool local_9 = false;
-    bool ok = false;
     bool local_10 = false;
+    bool ok = false;
     bool local_11 = false;
     bool local_12 = false;
     bool local_13 = false;
@@ -445,6 +473,7 @@ BssrdfTable bssrdf_load() {
     bool local_25 = false;
     bool local_26 = false;
     bool local_27 = false;
+    bool local_28 = false;
     uint _e2 = bssrdf_word(2u);
     uint _e4 = bssrdf_word(3u);
     uint _e6 = bssrdf_word(6u);
@@ -473,38 +502,38 @@ BssrdfTable bssrdf_load() {
     uint _e56 = bssrdf_word(0u);
     if ((_e56 == BSSRDF_MAGIC_0_)) {
         uint _e62 = bssrdf_word(1u);
-        local_5 = (_e62 == BSSRDF_MAGIC_1_);
-    } else {
-        local_5 = false;
-    }
-    bool _e66 = local_5;
-    if (_e66) {
-        local_6 = (_e2 == 6815748u);
+        local_6 = (_e62 == BSSRDF_MAGIC_1_);
     } else {
         local_6 = false;
     }
-    bool _e72 = local_6;
+    bool _e66 = local_6;
+    if (_e66) {
+        local_7 = (_e2 == 6815748u);
+    } else {
+        local_7 = false;
+    }
+    bool _e72 = local_7;
     if (_e72) {
         uint _e76 = t_2.grid_precision;
         if (!((_e76 == 1u))) {
             uint _e83 = t_2.grid_precision;
-            local_8 = (_e83 == 2u);
+            local_9 = (_e83 == 2u);
         } else {
-            local_8 = true;
+            local_9 = true;
         }
-        bool _e87 = local_8;
-        local_7 = _e87;
+        bool _e87 = local_9;
+        local_8 = _e87;
     } else {
-        local_7 = false;
+        local_8 = false;
     }
-    bool _e89 = local_7;
+    bool _e89 = local_8;
     if (_e89) {
         uint _e93 = t_2.origin_order;
-        local_9 = (_e93 <= 1u);
+        local_10 = (_e93 <= 1u);
     } else {
-        local_9 = false;
+        local_10 = false;
     }
-    bool _e97 = local_9;
+    bool _e97 = local_10;
     ok = _e97;
     uint _e100 = t_2.n_albedo;
     uint _e102 = t_2.n_radius;
@@ -513,89 +542,89 @@ BssrdfTable bssrdf_load() {
     uvec4 sizes = uvec4(_e100, _e102, _e104, _e106);
     bool _e108 = ok;
     if (_e108) {
-        local_10 = all(greaterThanEqual(sizes, uvec4(4u)));
-    } else {
-        local_10 = false;
-    }
-    bool _e116 = local_10;
-    if (_e116) {
-        local_11 = all(lessThanEqual(sizes, uvec4(4096u)));
+        local_11 = all(greaterThanEqual(sizes, uvec4(4u)));
     } else {
         local_11 = false;
     }
-    bool _e124 = local_11;
+    bool _e116 = local_11;
+    if (_e116) {
+        local_12 = all(lessThanEqual(sizes, uvec4(4096u)));
+    } else {
+        local_12 = false;
+    }
+    bool _e124 = local_12;
     ok = _e124;
     bool _e125 = ok;
     if (_e125) {
         float _e129 = t_2.albedo_d;
         bool _e132 = bssrdf_in_range(_e129, 1.0, 1000000000.0);
-        local_12 = _e132;
-    } else {
-        local_12 = false;
-    }
-    bool _e134 = local_12;
-    if (_e134) {
-        float _e138 = t_2.albedo_k;
-        bool _e141 = bssrdf_in_range(_e138, 0.0, 1000.0);
-        local_13 = _e141;
+        local_13 = _e132;
     } else {
         local_13 = false;
     }
-    bool _e143 = local_13;
-    if (_e143) {
-        float _e147 = t_2.albedo_b;
-        bool _e150 = bssrdf_in_range(_e147, 0.0, 1000000000.0);
-        local_14 = _e150;
+    bool _e134 = local_13;
+    if (_e134) {
+        float _e138 = t_2.albedo_k;
+        bool _e141 = bssrdf_in_range(_e138, 0.0, 1000.0);
+        local_14 = _e141;
     } else {
         local_14 = false;
     }
-    bool _e152 = local_14;
-    if (_e152) {
-        float _e156 = t_2.r0_;
-        bool _e159 = bssrdf_in_range(_e156, 1e-6, 1000.0);
-        local_15 = _e159;
+    bool _e143 = local_14;
+    if (_e143) {
+        float _e147 = t_2.albedo_b;
+        bool _e150 = bssrdf_in_range(_e147, 0.0, 1000000000.0);
+        local_15 = _e150;
     } else {
         local_15 = false;
     }
-    bool _e161 = local_15;
-    if (_e161) {
-        float _e165 = t_2.k;
-        bool _e168 = bssrdf_in_range(_e165, 0.0, 1000.0);
-        local_16 = _e168;
+    bool _e152 = local_15;
+    if (_e152) {
+        float _e156 = t_2.r0_;
+        bool _e159 = bssrdf_in_range(_e156, 1e-6, 1000.0);
+        local_16 = _e159;
     } else {
         local_16 = false;
     }
-    bool _e170 = local_16;
+    bool _e161 = local_16;
+    if (_e161) {
+        float _e165 = t_2.k;
+        bool _e168 = bssrdf_in_range(_e165, 0.0, 1000.0);
+        local_17 = _e168;
+    } else {
+        local_17 = false;
+    }
+    bool _e170 = local_17;
     if (_e170) {
         float _e174 = t_2.r1_;
         float _e176 = t_2.r0_;
         bool _e178 = bssrdf_in_range(_e174, _e176, 10000000.0);
-        local_17 = _e178;
-    } else {
-        local_17 = false;
-    }
-    bool _e180 = local_17;
-    if (_e180) {
-        bool _e185 = bssrdf_in_range(_e41, 1e-6, 4.0);
-        local_18 = _e185;
+        local_18 = _e178;
     } else {
         local_18 = false;
     }
-    bool _e187 = local_18;
-    if (_e187) {
-        bool _e192 = bssrdf_in_range(_e43, 1.0, 1000.0);
-        local_19 = _e192;
+    bool _e180 = local_18;
+    if (_e180) {
+        bool _e185 = bssrdf_in_range(_e41, 1e-6, 4.0);
+        local_19 = _e185;
     } else {
         local_19 = false;
     }
-    bool _e194 = local_19;
-    if (_e194) {
-        bool _e199 = bssrdf_in_range(_e48, 0.1, 120.0);
-        local_20 = _e199;
+    bool _e187 = local_19;
+    if (_e187) {
+        bool _e192 = bssrdf_in_range(_e43, 1.0, 1000.0);
+        local_20 = _e192;
     } else {
         local_20 = false;
     }
-    bool _e201 = local_20;
+    bool _e194 = local_20;
+    if (_e194) {
+        bool _e199 = bssrdf_in_range(_e48, 0.1, 120.0);
+        local_21 = _e199;
+    } else {
+        local_21 = false;
+    }
+    bool _e201 = local_21;
     ok = _e201;
     uint _e205 = t_2.grid_precision;
     uint p_6 = ((_e205 == 1u) ? 2u : 4u);
@@ -615,52 +644,52 @@ BssrdfTable bssrdf_load() {
     bool _e243 = ok;
     if (_e243) {
         uint _e247 = bssrdf_word(13u);
-        local_21 = (_e247 == BSSRDF_HEADER_LEN);
-    } else {
-        local_21 = false;
-    }
-    bool _e250 = local_21;
-    if (_e250) {
-        uint _e254 = bssrdf_word(14u);
-        local_22 = (_e254 == inverse_albedo);
+        local_22 = (_e247 == BSSRDF_HEADER_LEN);
     } else {
         local_22 = false;
     }
-    bool _e257 = local_22;
-    if (_e257) {
-        uint _e261 = bssrdf_word(15u);
-        local_23 = (_e261 == profile);
+    bool _e250 = local_22;
+    if (_e250) {
+        uint _e254 = bssrdf_word(14u);
+        local_23 = (_e254 == inverse_albedo);
     } else {
         local_23 = false;
     }
-    bool _e264 = local_23;
-    if (_e264) {
-        uint _e268 = bssrdf_word(16u);
-        local_24 = (_e268 == forward);
+    bool _e257 = local_23;
+    if (_e257) {
+        uint _e261 = bssrdf_word(15u);
+        local_24 = (_e261 == profile);
     } else {
         local_24 = false;
     }
-    bool _e271 = local_24;
-    if (_e271) {
-        uint _e275 = bssrdf_word(17u);
-        local_25 = (_e275 == inverse_);
+    bool _e264 = local_24;
+    if (_e264) {
+        uint _e268 = bssrdf_word(16u);
+        local_25 = (_e268 == forward);
     } else {
         local_25 = false;
     }
-    bool _e278 = local_25;
-    if (_e278) {
-        uint _e282 = bssrdf_word(18u);
-        local_26 = (_e282 == len);
+    bool _e271 = local_25;
+    if (_e271) {
+        uint _e275 = bssrdf_word(17u);
+        local_26 = (_e275 == inverse_);
     } else {
         local_26 = false;
     }
-    bool _e285 = local_26;
-    if (_e285) {
-        local_27 = (len <= (4u * uint(_group_0_binding_0_cs.length())));
+    bool _e278 = local_26;
+    if (_e278) {
+        uint _e282 = bssrdf_word(18u);
+        local_27 = (_e282 == len);
     } else {
         local_27 = false;
     }
-    bool _e294 = local_27;
+    bool _e285 = local_27;
+    if (_e285) {
+        local_28 = (len <= (4u * uint(_group_0_binding_0_cs.length())));
+    } else {
+        local_28 = false;
+    }
+    bool _e294 = local_28;
     ok = _e294;
     bool _e296 = ok;
     t_2.ok = _e296;
@@ -704,19 +733,19 @@ BssrdfTaps bssrdf_taps(float s_in, float last_f, uint n) {
     BssrdfTaps r = BssrdfTaps(uvec4(0u), vec4(0.0));
     uint last = (n - 1u);
     float _e7 = bssrdf_clamp_or(s_in, 0.0, last_f, 0.0);
-    uint i_5 = min(uint(roundEven((_e7 - 0.5))), (last - 1u));
-    float t_24 = (_e7 - float(i_5));
-    float t2_ = (t_24 * t_24);
-    float t3_1 = ((t_24 * t_24) * t_24);
-    r.w.x = (0.5 * ((-(t_24) + (2.0 * t2_)) - t3_1));
+    uint i_8 = min(uint(roundEven((_e7 - 0.5))), (last - 1u));
+    float t_29 = (_e7 - float(i_8));
+    float t2_ = (t_29 * t_29);
+    float t3_1 = ((t_29 * t_29) * t_29);
+    r.w.x = (0.5 * ((-(t_29) + (2.0 * t2_)) - t3_1));
     r.w.y = (0.5 * ((2.0 - (5.0 * t2_)) + (3.0 * t3_1)));
-    r.w.z = (0.5 * ((t_24 + (4.0 * t2_)) - (3.0 * t3_1)));
+    r.w.z = (0.5 * ((t_29 + (4.0 * t2_)) - (3.0 * t3_1)));
     r.w.w = (0.5 * (-(t2_) + t3_1));
-    r.idx.x = ((i_5 == 0u) ? 0u : (i_5 - 1u));
-    r.idx.y = i_5;
-    r.idx.z = (i_5 + 1u);
-    r.idx.w = (i_5 + 2u);
-    if ((i_5 == 0u)) {
+    r.idx.x = ((i_8 == 0u) ? 0u : (i_8 - 1u));
+    r.idx.y = i_8;
+    r.idx.z = (i_8 + 1u);
+    r.idx.w = (i_8 + 2u);
+    if ((i_8 == 0u)) {
         float _e79 = r.w.y;
         float _e82 = r.w.x;
         r.w.y = (_e79 + (3.0 * _e82));
@@ -729,7 +758,7 @@ BssrdfTaps bssrdf_taps(float s_in, float last_f, uint n) {
         r.w.x = 0.0;
         r.idx.x = 0u;
     }
-    if (((i_5 + 2u) > last)) {
+    if (((i_8 + 2u) > last)) {
         float _e113 = r.w.z;
         float _e116 = r.w.w;
         r.w.z = (_e113 + (3.0 * _e116));
@@ -801,10 +830,10 @@ float bssrdf_weighted(uint base, BssrdfTaps taps, uint stride, uint offset) {
 }
 
 float bssrdf_half(uint h) {
-    float normal = unpackHalf2x16((h & 65535u)).x;
+    float normal_2 = unpackHalf2x16((h & 65535u)).x;
     float sub = (float((h & 1023u)) * 5.9604645e-8);
-    float v_1 = (((h & 31744u) == 0u) ? sub : normal);
-    return (((h & 32768u) != 0u) ? -(v_1) : v_1);
+    float v_4 = (((h & 31744u) == 0u) ? sub : normal_2);
+    return (((h & 32768u) != 0u) ? -(v_4) : v_4);
 }
 
 float bssrdf_grid(BssrdfTable t_3, uint base_1, uint i_4) {
@@ -846,9 +875,9 @@ float bssrdf_bicubic(BssrdfTable t_4, uint base_2, uint cols, BssrdfTaps rows, f
             float _e36 = bssrdf_grid(t_4, base_2, (first + 1u));
             float _e43 = bssrdf_grid(t_4, base_2, (first + 2u));
             float _e50 = bssrdf_grid(t_4, base_2, (first + 3u));
-            float v_2 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
+            float v_5 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
             float _e53 = acc_1;
-            acc_1 = (_e53 + (wr * v_2));
+            acc_1 = (_e53 + (wr * v_5));
         }
     }
     float _e59 = acc_1;
@@ -903,21 +932,21 @@ float bssrdf_rho_eff(BssrdfTable t_9, BssrdfAlbedo a_4) {
 }
 
 float bssrdf_pdf_at(BssrdfTable t_10, BssrdfRow p_2, float r_3) {
-    bool local_28 = false;
     bool local_29 = false;
+    bool local_30 = false;
     bool _e3 = bssrdf_is_finite(r_3);
     if (!(!(_e3))) {
         if ((r_3 >= 0.0)) {
-            local_29 = (r_3 < p_2.r_end);
+            local_30 = (r_3 < p_2.r_end);
         } else {
-            local_29 = false;
+            local_30 = false;
         }
-        bool _e15 = local_29;
-        local_28 = !(_e15);
+        bool _e15 = local_30;
+        local_29 = !(_e15);
     } else {
-        local_28 = true;
+        local_29 = true;
     }
-    bool _e18 = local_28;
+    bool _e18 = local_29;
     if (_e18) {
         return 0.0;
     }
@@ -952,33 +981,33 @@ float bssrdf_profile(BssrdfTable t_12, BssrdfAlbedo a_6, float r_in) {
 }
 
 float bssrdf_cdf(BssrdfTable t_13, BssrdfAlbedo a_7, float r_5) {
-    bool local_30 = false;
     bool local_31 = false;
     bool local_32 = false;
+    bool local_33 = false;
     if (!(!(t_13.ok))) {
         bool _e8 = bssrdf_is_nan(r_5);
-        local_30 = _e8;
-    } else {
-        local_30 = true;
-    }
-    bool _e10 = local_30;
-    if (!(_e10)) {
-        local_31 = !((r_5 > 0.0));
+        local_31 = _e8;
     } else {
         local_31 = true;
     }
-    bool _e18 = local_31;
+    bool _e10 = local_31;
+    if (!(_e10)) {
+        local_32 = !((r_5 > 0.0));
+    } else {
+        local_32 = true;
+    }
+    bool _e18 = local_32;
     if (_e18) {
         return 0.0;
     }
     BssrdfRow _e20 = bssrdf_row(t_13, a_7);
     bool _e21 = bssrdf_is_finite(r_5);
     if (!(!(_e21))) {
-        local_32 = (r_5 >= _e20.r_end);
+        local_33 = (r_5 >= _e20.r_end);
     } else {
-        local_32 = true;
+        local_33 = true;
     }
-    bool _e29 = local_32;
+    bool _e29 = local_33;
     if (_e29) {
         return 1.0;
     }
@@ -1038,21 +1067,21 @@ float bssrdf_r_end(BssrdfTable t_17, BssrdfAlbedo a_10) {
 }
 
 BssrdfAlbedo bssrdf_albedo_for_rho_eff(BssrdfTable t_18, float rho) {
-    bool local_33 = false;
     bool local_34 = false;
+    bool local_35 = false;
     if (!(!(t_18.ok))) {
         bool _e7 = bssrdf_is_nan(rho);
-        local_33 = _e7;
-    } else {
-        local_33 = true;
-    }
-    bool _e9 = local_33;
-    if (!(_e9)) {
-        local_34 = !((rho > 0.0));
+        local_34 = _e7;
     } else {
         local_34 = true;
     }
-    bool _e17 = local_34;
+    bool _e9 = local_34;
+    if (!(_e9)) {
+        local_35 = !((rho > 0.0));
+    } else {
+        local_35 = true;
+    }
+    bool _e17 = local_35;
     if (_e17) {
         return BssrdfAlbedo(0.0, 1.0);
     }
@@ -1118,16 +1147,16 @@ BssrdfAlbedo bssrdf_material_albedo(BssrdfMaterial m_3, uint c_2) {
 BssrdfChannelU bssrdf_select_channel(float u_2) {
     float _e4 = bssrdf_clamp_or(u_2, 0.0, 1.0, 0.0);
     float u3_ = (_e4 * 3.0);
-    uint c_4 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
-    return BssrdfChannelU(c_4, clamp((u3_ - float(c_4)), 0.0, 1.0));
+    uint c_6 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
+    return BssrdfChannelU(c_6, clamp((u3_ - float(c_6)), 0.0, 1.0));
 }
 
 BssrdfChannelRadius bssrdf_sample_radius(BssrdfTable t_20, BssrdfMaterial m_4, float u_3) {
     BssrdfChannelU _e3 = bssrdf_select_channel(u_3);
     BssrdfAlbedo _e5 = bssrdf_material_albedo(m_4, _e3.channel);
     float _e7 = bssrdf_sample(t_20, _e5, _e3.u);
-    float r_9 = (_e7 * m_4.inv_sigma_t[_e3.channel]);
-    return BssrdfChannelRadius(_e3.channel, r_9);
+    float r_10 = (_e7 * m_4.inv_sigma_t[_e3.channel]);
+    return BssrdfChannelRadius(_e3.channel, r_10);
 }
 
 vec3 bssrdf_pdf_rgb(BssrdfTable t_21, BssrdfMaterial m_5, float r_6) {
@@ -1164,66 +1193,409 @@ float bssrdf_pdf_radius(BssrdfTable t_22, BssrdfMaterial m_6, float r_7) {
     return (((_e3.x + _e3.y) + _e3.z) / 3.0);
 }
 
-vec2 bssrdf_run(BssrdfTable t_23, BssrdfQuery q_2) {
-    BssrdfAlbedo a_11 = BssrdfAlbedo(0.0, 0.0);
-    uint op = (q_2.op & 255u);
-    float x_8 = uintBitsToFloat(q_2.a);
-    float y_3 = uintBitsToFloat(q_2.b);
-    BssrdfAlbedo _e9 = bssrdf_albedo(x_8);
-    a_11 = _e9;
-    if (((q_2.op & BSSRDF_OP_ABSORPTION) != 0u)) {
-        BssrdfAlbedo _e16 = bssrdf_albedo_from_absorption(x_8);
-        a_11 = _e16;
+float bssrdf_div(float a_11, float b_1) {
+    if (!((abs(a_11) >= 1.1754944e-38))) {
+        return 0.0;
     }
-    switch(op) {
+    float _e9 = bssrdf_div_rn(abs(a_11), abs(b_1));
+    return (((a_11 < 0.0) != (b_1 < 0.0)) ? -(_e9) : _e9);
+}
+
+float bssrdf_dot(vec3 a_12, vec3 b_2) {
+    return (((a_12.x * b_2.x) + (a_12.y * b_2.y)) + (a_12.z * b_2.z));
+}
+
+bool bssrdf_all_finite(vec3 v_1) {
+    bool local_36 = false;
+    bool local_37 = false;
+    bool _e2 = bssrdf_is_finite(v_1.x);
+    if (_e2) {
+        bool _e6 = bssrdf_is_finite(v_1.y);
+        local_36 = _e6;
+    } else {
+        local_36 = false;
+    }
+    bool _e8 = local_36;
+    if (_e8) {
+        bool _e12 = bssrdf_is_finite(v_1.z);
+        local_37 = _e12;
+    } else {
+        local_37 = false;
+    }
+    bool _e14 = local_37;
+    return _e14;
+}
+
+vec3 bssrdf_unit_or(vec3 v_2, vec3 fallback) {
+    bool _e2 = bssrdf_all_finite(v_2);
+    if (!(_e2)) {
+        return fallback;
+    }
+    float big = max(abs(v_2.x), max(abs(v_2.y), abs(v_2.z)));
+    if (!((big >= 1.1754944e-38))) {
+        return fallback;
+    }
+    float _e16 = bssrdf_div(v_2.x, big);
+    float _e18 = bssrdf_div(v_2.y, big);
+    float _e20 = bssrdf_div(v_2.z, big);
+    vec3 w_2 = vec3(_e16, _e18, _e20);
+    float _e23 = bssrdf_dot(w_2, w_2);
+    float _e25 = bssrdf_div(1.0, sqrt(_e23));
+    return (w_2 * _e25);
+}
+
+BssrdfFrame bssrdf_frame(vec3 normal) {
+    BssrdfFrame f = BssrdfFrame(vec3(0.0), vec3(0.0), vec3(0.0));
+    vec3 _e5 = bssrdf_unit_or(normal, vec3(0.0, 0.0, 1.0));
+    float sgn = (((floatBitsToUint(_e5.z) >> 31u) == 0u) ? 1.0 : -1.0);
+    float _e18 = bssrdf_div(-1.0, (sgn + _e5.z));
+    float b_5 = ((_e5.x * _e5.y) * _e18);
+    f.tangent = vec3((1.0 + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_5), (-(sgn) * _e5.x));
+    f.bitangent = vec3(b_5, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
+    f.normal = _e5;
+    BssrdfFrame _e47 = f;
+    return _e47;
+}
+
+vec3 bssrdf_to_local(BssrdfFrame f_1, vec3 v_3) {
+    float _e3 = bssrdf_dot(v_3, f_1.tangent);
+    float _e5 = bssrdf_dot(v_3, f_1.bitangent);
+    float _e7 = bssrdf_dot(v_3, f_1.normal);
+    return vec3(_e3, _e5, _e7);
+}
+
+vec2 bssrdf_sincos(float x_7) {
+    float k_3 = roundEven((x_7 * 0.63661975));
+    float r_11 = (((x_7 - (k_3 * 1.5703125)) - (k_3 * 0.0004837513)) - (k_3 * 7.54979e-8));
+    float z = (r_11 * r_11);
+    float s_5 = (r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296))))));
+    float c_7 = ((1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 2.4433157e-5))))));
+    switch((uint(k_3) & 3u)) {
         case 0u: {
-            BssrdfAlbedo _e17 = a_11;
-            float _e18 = bssrdf_rho_eff(t_23, _e17);
+            return vec2(s_5, c_7);
+        }
+        case 1u: {
+            return vec2(c_7, -(s_5));
+        }
+        case 2u: {
+            return vec2(-(s_5), -(c_7));
+        }
+        default: {
+            return vec2(-(c_7), s_5);
+        }
+    }
+}
+
+BssrdfAxisU bssrdf_select_axis(float u_in_1) {
+    float _e4 = bssrdf_clamp_or(u_in_1, 0.0, 1.0, 0.0);
+    if ((_e4 < 0.5)) {
+        return BssrdfAxisU(2u, (_e4 * 2.0));
+    }
+    if ((_e4 < 0.75)) {
+        return BssrdfAxisU(0u, min(((_e4 - 0.5) * 4.0), 1.0));
+    }
+    return BssrdfAxisU(1u, clamp((((_e4 - 0.5) - 0.25) * 4.0), 0.0, 1.0));
+}
+
+float bssrdf_axis_probability(uint i_5) {
+    return ((i_5 >= 2u) ? 0.5 : 0.25);
+}
+
+BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_23, BssrdfMaterial m_7) {
+    BssrdfProbeMaterial pm = BssrdfProbeMaterial(BssrdfMaterial(vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0)), vec3(0.0), vec3(0.0));
+    uint c_4 = 0u;
+    pm.m = m_7;
+    bool loop_init_5 = true;
+    while(true) {
+        if (!loop_init_5) {
+            uint _e27 = c_4;
+            c_4 = (_e27 + 1u);
+        }
+        loop_init_5 = false;
+        uint _e6 = c_4;
+        if ((_e6 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e9 = c_4;
+            BssrdfAlbedo _e10 = bssrdf_material_albedo(m_7, _e9);
+            float _e12 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE);
+            uint _e14 = c_4;
+            uint _e17 = c_4;
+            float _e19 = bssrdf_div(_e12, m_7.sigma_t[_e17]);
+            pm.r_max[_e14] = _e19;
+            uint _e21 = c_4;
+            float _e23 = bssrdf_cdf(t_23, _e10, _e12);
+            pm.kept[_e21] = max(_e23, 0.5);
+        }
+    }
+    BssrdfProbeMaterial _e29 = pm;
+    return _e29;
+}
+
+BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, BssrdfFrame f_2, vec3 p_in, float u_axis, vec2 u_disk) {
+    vec3 a1_ = vec3(0.0);
+    vec3 a2_ = vec3(0.0);
+    vec3 a3_ = vec3(0.0);
+    BssrdfProbe probe = BssrdfProbe(vec3(0.0), vec3(0.0), 0.0, 0u, 0u, 0.0);
+    BssrdfAxisU _e6 = bssrdf_select_axis(u_axis);
+    uint axis_1 = _e6.axis;
+    BssrdfChannelU _e9 = bssrdf_select_channel(u_disk.x);
+    uint c_8 = _e9.channel;
+    float _e15 = bssrdf_clamp_or(_e9.u, 0.0, 1.0, 0.0);
+    float u_4 = (_e15 * pm_1.kept[c_8]);
+    BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_8);
+    float _e21 = bssrdf_sample(t_24, _e20, u_4);
+    float r_12 = min((_e21 * pm_1.m.inv_sigma_t[c_8]), pm_1.r_max[c_8]);
+    float r_max = pm_1.r_max[c_8];
+    float _e36 = bssrdf_clamp_or(u_disk.y, 0.0, 1.0, 0.0);
+    float phi = (BSSRDF_TWO_PI * _e36);
+    vec2 _e38 = bssrdf_sincos(phi);
+    a1_ = f_2.tangent;
+    a2_ = f_2.bitangent;
+    a3_ = f_2.normal;
+    if ((axis_1 == 0u)) {
+        a1_ = f_2.bitangent;
+        a2_ = f_2.normal;
+        a3_ = f_2.tangent;
+    } else {
+        if ((axis_1 == 1u)) {
+            a1_ = f_2.normal;
+            a2_ = f_2.tangent;
+            a3_ = f_2.bitangent;
+        }
+    }
+    float half_ = sqrt(max(((r_max * r_max) - (r_12 * r_12)), 0.0));
+    bool _e63 = bssrdf_all_finite(p_in);
+    vec3 p_7 = (_e63 ? p_in : vec3(0.0));
+    vec3 _e68 = a1_;
+    vec3 _e71 = a2_;
+    vec3 _e76 = a3_;
+    probe.origin = ((p_7 + (r_12 * ((_e38.y * _e68) + (_e38.x * _e71)))) - (half_ * _e76));
+    vec3 _e80 = a3_;
+    probe.direction = _e80;
+    probe.length_ = (2.0 * half_);
+    probe.channel = c_8;
+    probe.axis = axis_1;
+    probe.radius = r_12;
+    BssrdfProbe _e87 = probe;
+    return _e87;
+}
+
+vec3 bssrdf_disk_pdf(BssrdfTable t_25, BssrdfProbeMaterial pm_2, float r_8) {
+    vec3 d = vec3(0.0);
+    uint c_5 = 0u;
+    bool _e6 = bssrdf_is_finite(r_8);
+    if (!(_e6)) {
+        vec3 _e8 = d;
+        return _e8;
+    }
+    bool loop_init_6 = true;
+    while(true) {
+        if (!loop_init_6) {
+            uint _e52 = c_5;
+            c_5 = (_e52 + 1u);
+        }
+        loop_init_6 = false;
+        uint _e11 = c_5;
+        if ((_e11 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e15 = c_5;
+            if ((r_8 < pm_2.r_max[_e15])) {
+                uint _e20 = c_5;
+                float s_6 = pm_2.m.sigma_t[_e20];
+                float _e26 = bssrdf_clamp_or((r_8 * s_6), BSSRDF_MIN_PROFILE_RADIUS, 3.4028235e38, BSSRDF_MIN_PROFILE_RADIUS);
+                uint _e29 = c_5;
+                float rr = (_e26 * pm_2.m.inv_sigma_t[_e29]);
+                uint _e33 = c_5;
+                BssrdfAlbedo _e34 = bssrdf_material_albedo(pm_2.m, _e33);
+                float _e36 = bssrdf_pdf(t_25, _e34, (rr * s_6));
+                float pdf_1 = (s_6 * _e36);
+                float area = min((pdf_1 / (BSSRDF_TWO_PI * rr)), 3.4028235e38);
+                uint _e43 = c_5;
+                uint _e46 = c_5;
+                d[_e43] = min((area / pm_2.kept[_e46]), 3.4028235e38);
+            }
+        }
+    }
+    vec3 _e54 = d;
+    return _e54;
+}
+
+float bssrdf_probe_pdf(BssrdfTable t_26, BssrdfProbeMaterial pm_3, BssrdfFrame f_3, vec3 offset_1, vec3 normal_1) {
+    bool local_38 = false;
+    float pdf = 0.0;
+    uint axis = 0u;
+    bool _e5 = bssrdf_all_finite(offset_1);
+    if (!(!(_e5))) {
+        bool _e10 = bssrdf_all_finite(normal_1);
+        local_38 = !(_e10);
+    } else {
+        local_38 = true;
+    }
+    bool _e13 = local_38;
+    if (_e13) {
+        return 0.0;
+    }
+    vec3 _e15 = bssrdf_to_local(f_3, offset_1);
+    vec3 _e18 = bssrdf_unit_or(normal_1, vec3(0.0));
+    vec3 _e19 = bssrdf_to_local(f_3, _e18);
+    vec3 projected = vec3(sqrt(((_e15.y * _e15.y) + (_e15.z * _e15.z))), sqrt(((_e15.z * _e15.z) + (_e15.x * _e15.x))), sqrt(((_e15.x * _e15.x) + (_e15.y * _e15.y))));
+    vec3 cosines = abs(_e19);
+    bool loop_init_7 = true;
+    while(true) {
+        if (!loop_init_7) {
+            uint _e76 = axis;
+            axis = (_e76 + 1u);
+        }
+        loop_init_7 = false;
+        uint _e50 = axis;
+        if ((_e50 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e53 = axis;
+            if ((cosines[_e53] == 0.0)) {
+                continue;
+            }
+            uint _e57 = axis;
+            vec3 _e59 = bssrdf_disk_pdf(t_26, pm_3, projected[_e57]);
+            float _e60 = pdf;
+            uint _e61 = axis;
+            float _e62 = bssrdf_axis_probability(_e61);
+            uint _e63 = axis;
+            pdf = (_e60 + (((_e62 * cosines[_e63]) * ((_e59.x + _e59.y) + _e59.z)) / 3.0));
+        }
+    }
+    float _e78 = pdf;
+    float _e79 = pdf;
+    bool _e80 = bssrdf_is_finite(_e79);
+    return (_e80 ? _e78 : 0.0);
+}
+
+uint bssrdf_op(BssrdfQuery q_2) {
+    return q_2.w0_.x;
+}
+
+float bssrdf_arg(BssrdfQuery q_3, uint i_6) {
+    uint j = min((i_6 + 1u), 15u);
+    uvec4 v_6 = ((j < 4u) ? q_3.w0_ : ((j < 8u) ? q_3.w1_ : ((j < 12u) ? q_3.w2_ : q_3.w3_)));
+    return uintBitsToFloat(v_6[(j & 3u)]);
+}
+
+vec3 bssrdf_arg3_(BssrdfQuery q_4, uint i_7) {
+    float _e2 = bssrdf_arg(q_4, i_7);
+    float _e5 = bssrdf_arg(q_4, (i_7 + 1u));
+    float _e8 = bssrdf_arg(q_4, (i_7 + 2u));
+    return vec3(_e2, _e5, _e8);
+}
+
+BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5) {
+    BssrdfOut out_1 = BssrdfOut(vec4(0.0), vec4(0.0));
+    uint _e8 = bssrdf_op(q_5);
+    uint op = (_e8 & 255u);
+    vec3 _e12 = bssrdf_arg3_(q_5, 0u);
+    vec3 _e14 = bssrdf_arg3_(q_5, 3u);
+    BssrdfMaterial _e15 = bssrdf_material(_e12, _e14);
+    BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_27, _e15);
+    vec3 _e18 = bssrdf_arg3_(q_5, 6u);
+    BssrdfFrame _e19 = bssrdf_frame(_e18);
+    if ((op == BSSRDF_OP_PROBE_PDF)) {
+        vec3 _e25 = bssrdf_arg3_(q_5, 9u);
+        vec3 _e27 = bssrdf_arg3_(q_5, 12u);
+        float _e28 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27);
+        out_1.lo.x = _e28;
+        BssrdfOut _e29 = out_1;
+        return _e29;
+    }
+    vec3 _e31 = bssrdf_arg3_(q_5, 9u);
+    float _e33 = bssrdf_arg(q_5, 12u);
+    float _e35 = bssrdf_arg(q_5, 13u);
+    float _e37 = bssrdf_arg(q_5, 14u);
+    BssrdfProbe _e39 = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, vec2(_e35, _e37));
+    if ((op == BSSRDF_OP_PROBE_INDICES)) {
+        out_1.lo.x = float(_e39.channel);
+        out_1.lo.y = float(_e39.axis);
+        BssrdfOut _e50 = out_1;
+        return _e50;
+    }
+    out_1.lo = vec4(_e39.origin, _e39.direction.x);
+    out_1.hi = vec4(_e39.direction.y, _e39.direction.z, _e39.length_, _e39.radius);
+    BssrdfOut _e64 = out_1;
+    return _e64;
+}
+
+vec2 bssrdf_run(BssrdfTable t_28, BssrdfQuery q_6) {
+    BssrdfAlbedo a_13 = BssrdfAlbedo(0.0, 0.0);
+    uint _e2 = bssrdf_op(q_6);
+    uint op_1 = (_e2 & 255u);
+    float _e6 = bssrdf_arg(q_6, 0u);
+    float _e8 = bssrdf_arg(q_6, 1u);
+    BssrdfAlbedo _e9 = bssrdf_albedo(_e6);
+    a_13 = _e9;
+    uint _e11 = bssrdf_op(q_6);
+    if (((_e11 & BSSRDF_OP_ABSORPTION) != 0u)) {
+        BssrdfAlbedo _e16 = bssrdf_albedo_from_absorption(_e6);
+        a_13 = _e16;
+    }
+    switch(op_1) {
+        case 0u: {
+            BssrdfAlbedo _e17 = a_13;
+            float _e18 = bssrdf_rho_eff(t_28, _e17);
             return vec2(_e18, 0.0);
         }
         case 1u: {
-            BssrdfAlbedo _e21 = a_11;
-            float _e22 = bssrdf_pdf(t_23, _e21, y_3);
+            BssrdfAlbedo _e21 = a_13;
+            float _e22 = bssrdf_pdf(t_28, _e21, _e8);
             return vec2(_e22, 0.0);
         }
         case 2u: {
-            BssrdfAlbedo _e25 = a_11;
-            float _e26 = bssrdf_profile(t_23, _e25, y_3);
+            BssrdfAlbedo _e25 = a_13;
+            float _e26 = bssrdf_profile(t_28, _e25, _e8);
             return vec2(_e26, 0.0);
         }
         case 3u: {
-            BssrdfAlbedo _e29 = a_11;
-            float _e30 = bssrdf_cdf(t_23, _e29, y_3);
+            BssrdfAlbedo _e29 = a_13;
+            float _e30 = bssrdf_cdf(t_28, _e29, _e8);
             return vec2(_e30, 0.0);
         }
         case 4u: {
-            BssrdfAlbedo _e33 = a_11;
-            float _e34 = bssrdf_sample(t_23, _e33, y_3);
+            BssrdfAlbedo _e33 = a_13;
+            float _e34 = bssrdf_sample(t_28, _e33, _e8);
             return vec2(_e34, 0.0);
         }
         case 5u: {
-            BssrdfAlbedo _e37 = a_11;
-            float _e38 = bssrdf_r_max(t_23, _e37, y_3);
+            BssrdfAlbedo _e37 = a_13;
+            float _e38 = bssrdf_r_max(t_28, _e37, _e8);
             return vec2(_e38, 0.0);
         }
         case 6u: {
-            BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_23, x_8);
+            BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_28, _e6);
             return vec2(_e41.albedo, _e41.absorption);
         }
         case 7u: {
-            BssrdfAlbedo _e45 = a_11;
-            float _e46 = bssrdf_r_end(t_23, _e45);
+            BssrdfAlbedo _e45 = a_13;
+            float _e46 = bssrdf_r_end(t_28, _e45);
             return vec2(_e46, 0.0);
         }
         case 8u:
         case 9u: {
-            BssrdfMaterial _e59 = bssrdf_material(vec3(x_8, y_3, uintBitsToFloat(q_2.c)), vec3(uintBitsToFloat(q_2.d), uintBitsToFloat(q_2.e), uintBitsToFloat(q_2.f)));
-            if ((op == 8u)) {
-                BssrdfChannelRadius _e64 = bssrdf_sample_radius(t_23, _e59, uintBitsToFloat(q_2.g));
-                return vec2(_e64.radius, float(_e64.channel));
+            vec3 _e50 = bssrdf_arg3_(q_6, 0u);
+            vec3 _e52 = bssrdf_arg3_(q_6, 3u);
+            BssrdfMaterial _e53 = bssrdf_material(_e50, _e52);
+            if ((op_1 == 8u)) {
+                float _e57 = bssrdf_arg(q_6, 6u);
+                BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_28, _e53, _e57);
+                return vec2(_e58.radius, float(_e58.channel));
             }
-            float _e71 = bssrdf_pdf_radius(t_23, _e59, uintBitsToFloat(q_2.g));
-            return vec2(_e71, 0.0);
+            float _e64 = bssrdf_arg(q_6, 6u);
+            float _e65 = bssrdf_pdf_radius(t_28, _e53, _e64);
+            return vec2(_e65, 0.0);
         }
         default: {
             return vec2(0.0, 0.0);
@@ -1235,17 +1607,19 @@ void main() {
     uvec3 gid = gl_GlobalInvocationID;
     uvec3 groups = gl_NumWorkGroups;
     uint i = 0u;
+    BssrdfOut out_ = BssrdfOut(vec4(0.0), vec4(0.0));
+    bool local = false;
     BssrdfTable _e2 = bssrdf_load();
     uint n_3 = min(uint(_group_0_binding_1_cs.length()), uint(_group_0_binding_2_cs.length()));
     uint stride_1 = (groups.x * 64u);
     i = gid.x;
-    bool loop_init_5 = true;
+    bool loop_init_8 = true;
     while(true) {
-        if (!loop_init_5) {
-            uint _e28 = i;
-            i = (_e28 + stride_1);
+        if (!loop_init_8) {
+            uint _e52 = i;
+            i = (_e52 + stride_1);
         }
-        loop_init_5 = false;
+        loop_init_8 = false;
         uint _e13 = i;
         if ((_e13 < n_3)) {
         } else {
@@ -1253,10 +1627,28 @@ void main() {
         }
         {
             uint _e16 = i;
-            BssrdfQuery _e18 = _group_0_binding_1_cs[_e16];
-            vec2 _e19 = bssrdf_run(_e2, _e18);
-            uint _e21 = i;
-            _group_0_binding_2_cs[_e21] = uvec2(floatBitsToUint(_e19.x), floatBitsToUint(_e19.y));
+            BssrdfQuery q_7 = _group_0_binding_1_cs[_e16];
+            out_ = BssrdfOut(vec4(0.0), vec4(0.0));
+            uint _e25 = bssrdf_op(q_7);
+            uint op_2 = (_e25 & 255u);
+            if ((op_2 >= BSSRDF_OP_SAMPLE_PROBE)) {
+                local = (op_2 <= BSSRDF_OP_PROBE_PDF);
+            } else {
+                local = false;
+            }
+            bool _e35 = local;
+            if (_e35) {
+                BssrdfOut _e36 = bssrdf_run_probe(_e2, q_7);
+                out_ = _e36;
+            } else {
+                vec2 _e37 = bssrdf_run(_e2, q_7);
+                out_.lo = vec4(_e37, 0.0, 0.0);
+            }
+            vec4 _e43 = out_.lo;
+            vec4 _e46 = out_.hi;
+            BssrdfResult res = BssrdfResult(floatBitsToUint(_e43), floatBitsToUint(_e46));
+            uint _e50 = i;
+            _group_0_binding_2_cs[_e50] = res;
         }
     }
     return;

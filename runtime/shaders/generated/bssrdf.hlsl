@@ -68,15 +68,54 @@ struct BssrdfChannelRadius {
     float radius;
 };
 
+struct BssrdfFrame {
+    float3 tangent;
+    int _pad1_0;
+    float3 bitangent;
+    int _pad2_0;
+    float3 normal;
+    int _end_pad_0;
+};
+
+struct BssrdfAxisU {
+    uint axis;
+    float u;
+};
+
+struct BssrdfProbeMaterial {
+    BssrdfMaterial m;
+    float3 r_max;
+    int _pad2_0;
+    float3 kept;
+    int _end_pad_0;
+};
+
+struct BssrdfProbe {
+    float3 origin;
+    int _pad1_0;
+    float3 direction;
+    float length_;
+    uint channel;
+    uint axis;
+    float radius;
+    int _end_pad_0;
+};
+
 struct BssrdfQuery {
-    uint op;
-    uint a;
-    uint b;
-    uint c;
-    uint d;
-    uint e;
-    uint f;
-    uint g;
+    uint4 w0_;
+    uint4 w1_;
+    uint4 w2_;
+    uint4 w3_;
+};
+
+struct BssrdfResult {
+    uint4 lo;
+    uint4 hi;
+};
+
+struct BssrdfOut {
+    float4 lo;
+    float4 hi;
 };
 
 static const uint BSSRDF_FORMAT_VERSION = 4u;
@@ -101,6 +140,9 @@ static const uint BSSRDF_OP_ALBEDO_FROM_RHO_EFF = 6u;
 static const uint BSSRDF_OP_R_END = 7u;
 static const uint BSSRDF_OP_SAMPLE_RADIUS = 8u;
 static const uint BSSRDF_OP_PDF_RADIUS = 9u;
+static const uint BSSRDF_OP_SAMPLE_PROBE = 10u;
+static const uint BSSRDF_OP_PROBE_INDICES = 11u;
+static const uint BSSRDF_OP_PROBE_PDF = 12u;
 static const uint BSSRDF_OP_ABSORPTION = 256u;
 
 ByteAddressBuffer bssrdf_table_words : register(t0);
@@ -172,9 +214,9 @@ float bssrdf_div_rn(float a, float b)
     uint rem = (uint)0;
     uint q = 0u;
     uint i_3 = 0u;
-    bool local = (bool)0;
     bool local_1 = (bool)0;
     bool local_2 = (bool)0;
+    bool local_3 = (bool)0;
 
     uint ba = asuint(a);
     uint bb = asuint(b);
@@ -224,16 +266,16 @@ float bssrdf_div_rn(float a, float b)
         uint _e65 = rem;
         if ((_e65 == mb)) {
             uint _e69 = q;
-            local_1 = ((_e69 & 1u) == 1u);
+            local_2 = ((_e69 & 1u) == 1u);
         } else {
-            local_1 = false;
+            local_2 = false;
         }
-        bool _e75 = local_1;
-        local = _e75;
+        bool _e75 = local_2;
+        local_1 = _e75;
     } else {
-        local = true;
+        local_1 = true;
     }
-    bool _e77 = local;
+    bool _e77 = local_1;
     if (_e77) {
         uint _e78 = q;
         q = (_e78 + 1u);
@@ -248,11 +290,11 @@ float bssrdf_div_rn(float a, float b)
     int _e90 = e;
     if (!((_e90 <= int(0)))) {
         int _e96 = e;
-        local_2 = (_e96 >= int(255));
+        local_3 = (_e96 >= int(255));
     } else {
-        local_2 = true;
+        local_3 = true;
     }
-    bool _e100 = local_2;
+    bool _e100 = local_3;
     if (_e100) {
         int _e101 = e;
         return ((_e101 >= int(255)) ? 3.4028235e38 : 0.0);
@@ -268,10 +310,10 @@ int naga_f2i32(float value) {
 
 float bssrdf_exp(float x_in)
 {
-    float x_7 = clamp(x_in, -87.0, 88.0);
-    float n_2 = round((x_7 * 1.442695));
-    float r_8 = ((x_7 - (n_2 * 0.69314575)) - (n_2 * 1.4286068e-6));
-    float p_5 = (1.0 + (r_8 * (1.0 + (r_8 * (0.5 + (r_8 * (0.16666517 + (r_8 * (0.04166626 + (r_8 * (0.008369152 + (r_8 * 0.0013946447))))))))))));
+    float x_8 = clamp(x_in, -87.0, 88.0);
+    float n_2 = round((x_8 * 1.442695));
+    float r_9 = ((x_8 - (n_2 * 0.69314575)) - (n_2 * 1.4286068e-6));
+    float p_5 = (1.0 + (r_9 * (1.0 + (r_9 * (0.5 + (r_9 * (0.16666517 + (r_9 * (0.04166626 + (r_9 * (0.008369152 + (r_9 * 0.0013946447))))))))))));
     float scale = asfloat((uint(asint(asuint(naga_f2i32(n_2)) + asuint(int(127)))) << 23u));
     return (p_5 * scale);
 }
@@ -372,21 +414,21 @@ float bssrdf_mantissa_poly(float m_1)
 
 float bssrdf_plog2_(float x_5)
 {
-    uint b_1 = asuint(x_5);
-    int e_2 = asint(asuint(int(((b_1 >> 23u) & 255u))) - asuint(int(127)));
-    float m_7 = (asfloat(((b_1 & 8388607u) | 1065353216u)) - 1.0);
-    const float _e17 = bssrdf_mantissa_poly(m_7);
+    uint b_3 = asuint(x_5);
+    int e_2 = asint(asuint(int(((b_3 >> 23u) & 255u))) - asuint(int(127)));
+    float m_8 = (asfloat(((b_3 & 8388607u) | 1065353216u)) - 1.0);
+    const float _e17 = bssrdf_mantissa_poly(m_8);
     return (float(e_2) + _e17);
 }
 
 float2 bssrdf_plog2_d(float x_6)
 {
-    uint b_2 = asuint(x_6);
-    uint biased = ((b_2 >> 23u) & 255u);
-    float m_8 = (asfloat(((b_2 & 8388607u) | 1065353216u)) - 1.0);
+    uint b_4 = asuint(x_6);
+    uint biased = ((b_4 >> 23u) & 255u);
+    float m_9 = (asfloat(((b_4 & 8388607u) | 1065353216u)) - 1.0);
     float inv_scale = asfloat(((biased <= 254u) ? ((254u - biased) << 23u) : 0u));
-    const float _e30 = bssrdf_estrin8_(1.4426941, -1.4425056, 1.4377081, -1.3952612, 1.2188317, -0.83020437, 0.36279592, -0.07271163, m_8);
-    const float _e35 = bssrdf_mantissa_poly(m_8);
+    const float _e30 = bssrdf_estrin8_(1.4426941, -1.4425056, 1.4377081, -1.3952612, 1.2188317, -0.83020437, 0.36279592, -0.07271163, m_9);
+    const float _e35 = bssrdf_mantissa_poly(m_9);
     return float2((float(asint(asuint(int(biased)) - asuint(int(127)))) + _e35), (_e30 * inv_scale));
 }
 
@@ -401,22 +443,22 @@ float bssrdf_tau(float u)
 
 bool bssrdf_in_range(float v, float lo_2, float hi_2)
 {
-    bool local_3 = (bool)0;
     bool local_4 = (bool)0;
+    bool local_5 = (bool)0;
 
     const bool _e3 = bssrdf_is_finite(v);
     if (_e3) {
-        local_3 = (v >= lo_2);
-    } else {
-        local_3 = false;
-    }
-    bool _e8 = local_3;
-    if (_e8) {
-        local_4 = (v <= hi_2);
+        local_4 = (v >= lo_2);
     } else {
         local_4 = false;
     }
-    bool _e13 = local_4;
+    bool _e8 = local_4;
+    if (_e8) {
+        local_5 = (v <= hi_2);
+    } else {
+        local_5 = false;
+    }
+    bool _e13 = local_5;
     return _e13;
 }
 
@@ -466,13 +508,12 @@ uint naga_div(uint lhs, uint rhs) {
 BssrdfTable bssrdf_load()
 {
     BssrdfTable t_2 = (BssrdfTable)0;
-    bool local_5 = (bool)0;
     bool local_6 = (bool)0;
     bool local_7 = (bool)0;
     bool local_8 = (bool)0;
     bool local_9 = (bool)0;
-    bool ok = (bool)0;
     bool local_10 = (bool)0;
+    bool ok = (bool)0;
     bool local_11 = (bool)0;
     bool local_12 = (bool)0;
     bool local_13 = (bool)0;
@@ -490,6 +531,7 @@ BssrdfTable bssrdf_load()
     bool local_25 = (bool)0;
     bool local_26 = (bool)0;
     bool local_27 = (bool)0;
+    bool local_28 = (bool)0;
 
     const uint _e2 = bssrdf_word(2u);
     const uint _e4 = bssrdf_word(3u);
@@ -519,38 +561,38 @@ BssrdfTable bssrdf_load()
     const uint _e56 = bssrdf_word(0u);
     if ((_e56 == BSSRDF_MAGIC_0_)) {
         const uint _e62 = bssrdf_word(1u);
-        local_5 = (_e62 == BSSRDF_MAGIC_1_);
-    } else {
-        local_5 = false;
-    }
-    bool _e66 = local_5;
-    if (_e66) {
-        local_6 = (_e2 == 6815748u);
+        local_6 = (_e62 == BSSRDF_MAGIC_1_);
     } else {
         local_6 = false;
     }
-    bool _e72 = local_6;
+    bool _e66 = local_6;
+    if (_e66) {
+        local_7 = (_e2 == 6815748u);
+    } else {
+        local_7 = false;
+    }
+    bool _e72 = local_7;
     if (_e72) {
         uint _e76 = t_2.grid_precision;
         if (!((_e76 == 1u))) {
             uint _e83 = t_2.grid_precision;
-            local_8 = (_e83 == 2u);
+            local_9 = (_e83 == 2u);
         } else {
-            local_8 = true;
+            local_9 = true;
         }
-        bool _e87 = local_8;
-        local_7 = _e87;
+        bool _e87 = local_9;
+        local_8 = _e87;
     } else {
-        local_7 = false;
+        local_8 = false;
     }
-    bool _e89 = local_7;
+    bool _e89 = local_8;
     if (_e89) {
         uint _e93 = t_2.origin_order;
-        local_9 = (_e93 <= 1u);
+        local_10 = (_e93 <= 1u);
     } else {
-        local_9 = false;
+        local_10 = false;
     }
-    bool _e97 = local_9;
+    bool _e97 = local_10;
     ok = _e97;
     uint _e100 = t_2.n_albedo;
     uint _e102 = t_2.n_radius;
@@ -559,89 +601,89 @@ BssrdfTable bssrdf_load()
     uint4 sizes = uint4(_e100, _e102, _e104, _e106);
     bool _e108 = ok;
     if (_e108) {
-        local_10 = all((sizes >= (4u).xxxx));
-    } else {
-        local_10 = false;
-    }
-    bool _e116 = local_10;
-    if (_e116) {
-        local_11 = all((sizes <= (4096u).xxxx));
+        local_11 = all((sizes >= (4u).xxxx));
     } else {
         local_11 = false;
     }
-    bool _e124 = local_11;
+    bool _e116 = local_11;
+    if (_e116) {
+        local_12 = all((sizes <= (4096u).xxxx));
+    } else {
+        local_12 = false;
+    }
+    bool _e124 = local_12;
     ok = _e124;
     bool _e125 = ok;
     if (_e125) {
         float _e129 = t_2.albedo_d;
         const bool _e132 = bssrdf_in_range(_e129, 1.0, 1000000000.0);
-        local_12 = _e132;
-    } else {
-        local_12 = false;
-    }
-    bool _e134 = local_12;
-    if (_e134) {
-        float _e138 = t_2.albedo_k;
-        const bool _e141 = bssrdf_in_range(_e138, 0.0, 1000.0);
-        local_13 = _e141;
+        local_13 = _e132;
     } else {
         local_13 = false;
     }
-    bool _e143 = local_13;
-    if (_e143) {
-        float _e147 = t_2.albedo_b;
-        const bool _e150 = bssrdf_in_range(_e147, 0.0, 1000000000.0);
-        local_14 = _e150;
+    bool _e134 = local_13;
+    if (_e134) {
+        float _e138 = t_2.albedo_k;
+        const bool _e141 = bssrdf_in_range(_e138, 0.0, 1000.0);
+        local_14 = _e141;
     } else {
         local_14 = false;
     }
-    bool _e152 = local_14;
-    if (_e152) {
-        float _e156 = t_2.r0_;
-        const bool _e159 = bssrdf_in_range(_e156, 1e-6, 1000.0);
-        local_15 = _e159;
+    bool _e143 = local_14;
+    if (_e143) {
+        float _e147 = t_2.albedo_b;
+        const bool _e150 = bssrdf_in_range(_e147, 0.0, 1000000000.0);
+        local_15 = _e150;
     } else {
         local_15 = false;
     }
-    bool _e161 = local_15;
-    if (_e161) {
-        float _e165 = t_2.k;
-        const bool _e168 = bssrdf_in_range(_e165, 0.0, 1000.0);
-        local_16 = _e168;
+    bool _e152 = local_15;
+    if (_e152) {
+        float _e156 = t_2.r0_;
+        const bool _e159 = bssrdf_in_range(_e156, 1e-6, 1000.0);
+        local_16 = _e159;
     } else {
         local_16 = false;
     }
-    bool _e170 = local_16;
+    bool _e161 = local_16;
+    if (_e161) {
+        float _e165 = t_2.k;
+        const bool _e168 = bssrdf_in_range(_e165, 0.0, 1000.0);
+        local_17 = _e168;
+    } else {
+        local_17 = false;
+    }
+    bool _e170 = local_17;
     if (_e170) {
         float _e174 = t_2.r1_;
         float _e176 = t_2.r0_;
         const bool _e178 = bssrdf_in_range(_e174, _e176, 10000000.0);
-        local_17 = _e178;
-    } else {
-        local_17 = false;
-    }
-    bool _e180 = local_17;
-    if (_e180) {
-        const bool _e185 = bssrdf_in_range(_e41, 1e-6, 4.0);
-        local_18 = _e185;
+        local_18 = _e178;
     } else {
         local_18 = false;
     }
-    bool _e187 = local_18;
-    if (_e187) {
-        const bool _e192 = bssrdf_in_range(_e43, 1.0, 1000.0);
-        local_19 = _e192;
+    bool _e180 = local_18;
+    if (_e180) {
+        const bool _e185 = bssrdf_in_range(_e41, 1e-6, 4.0);
+        local_19 = _e185;
     } else {
         local_19 = false;
     }
-    bool _e194 = local_19;
-    if (_e194) {
-        const bool _e199 = bssrdf_in_range(_e48, 0.1, 120.0);
-        local_20 = _e199;
+    bool _e187 = local_19;
+    if (_e187) {
+        const bool _e192 = bssrdf_in_range(_e43, 1.0, 1000.0);
+        local_20 = _e192;
     } else {
         local_20 = false;
     }
-    bool _e201 = local_20;
+    bool _e194 = local_20;
+    if (_e194) {
+        const bool _e199 = bssrdf_in_range(_e48, 0.1, 120.0);
+        local_21 = _e199;
+    } else {
+        local_21 = false;
+    }
+    bool _e201 = local_21;
     ok = _e201;
     uint _e205 = t_2.grid_precision;
     uint p_6 = ((_e205 == 1u) ? 2u : 4u);
@@ -661,52 +703,52 @@ BssrdfTable bssrdf_load()
     bool _e243 = ok;
     if (_e243) {
         const uint _e247 = bssrdf_word(13u);
-        local_21 = (_e247 == BSSRDF_HEADER_LEN);
-    } else {
-        local_21 = false;
-    }
-    bool _e250 = local_21;
-    if (_e250) {
-        const uint _e254 = bssrdf_word(14u);
-        local_22 = (_e254 == inverse_albedo);
+        local_22 = (_e247 == BSSRDF_HEADER_LEN);
     } else {
         local_22 = false;
     }
-    bool _e257 = local_22;
-    if (_e257) {
-        const uint _e261 = bssrdf_word(15u);
-        local_23 = (_e261 == profile);
+    bool _e250 = local_22;
+    if (_e250) {
+        const uint _e254 = bssrdf_word(14u);
+        local_23 = (_e254 == inverse_albedo);
     } else {
         local_23 = false;
     }
-    bool _e264 = local_23;
-    if (_e264) {
-        const uint _e268 = bssrdf_word(16u);
-        local_24 = (_e268 == forward);
+    bool _e257 = local_23;
+    if (_e257) {
+        const uint _e261 = bssrdf_word(15u);
+        local_24 = (_e261 == profile);
     } else {
         local_24 = false;
     }
-    bool _e271 = local_24;
-    if (_e271) {
-        const uint _e275 = bssrdf_word(17u);
-        local_25 = (_e275 == inverse);
+    bool _e264 = local_24;
+    if (_e264) {
+        const uint _e268 = bssrdf_word(16u);
+        local_25 = (_e268 == forward);
     } else {
         local_25 = false;
     }
-    bool _e278 = local_25;
-    if (_e278) {
-        const uint _e282 = bssrdf_word(18u);
-        local_26 = (_e282 == len);
+    bool _e271 = local_25;
+    if (_e271) {
+        const uint _e275 = bssrdf_word(17u);
+        local_26 = (_e275 == inverse);
     } else {
         local_26 = false;
     }
-    bool _e285 = local_26;
-    if (_e285) {
-        local_27 = (len <= (4u * ((NagaBufferLength(bssrdf_table_words) - 0) / 4)));
+    bool _e278 = local_26;
+    if (_e278) {
+        const uint _e282 = bssrdf_word(18u);
+        local_27 = (_e282 == len);
     } else {
         local_27 = false;
     }
-    bool _e294 = local_27;
+    bool _e285 = local_27;
+    if (_e285) {
+        local_28 = (len <= (4u * ((NagaBufferLength(bssrdf_table_words) - 0) / 4)));
+    } else {
+        local_28 = false;
+    }
+    bool _e294 = local_28;
     ok = _e294;
     bool _e296 = ok;
     t_2.ok = _e296;
@@ -769,19 +811,19 @@ BssrdfTaps bssrdf_taps(float s_in, float last_f, uint n)
 
     uint last = (n - 1u);
     const float _e7 = bssrdf_clamp_or(s_in, 0.0, last_f, 0.0);
-    uint i_5 = min(naga_f2u32(round((_e7 - 0.5))), (last - 1u));
-    float t_24 = (_e7 - float(i_5));
-    float t2_ = (t_24 * t_24);
-    float t3_1 = ((t_24 * t_24) * t_24);
-    r.w.x = (0.5 * ((-(t_24) + (2.0 * t2_)) - t3_1));
+    uint i_8 = min(naga_f2u32(round((_e7 - 0.5))), (last - 1u));
+    float t_29 = (_e7 - float(i_8));
+    float t2_ = (t_29 * t_29);
+    float t3_1 = ((t_29 * t_29) * t_29);
+    r.w.x = (0.5 * ((-(t_29) + (2.0 * t2_)) - t3_1));
     r.w.y = (0.5 * ((2.0 - (5.0 * t2_)) + (3.0 * t3_1)));
-    r.w.z = (0.5 * ((t_24 + (4.0 * t2_)) - (3.0 * t3_1)));
+    r.w.z = (0.5 * ((t_29 + (4.0 * t2_)) - (3.0 * t3_1)));
     r.w.w = (0.5 * (-(t2_) + t3_1));
-    r.idx.x = ((i_5 == 0u) ? 0u : (i_5 - 1u));
-    r.idx.y = i_5;
-    r.idx.z = (i_5 + 1u);
-    r.idx.w = (i_5 + 2u);
-    if ((i_5 == 0u)) {
+    r.idx.x = ((i_8 == 0u) ? 0u : (i_8 - 1u));
+    r.idx.y = i_8;
+    r.idx.z = (i_8 + 1u);
+    r.idx.w = (i_8 + 2u);
+    if ((i_8 == 0u)) {
         float _e79 = r.w.y;
         float _e82 = r.w.x;
         r.w.y = (_e79 + (3.0 * _e82));
@@ -794,7 +836,7 @@ BssrdfTaps bssrdf_taps(float s_in, float last_f, uint n)
         r.w.x = 0.0;
         r.idx.x = 0u;
     }
-    if (((i_5 + 2u) > last)) {
+    if (((i_8 + 2u) > last)) {
         float _e113 = r.w.z;
         float _e116 = r.w.w;
         r.w.z = (_e113 + (3.0 * _e116));
@@ -877,10 +919,10 @@ float bssrdf_weighted(uint base, BssrdfTaps taps, uint stride, uint offset)
 float bssrdf_half(uint h)
 {
     uint _e2 = (h & 65535u);
-    float normal = float2(f16tof32(_e2), f16tof32((_e2) >> 16)).x;
+    float normal_2 = float2(f16tof32(_e2), f16tof32((_e2) >> 16)).x;
     float sub = (float((h & 1023u)) * 5.9604645e-8);
-    float v_1 = (((h & 31744u) == 0u) ? sub : normal);
-    return (((h & 32768u) != 0u) ? -(v_1) : v_1);
+    float v_4 = (((h & 31744u) == 0u) ? sub : normal_2);
+    return (((h & 32768u) != 0u) ? -(v_4) : v_4);
 }
 
 float bssrdf_grid(BssrdfTable t_3, uint base_1, uint i_4)
@@ -928,9 +970,9 @@ float bssrdf_bicubic(BssrdfTable t_4, uint base_2, uint cols, BssrdfTaps rows, f
             const float _e36 = bssrdf_grid(t_4, base_2, (first + 1u));
             const float _e43 = bssrdf_grid(t_4, base_2, (first + 2u));
             const float _e50 = bssrdf_grid(t_4, base_2, (first + 3u));
-            float v_2 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
+            float v_5 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
             float _e53 = acc_1;
-            acc_1 = (_e53 + (wr * v_2));
+            acc_1 = (_e53 + (wr * v_5));
         }
     }
     float _e59 = acc_1;
@@ -994,22 +1036,22 @@ float bssrdf_rho_eff(BssrdfTable t_9, BssrdfAlbedo a_4)
 
 float bssrdf_pdf_at(BssrdfTable t_10, BssrdfRow p_2, float r_3)
 {
-    bool local_28 = (bool)0;
     bool local_29 = (bool)0;
+    bool local_30 = (bool)0;
 
     const bool _e3 = bssrdf_is_finite(r_3);
     if (!(!(_e3))) {
         if ((r_3 >= 0.0)) {
-            local_29 = (r_3 < p_2.r_end);
+            local_30 = (r_3 < p_2.r_end);
         } else {
-            local_29 = false;
+            local_30 = false;
         }
-        bool _e15 = local_29;
-        local_28 = !(_e15);
+        bool _e15 = local_30;
+        local_29 = !(_e15);
     } else {
-        local_28 = true;
+        local_29 = true;
     }
-    bool _e18 = local_28;
+    bool _e18 = local_29;
     if (_e18) {
         return 0.0;
     }
@@ -1047,34 +1089,34 @@ float bssrdf_profile(BssrdfTable t_12, BssrdfAlbedo a_6, float r_in)
 
 float bssrdf_cdf(BssrdfTable t_13, BssrdfAlbedo a_7, float r_5)
 {
-    bool local_30 = (bool)0;
     bool local_31 = (bool)0;
     bool local_32 = (bool)0;
+    bool local_33 = (bool)0;
 
     if (!(!(t_13.ok))) {
         const bool _e8 = bssrdf_is_nan(r_5);
-        local_30 = _e8;
-    } else {
-        local_30 = true;
-    }
-    bool _e10 = local_30;
-    if (!(_e10)) {
-        local_31 = !((r_5 > 0.0));
+        local_31 = _e8;
     } else {
         local_31 = true;
     }
-    bool _e18 = local_31;
+    bool _e10 = local_31;
+    if (!(_e10)) {
+        local_32 = !((r_5 > 0.0));
+    } else {
+        local_32 = true;
+    }
+    bool _e18 = local_32;
     if (_e18) {
         return 0.0;
     }
     const BssrdfRow _e20 = bssrdf_row(t_13, a_7);
     const bool _e21 = bssrdf_is_finite(r_5);
     if (!(!(_e21))) {
-        local_32 = (r_5 >= _e20.r_end);
+        local_33 = (r_5 >= _e20.r_end);
     } else {
-        local_32 = true;
+        local_33 = true;
     }
-    bool _e29 = local_32;
+    bool _e29 = local_33;
     if (_e29) {
         return 1.0;
     }
@@ -1140,22 +1182,22 @@ float bssrdf_r_end(BssrdfTable t_17, BssrdfAlbedo a_10)
 
 BssrdfAlbedo bssrdf_albedo_for_rho_eff(BssrdfTable t_18, float rho)
 {
-    bool local_33 = (bool)0;
     bool local_34 = (bool)0;
+    bool local_35 = (bool)0;
 
     if (!(!(t_18.ok))) {
         const bool _e7 = bssrdf_is_nan(rho);
-        local_33 = _e7;
-    } else {
-        local_33 = true;
-    }
-    bool _e9 = local_33;
-    if (!(_e9)) {
-        local_34 = !((rho > 0.0));
+        local_34 = _e7;
     } else {
         local_34 = true;
     }
-    bool _e17 = local_34;
+    bool _e9 = local_34;
+    if (!(_e9)) {
+        local_35 = !((rho > 0.0));
+    } else {
+        local_35 = true;
+    }
+    bool _e17 = local_35;
     if (_e17) {
         const BssrdfAlbedo bssrdfalbedo_2 = ConstructBssrdfAlbedo(0.0, 1.0);
         return bssrdfalbedo_2;
@@ -1242,8 +1284,8 @@ BssrdfChannelU bssrdf_select_channel(float u_2)
 {
     const float _e4 = bssrdf_clamp_or(u_2, 0.0, 1.0, 0.0);
     float u3_ = (_e4 * 3.0);
-    uint c_4 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
-    const BssrdfChannelU bssrdfchannelu = ConstructBssrdfChannelU(c_4, clamp((u3_ - float(c_4)), 0.0, 1.0));
+    uint c_6 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
+    const BssrdfChannelU bssrdfchannelu = ConstructBssrdfChannelU(c_6, clamp((u3_ - float(c_6)), 0.0, 1.0));
     return bssrdfchannelu;
 }
 
@@ -1259,8 +1301,8 @@ BssrdfChannelRadius bssrdf_sample_radius(BssrdfTable t_20, BssrdfMaterial m_4, f
     const BssrdfChannelU _e3 = bssrdf_select_channel(u_3);
     const BssrdfAlbedo _e5 = bssrdf_material_albedo(m_4, _e3.channel);
     const float _e7 = bssrdf_sample(t_20, _e5, _e3.u);
-    float r_9 = (_e7 * m_4.inv_sigma_t[min(uint(_e3.channel), 2u)]);
-    const BssrdfChannelRadius bssrdfchannelradius = ConstructBssrdfChannelRadius(_e3.channel, r_9);
+    float r_10 = (_e7 * m_4.inv_sigma_t[min(uint(_e3.channel), 2u)]);
+    const BssrdfChannelRadius bssrdfchannelradius = ConstructBssrdfChannelRadius(_e3.channel, r_10);
     return bssrdfchannelradius;
 }
 
@@ -1304,73 +1346,479 @@ float bssrdf_pdf_radius(BssrdfTable t_22, BssrdfMaterial m_6, float r_7)
     return (((_e3.x + _e3.y) + _e3.z) / 3.0);
 }
 
-float2 bssrdf_run(BssrdfTable t_23, BssrdfQuery q_2)
+float bssrdf_div(float a_11, float b_1)
 {
-    BssrdfAlbedo a_11 = (BssrdfAlbedo)0;
-
-    uint op = (q_2.op & 255u);
-    float x_8 = asfloat(q_2.a);
-    float y_3 = asfloat(q_2.b);
-    const BssrdfAlbedo _e9 = bssrdf_albedo(x_8);
-    a_11 = _e9;
-    if (((q_2.op & BSSRDF_OP_ABSORPTION) != 0u)) {
-        const BssrdfAlbedo _e16 = bssrdf_albedo_from_absorption(x_8);
-        a_11 = _e16;
+    if (!((abs(a_11) >= 1.1754944e-38))) {
+        return 0.0;
     }
-    switch(op) {
+    const float _e9 = bssrdf_div_rn(abs(a_11), abs(b_1));
+    return (((a_11 < 0.0) != (b_1 < 0.0)) ? -(_e9) : _e9);
+}
+
+float bssrdf_dot(float3 a_12, float3 b_2)
+{
+    return (((a_12.x * b_2.x) + (a_12.y * b_2.y)) + (a_12.z * b_2.z));
+}
+
+bool bssrdf_all_finite(float3 v_1)
+{
+    bool local_36 = (bool)0;
+    bool local_37 = (bool)0;
+
+    const bool _e2 = bssrdf_is_finite(v_1.x);
+    if (_e2) {
+        const bool _e6 = bssrdf_is_finite(v_1.y);
+        local_36 = _e6;
+    } else {
+        local_36 = false;
+    }
+    bool _e8 = local_36;
+    if (_e8) {
+        const bool _e12 = bssrdf_is_finite(v_1.z);
+        local_37 = _e12;
+    } else {
+        local_37 = false;
+    }
+    bool _e14 = local_37;
+    return _e14;
+}
+
+float3 bssrdf_unit_or(float3 v_2, float3 fallback)
+{
+    const bool _e2 = bssrdf_all_finite(v_2);
+    if (!(_e2)) {
+        return fallback;
+    }
+    float big = max(abs(v_2.x), max(abs(v_2.y), abs(v_2.z)));
+    if (!((big >= 1.1754944e-38))) {
+        return fallback;
+    }
+    const float _e16 = bssrdf_div(v_2.x, big);
+    const float _e18 = bssrdf_div(v_2.y, big);
+    const float _e20 = bssrdf_div(v_2.z, big);
+    float3 w_2 = float3(_e16, _e18, _e20);
+    const float _e23 = bssrdf_dot(w_2, w_2);
+    const float _e25 = bssrdf_div(1.0, sqrt(_e23));
+    return (w_2 * _e25);
+}
+
+BssrdfFrame bssrdf_frame(float3 normal)
+{
+    BssrdfFrame f = (BssrdfFrame)0;
+
+    const float3 _e5 = bssrdf_unit_or(normal, float3(0.0, 0.0, 1.0));
+    float sgn = (((asuint(_e5.z) >> 31u) == 0u) ? 1.0 : -1.0);
+    const float _e18 = bssrdf_div(-1.0, (sgn + _e5.z));
+    float b_5 = ((_e5.x * _e5.y) * _e18);
+    f.tangent = float3((1.0 + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_5), (-(sgn) * _e5.x));
+    f.bitangent = float3(b_5, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
+    f.normal = _e5;
+    BssrdfFrame _e47 = f;
+    const BssrdfFrame bssrdfframe = _e47;
+    return bssrdfframe;
+}
+
+float3 bssrdf_to_local(BssrdfFrame f_1, float3 v_3)
+{
+    const float _e3 = bssrdf_dot(v_3, f_1.tangent);
+    const float _e5 = bssrdf_dot(v_3, f_1.bitangent);
+    const float _e7 = bssrdf_dot(v_3, f_1.normal);
+    return float3(_e3, _e5, _e7);
+}
+
+float2 bssrdf_sincos(float x_7)
+{
+    float k_3 = round((x_7 * 0.63661975));
+    float r_11 = (((x_7 - (k_3 * 1.5703125)) - (k_3 * 0.0004837513)) - (k_3 * 7.54979e-8));
+    float z = (r_11 * r_11);
+    float s_5 = (r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296))))));
+    float c_7 = ((1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 2.4433157e-5))))));
+    switch((naga_f2u32(k_3) & 3u)) {
         case 0u: {
-            BssrdfAlbedo _e17 = a_11;
-            const float _e18 = bssrdf_rho_eff(t_23, _e17);
+            return float2(s_5, c_7);
+        }
+        case 1u: {
+            return float2(c_7, -(s_5));
+        }
+        case 2u: {
+            return float2(-(s_5), -(c_7));
+        }
+        default: {
+            return float2(-(c_7), s_5);
+        }
+    }
+}
+
+BssrdfAxisU ConstructBssrdfAxisU(uint arg0, float arg1) {
+    BssrdfAxisU ret = (BssrdfAxisU)0;
+    ret.axis = arg0;
+    ret.u = arg1;
+    return ret;
+}
+
+BssrdfAxisU bssrdf_select_axis(float u_in_1)
+{
+    const float _e4 = bssrdf_clamp_or(u_in_1, 0.0, 1.0, 0.0);
+    if ((_e4 < 0.5)) {
+        const BssrdfAxisU bssrdfaxisu = ConstructBssrdfAxisU(2u, (_e4 * 2.0));
+        return bssrdfaxisu;
+    }
+    if ((_e4 < 0.75)) {
+        const BssrdfAxisU bssrdfaxisu_1 = ConstructBssrdfAxisU(0u, min(((_e4 - 0.5) * 4.0), 1.0));
+        return bssrdfaxisu_1;
+    }
+    const BssrdfAxisU bssrdfaxisu_2 = ConstructBssrdfAxisU(1u, clamp((((_e4 - 0.5) - 0.25) * 4.0), 0.0, 1.0));
+    return bssrdfaxisu_2;
+}
+
+float bssrdf_axis_probability(uint i_5)
+{
+    return ((i_5 >= 2u) ? 0.5 : 0.25);
+}
+
+BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_23, BssrdfMaterial m_7)
+{
+    BssrdfProbeMaterial pm = (BssrdfProbeMaterial)0;
+    uint c_4 = 0u;
+
+    pm.m = m_7;
+    uint2 loop_bound_5 = uint2(4294967295u, 4294967295u);
+    bool loop_init_5 = true;
+    while(true) {
+        if (all(loop_bound_5 == uint2(0u, 0u))) { break; }
+        loop_bound_5 -= uint2(loop_bound_5.y == 0u, 1u);
+        if (!loop_init_5) {
+            uint _e27 = c_4;
+            c_4 = (_e27 + 1u);
+        }
+        loop_init_5 = false;
+        uint _e6 = c_4;
+        if ((_e6 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e9 = c_4;
+            const BssrdfAlbedo _e10 = bssrdf_material_albedo(m_7, _e9);
+            const float _e12 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE);
+            uint _e14 = c_4;
+            uint _e17 = c_4;
+            const float _e19 = bssrdf_div(_e12, m_7.sigma_t[min(uint(_e17), 2u)]);
+            pm.r_max[min(uint(_e14), 2u)] = _e19;
+            uint _e21 = c_4;
+            const float _e23 = bssrdf_cdf(t_23, _e10, _e12);
+            pm.kept[min(uint(_e21), 2u)] = max(_e23, 0.5);
+        }
+    }
+    BssrdfProbeMaterial _e29 = pm;
+    const BssrdfProbeMaterial bssrdfprobematerial = _e29;
+    return bssrdfprobematerial;
+}
+
+BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, BssrdfFrame f_2, float3 p_in, float u_axis, float2 u_disk)
+{
+    float3 a1_ = (float3)0;
+    float3 a2_ = (float3)0;
+    float3 a3_ = (float3)0;
+    BssrdfProbe probe = (BssrdfProbe)0;
+
+    const BssrdfAxisU _e6 = bssrdf_select_axis(u_axis);
+    uint axis_1 = _e6.axis;
+    const BssrdfChannelU _e9 = bssrdf_select_channel(u_disk.x);
+    uint c_8 = _e9.channel;
+    const float _e15 = bssrdf_clamp_or(_e9.u, 0.0, 1.0, 0.0);
+    float u_4 = (_e15 * pm_1.kept[min(uint(c_8), 2u)]);
+    const BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_8);
+    const float _e21 = bssrdf_sample(t_24, _e20, u_4);
+    float r_12 = min((_e21 * pm_1.m.inv_sigma_t[min(uint(c_8), 2u)]), pm_1.r_max[min(uint(c_8), 2u)]);
+    float r_max = pm_1.r_max[min(uint(c_8), 2u)];
+    const float _e36 = bssrdf_clamp_or(u_disk.y, 0.0, 1.0, 0.0);
+    float phi = (BSSRDF_TWO_PI * _e36);
+    const float2 _e38 = bssrdf_sincos(phi);
+    a1_ = f_2.tangent;
+    a2_ = f_2.bitangent;
+    a3_ = f_2.normal;
+    if ((axis_1 == 0u)) {
+        a1_ = f_2.bitangent;
+        a2_ = f_2.normal;
+        a3_ = f_2.tangent;
+    } else {
+        if ((axis_1 == 1u)) {
+            a1_ = f_2.normal;
+            a2_ = f_2.tangent;
+            a3_ = f_2.bitangent;
+        }
+    }
+    float half_ = sqrt(max(((r_max * r_max) - (r_12 * r_12)), 0.0));
+    const bool _e63 = bssrdf_all_finite(p_in);
+    float3 p_7 = (_e63 ? p_in : (0.0).xxx);
+    float3 _e68 = a1_;
+    float3 _e71 = a2_;
+    float3 _e76 = a3_;
+    probe.origin = ((p_7 + (r_12 * ((_e38.y * _e68) + (_e38.x * _e71)))) - (half_ * _e76));
+    float3 _e80 = a3_;
+    probe.direction = _e80;
+    probe.length_ = (2.0 * half_);
+    probe.channel = c_8;
+    probe.axis = axis_1;
+    probe.radius = r_12;
+    BssrdfProbe _e87 = probe;
+    const BssrdfProbe bssrdfprobe = _e87;
+    return bssrdfprobe;
+}
+
+float3 bssrdf_disk_pdf(BssrdfTable t_25, BssrdfProbeMaterial pm_2, float r_8)
+{
+    float3 d = (0.0).xxx;
+    uint c_5 = 0u;
+
+    const bool _e6 = bssrdf_is_finite(r_8);
+    if (!(_e6)) {
+        float3 _e8 = d;
+        return _e8;
+    }
+    uint2 loop_bound_6 = uint2(4294967295u, 4294967295u);
+    bool loop_init_6 = true;
+    while(true) {
+        if (all(loop_bound_6 == uint2(0u, 0u))) { break; }
+        loop_bound_6 -= uint2(loop_bound_6.y == 0u, 1u);
+        if (!loop_init_6) {
+            uint _e52 = c_5;
+            c_5 = (_e52 + 1u);
+        }
+        loop_init_6 = false;
+        uint _e11 = c_5;
+        if ((_e11 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e15 = c_5;
+            if ((r_8 < pm_2.r_max[min(uint(_e15), 2u)])) {
+                uint _e20 = c_5;
+                float s_6 = pm_2.m.sigma_t[min(uint(_e20), 2u)];
+                const float _e26 = bssrdf_clamp_or((r_8 * s_6), BSSRDF_MIN_PROFILE_RADIUS, 3.4028235e38, BSSRDF_MIN_PROFILE_RADIUS);
+                uint _e29 = c_5;
+                float rr = (_e26 * pm_2.m.inv_sigma_t[min(uint(_e29), 2u)]);
+                uint _e33 = c_5;
+                const BssrdfAlbedo _e34 = bssrdf_material_albedo(pm_2.m, _e33);
+                const float _e36 = bssrdf_pdf(t_25, _e34, (rr * s_6));
+                float pdf_1 = (s_6 * _e36);
+                float area = min((pdf_1 / (BSSRDF_TWO_PI * rr)), 3.4028235e38);
+                uint _e43 = c_5;
+                uint _e46 = c_5;
+                d[min(uint(_e43), 2u)] = min((area / pm_2.kept[min(uint(_e46), 2u)]), 3.4028235e38);
+            }
+        }
+    }
+    float3 _e54 = d;
+    return _e54;
+}
+
+float bssrdf_probe_pdf(BssrdfTable t_26, BssrdfProbeMaterial pm_3, BssrdfFrame f_3, float3 offset_1, float3 normal_1)
+{
+    bool local_38 = (bool)0;
+    float pdf = 0.0;
+    uint axis = 0u;
+
+    const bool _e5 = bssrdf_all_finite(offset_1);
+    if (!(!(_e5))) {
+        const bool _e10 = bssrdf_all_finite(normal_1);
+        local_38 = !(_e10);
+    } else {
+        local_38 = true;
+    }
+    bool _e13 = local_38;
+    if (_e13) {
+        return 0.0;
+    }
+    const float3 _e15 = bssrdf_to_local(f_3, offset_1);
+    const float3 _e18 = bssrdf_unit_or(normal_1, (0.0).xxx);
+    const float3 _e19 = bssrdf_to_local(f_3, _e18);
+    float3 projected = float3(sqrt(((_e15.y * _e15.y) + (_e15.z * _e15.z))), sqrt(((_e15.z * _e15.z) + (_e15.x * _e15.x))), sqrt(((_e15.x * _e15.x) + (_e15.y * _e15.y))));
+    float3 cosines = abs(_e19);
+    uint2 loop_bound_7 = uint2(4294967295u, 4294967295u);
+    bool loop_init_7 = true;
+    while(true) {
+        if (all(loop_bound_7 == uint2(0u, 0u))) { break; }
+        loop_bound_7 -= uint2(loop_bound_7.y == 0u, 1u);
+        if (!loop_init_7) {
+            uint _e76 = axis;
+            axis = (_e76 + 1u);
+        }
+        loop_init_7 = false;
+        uint _e50 = axis;
+        if ((_e50 < 3u)) {
+        } else {
+            break;
+        }
+        {
+            uint _e53 = axis;
+            if ((cosines[min(uint(_e53), 2u)] == 0.0)) {
+                continue;
+            }
+            uint _e57 = axis;
+            const float3 _e59 = bssrdf_disk_pdf(t_26, pm_3, projected[min(uint(_e57), 2u)]);
+            float _e60 = pdf;
+            uint _e61 = axis;
+            const float _e62 = bssrdf_axis_probability(_e61);
+            uint _e63 = axis;
+            pdf = (_e60 + (((_e62 * cosines[min(uint(_e63), 2u)]) * ((_e59.x + _e59.y) + _e59.z)) / 3.0));
+        }
+    }
+    float _e78 = pdf;
+    float _e79 = pdf;
+    const bool _e80 = bssrdf_is_finite(_e79);
+    return (_e80 ? _e78 : 0.0);
+}
+
+uint bssrdf_op(BssrdfQuery q_2)
+{
+    return q_2.w0_.x;
+}
+
+float bssrdf_arg(BssrdfQuery q_3, uint i_6)
+{
+    uint j = min((i_6 + 1u), 15u);
+    uint4 v_6 = ((j < 4u) ? q_3.w0_ : ((j < 8u) ? q_3.w1_ : ((j < 12u) ? q_3.w2_ : q_3.w3_)));
+    return asfloat(v_6[min(uint((j & 3u)), 3u)]);
+}
+
+float3 bssrdf_arg3_(BssrdfQuery q_4, uint i_7)
+{
+    const float _e2 = bssrdf_arg(q_4, i_7);
+    const float _e5 = bssrdf_arg(q_4, (i_7 + 1u));
+    const float _e8 = bssrdf_arg(q_4, (i_7 + 2u));
+    return float3(_e2, _e5, _e8);
+}
+
+BssrdfOut ConstructBssrdfOut(float4 arg0, float4 arg1) {
+    BssrdfOut ret = (BssrdfOut)0;
+    ret.lo = arg0;
+    ret.hi = arg1;
+    return ret;
+}
+
+BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5)
+{
+    BssrdfOut out_1 = ConstructBssrdfOut((0.0).xxxx, (0.0).xxxx);
+
+    const uint _e8 = bssrdf_op(q_5);
+    uint op = (_e8 & 255u);
+    const float3 _e12 = bssrdf_arg3_(q_5, 0u);
+    const float3 _e14 = bssrdf_arg3_(q_5, 3u);
+    const BssrdfMaterial _e15 = bssrdf_material(_e12, _e14);
+    const BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_27, _e15);
+    const float3 _e18 = bssrdf_arg3_(q_5, 6u);
+    const BssrdfFrame _e19 = bssrdf_frame(_e18);
+    if ((op == BSSRDF_OP_PROBE_PDF)) {
+        const float3 _e25 = bssrdf_arg3_(q_5, 9u);
+        const float3 _e27 = bssrdf_arg3_(q_5, 12u);
+        const float _e28 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27);
+        out_1.lo.x = _e28;
+        BssrdfOut _e29 = out_1;
+        const BssrdfOut bssrdfout = _e29;
+        return bssrdfout;
+    }
+    const float3 _e31 = bssrdf_arg3_(q_5, 9u);
+    const float _e33 = bssrdf_arg(q_5, 12u);
+    const float _e35 = bssrdf_arg(q_5, 13u);
+    const float _e37 = bssrdf_arg(q_5, 14u);
+    const BssrdfProbe _e39 = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, float2(_e35, _e37));
+    if ((op == BSSRDF_OP_PROBE_INDICES)) {
+        out_1.lo.x = float(_e39.channel);
+        out_1.lo.y = float(_e39.axis);
+        BssrdfOut _e50 = out_1;
+        const BssrdfOut bssrdfout_1 = _e50;
+        return bssrdfout_1;
+    }
+    out_1.lo = float4(_e39.origin, _e39.direction.x);
+    out_1.hi = float4(_e39.direction.y, _e39.direction.z, _e39.length_, _e39.radius);
+    BssrdfOut _e64 = out_1;
+    const BssrdfOut bssrdfout_2 = _e64;
+    return bssrdfout_2;
+}
+
+float2 bssrdf_run(BssrdfTable t_28, BssrdfQuery q_6)
+{
+    BssrdfAlbedo a_13 = (BssrdfAlbedo)0;
+
+    const uint _e2 = bssrdf_op(q_6);
+    uint op_1 = (_e2 & 255u);
+    const float _e6 = bssrdf_arg(q_6, 0u);
+    const float _e8 = bssrdf_arg(q_6, 1u);
+    const BssrdfAlbedo _e9 = bssrdf_albedo(_e6);
+    a_13 = _e9;
+    const uint _e11 = bssrdf_op(q_6);
+    if (((_e11 & BSSRDF_OP_ABSORPTION) != 0u)) {
+        const BssrdfAlbedo _e16 = bssrdf_albedo_from_absorption(_e6);
+        a_13 = _e16;
+    }
+    switch(op_1) {
+        case 0u: {
+            BssrdfAlbedo _e17 = a_13;
+            const float _e18 = bssrdf_rho_eff(t_28, _e17);
             return float2(_e18, 0.0);
         }
         case 1u: {
-            BssrdfAlbedo _e21 = a_11;
-            const float _e22 = bssrdf_pdf(t_23, _e21, y_3);
+            BssrdfAlbedo _e21 = a_13;
+            const float _e22 = bssrdf_pdf(t_28, _e21, _e8);
             return float2(_e22, 0.0);
         }
         case 2u: {
-            BssrdfAlbedo _e25 = a_11;
-            const float _e26 = bssrdf_profile(t_23, _e25, y_3);
+            BssrdfAlbedo _e25 = a_13;
+            const float _e26 = bssrdf_profile(t_28, _e25, _e8);
             return float2(_e26, 0.0);
         }
         case 3u: {
-            BssrdfAlbedo _e29 = a_11;
-            const float _e30 = bssrdf_cdf(t_23, _e29, y_3);
+            BssrdfAlbedo _e29 = a_13;
+            const float _e30 = bssrdf_cdf(t_28, _e29, _e8);
             return float2(_e30, 0.0);
         }
         case 4u: {
-            BssrdfAlbedo _e33 = a_11;
-            const float _e34 = bssrdf_sample(t_23, _e33, y_3);
+            BssrdfAlbedo _e33 = a_13;
+            const float _e34 = bssrdf_sample(t_28, _e33, _e8);
             return float2(_e34, 0.0);
         }
         case 5u: {
-            BssrdfAlbedo _e37 = a_11;
-            const float _e38 = bssrdf_r_max(t_23, _e37, y_3);
+            BssrdfAlbedo _e37 = a_13;
+            const float _e38 = bssrdf_r_max(t_28, _e37, _e8);
             return float2(_e38, 0.0);
         }
         case 6u: {
-            const BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_23, x_8);
+            const BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_28, _e6);
             return float2(_e41.albedo, _e41.absorption);
         }
         case 7u: {
-            BssrdfAlbedo _e45 = a_11;
-            const float _e46 = bssrdf_r_end(t_23, _e45);
+            BssrdfAlbedo _e45 = a_13;
+            const float _e46 = bssrdf_r_end(t_28, _e45);
             return float2(_e46, 0.0);
         }
         case 8u:
         case 9u: {
-            const BssrdfMaterial _e59 = bssrdf_material(float3(x_8, y_3, asfloat(q_2.c)), float3(asfloat(q_2.d), asfloat(q_2.e), asfloat(q_2.f)));
-            if ((op == 8u)) {
-                const BssrdfChannelRadius _e64 = bssrdf_sample_radius(t_23, _e59, asfloat(q_2.g));
-                return float2(_e64.radius, float(_e64.channel));
+            const float3 _e50 = bssrdf_arg3_(q_6, 0u);
+            const float3 _e52 = bssrdf_arg3_(q_6, 3u);
+            const BssrdfMaterial _e53 = bssrdf_material(_e50, _e52);
+            if ((op_1 == 8u)) {
+                const float _e57 = bssrdf_arg(q_6, 6u);
+                const BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_28, _e53, _e57);
+                return float2(_e58.radius, float(_e58.channel));
             }
-            const float _e71 = bssrdf_pdf_radius(t_23, _e59, asfloat(q_2.g));
-            return float2(_e71, 0.0);
+            const float _e64 = bssrdf_arg(q_6, 6u);
+            const float _e65 = bssrdf_pdf_radius(t_28, _e53, _e64);
+            return float2(_e65, 0.0);
         }
         default: {
             return float2(0.0, 0.0);
         }
     }
+}
+
+BssrdfResult ConstructBssrdfResult(uint4 arg0, uint4 arg1) {
+    BssrdfResult ret = (BssrdfResult)0;
+    ret.lo = arg0;
+    ret.hi = arg1;
+    return ret;
 }
 
 uint NagaBufferLengthRW(RWByteAddressBuffer buffer)
@@ -1380,16 +1828,12 @@ uint NagaBufferLengthRW(RWByteAddressBuffer buffer)
     return ret;
 }
 
-BssrdfQuery ConstructBssrdfQuery(uint arg0, uint arg1, uint arg2, uint arg3, uint arg4, uint arg5, uint arg6, uint arg7) {
+BssrdfQuery ConstructBssrdfQuery(uint4 arg0, uint4 arg1, uint4 arg2, uint4 arg3) {
     BssrdfQuery ret = (BssrdfQuery)0;
-    ret.op = arg0;
-    ret.a = arg1;
-    ret.b = arg2;
-    ret.c = arg3;
-    ret.d = arg4;
-    ret.e = arg5;
-    ret.f = arg6;
-    ret.g = arg7;
+    ret.w0_ = arg0;
+    ret.w1_ = arg1;
+    ret.w2_ = arg2;
+    ret.w3_ = arg3;
     return ret;
 }
 
@@ -1397,21 +1841,23 @@ BssrdfQuery ConstructBssrdfQuery(uint arg0, uint arg1, uint arg2, uint arg3, uin
 void bssrdf_batch(uint3 gid : SV_DispatchThreadID, uint3 groups : SV_GroupID)
 {
     uint i = (uint)0;
+    BssrdfOut out_ = (BssrdfOut)0;
+    bool local = (bool)0;
 
     const BssrdfTable _e2 = bssrdf_load();
-    uint n_3 = min(((NagaBufferLength(bssrdf_queries) - 0) / 32), ((NagaBufferLengthRW(bssrdf_results) - 0) / 8));
+    uint n_3 = min(((NagaBufferLength(bssrdf_queries) - 0) / 64), ((NagaBufferLengthRW(bssrdf_results) - 0) / 32));
     uint stride_1 = (groups.x * 64u);
     i = gid.x;
-    uint2 loop_bound_5 = uint2(4294967295u, 4294967295u);
-    bool loop_init_5 = true;
+    uint2 loop_bound_8 = uint2(4294967295u, 4294967295u);
+    bool loop_init_8 = true;
     while(true) {
-        if (all(loop_bound_5 == uint2(0u, 0u))) { break; }
-        loop_bound_5 -= uint2(loop_bound_5.y == 0u, 1u);
-        if (!loop_init_5) {
-            uint _e28 = i;
-            i = (_e28 + stride_1);
+        if (all(loop_bound_8 == uint2(0u, 0u))) { break; }
+        loop_bound_8 -= uint2(loop_bound_8.y == 0u, 1u);
+        if (!loop_init_8) {
+            uint _e52 = i;
+            i = (_e52 + stride_1);
         }
-        loop_init_5 = false;
+        loop_init_8 = false;
         uint _e13 = i;
         if ((_e13 < n_3)) {
         } else {
@@ -1419,10 +1865,32 @@ void bssrdf_batch(uint3 gid : SV_DispatchThreadID, uint3 groups : SV_GroupID)
         }
         {
             uint _e16 = i;
-            BssrdfQuery _e18 = ConstructBssrdfQuery(asuint(bssrdf_queries.Load(_e16*32+0)), asuint(bssrdf_queries.Load(_e16*32+4)), asuint(bssrdf_queries.Load(_e16*32+8)), asuint(bssrdf_queries.Load(_e16*32+12)), asuint(bssrdf_queries.Load(_e16*32+16)), asuint(bssrdf_queries.Load(_e16*32+20)), asuint(bssrdf_queries.Load(_e16*32+24)), asuint(bssrdf_queries.Load(_e16*32+28)));
-            const float2 _e19 = bssrdf_run(_e2, _e18);
-            uint _e21 = i;
-            bssrdf_results.Store2(_e21*8, asuint(uint2(asuint(_e19.x), asuint(_e19.y))));
+            BssrdfQuery q_7 = ConstructBssrdfQuery(asuint(bssrdf_queries.Load4(_e16*64+0)), asuint(bssrdf_queries.Load4(_e16*64+16)), asuint(bssrdf_queries.Load4(_e16*64+32)), asuint(bssrdf_queries.Load4(_e16*64+48)));
+            out_ = ConstructBssrdfOut((0.0).xxxx, (0.0).xxxx);
+            const uint _e25 = bssrdf_op(q_7);
+            uint op_2 = (_e25 & 255u);
+            if ((op_2 >= BSSRDF_OP_SAMPLE_PROBE)) {
+                local = (op_2 <= BSSRDF_OP_PROBE_PDF);
+            } else {
+                local = false;
+            }
+            bool _e35 = local;
+            if (_e35) {
+                const BssrdfOut _e36 = bssrdf_run_probe(_e2, q_7);
+                out_ = _e36;
+            } else {
+                const float2 _e37 = bssrdf_run(_e2, q_7);
+                out_.lo = float4(_e37, 0.0, 0.0);
+            }
+            float4 _e43 = out_.lo;
+            float4 _e46 = out_.hi;
+            BssrdfResult res = ConstructBssrdfResult(asuint(_e43), asuint(_e46));
+            uint _e50 = i;
+            {
+                BssrdfResult _value4 = res;
+                bssrdf_results.Store4(_e50*32+0, asuint(_value4.lo));
+                bssrdf_results.Store4(_e50*32+16, asuint(_value4.hi));
+            }
         }
     }
     return;

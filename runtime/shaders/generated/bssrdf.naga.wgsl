@@ -63,15 +63,47 @@ struct BssrdfChannelRadius {
     radius: f32,
 }
 
+struct BssrdfFrame {
+    tangent: vec3<f32>,
+    bitangent: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+struct BssrdfAxisU {
+    axis: u32,
+    u: f32,
+}
+
+struct BssrdfProbeMaterial {
+    m: BssrdfMaterial,
+    r_max: vec3<f32>,
+    kept: vec3<f32>,
+}
+
+struct BssrdfProbe {
+    origin: vec3<f32>,
+    direction: vec3<f32>,
+    length: f32,
+    channel: u32,
+    axis: u32,
+    radius: f32,
+}
+
 struct BssrdfQuery {
-    op: u32,
-    a: u32,
-    b: u32,
-    c: u32,
-    d: u32,
-    e: u32,
-    f: u32,
-    g: u32,
+    w0_: vec4<u32>,
+    w1_: vec4<u32>,
+    w2_: vec4<u32>,
+    w3_: vec4<u32>,
+}
+
+struct BssrdfResult {
+    lo: vec4<u32>,
+    hi: vec4<u32>,
+}
+
+struct BssrdfOut {
+    lo: vec4<f32>,
+    hi: vec4<f32>,
 }
 
 const BSSRDF_FORMAT_VERSION: u32 = 4u;
@@ -96,6 +128,9 @@ const BSSRDF_OP_ALBEDO_FROM_RHO_EFF: u32 = 6u;
 const BSSRDF_OP_R_END: u32 = 7u;
 const BSSRDF_OP_SAMPLE_RADIUS: u32 = 8u;
 const BSSRDF_OP_PDF_RADIUS: u32 = 9u;
+const BSSRDF_OP_SAMPLE_PROBE: u32 = 10u;
+const BSSRDF_OP_PROBE_INDICES: u32 = 11u;
+const BSSRDF_OP_PROBE_PDF: u32 = 12u;
 const BSSRDF_OP_ABSORPTION: u32 = 256u;
 
 @group(0) @binding(0) 
@@ -103,7 +138,7 @@ var<storage> bssrdf_table_words: array<u32>;
 @group(0) @binding(1) 
 var<storage> bssrdf_queries: array<BssrdfQuery>;
 @group(0) @binding(2) 
-var<storage, read_write> bssrdf_results: array<vec2<u32>>;
+var<storage, read_write> bssrdf_results: array<BssrdfResult>;
 
 fn bssrdf_word(i_1: u32) -> u32 {
     if (i_1 < arrayLength((&bssrdf_table_words))) {
@@ -156,9 +191,9 @@ fn bssrdf_div_rn(a: f32, b: f32) -> f32 {
     var rem: u32;
     var q: u32 = 0u;
     var i_3: u32 = 0u;
-    var local: bool;
     var local_1: bool;
     var local_2: bool;
+    var local_3: bool;
 
     let ba: u32 = bitcast<u32>(a);
     let bb: u32 = bitcast<u32>(b);
@@ -203,16 +238,16 @@ fn bssrdf_div_rn(a: f32, b: f32) -> f32 {
         let _e65: u32 = rem;
         if (_e65 == mb) {
             let _e69: u32 = q;
-            local_1 = ((_e69 & 1u) == 1u);
+            local_2 = ((_e69 & 1u) == 1u);
         } else {
-            local_1 = false;
+            local_2 = false;
         }
-        let _e75: bool = local_1;
-        local = _e75;
+        let _e75: bool = local_2;
+        local_1 = _e75;
     } else {
-        local = true;
+        local_1 = true;
     }
-    let _e77: bool = local;
+    let _e77: bool = local_1;
     if _e77 {
         let _e78: u32 = q;
         q = (_e78 + 1u);
@@ -227,11 +262,11 @@ fn bssrdf_div_rn(a: f32, b: f32) -> f32 {
     let _e90: i32 = e;
     if !((_e90 <= 0i)) {
         let _e96: i32 = e;
-        local_2 = (_e96 >= 255i);
+        local_3 = (_e96 >= 255i);
     } else {
-        local_2 = true;
+        local_3 = true;
     }
-    let _e100: bool = local_2;
+    let _e100: bool = local_3;
     if _e100 {
         let _e101: i32 = e;
         return select(0f, 340282350000000000000000000000000000000f, (_e101 >= 255i));
@@ -242,10 +277,10 @@ fn bssrdf_div_rn(a: f32, b: f32) -> f32 {
 }
 
 fn bssrdf_exp(x_in: f32) -> f32 {
-    let x_7: f32 = clamp(x_in, -87f, 88f);
-    let n_2: f32 = round((x_7 * 1.442695f));
-    let r_8: f32 = ((x_7 - (n_2 * 0.69314575f)) - (n_2 * 0.0000014286068f));
-    let p_5: f32 = (1f + (r_8 * (1f + (r_8 * (0.5f + (r_8 * (0.16666517f + (r_8 * (0.04166626f + (r_8 * (0.008369152f + (r_8 * 0.0013946447f))))))))))));
+    let x_8: f32 = clamp(x_in, -87f, 88f);
+    let n_2: f32 = round((x_8 * 1.442695f));
+    let r_9: f32 = ((x_8 - (n_2 * 0.69314575f)) - (n_2 * 0.0000014286068f));
+    let p_5: f32 = (1f + (r_9 * (1f + (r_9 * (0.5f + (r_9 * (0.16666517f + (r_9 * (0.04166626f + (r_9 * (0.008369152f + (r_9 * 0.0013946447f))))))))))));
     let scale: f32 = bitcast<f32>((u32((i32(n_2) + 127i)) << 23u));
     return (p_5 * scale);
 }
@@ -342,20 +377,20 @@ fn bssrdf_mantissa_poly(m_1: f32) -> f32 {
 }
 
 fn bssrdf_plog2_(x_5: f32) -> f32 {
-    let b_1: u32 = bitcast<u32>(x_5);
-    let e_2: i32 = (i32(((b_1 >> 23u) & 255u)) - 127i);
-    let m_7: f32 = (bitcast<f32>(((b_1 & 8388607u) | 1065353216u)) - 1f);
-    let _e17: f32 = bssrdf_mantissa_poly(m_7);
+    let b_3: u32 = bitcast<u32>(x_5);
+    let e_2: i32 = (i32(((b_3 >> 23u) & 255u)) - 127i);
+    let m_8: f32 = (bitcast<f32>(((b_3 & 8388607u) | 1065353216u)) - 1f);
+    let _e17: f32 = bssrdf_mantissa_poly(m_8);
     return (f32(e_2) + _e17);
 }
 
 fn bssrdf_plog2_d(x_6: f32) -> vec2<f32> {
-    let b_2: u32 = bitcast<u32>(x_6);
-    let biased: u32 = ((b_2 >> 23u) & 255u);
-    let m_8: f32 = (bitcast<f32>(((b_2 & 8388607u) | 1065353216u)) - 1f);
+    let b_4: u32 = bitcast<u32>(x_6);
+    let biased: u32 = ((b_4 >> 23u) & 255u);
+    let m_9: f32 = (bitcast<f32>(((b_4 & 8388607u) | 1065353216u)) - 1f);
     let inv_scale: f32 = bitcast<f32>(select(0u, ((254u - biased) << 23u), (biased <= 254u)));
-    let _e30: f32 = bssrdf_estrin8_(1.4426941f, -1.4425056f, 1.4377081f, -1.3952612f, 1.2188317f, -0.83020437f, 0.36279592f, -0.07271163f, m_8);
-    let _e35: f32 = bssrdf_mantissa_poly(m_8);
+    let _e30: f32 = bssrdf_estrin8_(1.4426941f, -1.4425056f, 1.4377081f, -1.3952612f, 1.2188317f, -0.83020437f, 0.36279592f, -0.07271163f, m_9);
+    let _e35: f32 = bssrdf_mantissa_poly(m_9);
     return vec2<f32>((f32((i32(biased) - 127i)) + _e35), (_e30 * inv_scale));
 }
 
@@ -368,22 +403,22 @@ fn bssrdf_tau(u: f32) -> f32 {
 }
 
 fn bssrdf_in_range(v: f32, lo_2: f32, hi_2: f32) -> bool {
-    var local_3: bool;
     var local_4: bool;
+    var local_5: bool;
 
     let _e3: bool = bssrdf_is_finite(v);
     if _e3 {
-        local_3 = (v >= lo_2);
-    } else {
-        local_3 = false;
-    }
-    let _e8: bool = local_3;
-    if _e8 {
-        local_4 = (v <= hi_2);
+        local_4 = (v >= lo_2);
     } else {
         local_4 = false;
     }
-    let _e13: bool = local_4;
+    let _e8: bool = local_4;
+    if _e8 {
+        local_5 = (v <= hi_2);
+    } else {
+        local_5 = false;
+    }
+    let _e13: bool = local_5;
     return _e13;
 }
 
@@ -426,13 +461,12 @@ fn bssrdf_finish_load(t_in: BssrdfTable, rho_max: f32, tail_factor: f32, tau_top
 
 fn bssrdf_load() -> BssrdfTable {
     var t_2: BssrdfTable;
-    var local_5: bool;
     var local_6: bool;
     var local_7: bool;
     var local_8: bool;
     var local_9: bool;
-    var ok: bool;
     var local_10: bool;
+    var ok: bool;
     var local_11: bool;
     var local_12: bool;
     var local_13: bool;
@@ -450,6 +484,7 @@ fn bssrdf_load() -> BssrdfTable {
     var local_25: bool;
     var local_26: bool;
     var local_27: bool;
+    var local_28: bool;
 
     let _e2: u32 = bssrdf_word(2u);
     let _e4: u32 = bssrdf_word(3u);
@@ -479,38 +514,38 @@ fn bssrdf_load() -> BssrdfTable {
     let _e56: u32 = bssrdf_word(0u);
     if (_e56 == BSSRDF_MAGIC_0_) {
         let _e62: u32 = bssrdf_word(1u);
-        local_5 = (_e62 == BSSRDF_MAGIC_1_);
-    } else {
-        local_5 = false;
-    }
-    let _e66: bool = local_5;
-    if _e66 {
-        local_6 = (_e2 == 6815748u);
+        local_6 = (_e62 == BSSRDF_MAGIC_1_);
     } else {
         local_6 = false;
     }
-    let _e72: bool = local_6;
+    let _e66: bool = local_6;
+    if _e66 {
+        local_7 = (_e2 == 6815748u);
+    } else {
+        local_7 = false;
+    }
+    let _e72: bool = local_7;
     if _e72 {
         let _e76: u32 = t_2.grid_precision;
         if !((_e76 == 1u)) {
             let _e83: u32 = t_2.grid_precision;
-            local_8 = (_e83 == 2u);
+            local_9 = (_e83 == 2u);
         } else {
-            local_8 = true;
+            local_9 = true;
         }
-        let _e87: bool = local_8;
-        local_7 = _e87;
+        let _e87: bool = local_9;
+        local_8 = _e87;
     } else {
-        local_7 = false;
+        local_8 = false;
     }
-    let _e89: bool = local_7;
+    let _e89: bool = local_8;
     if _e89 {
         let _e93: u32 = t_2.origin_order;
-        local_9 = (_e93 <= 1u);
+        local_10 = (_e93 <= 1u);
     } else {
-        local_9 = false;
+        local_10 = false;
     }
-    let _e97: bool = local_9;
+    let _e97: bool = local_10;
     ok = _e97;
     let _e100: u32 = t_2.n_albedo;
     let _e102: u32 = t_2.n_radius;
@@ -519,89 +554,89 @@ fn bssrdf_load() -> BssrdfTable {
     let sizes: vec4<u32> = vec4<u32>(_e100, _e102, _e104, _e106);
     let _e108: bool = ok;
     if _e108 {
-        local_10 = all((sizes >= vec4(4u)));
-    } else {
-        local_10 = false;
-    }
-    let _e116: bool = local_10;
-    if _e116 {
-        local_11 = all((sizes <= vec4(4096u)));
+        local_11 = all((sizes >= vec4(4u)));
     } else {
         local_11 = false;
     }
-    let _e124: bool = local_11;
+    let _e116: bool = local_11;
+    if _e116 {
+        local_12 = all((sizes <= vec4(4096u)));
+    } else {
+        local_12 = false;
+    }
+    let _e124: bool = local_12;
     ok = _e124;
     let _e125: bool = ok;
     if _e125 {
         let _e129: f32 = t_2.albedo_d;
         let _e132: bool = bssrdf_in_range(_e129, 1f, 1000000000f);
-        local_12 = _e132;
-    } else {
-        local_12 = false;
-    }
-    let _e134: bool = local_12;
-    if _e134 {
-        let _e138: f32 = t_2.albedo_k;
-        let _e141: bool = bssrdf_in_range(_e138, 0f, 1000f);
-        local_13 = _e141;
+        local_13 = _e132;
     } else {
         local_13 = false;
     }
-    let _e143: bool = local_13;
-    if _e143 {
-        let _e147: f32 = t_2.albedo_b;
-        let _e150: bool = bssrdf_in_range(_e147, 0f, 1000000000f);
-        local_14 = _e150;
+    let _e134: bool = local_13;
+    if _e134 {
+        let _e138: f32 = t_2.albedo_k;
+        let _e141: bool = bssrdf_in_range(_e138, 0f, 1000f);
+        local_14 = _e141;
     } else {
         local_14 = false;
     }
-    let _e152: bool = local_14;
-    if _e152 {
-        let _e156: f32 = t_2.r0_;
-        let _e159: bool = bssrdf_in_range(_e156, 0.000001f, 1000f);
-        local_15 = _e159;
+    let _e143: bool = local_14;
+    if _e143 {
+        let _e147: f32 = t_2.albedo_b;
+        let _e150: bool = bssrdf_in_range(_e147, 0f, 1000000000f);
+        local_15 = _e150;
     } else {
         local_15 = false;
     }
-    let _e161: bool = local_15;
-    if _e161 {
-        let _e165: f32 = t_2.k;
-        let _e168: bool = bssrdf_in_range(_e165, 0f, 1000f);
-        local_16 = _e168;
+    let _e152: bool = local_15;
+    if _e152 {
+        let _e156: f32 = t_2.r0_;
+        let _e159: bool = bssrdf_in_range(_e156, 0.000001f, 1000f);
+        local_16 = _e159;
     } else {
         local_16 = false;
     }
-    let _e170: bool = local_16;
+    let _e161: bool = local_16;
+    if _e161 {
+        let _e165: f32 = t_2.k;
+        let _e168: bool = bssrdf_in_range(_e165, 0f, 1000f);
+        local_17 = _e168;
+    } else {
+        local_17 = false;
+    }
+    let _e170: bool = local_17;
     if _e170 {
         let _e174: f32 = t_2.r1_;
         let _e176: f32 = t_2.r0_;
         let _e178: bool = bssrdf_in_range(_e174, _e176, 10000000f);
-        local_17 = _e178;
-    } else {
-        local_17 = false;
-    }
-    let _e180: bool = local_17;
-    if _e180 {
-        let _e185: bool = bssrdf_in_range(_e41, 0.000001f, 4f);
-        local_18 = _e185;
+        local_18 = _e178;
     } else {
         local_18 = false;
     }
-    let _e187: bool = local_18;
-    if _e187 {
-        let _e192: bool = bssrdf_in_range(_e43, 1f, 1000f);
-        local_19 = _e192;
+    let _e180: bool = local_18;
+    if _e180 {
+        let _e185: bool = bssrdf_in_range(_e41, 0.000001f, 4f);
+        local_19 = _e185;
     } else {
         local_19 = false;
     }
-    let _e194: bool = local_19;
-    if _e194 {
-        let _e199: bool = bssrdf_in_range(_e48, 0.1f, 120f);
-        local_20 = _e199;
+    let _e187: bool = local_19;
+    if _e187 {
+        let _e192: bool = bssrdf_in_range(_e43, 1f, 1000f);
+        local_20 = _e192;
     } else {
         local_20 = false;
     }
-    let _e201: bool = local_20;
+    let _e194: bool = local_20;
+    if _e194 {
+        let _e199: bool = bssrdf_in_range(_e48, 0.1f, 120f);
+        local_21 = _e199;
+    } else {
+        local_21 = false;
+    }
+    let _e201: bool = local_21;
     ok = _e201;
     let _e205: u32 = t_2.grid_precision;
     let p_6: u32 = select(4u, 2u, (_e205 == 1u));
@@ -621,52 +656,52 @@ fn bssrdf_load() -> BssrdfTable {
     let _e243: bool = ok;
     if _e243 {
         let _e247: u32 = bssrdf_word(13u);
-        local_21 = (_e247 == BSSRDF_HEADER_LEN);
-    } else {
-        local_21 = false;
-    }
-    let _e250: bool = local_21;
-    if _e250 {
-        let _e254: u32 = bssrdf_word(14u);
-        local_22 = (_e254 == inverse_albedo);
+        local_22 = (_e247 == BSSRDF_HEADER_LEN);
     } else {
         local_22 = false;
     }
-    let _e257: bool = local_22;
-    if _e257 {
-        let _e261: u32 = bssrdf_word(15u);
-        local_23 = (_e261 == profile);
+    let _e250: bool = local_22;
+    if _e250 {
+        let _e254: u32 = bssrdf_word(14u);
+        local_23 = (_e254 == inverse_albedo);
     } else {
         local_23 = false;
     }
-    let _e264: bool = local_23;
-    if _e264 {
-        let _e268: u32 = bssrdf_word(16u);
-        local_24 = (_e268 == forward);
+    let _e257: bool = local_23;
+    if _e257 {
+        let _e261: u32 = bssrdf_word(15u);
+        local_24 = (_e261 == profile);
     } else {
         local_24 = false;
     }
-    let _e271: bool = local_24;
-    if _e271 {
-        let _e275: u32 = bssrdf_word(17u);
-        local_25 = (_e275 == inverse);
+    let _e264: bool = local_24;
+    if _e264 {
+        let _e268: u32 = bssrdf_word(16u);
+        local_25 = (_e268 == forward);
     } else {
         local_25 = false;
     }
-    let _e278: bool = local_25;
-    if _e278 {
-        let _e282: u32 = bssrdf_word(18u);
-        local_26 = (_e282 == len);
+    let _e271: bool = local_25;
+    if _e271 {
+        let _e275: u32 = bssrdf_word(17u);
+        local_26 = (_e275 == inverse);
     } else {
         local_26 = false;
     }
-    let _e285: bool = local_26;
-    if _e285 {
-        local_27 = (len <= (4u * arrayLength((&bssrdf_table_words))));
+    let _e278: bool = local_26;
+    if _e278 {
+        let _e282: u32 = bssrdf_word(18u);
+        local_27 = (_e282 == len);
     } else {
         local_27 = false;
     }
-    let _e294: bool = local_27;
+    let _e285: bool = local_27;
+    if _e285 {
+        local_28 = (len <= (4u * arrayLength((&bssrdf_table_words))));
+    } else {
+        local_28 = false;
+    }
+    let _e294: bool = local_28;
     ok = _e294;
     let _e296: bool = ok;
     t_2.ok = _e296;
@@ -711,19 +746,19 @@ fn bssrdf_taps(s_in: f32, last_f: f32, n: u32) -> BssrdfTaps {
 
     let last: u32 = (n - 1u);
     let _e7: f32 = bssrdf_clamp_or(s_in, 0f, last_f, 0f);
-    let i_5: u32 = min(u32(round((_e7 - 0.5f))), (last - 1u));
-    let t_24: f32 = (_e7 - f32(i_5));
-    let t2_: f32 = (t_24 * t_24);
-    let t3_1: f32 = ((t_24 * t_24) * t_24);
-    r.w.x = (0.5f * ((-(t_24) + (2f * t2_)) - t3_1));
+    let i_8: u32 = min(u32(round((_e7 - 0.5f))), (last - 1u));
+    let t_29: f32 = (_e7 - f32(i_8));
+    let t2_: f32 = (t_29 * t_29);
+    let t3_1: f32 = ((t_29 * t_29) * t_29);
+    r.w.x = (0.5f * ((-(t_29) + (2f * t2_)) - t3_1));
     r.w.y = (0.5f * ((2f - (5f * t2_)) + (3f * t3_1)));
-    r.w.z = (0.5f * ((t_24 + (4f * t2_)) - (3f * t3_1)));
+    r.w.z = (0.5f * ((t_29 + (4f * t2_)) - (3f * t3_1)));
     r.w.w = (0.5f * (-(t2_) + t3_1));
-    r.idx.x = select((i_5 - 1u), 0u, (i_5 == 0u));
-    r.idx.y = i_5;
-    r.idx.z = (i_5 + 1u);
-    r.idx.w = (i_5 + 2u);
-    if (i_5 == 0u) {
+    r.idx.x = select((i_8 - 1u), 0u, (i_8 == 0u));
+    r.idx.y = i_8;
+    r.idx.z = (i_8 + 1u);
+    r.idx.w = (i_8 + 2u);
+    if (i_8 == 0u) {
         let _e79: f32 = r.w.y;
         let _e82: f32 = r.w.x;
         r.w.y = (_e79 + (3f * _e82));
@@ -736,7 +771,7 @@ fn bssrdf_taps(s_in: f32, last_f: f32, n: u32) -> BssrdfTaps {
         r.w.x = 0f;
         r.idx.x = 0u;
     }
-    if ((i_5 + 2u) > last) {
+    if ((i_8 + 2u) > last) {
         let _e113: f32 = r.w.z;
         let _e116: f32 = r.w.w;
         r.w.z = (_e113 + (3f * _e116));
@@ -808,10 +843,10 @@ fn bssrdf_weighted(base: u32, taps: BssrdfTaps, stride: u32, offset: u32) -> f32
 }
 
 fn bssrdf_half(h: u32) -> f32 {
-    let normal: f32 = unpack2x16float((h & 65535u)).x;
+    let normal_2: f32 = unpack2x16float((h & 65535u)).x;
     let sub: f32 = (f32((h & 1023u)) * 0.000000059604645f);
-    let v_1: f32 = select(normal, sub, ((h & 31744u) == 0u));
-    return select(v_1, -(v_1), ((h & 32768u) != 0u));
+    let v_4: f32 = select(normal_2, sub, ((h & 31744u) == 0u));
+    return select(v_4, -(v_4), ((h & 32768u) != 0u));
 }
 
 fn bssrdf_grid(t_3: BssrdfTable, base_1: u32, i_4: u32) -> f32 {
@@ -848,9 +883,9 @@ fn bssrdf_bicubic(t_4: BssrdfTable, base_2: u32, cols: u32, rows: BssrdfTaps, s_
             let _e36: f32 = bssrdf_grid(t_4, base_2, (first + 1u));
             let _e43: f32 = bssrdf_grid(t_4, base_2, (first + 2u));
             let _e50: f32 = bssrdf_grid(t_4, base_2, (first + 3u));
-            let v_2: f32 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
+            let v_5: f32 = ((((_e8.w.x * _e30) + (_e8.w.y * _e36)) + (_e8.w.z * _e43)) + (_e8.w.w * _e50));
             let _e53: f32 = acc_1;
-            acc_1 = (_e53 + (wr * v_2));
+            acc_1 = (_e53 + (wr * v_5));
         }
         continuing {
             let _e57: u32 = k_2;
@@ -910,22 +945,22 @@ fn bssrdf_rho_eff(t_9: BssrdfTable, a_4: BssrdfAlbedo) -> f32 {
 }
 
 fn bssrdf_pdf_at(t_10: BssrdfTable, p_2: BssrdfRow, r_3: f32) -> f32 {
-    var local_28: bool;
     var local_29: bool;
+    var local_30: bool;
 
     let _e3: bool = bssrdf_is_finite(r_3);
     if !(!(_e3)) {
         if (r_3 >= 0f) {
-            local_29 = (r_3 < p_2.r_end);
+            local_30 = (r_3 < p_2.r_end);
         } else {
-            local_29 = false;
+            local_30 = false;
         }
-        let _e15: bool = local_29;
-        local_28 = !(_e15);
+        let _e15: bool = local_30;
+        local_29 = !(_e15);
     } else {
-        local_28 = true;
+        local_29 = true;
     }
-    let _e18: bool = local_28;
+    let _e18: bool = local_29;
     if _e18 {
         return 0f;
     }
@@ -960,34 +995,34 @@ fn bssrdf_profile(t_12: BssrdfTable, a_6: BssrdfAlbedo, r_in: f32) -> f32 {
 }
 
 fn bssrdf_cdf(t_13: BssrdfTable, a_7: BssrdfAlbedo, r_5: f32) -> f32 {
-    var local_30: bool;
     var local_31: bool;
     var local_32: bool;
+    var local_33: bool;
 
     if !(!(t_13.ok)) {
         let _e8: bool = bssrdf_is_nan(r_5);
-        local_30 = _e8;
-    } else {
-        local_30 = true;
-    }
-    let _e10: bool = local_30;
-    if !(_e10) {
-        local_31 = !((r_5 > 0f));
+        local_31 = _e8;
     } else {
         local_31 = true;
     }
-    let _e18: bool = local_31;
+    let _e10: bool = local_31;
+    if !(_e10) {
+        local_32 = !((r_5 > 0f));
+    } else {
+        local_32 = true;
+    }
+    let _e18: bool = local_32;
     if _e18 {
         return 0f;
     }
     let _e20: BssrdfRow = bssrdf_row(t_13, a_7);
     let _e21: bool = bssrdf_is_finite(r_5);
     if !(!(_e21)) {
-        local_32 = (r_5 >= _e20.r_end);
+        local_33 = (r_5 >= _e20.r_end);
     } else {
-        local_32 = true;
+        local_33 = true;
     }
-    let _e29: bool = local_32;
+    let _e29: bool = local_33;
     if _e29 {
         return 1f;
     }
@@ -1048,22 +1083,22 @@ fn bssrdf_r_end(t_17: BssrdfTable, a_10: BssrdfAlbedo) -> f32 {
 }
 
 fn bssrdf_albedo_for_rho_eff(t_18: BssrdfTable, rho: f32) -> BssrdfAlbedo {
-    var local_33: bool;
     var local_34: bool;
+    var local_35: bool;
 
     if !(!(t_18.ok)) {
         let _e7: bool = bssrdf_is_nan(rho);
-        local_33 = _e7;
-    } else {
-        local_33 = true;
-    }
-    let _e9: bool = local_33;
-    if !(_e9) {
-        local_34 = !((rho > 0f));
+        local_34 = _e7;
     } else {
         local_34 = true;
     }
-    let _e17: bool = local_34;
+    let _e9: bool = local_34;
+    if !(_e9) {
+        local_35 = !((rho > 0f));
+    } else {
+        local_35 = true;
+    }
+    let _e17: bool = local_35;
     if _e17 {
         return BssrdfAlbedo(0f, 1f);
     }
@@ -1128,16 +1163,16 @@ fn bssrdf_material_albedo(m_3: BssrdfMaterial, c_2: u32) -> BssrdfAlbedo {
 fn bssrdf_select_channel(u_2: f32) -> BssrdfChannelU {
     let _e4: f32 = bssrdf_clamp_or(u_2, 0f, 1f, 0f);
     let u3_: f32 = (_e4 * 3f);
-    let c_4: u32 = select(select(2u, 1u, (u3_ < 2f)), 0u, (u3_ < 1f));
-    return BssrdfChannelU(c_4, clamp((u3_ - f32(c_4)), 0f, 1f));
+    let c_6: u32 = select(select(2u, 1u, (u3_ < 2f)), 0u, (u3_ < 1f));
+    return BssrdfChannelU(c_6, clamp((u3_ - f32(c_6)), 0f, 1f));
 }
 
 fn bssrdf_sample_radius(t_20: BssrdfTable, m_4: BssrdfMaterial, u_3: f32) -> BssrdfChannelRadius {
     let _e3: BssrdfChannelU = bssrdf_select_channel(u_3);
     let _e5: BssrdfAlbedo = bssrdf_material_albedo(m_4, _e3.channel);
     let _e7: f32 = bssrdf_sample(t_20, _e5, _e3.u);
-    let r_9: f32 = (_e7 * m_4.inv_sigma_t[_e3.channel]);
-    return BssrdfChannelRadius(_e3.channel, r_9);
+    let r_10: f32 = (_e7 * m_4.inv_sigma_t[_e3.channel]);
+    return BssrdfChannelRadius(_e3.channel, r_10);
 }
 
 fn bssrdf_pdf_rgb(t_21: BssrdfTable, m_5: BssrdfMaterial, r_6: f32) -> vec3<f32> {
@@ -1173,66 +1208,410 @@ fn bssrdf_pdf_radius(t_22: BssrdfTable, m_6: BssrdfMaterial, r_7: f32) -> f32 {
     return (((_e3.x + _e3.y) + _e3.z) / 3f);
 }
 
-fn bssrdf_run(t_23: BssrdfTable, q_2: BssrdfQuery) -> vec2<f32> {
-    var a_11: BssrdfAlbedo;
-
-    let op: u32 = (q_2.op & 255u);
-    let x_8: f32 = bitcast<f32>(q_2.a);
-    let y_3: f32 = bitcast<f32>(q_2.b);
-    let _e9: BssrdfAlbedo = bssrdf_albedo(x_8);
-    a_11 = _e9;
-    if ((q_2.op & BSSRDF_OP_ABSORPTION) != 0u) {
-        let _e16: BssrdfAlbedo = bssrdf_albedo_from_absorption(x_8);
-        a_11 = _e16;
+fn bssrdf_div(a_11: f32, b_1: f32) -> f32 {
+    if !((abs(a_11) >= 0.000000000000000000000000000000000000011754944f)) {
+        return 0f;
     }
-    switch op {
+    let _e9: f32 = bssrdf_div_rn(abs(a_11), abs(b_1));
+    return select(_e9, -(_e9), ((a_11 < 0f) != (b_1 < 0f)));
+}
+
+fn bssrdf_dot(a_12: vec3<f32>, b_2: vec3<f32>) -> f32 {
+    return (((a_12.x * b_2.x) + (a_12.y * b_2.y)) + (a_12.z * b_2.z));
+}
+
+fn bssrdf_all_finite(v_1: vec3<f32>) -> bool {
+    var local_36: bool;
+    var local_37: bool;
+
+    let _e2: bool = bssrdf_is_finite(v_1.x);
+    if _e2 {
+        let _e6: bool = bssrdf_is_finite(v_1.y);
+        local_36 = _e6;
+    } else {
+        local_36 = false;
+    }
+    let _e8: bool = local_36;
+    if _e8 {
+        let _e12: bool = bssrdf_is_finite(v_1.z);
+        local_37 = _e12;
+    } else {
+        local_37 = false;
+    }
+    let _e14: bool = local_37;
+    return _e14;
+}
+
+fn bssrdf_unit_or(v_2: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let _e2: bool = bssrdf_all_finite(v_2);
+    if !(_e2) {
+        return fallback;
+    }
+    let big: f32 = max(abs(v_2.x), max(abs(v_2.y), abs(v_2.z)));
+    if !((big >= 0.000000000000000000000000000000000000011754944f)) {
+        return fallback;
+    }
+    let _e16: f32 = bssrdf_div(v_2.x, big);
+    let _e18: f32 = bssrdf_div(v_2.y, big);
+    let _e20: f32 = bssrdf_div(v_2.z, big);
+    let w_2: vec3<f32> = vec3<f32>(_e16, _e18, _e20);
+    let _e23: f32 = bssrdf_dot(w_2, w_2);
+    let _e25: f32 = bssrdf_div(1f, sqrt(_e23));
+    return (w_2 * _e25);
+}
+
+fn bssrdf_frame(normal: vec3<f32>) -> BssrdfFrame {
+    var f: BssrdfFrame;
+
+    let _e5: vec3<f32> = bssrdf_unit_or(normal, vec3<f32>(0f, 0f, 1f));
+    let sgn: f32 = select(-1f, 1f, ((bitcast<u32>(_e5.z) >> 31u) == 0u));
+    let _e18: f32 = bssrdf_div(-1f, (sgn + _e5.z));
+    let b_5: f32 = ((_e5.x * _e5.y) * _e18);
+    f.tangent = vec3<f32>((1f + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_5), (-(sgn) * _e5.x));
+    f.bitangent = vec3<f32>(b_5, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
+    f.normal = _e5;
+    let _e47: BssrdfFrame = f;
+    return _e47;
+}
+
+fn bssrdf_to_local(f_1: BssrdfFrame, v_3: vec3<f32>) -> vec3<f32> {
+    let _e3: f32 = bssrdf_dot(v_3, f_1.tangent);
+    let _e5: f32 = bssrdf_dot(v_3, f_1.bitangent);
+    let _e7: f32 = bssrdf_dot(v_3, f_1.normal);
+    return vec3<f32>(_e3, _e5, _e7);
+}
+
+fn bssrdf_sincos(x_7: f32) -> vec2<f32> {
+    let k_3: f32 = round((x_7 * 0.63661975f));
+    let r_11: f32 = (((x_7 - (k_3 * 1.5703125f)) - (k_3 * 0.0004837513f)) - (k_3 * 0.0000000754979f));
+    let z: f32 = (r_11 * r_11);
+    let s_5: f32 = (r_11 + ((r_11 * z) * (-0.16666655f + (z * (0.008332161f + (z * -0.00019515296f))))));
+    let c_7: f32 = ((1f - (0.5f * z)) + ((z * z) * (0.041666646f + (z * (-0.0013887316f + (z * 0.000024433157f))))));
+    switch (u32(k_3) & 3u) {
         case 0u: {
-            let _e17: BssrdfAlbedo = a_11;
-            let _e18: f32 = bssrdf_rho_eff(t_23, _e17);
+            return vec2<f32>(s_5, c_7);
+        }
+        case 1u: {
+            return vec2<f32>(c_7, -(s_5));
+        }
+        case 2u: {
+            return vec2<f32>(-(s_5), -(c_7));
+        }
+        default: {
+            return vec2<f32>(-(c_7), s_5);
+        }
+    }
+}
+
+fn bssrdf_select_axis(u_in_1: f32) -> BssrdfAxisU {
+    let _e4: f32 = bssrdf_clamp_or(u_in_1, 0f, 1f, 0f);
+    if (_e4 < 0.5f) {
+        return BssrdfAxisU(2u, (_e4 * 2f));
+    }
+    if (_e4 < 0.75f) {
+        return BssrdfAxisU(0u, min(((_e4 - 0.5f) * 4f), 1f));
+    }
+    return BssrdfAxisU(1u, clamp((((_e4 - 0.5f) - 0.25f) * 4f), 0f, 1f));
+}
+
+fn bssrdf_axis_probability(i_5: u32) -> f32 {
+    return select(0.25f, 0.5f, (i_5 >= 2u));
+}
+
+fn bssrdf_probe_material(t_23: BssrdfTable, m_7: BssrdfMaterial) -> BssrdfProbeMaterial {
+    var pm: BssrdfProbeMaterial;
+    var c_4: u32 = 0u;
+
+    pm.m = m_7;
+    loop {
+        let _e6: u32 = c_4;
+        if (_e6 < 3u) {
+        } else {
+            break;
+        }
+        {
+            let _e9: u32 = c_4;
+            let _e10: BssrdfAlbedo = bssrdf_material_albedo(m_7, _e9);
+            let _e12: f32 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE);
+            let _e14: u32 = c_4;
+            let _e17: u32 = c_4;
+            let _e19: f32 = bssrdf_div(_e12, m_7.sigma_t[_e17]);
+            pm.r_max[_e14] = _e19;
+            let _e21: u32 = c_4;
+            let _e23: f32 = bssrdf_cdf(t_23, _e10, _e12);
+            pm.kept[_e21] = max(_e23, 0.5f);
+        }
+        continuing {
+            let _e27: u32 = c_4;
+            c_4 = (_e27 + 1u);
+        }
+    }
+    let _e29: BssrdfProbeMaterial = pm;
+    return _e29;
+}
+
+fn bssrdf_sample_probe(t_24: BssrdfTable, pm_1: BssrdfProbeMaterial, f_2: BssrdfFrame, p_in: vec3<f32>, u_axis: f32, u_disk: vec2<f32>) -> BssrdfProbe {
+    var a1_: vec3<f32>;
+    var a2_: vec3<f32>;
+    var a3_: vec3<f32>;
+    var probe: BssrdfProbe;
+
+    let _e6: BssrdfAxisU = bssrdf_select_axis(u_axis);
+    let axis_1: u32 = _e6.axis;
+    let _e9: BssrdfChannelU = bssrdf_select_channel(u_disk.x);
+    let c_8: u32 = _e9.channel;
+    let _e15: f32 = bssrdf_clamp_or(_e9.u, 0f, 1f, 0f);
+    let u_4: f32 = (_e15 * pm_1.kept[c_8]);
+    let _e20: BssrdfAlbedo = bssrdf_material_albedo(pm_1.m, c_8);
+    let _e21: f32 = bssrdf_sample(t_24, _e20, u_4);
+    let r_12: f32 = min((_e21 * pm_1.m.inv_sigma_t[c_8]), pm_1.r_max[c_8]);
+    let r_max: f32 = pm_1.r_max[c_8];
+    let _e36: f32 = bssrdf_clamp_or(u_disk.y, 0f, 1f, 0f);
+    let phi: f32 = (BSSRDF_TWO_PI * _e36);
+    let _e38: vec2<f32> = bssrdf_sincos(phi);
+    a1_ = f_2.tangent;
+    a2_ = f_2.bitangent;
+    a3_ = f_2.normal;
+    if (axis_1 == 0u) {
+        a1_ = f_2.bitangent;
+        a2_ = f_2.normal;
+        a3_ = f_2.tangent;
+    } else {
+        if (axis_1 == 1u) {
+            a1_ = f_2.normal;
+            a2_ = f_2.tangent;
+            a3_ = f_2.bitangent;
+        }
+    }
+    let half: f32 = sqrt(max(((r_max * r_max) - (r_12 * r_12)), 0f));
+    let _e63: bool = bssrdf_all_finite(p_in);
+    let p_7: vec3<f32> = select(vec3(0f), p_in, _e63);
+    let _e68: vec3<f32> = a1_;
+    let _e71: vec3<f32> = a2_;
+    let _e76: vec3<f32> = a3_;
+    probe.origin = ((p_7 + (r_12 * ((_e38.y * _e68) + (_e38.x * _e71)))) - (half * _e76));
+    let _e80: vec3<f32> = a3_;
+    probe.direction = _e80;
+    probe.length = (2f * half);
+    probe.channel = c_8;
+    probe.axis = axis_1;
+    probe.radius = r_12;
+    let _e87: BssrdfProbe = probe;
+    return _e87;
+}
+
+fn bssrdf_disk_pdf(t_25: BssrdfTable, pm_2: BssrdfProbeMaterial, r_8: f32) -> vec3<f32> {
+    var d: vec3<f32> = vec3(0f);
+    var c_5: u32 = 0u;
+
+    let _e6: bool = bssrdf_is_finite(r_8);
+    if !(_e6) {
+        let _e8: vec3<f32> = d;
+        return _e8;
+    }
+    loop {
+        let _e11: u32 = c_5;
+        if (_e11 < 3u) {
+        } else {
+            break;
+        }
+        {
+            let _e15: u32 = c_5;
+            if (r_8 < pm_2.r_max[_e15]) {
+                let _e20: u32 = c_5;
+                let s_6: f32 = pm_2.m.sigma_t[_e20];
+                let _e26: f32 = bssrdf_clamp_or((r_8 * s_6), BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000f, BSSRDF_MIN_PROFILE_RADIUS);
+                let _e29: u32 = c_5;
+                let rr: f32 = (_e26 * pm_2.m.inv_sigma_t[_e29]);
+                let _e33: u32 = c_5;
+                let _e34: BssrdfAlbedo = bssrdf_material_albedo(pm_2.m, _e33);
+                let _e36: f32 = bssrdf_pdf(t_25, _e34, (rr * s_6));
+                let pdf_1: f32 = (s_6 * _e36);
+                let area: f32 = min((pdf_1 / (BSSRDF_TWO_PI * rr)), 340282350000000000000000000000000000000f);
+                let _e43: u32 = c_5;
+                let _e46: u32 = c_5;
+                d[_e43] = min((area / pm_2.kept[_e46]), 340282350000000000000000000000000000000f);
+            }
+        }
+        continuing {
+            let _e52: u32 = c_5;
+            c_5 = (_e52 + 1u);
+        }
+    }
+    let _e54: vec3<f32> = d;
+    return _e54;
+}
+
+fn bssrdf_probe_pdf(t_26: BssrdfTable, pm_3: BssrdfProbeMaterial, f_3: BssrdfFrame, offset_1: vec3<f32>, normal_1: vec3<f32>) -> f32 {
+    var local_38: bool;
+    var pdf: f32 = 0f;
+    var axis: u32 = 0u;
+
+    let _e5: bool = bssrdf_all_finite(offset_1);
+    if !(!(_e5)) {
+        let _e10: bool = bssrdf_all_finite(normal_1);
+        local_38 = !(_e10);
+    } else {
+        local_38 = true;
+    }
+    let _e13: bool = local_38;
+    if _e13 {
+        return 0f;
+    }
+    let _e15: vec3<f32> = bssrdf_to_local(f_3, offset_1);
+    let _e18: vec3<f32> = bssrdf_unit_or(normal_1, vec3(0f));
+    let _e19: vec3<f32> = bssrdf_to_local(f_3, _e18);
+    let projected: vec3<f32> = vec3<f32>(sqrt(((_e15.y * _e15.y) + (_e15.z * _e15.z))), sqrt(((_e15.z * _e15.z) + (_e15.x * _e15.x))), sqrt(((_e15.x * _e15.x) + (_e15.y * _e15.y))));
+    let cosines: vec3<f32> = abs(_e19);
+    loop {
+        let _e50: u32 = axis;
+        if (_e50 < 3u) {
+        } else {
+            break;
+        }
+        {
+            let _e53: u32 = axis;
+            if (cosines[_e53] == 0f) {
+                continue;
+            }
+            let _e57: u32 = axis;
+            let _e59: vec3<f32> = bssrdf_disk_pdf(t_26, pm_3, projected[_e57]);
+            let _e60: f32 = pdf;
+            let _e61: u32 = axis;
+            let _e62: f32 = bssrdf_axis_probability(_e61);
+            let _e63: u32 = axis;
+            pdf = (_e60 + (((_e62 * cosines[_e63]) * ((_e59.x + _e59.y) + _e59.z)) / 3f));
+        }
+        continuing {
+            let _e76: u32 = axis;
+            axis = (_e76 + 1u);
+        }
+    }
+    let _e78: f32 = pdf;
+    let _e79: f32 = pdf;
+    let _e80: bool = bssrdf_is_finite(_e79);
+    return select(0f, _e78, _e80);
+}
+
+fn bssrdf_op(q_2: BssrdfQuery) -> u32 {
+    return q_2.w0_.x;
+}
+
+fn bssrdf_arg(q_3: BssrdfQuery, i_6: u32) -> f32 {
+    let j: u32 = min((i_6 + 1u), 15u);
+    let v_6: vec4<u32> = select(select(select(q_3.w3_, q_3.w2_, (j < 12u)), q_3.w1_, (j < 8u)), q_3.w0_, (j < 4u));
+    return bitcast<f32>(v_6[(j & 3u)]);
+}
+
+fn bssrdf_arg3_(q_4: BssrdfQuery, i_7: u32) -> vec3<f32> {
+    let _e2: f32 = bssrdf_arg(q_4, i_7);
+    let _e5: f32 = bssrdf_arg(q_4, (i_7 + 1u));
+    let _e8: f32 = bssrdf_arg(q_4, (i_7 + 2u));
+    return vec3<f32>(_e2, _e5, _e8);
+}
+
+fn bssrdf_run_probe(t_27: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
+    var out_1: BssrdfOut = BssrdfOut(vec4(0f), vec4(0f));
+
+    let _e8: u32 = bssrdf_op(q_5);
+    let op: u32 = (_e8 & 255u);
+    let _e12: vec3<f32> = bssrdf_arg3_(q_5, 0u);
+    let _e14: vec3<f32> = bssrdf_arg3_(q_5, 3u);
+    let _e15: BssrdfMaterial = bssrdf_material(_e12, _e14);
+    let _e16: BssrdfProbeMaterial = bssrdf_probe_material(t_27, _e15);
+    let _e18: vec3<f32> = bssrdf_arg3_(q_5, 6u);
+    let _e19: BssrdfFrame = bssrdf_frame(_e18);
+    if (op == BSSRDF_OP_PROBE_PDF) {
+        let _e25: vec3<f32> = bssrdf_arg3_(q_5, 9u);
+        let _e27: vec3<f32> = bssrdf_arg3_(q_5, 12u);
+        let _e28: f32 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27);
+        out_1.lo.x = _e28;
+        let _e29: BssrdfOut = out_1;
+        return _e29;
+    }
+    let _e31: vec3<f32> = bssrdf_arg3_(q_5, 9u);
+    let _e33: f32 = bssrdf_arg(q_5, 12u);
+    let _e35: f32 = bssrdf_arg(q_5, 13u);
+    let _e37: f32 = bssrdf_arg(q_5, 14u);
+    let _e39: BssrdfProbe = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, vec2<f32>(_e35, _e37));
+    if (op == BSSRDF_OP_PROBE_INDICES) {
+        out_1.lo.x = f32(_e39.channel);
+        out_1.lo.y = f32(_e39.axis);
+        let _e50: BssrdfOut = out_1;
+        return _e50;
+    }
+    out_1.lo = vec4<f32>(_e39.origin, _e39.direction.x);
+    out_1.hi = vec4<f32>(_e39.direction.y, _e39.direction.z, _e39.length, _e39.radius);
+    let _e64: BssrdfOut = out_1;
+    return _e64;
+}
+
+fn bssrdf_run(t_28: BssrdfTable, q_6: BssrdfQuery) -> vec2<f32> {
+    var a_13: BssrdfAlbedo;
+
+    let _e2: u32 = bssrdf_op(q_6);
+    let op_1: u32 = (_e2 & 255u);
+    let _e6: f32 = bssrdf_arg(q_6, 0u);
+    let _e8: f32 = bssrdf_arg(q_6, 1u);
+    let _e9: BssrdfAlbedo = bssrdf_albedo(_e6);
+    a_13 = _e9;
+    let _e11: u32 = bssrdf_op(q_6);
+    if ((_e11 & BSSRDF_OP_ABSORPTION) != 0u) {
+        let _e16: BssrdfAlbedo = bssrdf_albedo_from_absorption(_e6);
+        a_13 = _e16;
+    }
+    switch op_1 {
+        case 0u: {
+            let _e17: BssrdfAlbedo = a_13;
+            let _e18: f32 = bssrdf_rho_eff(t_28, _e17);
             return vec2<f32>(_e18, 0f);
         }
         case 1u: {
-            let _e21: BssrdfAlbedo = a_11;
-            let _e22: f32 = bssrdf_pdf(t_23, _e21, y_3);
+            let _e21: BssrdfAlbedo = a_13;
+            let _e22: f32 = bssrdf_pdf(t_28, _e21, _e8);
             return vec2<f32>(_e22, 0f);
         }
         case 2u: {
-            let _e25: BssrdfAlbedo = a_11;
-            let _e26: f32 = bssrdf_profile(t_23, _e25, y_3);
+            let _e25: BssrdfAlbedo = a_13;
+            let _e26: f32 = bssrdf_profile(t_28, _e25, _e8);
             return vec2<f32>(_e26, 0f);
         }
         case 3u: {
-            let _e29: BssrdfAlbedo = a_11;
-            let _e30: f32 = bssrdf_cdf(t_23, _e29, y_3);
+            let _e29: BssrdfAlbedo = a_13;
+            let _e30: f32 = bssrdf_cdf(t_28, _e29, _e8);
             return vec2<f32>(_e30, 0f);
         }
         case 4u: {
-            let _e33: BssrdfAlbedo = a_11;
-            let _e34: f32 = bssrdf_sample(t_23, _e33, y_3);
+            let _e33: BssrdfAlbedo = a_13;
+            let _e34: f32 = bssrdf_sample(t_28, _e33, _e8);
             return vec2<f32>(_e34, 0f);
         }
         case 5u: {
-            let _e37: BssrdfAlbedo = a_11;
-            let _e38: f32 = bssrdf_r_max(t_23, _e37, y_3);
+            let _e37: BssrdfAlbedo = a_13;
+            let _e38: f32 = bssrdf_r_max(t_28, _e37, _e8);
             return vec2<f32>(_e38, 0f);
         }
         case 6u: {
-            let _e41: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_23, x_8);
+            let _e41: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_28, _e6);
             return vec2<f32>(_e41.albedo, _e41.absorption);
         }
         case 7u: {
-            let _e45: BssrdfAlbedo = a_11;
-            let _e46: f32 = bssrdf_r_end(t_23, _e45);
+            let _e45: BssrdfAlbedo = a_13;
+            let _e46: f32 = bssrdf_r_end(t_28, _e45);
             return vec2<f32>(_e46, 0f);
         }
         case 8u, 9u: {
-            let _e59: BssrdfMaterial = bssrdf_material(vec3<f32>(x_8, y_3, bitcast<f32>(q_2.c)), vec3<f32>(bitcast<f32>(q_2.d), bitcast<f32>(q_2.e), bitcast<f32>(q_2.f)));
-            if (op == 8u) {
-                let _e64: BssrdfChannelRadius = bssrdf_sample_radius(t_23, _e59, bitcast<f32>(q_2.g));
-                return vec2<f32>(_e64.radius, f32(_e64.channel));
+            let _e50: vec3<f32> = bssrdf_arg3_(q_6, 0u);
+            let _e52: vec3<f32> = bssrdf_arg3_(q_6, 3u);
+            let _e53: BssrdfMaterial = bssrdf_material(_e50, _e52);
+            if (op_1 == 8u) {
+                let _e57: f32 = bssrdf_arg(q_6, 6u);
+                let _e58: BssrdfChannelRadius = bssrdf_sample_radius(t_28, _e53, _e57);
+                return vec2<f32>(_e58.radius, f32(_e58.channel));
             }
-            let _e71: f32 = bssrdf_pdf_radius(t_23, _e59, bitcast<f32>(q_2.g));
-            return vec2<f32>(_e71, 0f);
+            let _e64: f32 = bssrdf_arg(q_6, 6u);
+            let _e65: f32 = bssrdf_pdf_radius(t_28, _e53, _e64);
+            return vec2<f32>(_e65, 0f);
         }
         default: {
             return vec2<f32>(0f, 0f);
@@ -1243,6 +1622,8 @@ fn bssrdf_run(t_23: BssrdfTable, q_2: BssrdfQuery) -> vec2<f32> {
 @compute @workgroup_size(64, 1, 1) 
 fn bssrdf_batch(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     var i: u32;
+    var out: BssrdfOut;
+    var local: bool;
 
     let _e2: BssrdfTable = bssrdf_load();
     let n_3: u32 = min(arrayLength((&bssrdf_queries)), arrayLength((&bssrdf_results)));
@@ -1256,14 +1637,32 @@ fn bssrdf_batch(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_work
         }
         {
             let _e16: u32 = i;
-            let _e18: BssrdfQuery = bssrdf_queries[_e16];
-            let _e19: vec2<f32> = bssrdf_run(_e2, _e18);
-            let _e21: u32 = i;
-            bssrdf_results[_e21] = vec2<u32>(bitcast<u32>(_e19.x), bitcast<u32>(_e19.y));
+            let q_7: BssrdfQuery = bssrdf_queries[_e16];
+            out = BssrdfOut(vec4(0f), vec4(0f));
+            let _e25: u32 = bssrdf_op(q_7);
+            let op_2: u32 = (_e25 & 255u);
+            if (op_2 >= BSSRDF_OP_SAMPLE_PROBE) {
+                local = (op_2 <= BSSRDF_OP_PROBE_PDF);
+            } else {
+                local = false;
+            }
+            let _e35: bool = local;
+            if _e35 {
+                let _e36: BssrdfOut = bssrdf_run_probe(_e2, q_7);
+                out = _e36;
+            } else {
+                let _e37: vec2<f32> = bssrdf_run(_e2, q_7);
+                out.lo = vec4<f32>(_e37, 0f, 0f);
+            }
+            let _e43: vec4<f32> = out.lo;
+            let _e46: vec4<f32> = out.hi;
+            let res: BssrdfResult = BssrdfResult(bitcast<vec4<u32>>(_e43), bitcast<vec4<u32>>(_e46));
+            let _e50: u32 = i;
+            bssrdf_results[_e50] = res;
         }
         continuing {
-            let _e28: u32 = i;
-            i = (_e28 + stride_1);
+            let _e52: u32 = i;
+            i = (_e52 + stride_1);
         }
     }
     return;

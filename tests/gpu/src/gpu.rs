@@ -3,7 +3,7 @@
 use bssrdf_runtime::shader::WGSL;
 use std::time::{Duration, Instant};
 
-/// One query record of the batch kernel (`BssrdfQuery` in the shader): an op and seven
+/// One query record of the batch kernel (`BssrdfQuery` in the shader): an op and fifteen
 /// arguments as raw f32 bits.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -11,7 +11,7 @@ pub struct Query {
     /// `BSSRDF_OP_*`, plus [`ABSORPTION`] when the albedo argument is 1 − α'.
     pub op: u32,
     /// Arguments (f32 bits).
-    pub args: [u32; 7],
+    pub args: [u32; 15],
 }
 
 /// The shader's op codes.
@@ -36,6 +36,13 @@ pub mod op {
     pub const SAMPLE_RADIUS: u32 = 8;
     /// (α' ×3, σ't ×3, r) → pdf_radius
     pub const PDF_RADIUS: u32 = 9;
+    /// (α' ×3, σ't ×3, frame normal ×3, p ×3, u_axis, u_disk ×2) → (origin ×3, direction ×3,
+    /// length, radius)
+    pub const SAMPLE_PROBE: u32 = 10;
+    /// The same arguments → (channel, axis)
+    pub const PROBE_INDICES: u32 = 11;
+    /// (α' ×3, σ't ×3, frame normal ×3, offset ×3, hit normal ×3) → probe_pdf
+    pub const PROBE_PDF: u32 = 12;
 }
 
 /// Op flag: the albedo argument is the absorption fraction.
@@ -44,7 +51,7 @@ pub const ABSORPTION: u32 = 256;
 impl Query {
     /// A query with arguments given as f32.
     pub fn new(op: u32, args: &[f32]) -> Query {
-        let mut a = [0u32; 7];
+        let mut a = [0u32; 15];
         for (d, s) in a.iter_mut().zip(args) {
             *d = s.to_bits();
         }
@@ -88,8 +95,8 @@ pub struct Gpu {
 
 /// A batch's results and how long the device took.
 pub struct Answers {
-    /// Per query: the two result words (f32 bits).
-    pub values: Vec<[u32; 2]>,
+    /// Per query: the eight result words (f32 bits; unused ones 0).
+    pub values: Vec<[u32; 8]>,
     /// Wall time from submit to the results being mapped (excludes upload and pipeline build).
     pub gpu_time: Duration,
 }
@@ -192,7 +199,7 @@ impl Gpu {
                 contents: &words,
                 usage: wgpu::BufferUsages::STORAGE,
             });
-        let per_batch = ((self.max_binding / 32) as usize).clamp(1, 1 << 21);
+        let per_batch = ((self.max_binding / 64) as usize).clamp(1, 1 << 20);
         let mut values = Vec::with_capacity(queries.len());
         let mut gpu_time = Duration::ZERO;
         for chunk in queries.chunks(per_batch) {
@@ -206,13 +213,13 @@ impl Gpu {
                 });
             let out = self.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("results"),
-                size: 8 * n,
+                size: 32 * n,
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             });
             let read = self.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("readback"),
-                size: 8 * n,
+                size: 32 * n,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
@@ -243,7 +250,7 @@ impl Gpu {
                 // header is read once per sixteen.
                 pass.dispatch_workgroups(n.div_ceil(64 * 16).min(65_535) as u32, 1, 1);
             }
-            enc.copy_buffer_to_buffer(&out, 0, &read, 0, 8 * n);
+            enc.copy_buffer_to_buffer(&out, 0, &read, 0, 32 * n);
             let start = Instant::now();
             self.queue.submit([enc.finish()]);
             let slice = read.slice(..);
@@ -262,7 +269,7 @@ impl Gpu {
                 .get_mapped_range()
                 .map_err(|e| format!("mapped range: {e}"))?;
             let w: &[u32] = bytemuck::cast_slice(&data);
-            values.extend(w.chunks_exact(2).map(|p| [p[0], p[1]]));
+            values.extend(w.chunks_exact(8).map(|p| std::array::from_fn(|k| p[k])));
             drop(data);
             read.unmap();
         }

@@ -6,7 +6,8 @@
 //!
 //! **Inputs.** For each of the nine tables in `tables/` and each query of the batch kernel
 //! (rho_eff, pdf, profile, cdf, sample, r_max, albedo_from_rho_eff, r_end, the RGB
-//! sample_radius and pdf_radius), 2¹⁷ random inputs — albedos uniform in α', log-uniform in
+//! sample_radius and pdf_radius, probe sampling — origin, direction, chord, radius, channel,
+//! axis — and the probe pdf), 2¹⁷ random inputs — albedos uniform in α', log-uniform in
 //! 1 − α' down to 1e-7 as f32 α' and down to 1e-12 as absorption fractions; radii uniform to
 //! 1.05 r_end and log-uniform down to 1e-7 r_end; u uniform, log-uniform to 1e-9 and within
 //! 1e-7 of 1; q = 0.999 half the time — plus every combination of the edges (α' = 0, −0, 1,
@@ -40,6 +41,15 @@
 //! covers the subnormal results a GPU may flush to zero). The measured worst per query is
 //! printed (README, "On the GPU"); on lavapipe it is a few ulp.
 //!
+//! Probe sampling adds sin and cos of the disk angle, which the CPU takes from libm's sinf/cosf
+//! and the shader from Cephes' f32 polynomials (a few ulp apart, WGSL's own sin/cos promise
+//! only 2⁻¹¹ absolute): its coordinates are held to 48 ulp of (1 + |p| + r_max), the scale of
+//! the point (the origin p + r(cos φ a₁ + sin φ a₂) − ½ chord a₃ cancels towards 0 where the
+//! offset cancels p). The channel and axis must be equal. The probe pdf sums positive terms
+//! (no cancellation): 48 ulp relative. The CPU reference for the material and probe queries is
+//! probe.rs / material.rs evaluated with the table's queries; `Material` itself answers through
+//! interval tables fitted to those within 5e-5.
+//!
 //! **Against the exact models** (the eight default tables; the Monte Carlo table tabulates a
 //! noisy estimate and is held to its own terms in `tests/accuracy.rs`): the GPU's answers, on
 //! `Plan::QUICK` of the generator's accuracy module, meet the same targets as the CPU's
@@ -48,7 +58,9 @@
 use bssrdf_generator::accuracy::{Errors, Plan, Worst};
 use bssrdf_generator::bake::spec_from_header;
 use bssrdf_gpu_tests::gpu::{ABSORPTION, Gpu, Query, op};
-use bssrdf_runtime::{Albedo, Material, Table};
+use bssrdf_runtime::glam::{Vec2, Vec3};
+use bssrdf_runtime::probe::{axis_probability, select_axis};
+use bssrdf_runtime::{Albedo, Frame, MIN_PROFILE_RADIUS, Material, Table};
 use bssrdf_tests::rng::Rng;
 use bssrdf_tests::{DEFAULT_TABLES, MONTE_CARLO_TABLE, assert_targets, read_table};
 use std::time::Instant;
@@ -104,7 +116,17 @@ fn albedo_arg(q: &Query) -> Albedo {
 }
 
 /// The CPU runtime's answer to a query record.
-fn cpu(t: &Table<'_>, q: &Query) -> [f32; 2] {
+fn cpu(t: &Table<'_>, q: &Query) -> [f32; 8] {
+    let mut out = [0.0f32; 8];
+    let two = cpu2(t, q);
+    out[..2].copy_from_slice(&two);
+    if (op::SAMPLE_PROBE..=op::PROBE_PDF).contains(&(q.op & 0xff)) {
+        return cpu_probe(t, q);
+    }
+    out
+}
+
+fn cpu2(t: &Table<'_>, q: &Query) -> [f32; 2] {
     let a = albedo_arg(q);
     let y = arg(q, 1);
     match q.op & 0xff {
@@ -138,8 +160,121 @@ fn cpu(t: &Table<'_>, q: &Query) -> [f32; 2] {
     }
 }
 
+fn arg3(q: &Query, i: usize) -> Vec3 {
+    Vec3::new(arg(q, i), arg(q, i + 1), arg(q, i + 2))
+}
+
+/// probe.rs's definitions answered by the table (Material's own pdf and sample go through its
+/// fitted interval tables, within 5e-5 of these): per channel r_max = r_max(α', 0.999)/σ't,
+/// kept = max(cdf(α', r_max(α', 0.999)), ½), truncated sampling and the disk pdf.
+struct ProbeRef {
+    albedo: [Albedo; 3],
+    s: [f32; 3],
+    inv: [f32; 3],
+    r_max: [f32; 3],
+    kept: [f32; 3],
+    frame: Frame,
+}
+
+impl ProbeRef {
+    fn new(t: &Table<'_>, q: &Query) -> ProbeRef {
+        let albedo: [Albedo; 3] = std::array::from_fn(|c| Albedo::new(arg(q, c)));
+        let s: [f32; 3] = std::array::from_fn(|c| sigma_t(arg(q, 3 + c)));
+        let r_opt: [f32; 3] = std::array::from_fn(|c| t.r_max(albedo[c], 0.999));
+        ProbeRef {
+            albedo,
+            s,
+            inv: std::array::from_fn(|c| 1.0 / s[c]),
+            r_max: std::array::from_fn(|c| r_opt[c] / s[c]),
+            kept: std::array::from_fn(|c| t.cdf(albedo[c], r_opt[c]).max(0.5)),
+            frame: Frame::from_normal(arg3(q, 6)),
+        }
+    }
+
+    fn disk_pdf(&self, t: &Table<'_>, r: f32) -> [f32; 3] {
+        std::array::from_fn(|c| {
+            if !(r < self.r_max[c]) {
+                return 0.0;
+            }
+            let s = self.s[c];
+            let r = (r * s).max(MIN_PROFILE_RADIUS) * self.inv[c];
+            let pdf = s * t.pdf(self.albedo[c], r * s);
+            ((pdf / (std::f32::consts::TAU * r)).min(f32::MAX) / self.kept[c]).min(f32::MAX)
+        })
+    }
+}
+
+fn cpu_probe(t: &Table<'_>, q: &Query) -> [f32; 8] {
+    let m = ProbeRef::new(t, q);
+    let mut out = [0.0f32; 8];
+    if q.op & 0xff == op::PROBE_PDF {
+        let (offset, normal) = (arg3(q, 9), arg3(q, 12));
+        if !(offset.is_finite() && normal.is_finite()) {
+            return out;
+        }
+        let d = m.frame.to_local(offset);
+        let big = normal.abs().max_element();
+        let unit = if big > 0.0 && big.is_finite() {
+            (normal / big).normalize_or_zero()
+        } else {
+            Vec3::ZERO
+        };
+        let n = m.frame.to_local(unit);
+        let projected = [
+            Vec2::new(d.y, d.z).length(),
+            Vec2::new(d.z, d.x).length(),
+            Vec2::new(d.x, d.y).length(),
+        ];
+        let cosines = [n.x.abs(), n.y.abs(), n.z.abs()];
+        let mut pdf = 0.0;
+        for axis in 0..3 {
+            if cosines[axis] == 0.0 {
+                continue;
+            }
+            let disk = m.disk_pdf(t, projected[axis]);
+            pdf += axis_probability(axis) * cosines[axis] * (disk[0] + disk[1] + disk[2]) / 3.0;
+        }
+        out[0] = if pdf.is_finite() { pdf } else { 0.0 };
+        return out;
+    }
+    let (axis, _) = select_axis(arg(q, 12));
+    let (c, u_r) = Material::select_channel(arg(q, 13));
+    let u = if u_r.is_nan() {
+        0.0
+    } else {
+        u_r.clamp(0.0, 1.0)
+    } * m.kept[c];
+    let r = (t.sample(m.albedo[c], u) * m.inv[c]).min(m.r_max[c]);
+    let uy = arg(q, 14);
+    let phi = std::f32::consts::TAU * if uy.is_nan() { 0.0 } else { uy.clamp(0.0, 1.0) };
+    let (sn, cs) = (libm::sinf(phi), libm::cosf(phi));
+    let f = &m.frame;
+    let (a1, a2, a3) = match axis {
+        0 => (f.bitangent, f.normal, f.tangent),
+        1 => (f.normal, f.tangent, f.bitangent),
+        _ => (f.tangent, f.bitangent, f.normal),
+    };
+    let half = (m.r_max[c] * m.r_max[c] - r * r).max(0.0).sqrt();
+    let p = arg3(q, 9);
+    let p = if p.is_finite() { p } else { Vec3::ZERO };
+    let origin = p + r * (cs * a1 + sn * a2) - half * a3;
+    if q.op & 0xff == op::PROBE_INDICES {
+        return [c as f32, axis as f32, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    }
+    [
+        origin.x,
+        origin.y,
+        origin.z,
+        a3.x,
+        a3.y,
+        a3.z,
+        2.0 * half,
+        r,
+    ]
+}
+
 /// The kinds of query, with their names.
-const KINDS: [(u32, &str); 10] = [
+const KINDS: [(u32, &str); 13] = [
     (op::RHO_EFF, "rho_eff"),
     (op::PDF, "pdf"),
     (op::PROFILE, "profile"),
@@ -150,6 +285,9 @@ const KINDS: [(u32, &str); 10] = [
     (op::R_END, "r_end"),
     (op::SAMPLE_RADIUS, "sample_radius"),
     (op::PDF_RADIUS, "pdf_radius"),
+    (op::SAMPLE_PROBE, "sample_probe"),
+    (op::PROBE_INDICES, "sample_probe (channel, axis)"),
+    (op::PROBE_PDF, "probe_pdf"),
 ];
 
 /// A random albedo argument: (op flag, value).
@@ -299,6 +437,35 @@ fn queries(t: &Table<'_>, seed: u64, n_random: usize) -> Vec<Query> {
                     };
                     Query::new(kind, &[rho])
                 }
+                op::SAMPLE_PROBE | op::PROBE_INDICES | op::PROBE_PDF => {
+                    let albedo: [f32; 3] = std::array::from_fn(|_| match rng.below(3) {
+                        0 => rng.unit() as f32,
+                        _ => (1.0 - rng.log(1e-7, 1.0)) as f32,
+                    });
+                    let s: [f32; 3] = std::array::from_fn(|_| rng.log(1e-3, 1e3) as f32);
+                    fn v3(rng: &mut Rng, scale: f64) -> [f32; 3] {
+                        std::array::from_fn(|_| (scale * rng.range(-1.0, 1.0)) as f32)
+                    }
+                    let normal = v3(&mut rng, 1.0);
+                    let mut a = vec![
+                        albedo[0], albedo[1], albedo[2], s[0], s[1], s[2], normal[0], normal[1],
+                        normal[2],
+                    ];
+                    if kind == op::PROBE_PDF {
+                        let ends = (0..3)
+                            .map(|c| t.r_max(Albedo::new(albedo[c]), 0.999) / s[c])
+                            .fold(0.0f32, f32::max);
+                        let scale = f64::from(ends) * rng.log(1e-4, 1.2);
+                        a.extend(v3(&mut rng, scale));
+                        a.extend(v3(&mut rng, 1.0));
+                    } else {
+                        a.extend(v3(&mut rng, 10.0));
+                        a.push(rng.unit() as f32);
+                        a.push(rng.unit() as f32);
+                        a.push(rng.unit() as f32);
+                    }
+                    Query::new(kind, &a)
+                }
                 _ => {
                     let albedo: [f32; 3] = std::array::from_fn(|_| match rng.below(3) {
                         0 => rng.unit() as f32,
@@ -348,6 +515,46 @@ fn queries(t: &Table<'_>, seed: u64, n_random: usize) -> Vec<Query> {
                     v.push(Query::new(kind, &[rho]));
                 }
             }
+            op::SAMPLE_PROBE | op::PROBE_INDICES | op::PROBE_PDF => {
+                let n = f32::NAN;
+                let inf = f32::INFINITY;
+                let vectors: [[f32; 3]; 9] = [
+                    [0.0, 0.0, 1.0],
+                    [0.0, 0.0, -1.0],
+                    [0.0, 0.0, -0.0],
+                    [1.0, 0.0, 0.0],
+                    [0.0, 0.0, 0.0],
+                    [n, 0.0, 1.0],
+                    [inf, 1.0, 0.0],
+                    [1e-30, -1e-30, 1e-38],
+                    [3e38, 3e38, -3e38],
+                ];
+                for &a in &[0.0f32, 0.9999, 1.0, n] {
+                    for &sg in &[1.0f32, 0.0, n, inf, 1e12] {
+                        for normal in vectors {
+                            for second in vectors {
+                                let head = [a, 0.9, 0.99, sg, 1.0, 2.0];
+                                let mut args: Vec<f32> = head.to_vec();
+                                args.extend(normal);
+                                args.extend(second.map(|x| 0.01 * x));
+                                if kind == op::PROBE_PDF {
+                                    args.extend([0.0, 0.0, 1.0]);
+                                    v.push(Query::new(kind, &args));
+                                    args.truncate(12);
+                                    args.extend(second);
+                                    v.push(Query::new(kind, &args));
+                                } else {
+                                    for &u in &[0.0f32, 0.3, 0.6, 0.9, 1.0, n, inf, -1.0] {
+                                        args.truncate(12);
+                                        args.extend([u, 1.0 - u, u]);
+                                        v.push(Query::new(kind, &args));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
             op::SAMPLE_RADIUS | op::PDF_RADIUS => {
                 for &a in &EDGE_ALBEDOS {
                     for &s in &EDGE_SIGMAS {
@@ -389,6 +596,8 @@ struct Worst32 {
     ulps: f64,
     /// Largest |gpu − cpu|.
     abs: f64,
+    /// Largest |gpu − cpu| as a fraction of its tolerance (≤ 1 passes).
+    of_tolerance: f64,
     /// Queries counted.
     n: usize,
     /// Results bit-identical to the CPU's.
@@ -412,6 +621,20 @@ fn floor(t: &Table<'_>, q: &Query) -> f32 {
             };
             ABS * t.rho_eff(a) * peak_pdf(t, a) / (std::f32::consts::TAU * r)
         }
+        op::SAMPLE_PROBE => {
+            // Coordinates: 48 ulp of |p| + r_max (the sin/cos and sqrt of the chord), unit
+            // direction components: 48 ulp.
+            let m = ProbeRef::new(t, q);
+            let p = arg3(q, 9);
+            let p = if p.is_finite() {
+                p.abs().max_element()
+            } else {
+                0.0
+            };
+            REL * (1.0 + p + m.r_max.iter().fold(0.0, |a: f32, &b| a.max(b)))
+        }
+        op::PROBE_INDICES => 0.0,
+        op::PROBE_PDF => f32::MIN_POSITIVE,
         op::SAMPLE_RADIUS => {
             let s = (3..6).map(|c| sigma_t(arg(q, c))).fold(f32::MAX, f32::min);
             let e = (0..3)
@@ -485,42 +708,47 @@ fn compare(gpu: &Gpu, tables: &[(String, Vec<u8>)], n_random: usize) -> Report {
         assert_eq!(answers.values.len(), qs.len());
         for (q, g) in qs.iter().zip(&answers.values) {
             let c = cpu(&t, q);
-            let g = [f32::from_bits(g[0]), f32::from_bits(g[1])];
+            let g: [f32; 8] = std::array::from_fn(|k| f32::from_bits(g[k]));
             let kind = (q.op & 0xff) as usize;
             let w = &mut r.worst[kind];
             w.n += 1;
-            if g[0].to_bits() == c[0].to_bits() && g[1].to_bits() == c[1].to_bits() {
+            if (0..8).all(|k| g[k].to_bits() == c[k].to_bits()) {
                 w.identical += 1;
                 continue;
             }
+            // Which outputs carry values, and which must be exact (channel and axis indices).
+            let (values, exact): (usize, &[usize]) = match q.op & 0xff {
+                op::SAMPLE_RADIUS => (1, &[1]),
+                op::ALBEDO_FROM_RHO_EFF => (2, &[]),
+                op::SAMPLE_PROBE => (8, &[]),
+                op::PROBE_INDICES => (0, &[0, 1]),
+                _ => (1, &[]),
+            };
             // Totality: every GPU answer finite (the CPU's are, by its own tests).
-            let finite = g[0].is_finite() && g[1].is_finite();
-            let second_exact = match q.op & 0xff {
-                op::SAMPLE_RADIUS => g[1] == c[1],
-                op::ALBEDO_FROM_RHO_EFF => true,
-                _ => g[1] == 0.0,
-            };
+            let mut ok = g.iter().all(|x| x.is_finite());
+            ok &= exact.iter().all(|&k| g[k] == c[k]);
+            let used = |k: usize| k < values || exact.contains(&k);
+            ok &= (0..8).filter(|&k| !used(k)).all(|k| g[k] == 0.0);
             let fl = floor(&t, q);
-            let mut ok = finite && second_exact;
-            let pairs: &[(f32, f32)] = if q.op & 0xff == op::ALBEDO_FROM_RHO_EFF {
-                &[(g[0], c[0]), (g[1], c[1])]
-            } else {
-                &[(g[0], c[0])]
-            };
-            for &(gv, cv) in pairs {
+            for k in 0..values {
+                let (gv, cv) = (g[k], c[k]);
                 let d = (f64::from(gv) - f64::from(cv)).abs();
                 w.abs = w.abs.max(d);
                 if cv.abs() > fl {
                     w.ulps = w.ulps.max(d / f64::from(cv.abs()) / f64::from(EPS));
                 }
-                ok &= d <= f64::from(REL) * f64::from(cv.abs()) + f64::from(fl);
+                let tol = f64::from(REL) * f64::from(cv.abs()) + f64::from(fl);
+                ok &= d <= tol;
+                if tol > 0.0 {
+                    w.of_tolerance = w.of_tolerance.max(d / tol);
+                }
             }
             if !ok && r.failures.len() < 40 {
                 r.failures.push(format!(
                     "{name} {}: op {:#x} args {:?} gpu {g:?} cpu {c:?} (floor {fl:e})",
                     KINDS[kind].1,
                     q.op,
-                    (0..7).map(|i| arg(q, i)).collect::<Vec<_>>()
+                    (0..15).map(|i| arg(q, i)).collect::<Vec<_>>()
                 ));
             }
         }
@@ -533,11 +761,12 @@ fn assert_report(label: &str, r: &Report, min_per_kind: usize) {
     eprintln!("== {label}");
     for (w, (_, name)) in r.worst.iter().zip(KINDS) {
         eprintln!(
-            "{name:20} {:>9} queries, {:>5.1}% bit-identical, worst {:.2} ulp rel, {:.3e} abs",
+            "{name:28} {:>8} queries, {:>6.2}% bit-identical, worst {:.2} ulp rel, {:.3e} abs, {:.3} of the tolerance",
             w.n,
             100.0 * w.identical as f64 / w.n.max(1) as f64,
             w.ulps,
-            w.abs
+            w.abs,
+            w.of_tolerance
         );
         assert!(w.n >= min_per_kind, "{label} {name}: too few queries");
     }
@@ -693,7 +922,7 @@ fn gpu_answers_zero_for_a_buffer_that_is_not_a_table() {
     let mut huge = good.clone();
     huge[24..26].copy_from_slice(&4096u16.to_le_bytes());
     let tiny = vec![0x42u8, 0x53, 0x53, 0x52];
-    let qs: Vec<Query> = KINDS
+    let qs: Vec<Query> = KINDS[..10]
         .iter()
         .flat_map(|&(kind, _)| {
             [0.5f32, 0.99, f32::NAN].map(|a| Query::new(kind, &[a, 0.5, 0.9, 1.0, 1.0, 1.0, 0.5]))
@@ -722,6 +951,27 @@ fn gpu_answers_zero_for_a_buffer_that_is_not_a_table() {
             );
         }
     }
+    // Probes on a non-table: radius 0, chord 0, pdf 0.
+    let probe = |kind: u32| {
+        Query::new(
+            kind,
+            &[
+                0.5, 0.9, 0.99, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.1, 0.1, 0.0, 0.5, 0.5, 0.5,
+            ],
+        )
+    };
+    let pq = [probe(op::SAMPLE_PROBE), probe(op::PROBE_PDF)];
+    let a = gpu
+        .run(&good[..good.len() - 64], &pq)
+        .expect("GPU run")
+        .values;
+    assert_eq!(
+        (a[0][6], a[0][7], a[1][0]),
+        (0, 0, 0),
+        "probe on a non-table"
+    );
+    let a = gpu.run(&good, &pq).expect("GPU run").values;
+    assert!(a[0][6] != 0 && a[0][7] != 0 && a[1][0] != 0);
     // The same queries on the intact table are not all zero (the check above can fail).
     let a = gpu.run(&good, &qs).expect("GPU run");
     assert!(a.values.iter().filter(|v| v[0] != 0).count() > qs.len() / 2);
