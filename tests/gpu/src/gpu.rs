@@ -83,6 +83,35 @@ fn spirv_has_entry(words: &[u32], name: &str) -> bool {
     false
 }
 
+/// The first Vulkan adapter's device and queue (lavapipe on a machine without a GPU), its
+/// description and limits (the device is created with the adapter's own limits).
+///
+/// # Errors
+///
+/// Why no adapter or device could be had.
+pub fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterInfo, wgpu::Limits), String>
+{
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        ..Default::default()
+    }))
+    .map_err(|e| format!("no Vulkan adapter: {e}"))?;
+    let info = adapter.get_info();
+    let limits = adapter.limits();
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("bssrdf"),
+        required_features: wgpu::Features::empty(),
+        required_limits: limits.clone(),
+        ..Default::default()
+    }))
+    .map_err(|e| format!("no device: {e}"))?;
+    Ok((device, queue, info, limits))
+}
+
 /// A device with the batch pipeline built.
 pub struct Gpu {
     device: wgpu::Device,
@@ -132,24 +161,7 @@ impl Gpu {
     }
 
     fn with_source(source: wgpu::ShaderSource<'_>, label: &str) -> Result<Gpu, String> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::VULKAN,
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            ..Default::default()
-        }))
-        .map_err(|e| format!("no Vulkan adapter: {e}"))?;
-        let info = adapter.get_info();
-        let limits = adapter.limits();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("bssrdf"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits.clone(),
-            ..Default::default()
-        }))
-        .map_err(|e| format!("no device: {e}"))?;
+        let (device, queue, info, limits) = open_device()?;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let entry = match &source {
             wgpu::ShaderSource::SpirV(words) if spirv_has_entry(words, "main") => "main",
