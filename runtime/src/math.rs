@@ -20,12 +20,14 @@ pub(crate) fn exp(x: f32) -> f32 {
     let x = x.clamp(-87.0, 88.0);
     let n = (x * LOG2_E + ROUND) - ROUND;
     let r = (x - n * LN2_HI) - n * LN2_LO;
-    // Estrin's scheme: three levels of multiply-adds instead of Horner's six (the exp sits on
-    // the dependency chain of every table query).
-    let r2 = r * r;
-    let p = (1.0 + r)
-        + r2 * ((0.5 + r * 0.166_665_16)
-            + r2 * ((0.041_666_26 + r * 0.008_369_152) + r2 * 0.001_394_644_7));
+    // Horner, in this order: the WGSL shader (runtime/shaders/bssrdf.wgsl) repeats this
+    // arithmetic operation for operation, so the GPU's r_end is the CPU's to the bit (Estrin's
+    // scheme measured no faster here).
+    let p = 1.0
+        + r * (1.0
+            + r * (0.5
+                + r * (0.166_665_16
+                    + r * (0.041_666_26 + r * (0.008_369_152 + r * 0.001_394_644_7)))));
     let scale = f32::from_bits(((n as i32 + 127) as u32) << 23);
     p * scale
 }
