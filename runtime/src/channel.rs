@@ -40,8 +40,8 @@ impl CubicRow {
         let n = nodes.len().clamp(4, ROW_CAP);
         let mut v = [0.0; PADDED];
         v[1..=n].copy_from_slice(&nodes[..n]);
-        v[0] = 3.0 * v[1] - 3.0 * v[2] + v[3];
-        v[n + 1] = 3.0 * v[n] - 3.0 * v[n - 1] + v[n - 2];
+        v[0] = crate::interp::end_ghost(v[1], v[2], v[3]);
+        v[n + 1] = crate::interp::end_ghost(v[n], v[n - 1], v[n - 2]);
         let mut c = [[0.0; 4]; ROW_CAP];
         for (i, ci) in c.iter_mut().enumerate().take(n - 1) {
             *ci = crate::interp::interval_cubic(v[i], v[i + 1], v[i + 2], v[i + 3]);

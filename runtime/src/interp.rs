@@ -21,13 +21,7 @@ pub(crate) fn taps_on(s: f32, last_f: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     let s = s.max(0.0).min(last_f);
     let i = crate::math::floor_index(s).min(last.saturating_sub(1));
     let t = s - i as f32;
-    let (t2, t3) = (t * t, t * t * t);
-    let mut w = [
-        0.5 * (-t + 2.0 * t2 - t3),
-        0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
-        0.5 * (t + 4.0 * t2 - 3.0 * t3),
-        0.5 * (-t2 + t3),
-    ];
+    let mut w = catmull_rom_weights(t);
     let mut idx = [i.saturating_sub(1), i, i + 1, i + 2];
     if i == 0 {
         w[1] += 3.0 * w[0];
@@ -44,6 +38,25 @@ pub(crate) fn taps_on(s: f32, last_f: f32, n: usize) -> ([usize; 4], [f32; 4]) {
         idx[3] = last;
     }
     (idx, w)
+}
+
+/// Catmull-Rom weights of the four nodes around fraction `t` ∈ [0, 1] of an interval.
+#[inline(always)]
+pub(crate) fn catmull_rom_weights(t: f32) -> [f32; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        0.5 * (-t + 2.0 * t2 - t3),
+        0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+        0.5 * (t + 4.0 * t2 - 3.0 * t3),
+        0.5 * (-t2 + t3),
+    ]
+}
+
+/// The quadratic ghost beyond an end, p₋₁ = 3p₀ − 3p₁ + p₂ (`p0` the end node, `p1`, `p2`
+/// the next inwards): what [`taps`] folds into its end weights.
+#[inline]
+pub(crate) fn end_ghost(p0: f32, p1: f32, p2: f32) -> f32 {
+    3.0 * p0 - 3.0 * p1 + p2
 }
 
 /// The same taps as [`taps`], as four *consecutive* columns starting at the returned index

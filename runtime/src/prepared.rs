@@ -29,7 +29,7 @@ use crate::axis::UAxis;
 use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
-use crate::interp::interval_cubic;
+use crate::interp::{catmull_rom_weights, end_ghost, interval_cubic};
 use crate::math::{clamp_or, exp, exp_m1, floor_index, select, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
@@ -176,8 +176,8 @@ impl<'s> PreparedTable<'s> {
         // Padded row p is table row p − 1; rows −1 and N_a are the quadratic ghosts.
         let ghost = |f: &dyn Fn(usize) -> f32, p: usize| -> f32 {
             match p {
-                0 => 3.0 * f(0) - 3.0 * f(1) + f(2),
-                p if p == na + 1 => 3.0 * f(na - 1) - 3.0 * f(na - 2) + f(na - 3),
+                0 => end_ghost(f(0), f(1), f(2)),
+                p if p == na + 1 => end_ghost(f(na - 1), f(na - 2), f(na - 3)),
                 p => f(p - 1),
             }
         };
@@ -273,14 +273,7 @@ impl<'s> PreparedTable<'s> {
         let warp = &self.albedo_warp[usize::from(high) * WARP_LEN..];
         let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.albedo_last);
         let i = floor_index(s).min(self.c.albedo_last_interval);
-        let t = s - i as f32;
-        let (t2, t3) = (t * t, t * t * t);
-        let w = [
-            0.5 * (-t + 2.0 * t2 - t3),
-            0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
-            0.5 * (t + 4.0 * t2 - 3.0 * t3),
-            0.5 * (-t2 + t3),
-        ];
+        let w = catmull_rom_weights(s - i as f32);
         // Table row i − 1 is padded row i.
         let r = blend(self.rows, i, &w);
         At {
@@ -522,9 +515,9 @@ fn dims(h: &Header) -> (usize, usize, usize, usize) {
 fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, put: &mut dyn FnMut(usize, Cubic)) {
     let v = |j: isize| -> f32 {
         if j < 0 {
-            3.0 * node(0) - 3.0 * node(1) + node(2)
+            end_ghost(node(0), node(1), node(2))
         } else if j as usize >= n {
-            3.0 * node(n - 1) - 3.0 * node(n - 2) + node(n - 3)
+            end_ghost(node(n - 1), node(n - 2), node(n - 3))
         } else {
             node(j as usize)
         }
