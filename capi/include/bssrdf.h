@@ -346,6 +346,37 @@ BssrdfStatus bssrdf_material_from_openpbr(const struct BssrdfTable *table,
                                           float eta,
                                           struct BssrdfMaterial **out);
 
+// A material from glTF's scattering volume (`KHR_materials_volume_scatter` /
+// `KHR_materials_scatter` drafts over `KHR_materials_volume`, with `KHR_materials_ior`):
+// `multiscatter_color` (the multi-scatter albedo), `attenuation_color` and
+// `attenuation_distance` (the extinction σt = −ln(c)/d), `scatter_anisotropy` and `ior`
+// (the runtime's `Material::from_gltf`).
+//
+// # Safety
+//
+// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+BssrdfStatus bssrdf_material_from_gltf(const struct BssrdfTable *table,
+                                       struct BssrdfVec3 multiscatter_color,
+                                       struct BssrdfVec3 attenuation_color,
+                                       float attenuation_distance,
+                                       float scatter_anisotropy,
+                                       float ior,
+                                       struct BssrdfMaterial **out);
+
+// A material from an Unreal Engine subsurface profile in Burley mode: `surface_albedo`,
+// `mean_free_path_color` × `mean_free_path_distance` (the runtime's `Material::from_unreal`:
+// σ't = 1/(0.6 ℓ), g = 0).
+//
+// # Safety
+//
+// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+BssrdfStatus bssrdf_material_from_unreal(const struct BssrdfTable *table,
+                                         struct BssrdfVec3 surface_albedo,
+                                         struct BssrdfVec3 mean_free_path_color,
+                                         float mean_free_path_distance,
+                                         float eta,
+                                         struct BssrdfMaterial **out);
+
 // A measured preset by name (`"skin1"`, `"marble"`, ...; ASCII case-insensitive), lengths in
 // mm. Unknown names give [`BSSRDF_UNKNOWN_PRESET`], non-UTF-8 [`BSSRDF_INVALID_UTF8`].
 //

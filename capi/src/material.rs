@@ -177,6 +177,70 @@ pub unsafe extern "C" fn bssrdf_material_from_openpbr(
     }
 }
 
+/// A material from glTF's scattering volume (`KHR_materials_volume_scatter` /
+/// `KHR_materials_scatter` drafts over `KHR_materials_volume`, with `KHR_materials_ior`):
+/// `multiscatter_color` (the multi-scatter albedo), `attenuation_color` and
+/// `attenuation_distance` (the extinction σt = −ln(c)/d), `scatter_anisotropy` and `ior`
+/// (the runtime's `Material::from_gltf`).
+///
+/// # Safety
+///
+/// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn bssrdf_material_from_gltf(
+    table: *const BssrdfTable,
+    multiscatter_color: BssrdfVec3,
+    attenuation_color: BssrdfVec3,
+    attenuation_distance: f32,
+    scatter_anisotropy: f32,
+    ior: f32,
+    out: *mut *mut BssrdfMaterial,
+) -> BssrdfStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        build(table, out, |t| {
+            Ok(Material::from_gltf(
+                t,
+                multiscatter_color.into(),
+                attenuation_color.into(),
+                attenuation_distance,
+                scatter_anisotropy,
+                ior,
+            ))
+        })
+    }
+}
+
+/// A material from an Unreal Engine subsurface profile in Burley mode: `surface_albedo`,
+/// `mean_free_path_color` × `mean_free_path_distance` (the runtime's `Material::from_unreal`:
+/// σ't = 1/(0.6 ℓ), g = 0).
+///
+/// # Safety
+///
+/// `table` NULL or a live handle; `out` NULL or valid for writing a pointer.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn bssrdf_material_from_unreal(
+    table: *const BssrdfTable,
+    surface_albedo: BssrdfVec3,
+    mean_free_path_color: BssrdfVec3,
+    mean_free_path_distance: f32,
+    eta: f32,
+    out: *mut *mut BssrdfMaterial,
+) -> BssrdfStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        build(table, out, |t| {
+            Ok(Material::from_unreal(
+                t,
+                surface_albedo.into(),
+                mean_free_path_color.into(),
+                mean_free_path_distance,
+                eta,
+            ))
+        })
+    }
+}
+
 /// A measured preset by name (`"skin1"`, `"marble"`, ...; ASCII case-insensitive), lengths in
 /// mm. Unknown names give [`BSSRDF_UNKNOWN_PRESET`], non-UTF-8 [`BSSRDF_INVALID_UTF8`].
 ///

@@ -230,3 +230,66 @@ fn openpbr_material_is_the_runtimes() {
         bssrdf_table_free(h);
     }
 }
+
+/// The C constructor `make` (on a live table handle) builds the runtime's `want`: sampled radii
+/// agree bit for bit.
+fn same_material(
+    want: bssrdf_runtime::Material<'_>,
+    make: impl Fn(*const BssrdfTable, *mut *mut BssrdfMaterial) -> i32,
+) {
+    let (mut h, mut m): (*mut BssrdfTable, *mut BssrdfMaterial) =
+        (std::ptr::null_mut(), std::ptr::null_mut());
+    // SAFETY: BYTES is 'static; out-pointers valid; handles freed once.
+    unsafe {
+        assert_eq!(
+            bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h),
+            BSSRDF_OK
+        );
+        assert_eq!(make(h, &mut m), BSSRDF_OK);
+        let mut r = 0.0f32;
+        for c in 0..3 {
+            for i in 0..50 {
+                let u = i as f32 / 50.0;
+                assert_eq!(bssrdf_material_sample(m, c, u, &mut r), BSSRDF_OK);
+                assert_eq!(r.to_bits(), want.sample(c as usize, u).to_bits());
+            }
+        }
+        bssrdf_material_free(m);
+        bssrdf_table_free(h);
+        assert_eq!(make(std::ptr::null(), &mut m), BSSRDF_NULL_POINTER);
+    }
+}
+
+#[test]
+fn gltf_and_unreal_materials_are_the_runtimes() {
+    use bssrdf_runtime::glam::Vec3;
+    let t = Table::from_bytes(BYTES).unwrap();
+    let v = |x: f32, y: f32, z: f32| BssrdfVec3 { x, y, z };
+    same_material(
+        bssrdf_runtime::Material::from_gltf(
+            t,
+            Vec3::new(0.8, 0.5, 0.3),
+            Vec3::new(0.5, 0.25, 0.1),
+            0.002,
+            0.4,
+            1.5,
+        ),
+        // SAFETY: forwarded from same_material's valid handles and out-pointer.
+        |h, out| unsafe {
+            bssrdf_material_from_gltf(h, v(0.8, 0.5, 0.3), v(0.5, 0.25, 0.1), 0.002, 0.4, 1.5, out)
+        },
+    );
+    same_material(
+        bssrdf_runtime::Material::from_unreal(
+            t,
+            Vec3::new(0.8, 0.5, 0.2),
+            Vec3::new(1.0, 0.5, 0.25),
+            1.2,
+            1.4,
+        ),
+        // SAFETY: as above.
+        |h, out| unsafe {
+            bssrdf_material_from_unreal(h, v(0.8, 0.5, 0.2), v(1.0, 0.5, 0.25), 1.2, 1.4, out)
+        },
+    );
+}

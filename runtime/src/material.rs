@@ -68,6 +68,23 @@ fn coefficient(x: f32) -> f32 {
     clamp_or(x, 0.0, SIGMA_T_MAX, 0.0)
 }
 
+/// Unreal Engine's ratio of the length its Burley kernel is shaped with to the profile's mean
+/// free path (`Dmfp2MfpMagicNumber` in its `SubsurfaceProfile.cpp` and
+/// `BurleyNormalizedSSSCommon.ush`): see [`Material::from_unreal`].
+pub const UNREAL_MFP_SCALE: f32 = 0.6;
+
+/// σ = 1/ℓ for a mean free path ℓ: NaN reads as 1, ℓ ≤ 0 as the strongest extinction, +∞ as
+/// none (the material then raises it to [`SIGMA_T_MIN`]).
+fn extinction_of_mean_free_path(l: f32) -> f32 {
+    if l.is_nan() {
+        1.0
+    } else if l > 0.0 {
+        1.0 / l
+    } else {
+        SIGMA_T_MAX
+    }
+}
+
 /// One material: per-channel σ't and α' bound to the table that answers its queries, with the
 /// per-channel values every sampler needs precomputed (ρ_eff, r_max, the exit Fresnel lobe).
 ///
@@ -227,19 +244,8 @@ impl<'a> Material<'a> {
     /// [`rho_eff`](Self::rho_eff) returns the colour back to within the table's inversion error
     /// (≤ 2e-4 on the default tables).
     pub fn from_color(table: Table<'a>, rho_eff: Vec3, mean_free_path: Vec3, eta: f32) -> Self {
-        let albedo = rho_eff
-            .to_array()
-            .map(|r| table.albedo_for_rho_eff(clamp_or(r, 0.0, 1.0, 0.0)));
-        let sigma_t = Vec3::from_array(mean_free_path.to_array().map(|l| {
-            if l.is_nan() {
-                1.0
-            } else if l > 0.0 {
-                1.0 / l
-            } else {
-                SIGMA_T_MAX
-            }
-        }));
-        Self::from_albedos(table, albedo, sigma_t, eta)
+        let sigma_t = mean_free_path.to_array().map(extinction_of_mean_free_path);
+        Self::from_multiple_scattering(table, rho_eff, sigma_t, 0.0, eta)
     }
 
     /// From OpenPBR's subsurface parameters (OpenPBR Surface 1.1, "Subsurface"):
@@ -273,23 +279,132 @@ impl<'a> Material<'a> {
         subsurface_scatter_anisotropy: f32,
         eta: f32,
     ) -> Self {
-        let g = clamp_or(subsurface_scatter_anisotropy, -0.999, 0.999, 0.0);
-        let albedo = subsurface_color
+        let mfp = subsurface_radius_scale * subsurface_radius;
+        let sigma_t = mfp.to_array().map(extinction_of_mean_free_path);
+        Self::from_multiple_scattering(
+            table,
+            subsurface_color,
+            sigma_t,
+            subsurface_scatter_anisotropy,
+            eta,
+        )
+    }
+
+    /// From glTF's scattering volume: `KHR_materials_volume_scatter` (Khronos draft, PR 2453;
+    /// its successor draft `KHR_materials_scatter`, PR 2579, keeps the same volumetric
+    /// parameters) on top of the ratified `KHR_materials_volume`, with `KHR_materials_ior`:
+    ///
+    /// - `multiscatter_color`: the multi-scatter albedo ρ_ms (Kulla & Conty 2017), the colour
+    ///   the medium shows after many bounces: ρ_eff here, per channel, clamped into [0, 1]. For
+    ///   `KHR_materials_scatter`, pass `scatterStrength × multiscatterColor` (its ρ*_ms).
+    /// - `attenuation_color` c and `attenuation_distance` d: with the scatter extension they
+    ///   give the *extinction* σt = σa + σs = −ln(c)/d per channel (natural log;
+    ///   `KHR_materials_volume`, "Attenuation"). c NaN or ≥ 1, or d = +∞ (glTF's default) or
+    ///   NaN, mean no extinction (σ't = [`SIGMA_T_MIN`]); c ≤ 0 or d ≤ 0 the strongest
+    ///   ([`SIGMA_T_MAX`]). Lengths are glTF's: metres, in the node's coordinate system.
+    /// - `scatter_anisotropy`: the Henyey–Greenstein g (clamped into [−0.999, 0.999], NaN → 0).
+    /// - `ior`: `KHR_materials_ior`'s `ior` (glTF's default is 1.5), the relative index η.
+    ///
+    /// The drafts derive the single-scatter albedo from ρ_ms with a closed-form fit (van de
+    /// Hulst's relation for an index-matched half space). Here α' is the table's own inversion
+    /// of ρ_ms, as in [`from_openpbr`](Self::from_openpbr), so the material shows exactly the
+    /// colour asked for under the model the table holds, at its η; on a normalized-diffusion
+    /// table (whose albedo axis *is* van de Hulst's relation) the two agree.
+    ///
+    /// ```
+    /// use bssrdf_runtime::{Material, Table, glam::Vec3};
+    /// static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// let t = Table::from_bytes(BYTES)?;
+    /// // Skin-like: light turns (0.5, 0.25, 0.1) after 2 mm of travel.
+    /// let c = Vec3::new(0.5, 0.25, 0.1);
+    /// let m = Material::from_gltf(t, Vec3::new(0.8, 0.5, 0.3), c, 0.002, 0.0, 1.3);
+    /// let sigma_t = m.sigma_a() + m.sigma_s_prime(); // g = 0: σ't = σt
+    /// let want = -Vec3::new(c.x.ln(), c.y.ln(), c.z.ln()) / 0.002;
+    /// assert!(((sigma_t - want) / want).abs().max_element() < 1e-5);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
+    pub fn from_gltf(
+        table: Table<'a>,
+        multiscatter_color: Vec3,
+        attenuation_color: Vec3,
+        attenuation_distance: f32,
+        scatter_anisotropy: f32,
+        ior: f32,
+    ) -> Self {
+        let d = attenuation_distance;
+        let sigma_t = attenuation_color.to_array().map(|c| {
+            // −ln c ∈ [0, +∞]: NaN reads as 1 (no attenuation), as does anything above 1.
+            let k = -libm::logf(clamp_or(c, 0.0, 1.0, 1.0));
+            if !(k > 0.0) || d.is_nan() || d == f32::INFINITY {
+                0.0
+            } else if !(d > 0.0) {
+                f32::INFINITY
+            } else {
+                k / d
+            }
+        });
+        Self::from_multiple_scattering(table, multiscatter_color, sigma_t, scatter_anisotropy, ior)
+    }
+
+    /// From an Unreal Engine subsurface profile in its Burley mode (UE 5: `SurfaceAlbedo`,
+    /// `MeanFreePathColor`, `MeanFreePathDistance`), with the relative index `eta`:
+    ///
+    /// - `surface_albedo`: the profile's total diffuse reflectance A, ρ_eff here (clamped into
+    ///   [0, 1]);
+    /// - `mean_free_path_color` × `mean_free_path_distance` = ℓ per channel, in the profile's
+    ///   length unit (centimetres; Unreal's screen pass multiplies by the profile's
+    ///   `WorldUnitScale`, which `.with_length_scale(world_unit_scale)` repeats).
+    ///
+    /// Unreal shapes its normalized-diffusion kernel with d = [`UNREAL_MFP_SCALE`] · ℓ / s(A),
+    /// s(A) = 1.85 − A + 7|A − 0.8|³ (its `GetPerpendicularScalingFactor`, the fit Christensen &
+    /// Burley made with ℓ = 1/σt of an isotropic medium; the 0.6 is its
+    /// `Dmfp2MfpMagicNumber`). So the medium that kernel stands for has σ't = 1/(0.6 ℓ) and g =
+    /// 0, which is what this builds: on a normalized-diffusion table baked with the
+    /// `searchlight` fit it is Unreal's kernel itself (tested against the closed form), and on
+    /// a physical table the transport the kernel approximates.
+    ///
+    /// ```
+    /// use bssrdf_runtime::{Material, Table, glam::Vec3};
+    /// static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// let t = Table::from_bytes(BYTES)?;
+    /// let (albedo, color, distance) = (Vec3::new(0.8, 0.5, 0.2), Vec3::new(1.0, 0.5, 0.25), 1.2);
+    /// let m = Material::from_unreal(t, albedo, color, distance, 1.4);
+    /// assert!((m.rho_eff() - albedo).abs().max_element() < 2e-4);
+    /// let want = Vec3::ONE / (0.6 * distance * color); // σ't = 1/(0.6 ℓ)
+    /// assert!(((m.sigma_t_prime() - want) / want).abs().max_element() < 1e-6);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
+    pub fn from_unreal(
+        table: Table<'a>,
+        surface_albedo: Vec3,
+        mean_free_path_color: Vec3,
+        mean_free_path_distance: f32,
+        eta: f32,
+    ) -> Self {
+        let l = mean_free_path_color * (mean_free_path_distance * UNREAL_MFP_SCALE);
+        let sigma_t = l.to_array().map(extinction_of_mean_free_path);
+        Self::from_multiple_scattering(table, surface_albedo, sigma_t, 0.0, eta)
+    }
+
+    /// What the artist parameterisations share: the colour is ρ_eff (α' by the table's
+    /// inversion), `sigma_t` the unreduced extinction σa + σs per channel and `g` the
+    /// Henyey–Greenstein anisotropy (clamped into [−0.999, 0.999], NaN → 0). With the absorption
+    /// fraction a = 1 − α' and σs' = (1 − g)σs, σ't = σt (1 − g) / (1 − g·a) (from α' =
+    /// σs(1 − g)/(σt − gσs)).
+    fn from_multiple_scattering(
+        table: Table<'a>,
+        color: Vec3,
+        sigma_t: [f32; 3],
+        g: f32,
+        eta: f32,
+    ) -> Self {
+        let g = clamp_or(g, -0.999, 0.999, 0.0);
+        let albedo = color
             .to_array()
             .map(|r| table.albedo_for_rho_eff(clamp_or(r, 0.0, 1.0, 0.0)));
-        let mfp = subsurface_radius_scale * subsurface_radius;
-        let sigma_t = Vec3::from_array(core::array::from_fn(|c| {
-            let l = component(mfp, c);
-            let sigma = if l.is_nan() {
-                1.0
-            } else if l > 0.0 {
-                1.0 / l
-            } else {
-                SIGMA_T_MAX
-            };
-            sigma * (1.0 - g) / (1.0 - g * albedo[c].absorption())
-        }));
-        Self::from_albedos(table, albedo, sigma_t, eta)
+        let sigma_t_prime =
+            core::array::from_fn(|c| sigma_t[c] * (1.0 - g) / (1.0 - g * albedo[c].absorption()));
+        Self::from_albedos(table, albedo, Vec3::from_array(sigma_t_prime), eta)
     }
 
     /// A measured [`Preset`], with its η; lengths in mm ([`PRESET_UNIT`](crate::PRESET_UNIT)).
