@@ -261,14 +261,14 @@ impl Channel {
 }
 
 impl Channel {
-    /// [`sample`](Self::sample) for four numbers at once (the loop body of
-    /// [`Table::sample_many`]): the u → position arithmetic is written over four lanes, which
-    /// the compiler keeps in one SIMD register (SSE2, NEON, simd128: no `unsafe`, no target
-    /// features; measured 1.4× the scalar loop's throughput), then each lane reads its row.
-    /// The same arithmetic per lane as `sample`, so the same results, bit for bit.
+    /// [`sample`](Self::sample) for `W` numbers at once (the loop body of
+    /// [`Table::sample_many`], W = [`LANES`](crate::material::LANES)): the u → position
+    /// arithmetic is written across the lanes, which the compiler runs as SIMD (SSE2, NEON,
+    /// simd128: no `unsafe`, no target features), then each lane reads its row. The same
+    /// arithmetic per lane as `sample`, so the same results, bit for bit.
     #[inline(always)]
-    pub fn sample4(&self, u: [f32; 4]) -> [f32; 4] {
-        let s: [f32; 4] = core::array::from_fn(|k| {
+    pub fn sample_lanes<const W: usize>(&self, u: &[f32; W]) -> [f32; W] {
+        let s: [f32; W] = core::array::from_fn(|k| {
             crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1
         });
         core::array::from_fn(|k| self.radius_at(s[k]))

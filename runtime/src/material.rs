@@ -68,6 +68,30 @@ fn coefficient(x: f32) -> f32 {
     clamp_or(x, 0.0, SIGMA_T_MAX, 0.0)
 }
 
+/// Radii [`Material::sample_many`] computes side by side: sixteen measured fastest here (1.9×
+/// the per-call rate; four gave 1.4×, sixty-four spilled to the stack).
+pub const LANES: usize = 16;
+
+/// `out[i] = one(x[i])` for i below the shorter length, [`LANES`] at a time through `lanes`
+/// (which must give the same bits as `one`).
+#[inline(always)]
+pub(crate) fn many(
+    x: &[f32],
+    out: &mut [f32],
+    lanes: impl Fn(&[f32; LANES]) -> [f32; LANES],
+    one: impl Fn(f32) -> f32,
+) {
+    let n = x.len().min(out.len());
+    let (xs, x_rest) = x[..n].as_chunks::<LANES>();
+    let (os, o_rest) = out[..n].as_chunks_mut::<LANES>();
+    for (o, x) in os.iter_mut().zip(xs) {
+        *o = lanes(x);
+    }
+    for (o, &x) in o_rest.iter_mut().zip(x_rest) {
+        *o = one(x);
+    }
+}
+
 /// Unreal Engine's ratio of the length its Burley kernel is shaped with to the profile's mean
 /// free path (`Dmfp2MfpMagicNumber` in its `SubsurfaceProfile.cpp` and
 /// `BurleyNormalizedSSSCommon.ush`): see [`Material::from_unreal`].
@@ -548,6 +572,43 @@ impl<'a> Material<'a> {
                 None => self.table.cdf(self.albedos[c], r),
             }
         }))
+    }
+
+    /// Many radii of one `channel`: `out[i]` = [`sample`](Self::sample)`(channel, u[i])`, bit
+    /// for bit, for i below the shorter length (a kernel, a batch of probe rays, a wavefront).
+    /// [`LANES`] at a time, each step across them, which the compiler runs as SIMD (about
+    /// twice the per-call rate here).
+    pub fn sample_many(&self, channel: usize, u: &[f32], out: &mut [f32]) {
+        match &self.sample_luts {
+            Some(l) => {
+                let l = &l[channel.min(2)];
+                many(u, out, |u| l.sample_lanes(u), |u| l.sample(u));
+            }
+            None => many(
+                u,
+                out,
+                |u| u.map(|u| self.sample(channel, u)),
+                |u| self.sample(channel, u),
+            ),
+        }
+    }
+
+    /// [`pdf_channel`](Self::pdf_channel) at many radii, for i below the shorter length. One
+    /// radius at a time: the pdf's intervals hold the three channels side by side (for the
+    /// RGB pdf), so one channel's coefficients are strided and a lane-parallel loop measured
+    /// slower (7.1 ns against 5.2 ns per radius here).
+    pub fn pdf_many(&self, channel: usize, r: &[f32], out: &mut [f32]) {
+        for (o, &r) in out.iter_mut().zip(r) {
+            *o = self.pdf_channel(channel, r);
+        }
+    }
+
+    /// [`profile_channel`](Self::profile_channel) at many radii, for i below the shorter
+    /// length, one radius at a time as [`pdf_many`](Self::pdf_many).
+    pub fn profile_many(&self, channel: usize, r: &[f32], out: &mut [f32]) {
+        for (o, &r) in out.iter_mut().zip(r) {
+            *o = self.profile_channel(channel, r);
+        }
     }
 
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.

@@ -30,6 +30,7 @@ use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
 use crate::interp::{catmull_rom_weights, end_ghost, interval_cubic};
+use crate::material::LANES;
 use crate::math::{clamp_or, exp, exp_m1, floor_index, select, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
@@ -408,7 +409,7 @@ impl<'s> PreparedTable<'s> {
         for (j, c) in row.iter_mut().enumerate().take(n) {
             *c = blend(self.inverse, j * self.c.padded + a.row, &a.w);
         }
-        for (o, &u) in out.iter_mut().zip(u) {
+        let one = |u: f32| {
             let (s, nu2) = self.column(u);
             // grid_at's arithmetic on the pre-blended row.
             let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
@@ -416,8 +417,21 @@ impl<'s> PreparedTable<'s> {
             let t = sc - j as f32;
             let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
             let g = (p + t * q) + (t * t) * (r + t * w);
-            *o = self.radius(g, s, nu2, r_end);
-        }
+            self.radius(g, s, nu2, r_end)
+        };
+        // The same arithmetic, each step across LANES numbers (SIMD where the target has it).
+        let lanes = |u: &[f32; LANES]| {
+            let col: [(f32, f32); LANES] = core::array::from_fn(|k| self.column(u[k]));
+            let g: [f32; LANES] = core::array::from_fn(|k| {
+                let sc = min_or_b(max_or_b(col[k].0.max(1.0), 0.0), self.c.u_last);
+                let j = floor_index(sc).min(n - 1);
+                let t = sc - j as f32;
+                let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
+                (p + t * q) + (t * t) * (r + t * w)
+            });
+            core::array::from_fn(|k| self.radius(g[k], col[k].0, col[k].1, r_end))
+        };
+        crate::material::many(u, out, lanes, one);
     }
 
     /// Inverse-CDF column position s = ν (N_u − 1) and ν² of `u` (clamped into [0, 1], NaN →

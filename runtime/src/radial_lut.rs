@@ -162,6 +162,33 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     }
 }
 
+impl<const L: usize, const N: usize> Intervals<L, N> {
+    /// [`at_lane`](Self::at_lane) of lane `l` at `W` independent points, step by step across
+    /// the points (structure of arrays), so the compiler can run each step as SIMD; the table
+    /// reads stay per point. Point for point the same operations as `at_lane`, so the same
+    /// bits.
+    #[inline(always)]
+    fn at_lanes<const W: usize>(&self, e: [usize; W], m: [f32; W], l: usize) -> [f32; W] {
+        let l = l.min(L - 1);
+        let e: [usize; W] = core::array::from_fn(|k| e[k].min(OCTAVES));
+        let u: [f32; W] =
+            core::array::from_fn(|k| max_or_b((m[k] - self.offset[e[k]]) * self.scale[e[k]], 0.0));
+        let j: [usize; W] =
+            core::array::from_fn(|k| floor_index(u[k]).min(usize::from(self.last[e[k]])));
+        let t: [f32; W] = core::array::from_fn(|k| u[k] - j[k] as f32);
+        let i: [usize; W] =
+            core::array::from_fn(|k| (usize::from(self.start[e[k]]) + j[k]).min(Self::ZERO));
+        let c: [[f32; 4]; W] = core::array::from_fn(|k| {
+            let [a, b, c, d] = &self.coef[i[k]];
+            [a[l], b[l], c[l], d[l]]
+        });
+        core::array::from_fn(|k| {
+            let [a, b, cc, d] = c[k];
+            (a + t[k] * b) + (t[k] * t[k]) * (cc + t[k] * d)
+        })
+    }
+}
+
 /// Exponent bits and mantissa fraction of a float.
 #[inline(always)]
 fn split(x: f32) -> (u32, f32) {
@@ -396,5 +423,31 @@ impl SampleLut {
         let m = select(small && !high, 0.0, m);
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
         max_or_b(self.lut.at(o, m)[0], 0.0)
+    }
+
+    /// [`sample`](Self::sample) of `W` random numbers at once, bit for bit (the same
+    /// operations, lane by lane, arranged so that each step can run as SIMD).
+    #[inline(always)]
+    pub(crate) fn sample_lanes<const W: usize>(&self, u: &[f32; W]) -> [f32; W] {
+        let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
+        let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
+        let w: [f32; W] =
+            core::array::from_fn(|k| select(high[k], max_or_b(1.0 - u[k], self.w_top), u[k]));
+        let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
+        let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
+        let m: [f32; W] =
+            core::array::from_fn(|k| f32::from_bits((bits[k] & 0x007f_ffff) | 0x3f80_0000) - 1.0);
+        let o: [usize; W] = core::array::from_fn(|k| {
+            let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased[k]) as usize;
+            let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
+            let mask = usize::from(high[k]).wrapping_neg();
+            (o_high & mask) | (o_low & !mask)
+        });
+        let m: [f32; W] = core::array::from_fn(|k| {
+            let small = biased[k] < 127 - LOW_OCTAVES as u32;
+            select(small && !high[k], 0.0, m[k])
+        });
+        let v = self.lut.at_lanes(o, m, 0);
+        core::array::from_fn(|k| max_or_b(v[k], 0.0))
     }
 }

@@ -411,16 +411,7 @@ impl<'a> Table<'a> {
         let albedo = albedo.into();
         match self.channel(albedo) {
             Some(c) => {
-                let n = out.len().min(u.len());
-                let (out, u) = (&mut out[..n], &u[..n]);
-                let mut oc = out.chunks_exact_mut(4);
-                let mut uc = u.chunks_exact(4);
-                for (o, u) in (&mut oc).zip(&mut uc) {
-                    o.copy_from_slice(&c.sample4([u[0], u[1], u[2], u[3]]));
-                }
-                for (o, &u) in oc.into_remainder().iter_mut().zip(uc.remainder()) {
-                    *o = c.sample(u);
-                }
+                crate::material::many(u, out, |u| c.sample_lanes(u), |u| c.sample(u));
             }
             None => {
                 for (o, &u) in out.iter_mut().zip(u) {

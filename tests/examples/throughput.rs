@@ -222,6 +222,19 @@ fn main() {
         |i| m.sample(black_box(ch[i]), black_box(x.u[i])),
         |i| pbrt.sample(albedo[black_box(ch[i])], black_box(x.u[i])),
     );
+    // Many radii of one channel: the lane-parallel slice call against the baseline's loop at
+    // that channel's albedo.
+    let ours = |out: &mut [f32]| m.sample_many(1, black_box(&x.u), out);
+    let base = |out: &mut [f32]| {
+        for (o, &u) in out.iter_mut().zip(black_box(&x.u)) {
+            *o = pbrt.sample(albedo[1], u);
+        }
+    };
+    report(
+        "material_sample_many",
+        "pbrt_material_sample_many",
+        compare(ours, base),
+    );
     vs_pbrt(
         "material_pdf",
         |i| m.pdf_channel(black_box(ch[i]), black_box(r[i])),

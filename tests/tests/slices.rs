@@ -63,3 +63,74 @@ fn sample_many_is_the_prepared_channel() {
         }
     }
 }
+
+/// Inputs for the material slice calls: a dense sweep plus every edge (0, 1, NaN, ±∞, negative,
+/// subnormal, beyond the support), in a length that is not a multiple of the lane count.
+fn hostile(scale: f32) -> Vec<f32> {
+    (0..=4099)
+        .map(|i| scale * (i as f32 / 4099.0).powi(3))
+        .chain([
+            0.0,
+            -0.0,
+            1.0,
+            0.5,
+            0.499_999_97,
+            0.500_000_06,
+            1e-7,
+            1e-30,
+            f32::from_bits(1),
+            1.0 - f32::EPSILON,
+            f32::NAN,
+            -f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            -1.0,
+            2.0,
+            1e30 * scale,
+        ])
+        .collect()
+}
+
+#[test]
+fn material_slices_are_the_scalar_calls() {
+    use bssrdf_runtime::material::LANES;
+    use bssrdf_runtime::{Material, glam::Vec3};
+    for bytes in TABLES {
+        let t = Table::from_bytes(bytes).unwrap();
+        for (albedo, sigma_t) in [
+            (Vec3::new(0.99, 0.999, 0.9999), Vec3::ONE),
+            (Vec3::new(0.3, 0.8, 1.0), Vec3::new(0.01, 1.0, 100.0)),
+            (Vec3::new(0.0, 0.5, 0.95), Vec3::new(1e3, 2.0, 0.5)),
+        ] {
+            let m = Material::from_albedo(t, albedo, sigma_t, 1.33);
+            let u = hostile(1.0);
+            let r = hostile(30.0 / sigma_t.min_element());
+            assert_ne!(u.len() % LANES, 0, "the remainder path is exercised too");
+            for c in 0..4 {
+                let mut out = vec![-1.0f32; u.len() + 5];
+                m.sample_many(c, &u, &mut out);
+                for (i, &ui) in u.iter().enumerate() {
+                    assert_eq!(out[i].to_bits(), m.sample(c, ui).to_bits(), "c={c} u={ui}");
+                }
+                assert!(out[u.len()..].iter().all(|&o| o == -1.0));
+                let mut out = vec![-1.0f32; r.len()];
+                m.pdf_many(c, &r, &mut out);
+                for (i, &ri) in r.iter().enumerate() {
+                    let want = m.pdf_channel(c, ri);
+                    assert_eq!(out[i].to_bits(), want.to_bits(), "pdf c={c} r={ri}");
+                    assert!(want.is_finite());
+                }
+                m.profile_many(c, &r, &mut out);
+                for (i, &ri) in r.iter().enumerate() {
+                    let want = m.profile_channel(c, ri);
+                    assert_eq!(out[i].to_bits(), want.to_bits(), "profile c={c} r={ri}");
+                    assert!(want.is_finite());
+                }
+            }
+            // Shorter output than input: only what fits is written.
+            let mut out = vec![0.0f32; 3];
+            m.sample_many(0, &u, &mut out);
+            assert_eq!(out[2].to_bits(), m.sample(0, u[2]).to_bits());
+        }
+    }
+}
