@@ -35,7 +35,7 @@ use crate::channel::Channel;
 use crate::fresnel::Directional;
 use crate::math::clamp_or;
 use crate::presets::Preset;
-use crate::radial_lut::{RadialLut, SampleLut};
+use crate::radial_lut::{RadialLut, SampleLut, sample_lanes_of};
 use crate::table::{MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use core::f32::consts::PI;
 use glam::Vec3;
@@ -533,7 +533,7 @@ impl<'a> Material<'a> {
     pub fn pdf(&self, r: f32) -> Vec3 {
         if let Some(l) = &self.lut {
             // All three channels from one 4-wide lookup.
-            let [x, y, z, _] = l.pdf3(r);
+            let [x, y, z, _] = l.pdf3(r).to_array();
             return Vec3::new(x, y, z);
         }
         Vec3::new(
@@ -641,6 +641,34 @@ impl<'a> Material<'a> {
     pub fn sample_radius(&self, u: f32) -> (usize, f32) {
         let (c, u) = Self::select_channel(u);
         (c, self.sample(c, u))
+    }
+
+    /// The RGB step for many numbers (a wavefront of hits on this material):
+    /// `radius[i]`, `pdf[i]` = [`sample_radius`](Self::sample_radius)`(u[i]).1` and its
+    /// [`pdf_radius`](Self::pdf_radius), bit for bit, for i below the shortest length;
+    /// [`LANES`] at a time, each step across them.
+    pub fn sample_radius_many(&self, u: &[f32], radius: &mut [f32], pdf: &mut [f32]) {
+        let n = u.len().min(radius.len()).min(pdf.len());
+        let (u, radius, pdf) = (&u[..n], &mut radius[..n], &mut pdf[..n]);
+        let (Some(luts), Some(_)) = (&self.sample_luts, &self.lut) else {
+            for ((r, p), &u) in radius.iter_mut().zip(pdf.iter_mut()).zip(u) {
+                *r = self.sample_radius(u).1;
+                *p = self.pdf_radius(*r);
+            }
+            return;
+        };
+        let (us, u_rest) = u.as_chunks::<LANES>();
+        let (rs, r_rest) = radius.as_chunks_mut::<LANES>();
+        let (ps, p_rest) = pdf.as_chunks_mut::<LANES>();
+        for ((r, p), u) in rs.iter_mut().zip(ps.iter_mut()).zip(us) {
+            let pick: [(usize, f32); LANES] = u.map(Self::select_channel);
+            *r = sample_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1));
+            *p = r.map(|r| self.pdf_radius(r));
+        }
+        for ((r, p), &u) in r_rest.iter_mut().zip(p_rest.iter_mut()).zip(u_rest) {
+            *r = self.sample_radius(u).1;
+            *p = self.pdf_radius(*r);
+        }
     }
 
     /// Density of [`sample_radius`](Self::sample_radius): the mean over channels of

@@ -26,6 +26,7 @@
 
 use crate::axis::UAxis;
 use crate::math::{floor_index, max_or_b, min_or_b, select};
+use glam::Vec4;
 
 /// Intervals a [`SampleLut`] holds (the last is the zero interval).
 pub const LUT_INTERVALS: usize = 448;
@@ -162,31 +163,37 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     }
 }
 
-impl<const L: usize, const N: usize> Intervals<L, N> {
-    /// [`at_lane`](Self::at_lane) of lane `l` at `W` independent points, step by step across
-    /// the points (structure of arrays), so the compiler can run each step as SIMD; the table
-    /// reads stay per point. Point for point the same operations as `at_lane`, so the same
-    /// bits.
-    #[inline(always)]
-    fn at_lanes<const W: usize>(&self, e: [usize; W], m: [f32; W], l: usize) -> [f32; W] {
-        let l = l.min(L - 1);
-        let e: [usize; W] = core::array::from_fn(|k| e[k].min(OCTAVES));
-        let u: [f32; W] =
-            core::array::from_fn(|k| max_or_b((m[k] - self.offset[e[k]]) * self.scale[e[k]], 0.0));
-        let j: [usize; W] =
-            core::array::from_fn(|k| floor_index(u[k]).min(usize::from(self.last[e[k]])));
-        let t: [f32; W] = core::array::from_fn(|k| u[k] - j[k] as f32);
-        let i: [usize; W] =
-            core::array::from_fn(|k| (usize::from(self.start[e[k]]) + j[k]).min(Self::ZERO));
-        let c: [[f32; 4]; W] = core::array::from_fn(|k| {
-            let [a, b, c, d] = &self.coef[i[k]];
-            [a[l], b[l], c[l], d[l]]
-        });
-        core::array::from_fn(|k| {
-            let [a, b, cc, d] = c[k];
-            (a + t[k] * b) + (t[k] * t[k]) * (cc + t[k] * d)
-        })
-    }
+/// [`Intervals::at_lane`] of lane `l` at `W` independent points, point k read from
+/// `lut(k)`, step by step across the points (structure of arrays), so the compiler can run
+/// each step as SIMD; the table reads stay per point. Point for point the same operations as
+/// `at_lane`, so the same bits.
+#[inline(always)]
+fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
+    lut: impl Fn(usize) -> &'l Intervals<L, N>,
+    e: [usize; W],
+    m: [f32; W],
+    l: usize,
+) -> [f32; W] {
+    let l = l.min(L - 1);
+    let e: [usize; W] = core::array::from_fn(|k| e[k].min(OCTAVES));
+    let u: [f32; W] = core::array::from_fn(|k| {
+        let t = lut(k);
+        max_or_b((m[k] - t.offset[e[k]]) * t.scale[e[k]], 0.0)
+    });
+    let j: [usize; W] =
+        core::array::from_fn(|k| floor_index(u[k]).min(usize::from(lut(k).last[e[k]])));
+    let t: [f32; W] = core::array::from_fn(|k| u[k] - j[k] as f32);
+    let i: [usize; W] = core::array::from_fn(|k| {
+        (usize::from(lut(k).start[e[k]]) + j[k]).min(Intervals::<L, N>::ZERO)
+    });
+    let c: [[f32; 4]; W] = core::array::from_fn(|k| {
+        let [a, b, c, d] = &lut(k).coef[i[k]];
+        [a[l], b[l], c[l], d[l]]
+    });
+    core::array::from_fn(|k| {
+        let [a, b, cc, d] = c[k];
+        (a + t[k] * b) + (t[k] * t[k]) * (cc + t[k] * d)
+    })
 }
 
 /// Exponent bits and mantissa fraction of a float.
@@ -289,13 +296,21 @@ impl RadialLut {
     }
 
     /// The three physical pdfs (lanes 0–2; lane 3 is 0) at physical radius `r`: 0 for r < 0,
-    /// r ≥ the channel's r_end and NaN.
+    /// r ≥ the channel's r_end and NaN. In glam's `Vec4` (one SIMD register where the target
+    /// has one): the same operations per lane as [`pdf`](Self::pdf), so the same bits.
     #[inline(always)]
-    pub(crate) fn pdf3(&self, r: f32) -> [f32; 4] {
+    pub(crate) fn pdf3(&self, r: f32) -> Vec4 {
         let (e, m) = self.position(r);
-        let v = self.lut.at(e, m);
-        // max_or_b: a cubic between wildly different nodes of a hostile table may dip below 0.
-        core::array::from_fn(|c| select(r >= 0.0 && r < self.r_end[c], max_or_b(v[c], 0.0), 0.0))
+        let (i, t) = self.lut.locate(e, m);
+        let [a, b, c, d] = self.lut.coef[i].map(Vec4::from_array);
+        let t2 = t * t;
+        let v = (a + t * b) + t2 * (c + t * d);
+        let rv = Vec4::splat(r);
+        // max_or_b(v, 0) as a compare and select: a cubic between wildly different nodes of a
+        // hostile table may dip below 0.
+        let v = Vec4::select(v.cmpgt(Vec4::ZERO), v, Vec4::ZERO);
+        let inside = rv.cmpge(Vec4::ZERO) & rv.cmplt(Vec4::from_array(self.r_end));
+        Vec4::select(inside, v, Vec4::ZERO)
     }
 
     /// Channel `c`'s (clamped into 0..=2) physical pdf at physical radius `r`, reading that
@@ -429,25 +444,35 @@ impl SampleLut {
     /// operations, lane by lane, arranged so that each step can run as SIMD).
     #[inline(always)]
     pub(crate) fn sample_lanes<const W: usize>(&self, u: &[f32; W]) -> [f32; W] {
-        let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
-        let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
-        let w: [f32; W] =
-            core::array::from_fn(|k| select(high[k], max_or_b(1.0 - u[k], self.w_top), u[k]));
-        let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
-        let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
-        let m: [f32; W] =
-            core::array::from_fn(|k| f32::from_bits((bits[k] & 0x007f_ffff) | 0x3f80_0000) - 1.0);
-        let o: [usize; W] = core::array::from_fn(|k| {
-            let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased[k]) as usize;
-            let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
-            let mask = usize::from(high[k]).wrapping_neg();
-            (o_high & mask) | (o_low & !mask)
-        });
-        let m: [f32; W] = core::array::from_fn(|k| {
-            let small = biased[k] < 127 - LOW_OCTAVES as u32;
-            select(small && !high[k], 0.0, m[k])
-        });
-        let v = self.lut.at_lanes(o, m, 0);
-        core::array::from_fn(|k| max_or_b(v[k], 0.0))
+        sample_lanes_of(|_| self, u)
     }
+}
+
+/// [`SampleLut::sample`] of `W` random numbers, number k from `lut(k)` (the RGB step's lanes
+/// each sample their own channel), bit for bit, each step across the numbers.
+#[inline(always)]
+pub(crate) fn sample_lanes_of<'l, const W: usize>(
+    lut: impl Fn(usize) -> &'l SampleLut,
+    u: &[f32; W],
+) -> [f32; W] {
+    let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
+    let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
+    let w: [f32; W] =
+        core::array::from_fn(|k| select(high[k], max_or_b(1.0 - u[k], lut(k).w_top), u[k]));
+    let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
+    let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
+    let m: [f32; W] =
+        core::array::from_fn(|k| f32::from_bits((bits[k] & 0x007f_ffff) | 0x3f80_0000) - 1.0);
+    let o: [usize; W] = core::array::from_fn(|k| {
+        let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased[k]) as usize;
+        let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
+        let mask = usize::from(high[k]).wrapping_neg();
+        (o_high & mask) | (o_low & !mask)
+    });
+    let m: [f32; W] = core::array::from_fn(|k| {
+        let small = biased[k] < 127 - LOW_OCTAVES as u32;
+        select(small && !high[k], 0.0, m[k])
+    });
+    let v = at_lanes(|k| &lut(k).lut, o, m, 0);
+    core::array::from_fn(|k| max_or_b(v[k], 0.0))
 }

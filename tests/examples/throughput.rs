@@ -259,6 +259,25 @@ fn main() {
             (pbrt.pdf(albedo[0], r) + pbrt.pdf(albedo[1], r) + pbrt.pdf(albedo[2], r)) / 3.0
         },
     );
+    // The same step for a wavefront of hits on one material: the lane-parallel slice call.
+    let mut pdf_out = vec![0.0f32; N];
+    let ours = |out: &mut [f32]| {
+        m.sample_radius_many(black_box(&x.u), out, &mut pdf_out);
+        black_box(&mut pdf_out);
+    };
+    let base = |out: &mut [f32]| {
+        for (o, &u) in out.iter_mut().zip(black_box(&x.u)) {
+            let u3 = u * 3.0;
+            let c = (u3 as usize).min(2);
+            let r = pbrt.sample(albedo[c], u3 - c as f32);
+            *o = (pbrt.pdf(albedo[0], r) + pbrt.pdf(albedo[1], r) + pbrt.pdf(albedo[2], r)) / 3.0;
+        }
+    };
+    report(
+        "material_rgb_step_many",
+        "pbrt_material_rgb_step_many",
+        compare(ours, base),
+    );
     // Ours is precomputed per channel when the material is built (a load); the baseline takes
     // a second sample at u = 0.999 per call, as pbrt bounds its probe rays.
     vs_pbrt(

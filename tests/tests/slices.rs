@@ -119,6 +119,9 @@ fn material_slices_are_the_scalar_calls() {
                     let want = m.pdf_channel(c, ri);
                     assert_eq!(out[i].to_bits(), want.to_bits(), "pdf c={c} r={ri}");
                     assert!(want.is_finite());
+                    // The three-channel pdf (one 4-wide lookup) is each channel's, bit for bit.
+                    let rgb = m.pdf(ri).to_array();
+                    assert_eq!(rgb[c.min(2)].to_bits(), want.to_bits(), "pdf3 c={c} r={ri}");
                 }
                 m.profile_many(c, &r, &mut out);
                 for (i, &ri) in r.iter().enumerate() {
@@ -132,5 +135,29 @@ fn material_slices_are_the_scalar_calls() {
             m.sample_many(0, &u, &mut out);
             assert_eq!(out[2].to_bits(), m.sample(0, u[2]).to_bits());
         }
+    }
+}
+
+#[test]
+fn rgb_step_slice_is_the_scalar_calls() {
+    use bssrdf_runtime::{Material, glam::Vec3};
+    for bytes in TABLES {
+        let t = Table::from_bytes(bytes).unwrap();
+        let m = Material::from_albedo(
+            t,
+            Vec3::new(0.3, 0.9, 0.999),
+            Vec3::new(0.02, 1.0, 50.0),
+            1.33,
+        );
+        let u = hostile(1.0);
+        let (mut r, mut p) = (vec![-1.0f32; u.len()], vec![-1.0f32; u.len() + 2]);
+        m.sample_radius_many(&u, &mut r, &mut p);
+        for (i, &ui) in u.iter().enumerate() {
+            let (_, want) = m.sample_radius(ui);
+            assert_eq!(r[i].to_bits(), want.to_bits(), "u={ui}");
+            assert_eq!(p[i].to_bits(), m.pdf_radius(want).to_bits(), "u={ui}");
+            assert!(p[i].is_finite() && p[i] >= 0.0);
+        }
+        assert!(p[u.len()..].iter().all(|&x| x == -1.0));
     }
 }
