@@ -552,6 +552,39 @@ impl<'a> Table<'a> {
     pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
         self.row_params(albedo.into()).r_end
     }
+
+    /// Value `index` of a stored `section`, as the file holds it (FORMAT.md; f16 grids widened
+    /// to f32 exactly): row-major N_a × [`ROW_FIELDS`](crate::format::ROW_FIELDS) for
+    /// [`Section::Rows`], N_ρ values for [`Section::InverseAlbedo`], N_a × N_r (profile,
+    /// forward CDF) or N_a × N_u (inverse CDF) for the grids. `None` past the section's end.
+    ///
+    /// For exports (the generator's EXR) and tools that upload the encoded data themselves;
+    /// queries never need it.
+    pub fn stored(&self, section: Section, index: usize) -> Option<f32> {
+        let (len, value) = match section {
+            Section::Rows => (self.rows.len(), self.rows.get(index)),
+            Section::InverseAlbedo => (self.inverse_albedo.len(), self.inverse_albedo.get(index)),
+            Section::Profile => (self.profile.len(), self.profile.get_checked(index)),
+            Section::Forward => (self.forward.len(), self.forward.get_checked(index)),
+            Section::Inverse => (self.inverse.len(), self.inverse.get_checked(index)),
+        };
+        (index < len).then_some(value)
+    }
+}
+
+/// The data sections of a table file, in file order (FORMAT.md), for [`Table::stored`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Section {
+    /// ROWS: per albedo row ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999), 1/w(r_end).
+    Rows,
+    /// INVERSE_ALBEDO: √(1 − α') at the ρ_eff-inverse nodes.
+    InverseAlbedo,
+    /// PROFILE: the encoded radial density.
+    Profile,
+    /// FORWARD: T = −ln(1 − cdf) at the radial nodes.
+    Forward,
+    /// INVERSE: the encoded inverse CDF.
+    Inverse,
 }
 
 /// u → (ν², column position s = ν·`nodes`) on the inverse-CDF axis, u clamped into [0, 1]

@@ -394,7 +394,10 @@ pub(crate) fn emit(
     let table = Table::from_bytes(&bytes)
         .map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
     let image = match &out.exr {
-        Some(_) => Some(crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?),
+        Some(_) => Some(
+            crate::exr_export::encode(&table)
+                .map_err(|e| CliError::Io(format!("internal error, {e}")))?,
+        ),
         None => None,
     };
     let mut contents: Vec<&[u8]> = vec![&bytes];
