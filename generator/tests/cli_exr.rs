@@ -61,7 +61,7 @@ fn bake(d: &Path, tag: &str, model: &[&str], precision: &str) -> (Vec<u8>, Vec<u
 
 fn floats(v: &AttributeValue) -> Vec<f32> {
     match v {
-        AttributeValue::Custom { kind, bytes } if kind.to_string() == "floatvector" => bytes
+        AttributeValue::Custom { kind, bytes } if kind == &Text::from("floatvector") => bytes
             .chunks_exact(4)
             .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
             .collect(),

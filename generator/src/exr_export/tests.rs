@@ -148,7 +148,7 @@ fn encoded_parts_are_the_table_sections() {
                 assert_eq!(t.stored(section, v.len()), None);
                 seen += 1;
             }
-            if layer.attributes.layer_name.as_ref().unwrap().to_string() == "encoded_radial" {
+            if layer.attributes.layer_name == Some(Text::from("encoded_radial")) {
                 let Some(AttributeValue::Custom { kind, bytes: b }) =
                     layer.attributes.other.get(&Text::from("rows"))
                 else {
