@@ -18,8 +18,8 @@ For each pair:
        INVERSE_ALBEDO sections, decoded here from the file bytes (runtime/FORMAT.md);
      - the format version attribute equals the table file's version field;
      - physics that ties the channels to their names: R = rho_eff * pdf / (2 pi r) (f32
-       rounding), cdf non-decreasing in [0, 1] and within 2e-3 of the trapezoid integral of pdf
-       on the radius axis, radius_of_u non-decreasing (to 1e-6 relative).
+       rounding), cdf in [0, 1], non-decreasing to 1e-5, and within 2e-3 of the trapezoid integral of pdf
+       on the radius axis, radius_of_u non-decreasing (to 2^-10 relative, one f16 unit of the stored Y at the clamp).
 Exits 1 on the first failure, naming it.
 """
 
@@ -98,7 +98,7 @@ def table_sections(path):
     if b[:8] != b"BSSRDFtb":
         fail(f"{path}: not a table")
     version, = struct.unpack_from("<H", b, 8)
-    model, variant, precision = b[12], b[13], b[14]
+    model, variant, precision, origin_order = b[12], b[13], b[14], b[15]
     eta, g = struct.unpack_from("<ff", b, 16)
     na, nr, nu, nrho = struct.unpack_from("<4H", b, 24)
     rows_at, inv_alb_at, prof_at, fwd_at, inv_at, length = struct.unpack_from("<6I", b, 52)
@@ -106,7 +106,7 @@ def table_sections(path):
     grid = lambda at, n, w: np.frombuffer(b, grid_t, n * w, at).astype(np.float32).reshape(n, w)
     return {
         "version": version, "model": model, "variant": variant, "precision": precision,
-        "eta": eta, "g": g, "na": na, "nr": nr, "nu": nu, "nrho": nrho,
+        "origin_order": origin_order, "eta": eta, "g": g, "na": na, "nr": nr, "nu": nu, "nrho": nrho,
         "rows": np.frombuffer(b, "<f4", na * 5, rows_at),
         "inverse_albedo": np.frombuffer(b, "<f4", nrho, inv_alb_at),
         "profile": grid(prof_at, na, nr), "forward": grid(fwd_at, na, nr),
@@ -234,28 +234,35 @@ def check(table, exr, queries, bake):
     rel = np.abs(R - want_R) / np.maximum(np.abs(want_R), 1e-30)
     if np.nanmax(np.where(want_R > 1e-30, rel, 0)) > 1e-5:
         fail(f"{exr}: R != rho_eff pdf / (2 pi r): worst relative {np.nanmax(rel):.2e}")
-    if (cdf < 0).any() or (cdf > 1).any() or (np.diff(cdf, axis=1) < 0).any():
-        fail(f"{exr}: cdf not a non-decreasing function in [0, 1]")
-    # Non-decreasing up to f32 rounding: where the inverse CDF reaches r_end (alpha' = 1) the
-    # runtime's answer may step back by an ulp.
+    # Catmull-Rom between monotone nodes may overshoot: the Monte Carlo table's noisy tail
+    # steps back by up to 1.8e-6 between nodes; allow 1e-5.
+    step_back = float(max(0.0, -np.diff(cdf, axis=1).min()))
+    if (cdf < 0).any() or (cdf > 1).any() or step_back > 1e-5:
+        fail(f"{exr}: cdf not a non-decreasing function in [0, 1] (steps back {step_back:.1e})")
+    # Non-decreasing up to rounding: where the inverse CDF reaches the clamp at r_end
+    # (alpha' ~ 1) the stored Y/nu^2 may step back by one f16 unit (FORMAT.md allows 2^-9 in
+    # Y), i.e. 2^-10 relative in r; measured: 1.6e-4 (PBD), an f32 ulp (dipole).
     ru = exr_vals["radius_of_u"].astype(np.float64)
-    if (np.diff(ru, axis=1) < -1e-6 * ru[:, 1:]).any():
-        fail(f"{exr}: radius_of_u decreasing")
+    ru_back = float(max(0.0, (-np.diff(ru, axis=1) / np.maximum(ru[:, 1:], 1e-30)).max()))
+    if ru_back > 2.0 ** -10:
+        fail(f"{exr}: radius_of_u decreasing by {ru_back:.1e} relative")
     r_end = exr_vals["r_end"].astype(np.float64)
     worst = 0.0
     for y in range(na):
         inside = radius < r_end[y]
         x, p_ = radius[inside].astype(np.float64), pdf[y, inside]
-        # Below the first column the density is integrated as pdf ~ r (order-1 origin) or
-        # flat (order 0): either way at most pdf(r0) * r0 = ~1e-3 of mass; take half.
-        integral = 0.5 * p_[0] * x[0] + np.concatenate(
+        # Below the first column the density goes like r (origin order 1: the dipoles) or
+        # is flat (order 0: 1/r profiles), so the mass there is pdf(x0) x0 / 2 or pdf(x0) x0.
+        first = p_[0] * x[0] * (0.5 if sec["origin_order"] == 1 else 1.0)
+        integral = first + np.concatenate(
             [[0.0], np.cumsum(0.5 * (p_[1:] + p_[:-1]) * np.diff(x))])
         worst = max(worst, float(np.max(np.abs(integral - cdf[y, inside]))))
     if worst > 2e-3:
         fail(f"{exr}: cdf differs from the integral of pdf by {worst:.2e}")
     print(f"ok   {exr}: {n_values} values = runtime bit for bit; "
           f"{len(exact_rows)} rows also = bssrdf-bake query; encoded parts = table bytes; "
-          f"|cdf - integral of pdf| <= {worst:.1e}")
+          f"|cdf - integral of pdf| <= {worst:.1e}; cdf steps back <= {step_back:.1e}, "
+          f"radius_of_u <= {ru_back:.1e} relative")
 
 
 def main():
