@@ -559,16 +559,40 @@ impl<'a> Table<'a> {
     /// forward CDF) or N_a × N_u (inverse CDF) for the grids. `None` past the section's end.
     ///
     /// For exports (the generator's EXR) and tools that upload the encoded data themselves;
-    /// queries never need it.
+    /// queries never need it. Never panics.
+    ///
+    /// ```
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// use bssrdf_runtime::{Section, Table};
+    /// let t = Table::from_bytes(BYTES)?;
+    /// let h = t.header();
+    /// let n = usize::from(h.n_albedo) * usize::from(h.n_u);
+    /// assert!(t.stored(Section::Inverse, n - 1).is_some());
+    /// assert_eq!(t.stored(Section::Inverse, n), None);
+    /// assert_eq!(t.stored(Section::Rows, usize::MAX), None);
+    /// // Row 0's first field is ln r_end at α' = 1.
+    /// let ln_r_end = t.stored(Section::Rows, 0).unwrap();
+    /// assert!((ln_r_end.exp() / t.r_end(1.0f32) - 1.0).abs() < 1e-6);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
     pub fn stored(&self, section: Section, index: usize) -> Option<f32> {
-        let (len, value) = match section {
-            Section::Rows => (self.rows.len(), self.rows.get(index)),
-            Section::InverseAlbedo => (self.inverse_albedo.len(), self.inverse_albedo.get(index)),
-            Section::Profile => (self.profile.len(), self.profile.get_checked(index)),
-            Section::Forward => (self.forward.len(), self.forward.get_checked(index)),
-            Section::Inverse => (self.inverse.len(), self.inverse.get_checked(index)),
+        let len = match section {
+            Section::Rows => self.rows.len(),
+            Section::InverseAlbedo => self.inverse_albedo.len(),
+            Section::Profile => self.profile.len(),
+            Section::Forward => self.forward.len(),
+            Section::Inverse => self.inverse.len(),
         };
-        (index < len).then_some(value)
+        if index >= len {
+            return None;
+        }
+        Some(match section {
+            Section::Rows => self.rows.get(index),
+            Section::InverseAlbedo => self.inverse_albedo.get(index),
+            Section::Profile => self.profile.get_checked(index),
+            Section::Forward => self.forward.get_checked(index),
+            Section::Inverse => self.inverse.get_checked(index),
+        })
     }
 }
 
