@@ -20,7 +20,10 @@ For each pair:
      - physics that ties the channels to their names: R = rho_eff * pdf / (2 pi r) (f32
        rounding), cdf in [0, 1], non-decreasing to 1e-5, and within 2e-3 of the trapezoid integral of pdf
        on the radius axis, radius_of_u non-decreasing (to 2^-10 relative, one f16 unit of the stored Y at the clamp).
-Exits 1 on the first failure, naming it.
+The physics tolerances (cdf steps back <= 1e-5, |cdf - integral| <= 2e-3) are measured on the
+default tables (tables/*.exr, what CI checks); a coarse, noisy table can exceed them where its
+Catmull-Rom interpolation overshoots (a 2^16-photon Monte Carlo table on 24 radial nodes: the
+runtime's cdf steps back by 2.8e-3). Exits 1 on the first failure, naming it.
 """
 
 import argparse
