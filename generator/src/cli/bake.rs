@@ -42,7 +42,8 @@ pub struct OutputArgs {
     /// The table file to write.
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
-    /// Also write the table as OpenEXR (named channels; axes in the `bssrdf` attribute).
+    /// Also write the table as OpenEXR (the runtime's R, pdf, cdf and radius_of_u on axes stated in
+    /// its header, and the raw grids; README, "The EXR twin").
     #[arg(long)]
     pub exr: Option<PathBuf>,
     /// Don't measure the written table against the exact model.
