@@ -282,3 +282,21 @@ fn a_changed_value_is_caught() {
     assert!(caught.is_err(), "a one-ulp change went unnoticed");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The committed `tables/*.exr` hold what the runtime answers on their `.bssrdf` twins.
+#[test]
+fn committed_tables_exrs_match_their_tables() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tables");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let table = entry.unwrap().path();
+        if table.extension().and_then(|e| e.to_str()) != Some("bssrdf") {
+            continue;
+        }
+        let exr = table.with_extension("exr");
+        let (t, e) = (std::fs::read(&table).unwrap(), std::fs::read(&exr).unwrap());
+        check(&t, &e);
+        checked += 1;
+    }
+    assert!(checked >= 9, "only {checked} tables in {}", dir.display());
+}
