@@ -543,6 +543,63 @@ impl<'a> Table<'a> {
     pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
         self.row_params(albedo.into()).r_end
     }
+
+    /// Value `index` of a stored `section`, as the file holds it (FORMAT.md; f16 grids widened
+    /// to f32 exactly): row-major N_a × [`ROW_FIELDS`](crate::format::ROW_FIELDS) for
+    /// [`Section::Rows`], N_ρ values for [`Section::InverseAlbedo`], N_a × N_r (profile,
+    /// forward CDF) or N_a × N_u (inverse CDF) for the grids. `None` past the section's end.
+    ///
+    /// For exports (the generator's EXR) and tools that upload the encoded data themselves;
+    /// queries never need it. Never panics.
+    ///
+    /// ```
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// use bssrdf_runtime::{Section, Table};
+    /// let t = Table::from_bytes(BYTES)?;
+    /// let h = t.header();
+    /// let n = usize::from(h.n_albedo) * usize::from(h.n_u);
+    /// assert!(t.stored(Section::Inverse, n - 1).is_some());
+    /// assert_eq!(t.stored(Section::Inverse, n), None);
+    /// assert_eq!(t.stored(Section::Rows, usize::MAX), None);
+    /// // Row 0's first field is ln r_end at α' = 1.
+    /// let ln_r_end = t.stored(Section::Rows, 0).unwrap();
+    /// assert!((ln_r_end.exp() / t.r_end(1.0f32) - 1.0).abs() < 1e-6);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
+    pub fn stored(&self, section: Section, index: usize) -> Option<f32> {
+        let len = match section {
+            Section::Rows => self.rows.len(),
+            Section::InverseAlbedo => self.inverse_albedo.len(),
+            Section::Profile => self.profile.len(),
+            Section::Forward => self.forward.len(),
+            Section::Inverse => self.inverse.len(),
+        };
+        if index >= len {
+            return None;
+        }
+        Some(match section {
+            Section::Rows => self.rows.get(index),
+            Section::InverseAlbedo => self.inverse_albedo.get(index),
+            Section::Profile => self.profile.get_checked(index),
+            Section::Forward => self.forward.get_checked(index),
+            Section::Inverse => self.inverse.get_checked(index),
+        })
+    }
+}
+
+/// The data sections of a table file, in file order (FORMAT.md), for [`Table::stored`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Section {
+    /// ROWS: per albedo row ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999), 1/w(r_end).
+    Rows,
+    /// INVERSE_ALBEDO: √(1 − α') at the ρ_eff-inverse nodes.
+    InverseAlbedo,
+    /// PROFILE: the encoded radial density.
+    Profile,
+    /// FORWARD: T = −ln(1 − cdf) at the radial nodes.
+    Forward,
+    /// INVERSE: the encoded inverse CDF.
+    Inverse,
 }
 
 /// u → (ν², column position s = ν·`nodes`) on the inverse-CDF axis, u clamped into [0, 1]

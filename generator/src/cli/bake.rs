@@ -42,7 +42,8 @@ pub struct OutputArgs {
     /// The table file to write.
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
-    /// Also write the table as OpenEXR (named channels; axes in the `bssrdf` attribute).
+    /// Also write the table as OpenEXR (the runtime's R, pdf, cdf and radius_of_u on axes stated in
+    /// its header, and the raw grids; README, "The EXR twin").
     #[arg(long)]
     pub exr: Option<PathBuf>,
     /// Don't measure the written table against the exact model.
@@ -394,7 +395,10 @@ pub(crate) fn emit(
     let table = Table::from_bytes(&bytes)
         .map_err(|e| CliError::Io(format!("internal error, baked table invalid: {e}")))?;
     let image = match &out.exr {
-        Some(_) => Some(crate::exr_export::encode(&table, &bytes).map_err(CliError::Usage)?),
+        Some(_) => Some(
+            crate::exr_export::encode(&table)
+                .map_err(|e| CliError::Io(format!("internal error, {e}")))?,
+        ),
         None => None,
     };
     let mut contents: Vec<&[u8]> = vec![&bytes];
