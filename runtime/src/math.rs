@@ -41,8 +41,13 @@ pub(crate) fn sqrt(x: f32) -> f32 {
 /// LLVM does not always turn the `if` into a select).
 #[inline(always)]
 pub(crate) fn select(c: bool, a: f32, b: f32) -> f32 {
-    let mask = (c as u32).wrapping_neg();
-    f32::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+    // The hint asks for a conditional move (LLVM had turned the former mask arithmetic back
+    // into a branch); on the bits, since x86 has no conditional move for SSE registers.
+    f32::from_bits(core::hint::select_unpredictable(
+        c,
+        a.to_bits(),
+        b.to_bits(),
+    ))
 }
 
 /// ⌊s⌋ (or ⌊s⌋ − 1 at an exact integer, equally valid for interpolation) for s ∈ [0, 2²¹),

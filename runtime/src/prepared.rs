@@ -322,7 +322,7 @@ impl<'s> PreparedTable<'s> {
         // One division instead of a second exp (r_end ∈ [e^−10, e^20]: no overflow); within
         // a few ulps of the table's exp(−ln r_end).
         let inv_r_end = 1.0 / r_end;
-        let inside = r >= 0.0 && r < r_end;
+        let inside = (r >= 0.0) & (r < r_end);
         // Sanitised so the arithmetic stays finite; the answer is masked at the end.
         let r = select(inside, r, 0.0);
         let (w, dw) = crate::table::radial(r, self.c.inv_r0, self.c.k, inv_r_end, a.inv_w_end);

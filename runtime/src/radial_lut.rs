@@ -320,7 +320,7 @@ impl RadialLut {
         let c = c.min(2);
         let (e, m) = self.position(r);
         let v = self.lut.at_lane(e, m, c);
-        select(r >= 0.0 && r < self.r_end[c], max_or_b(v, 0.0), 0.0)
+        select((r >= 0.0) & (r < self.r_end[c]), max_or_b(v, 0.0), 0.0)
     }
 
     /// Octave and fraction of physical radius `r`.
@@ -353,6 +353,8 @@ pub struct SampleLut {
 
 /// Octaves of u on the low side: u ∈ [2⁻²⁴, ½).
 const LOW_OCTAVES: usize = 24;
+/// 2⁻²⁴: the low side's first octave starts here (smaller u reads the first node).
+const LOW_END: f32 = 1.0 / 16_777_216.0;
 
 impl SampleLut {
     /// Fits `radius(ν)` (physical radius at ν = √(τ/τ_top), ν ∈ [0, 1]) over u; `nodes(ν)` is
@@ -423,19 +425,19 @@ impl SampleLut {
         // NaN → 0, then into [0, 1], one maxss and one minss.
         let u = min_or_b(max_or_b(u, 0.0), 1.0);
         let high = u > 0.5;
-        // Both sides exact in f32: u itself, and 1 − u for u > ½ (Sterbenz).
-        let w = select(high, max_or_b(1.0 - u, self.w_top), u);
+        // Both sides exact in f32: u itself (raised to 2⁻²⁴, where the first node is read:
+        // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz).
+        let w = select(high, max_or_b(1.0 - u, self.w_top), max_or_b(u, LOW_END));
         let (biased, m) = split(w);
-        // Low side: octave e + 24 for e ∈ [−24, −1] (u = ½ is m = 0 of the last; below 2⁻²⁴
-        // the first node); high side: 24 + (−2 − e) for e ∈ [e_top, −2]. Both computed and
-        // one picked without a branch: `high` is a coin flip for random u, and a mispredicted
-        // branch cost more than this whole lookup.
-        let small = biased < 127 - LOW_OCTAVES as u32;
+        // Low side: octave e + 24 for e ∈ [−24, −1] (u = ½ is m = 0 of the last); high side:
+        // 24 + (−2 − e) for e ∈ [e_top, −2]. Both computed and one picked without a branch:
+        // `high` is a coin flip for random u, and a mispredicted branch cost more than this
+        // whole lookup. (An earlier form zeroed m below 2⁻²⁴ with a select, which LLVM made a
+        // branch on `high` again; raising u to 2⁻²⁴ gives the same answer with no select.)
         let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased) as usize;
         let o_low = biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize;
         let mask = usize::from(high).wrapping_neg();
         let o = (o_high & mask) | (o_low & !mask);
-        let m = select(small && !high, 0.0, m);
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
         max_or_b(self.lut.at(o, m)[0], 0.0)
     }
@@ -457,8 +459,13 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
 ) -> [f32; W] {
     let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
     let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
-    let w: [f32; W] =
-        core::array::from_fn(|k| select(high[k], max_or_b(1.0 - u[k], lut(k).w_top), u[k]));
+    let w: [f32; W] = core::array::from_fn(|k| {
+        select(
+            high[k],
+            max_or_b(1.0 - u[k], lut(k).w_top),
+            max_or_b(u[k], LOW_END),
+        )
+    });
     let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
     let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
     let m: [f32; W] =
@@ -468,10 +475,6 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
         let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
         let mask = usize::from(high[k]).wrapping_neg();
         (o_high & mask) | (o_low & !mask)
-    });
-    let m: [f32; W] = core::array::from_fn(|k| {
-        let small = biased[k] < 127 - LOW_OCTAVES as u32;
-        select(small && !high[k], 0.0, m[k])
     });
     let v = at_lanes(|k| &lut(k).lut, o, m, 0);
     core::array::from_fn(|k| max_or_b(v[k], 0.0))
