@@ -23,12 +23,12 @@ use std::time::Instant;
 const TABLES: [(&str, ModelKind, f64); 8] = [
     ("dipole-eta1.33", ModelKind::Dipole, 1.33),
     ("better-dipole-eta1.33", ModelKind::BetterDipole, 1.33),
-    ("pbd-eta1.33", ModelKind::Pbd, 1.33),
+    ("pbd-eta1.33", ModelKind::PhotonBeam, 1.33),
     ("burley", ModelKind::Burley, 1.33),
     ("dipole-eta1.3", ModelKind::Dipole, 1.3),
     ("dipole-eta1.5", ModelKind::Dipole, 1.5),
-    ("pbd-eta1.3", ModelKind::Pbd, 1.3),
-    ("pbd-eta1.5", ModelKind::Pbd, 1.5),
+    ("pbd-eta1.3", ModelKind::PhotonBeam, 1.3),
+    ("pbd-eta1.5", ModelKind::PhotonBeam, 1.5),
 ];
 
 fn spec(kind: ModelKind, eta: f64) -> BakeSpec {

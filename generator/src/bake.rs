@@ -5,13 +5,11 @@
 //! rows (collected in order) is bit-identical for any thread count.
 
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp, UAxis};
-use bssrdf_runtime::format::{
-    Header, ModelKind as FileModel, Precision, ROW_FIELDS, Sections, write_table,
-};
+use bssrdf_runtime::format::{Header, Precision, ROW_FIELDS, Sections, write_table};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::models::{BurleyFit, Model, ModelKind, ModelSpec, Profile};
+use crate::models::{Model, ModelKind, ModelSpec, Profile};
 use crate::quad::{illinois, solve_increasing};
 
 /// Grid sizes and warps.
@@ -66,7 +64,7 @@ impl GridSpec {
     pub fn for_model(kind: ModelKind) -> GridSpec {
         match kind {
             // Monte Carlo has the same single-scattering origin and low-albedo shape change.
-            ModelKind::Pbd | ModelKind::MonteCarlo => GridSpec {
+            ModelKind::PhotonBeam | ModelKind::MonteCarlo => GridSpec {
                 r0: 0.01,
                 r1: 0.01,
                 albedo_k: 2.0,
@@ -169,7 +167,7 @@ impl GridSpec {
 pub fn origin_order(kind: ModelKind) -> u8 {
     match kind {
         ModelKind::Dipole | ModelKind::BetterDipole => 1,
-        ModelKind::Pbd | ModelKind::Burley | ModelKind::MonteCarlo => 0,
+        ModelKind::PhotonBeam | ModelKind::Burley | ModelKind::MonteCarlo => 0,
     }
 }
 
@@ -349,31 +347,10 @@ fn inverse_albedo(
         .collect()
 }
 
-/// The exact model a table header describes (η and g as stored, in f32).
-pub fn spec_from_header(h: &Header) -> Option<ModelSpec> {
-    let kind = match h.model {
-        FileModel::Dipole => ModelKind::Dipole,
-        FileModel::BetterDipole => ModelKind::BetterDipole,
-        FileModel::PhotonBeam => ModelKind::Pbd,
-        FileModel::Burley => ModelKind::Burley,
-        FileModel::MonteCarlo => ModelKind::MonteCarlo,
-    };
-    let burley_fit = match h.variant {
-        1 => BurleyFit::Searchlight,
-        3 => BurleyFit::Mfp,
-        _ => BurleyFit::Transmission,
-    };
-    Some(ModelSpec {
-        kind,
-        eta: f64::from(h.eta),
-        g: f64::from(h.g),
-        burley_fit,
-        mc_photons_log2: if kind == ModelKind::MonteCarlo {
-            h.variant
-        } else {
-            crate::models::DEFAULT_MC_PHOTONS_LOG2
-        },
-    })
+/// The exact model a table header describes (η and g as stored, in f32): every header names
+/// one ([`ModelSpec::from_header`]).
+pub fn spec_from_header(h: &Header) -> ModelSpec {
+    ModelSpec::from_header(h)
 }
 
 impl Master {
@@ -385,23 +362,9 @@ impl Master {
     /// The file header for `precision`.
     pub fn header(&self, precision: Precision) -> Header {
         let s = &self.spec;
-        let (model, variant) = match s.model.kind {
-            ModelKind::Dipole => (FileModel::Dipole, 0),
-            ModelKind::BetterDipole => (FileModel::BetterDipole, 0),
-            ModelKind::Pbd => (FileModel::PhotonBeam, 0),
-            ModelKind::MonteCarlo => (FileModel::MonteCarlo, s.model.mc_photons_log2),
-            ModelKind::Burley => (
-                FileModel::Burley,
-                match s.model.burley_fit {
-                    BurleyFit::Searchlight => 1,
-                    BurleyFit::Transmission => 2,
-                    BurleyFit::Mfp => 3,
-                },
-            ),
-        };
         Header {
-            model,
-            variant,
+            model: s.model.kind,
+            variant: s.model.header_variant(),
             precision,
             eta: s.model.eta as f32,
             g: s.model.g as f32,

@@ -18,7 +18,7 @@
 use rayon::prelude::*;
 
 use crate::fresnel::dielectric;
-use crate::goodness::SplitMix;
+use crate::rng::SplitMix;
 
 /// Photons per deterministic chunk.
 pub const CHUNK: u64 = 1 << 14;

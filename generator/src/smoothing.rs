@@ -117,7 +117,7 @@ pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::goodness::SplitMix;
+    use crate::rng::SplitMix;
 
     fn gauss(rng: &mut SplitMix) -> f64 {
         // Box–Muller from two uniforms.

@@ -707,14 +707,14 @@ fn help_states_the_exit_rule_and_the_ranges_the_code_checks() {
             "{sub}"
         );
         for kind in ModelKind::ALL {
-            let eta = kind.eta_range().to_string();
+            let eta = bssrdf_generator::models::eta_range(kind).to_string();
             assert!(
                 flat.contains(&eta),
                 "{sub}: {} η {eta} not in help",
                 kind.name()
             );
-            if matches!(kind, ModelKind::Pbd | ModelKind::MonteCarlo) {
-                let g = kind.g_range().to_string();
+            if matches!(kind, ModelKind::PhotonBeam | ModelKind::MonteCarlo) {
+                let g = bssrdf_generator::models::g_range(kind).to_string();
                 assert!(
                     flat.contains(&g),
                     "{sub}: {} g {g} not in help",

@@ -36,6 +36,25 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Every model, in the order of their header bytes (and of the generator's CLI).
+    pub const ALL: [ModelKind; 5] = [
+        ModelKind::Dipole,
+        ModelKind::BetterDipole,
+        ModelKind::PhotonBeam,
+        ModelKind::Burley,
+        ModelKind::MonteCarlo,
+    ];
+
+    /// From the short [`name`](Self::name) (`dipole`, `better-dipole`, `pbd`, `burley`, `mc`).
+    pub fn from_name(s: &str) -> Option<ModelKind> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// The header byte ([`from_u8`](Self::from_u8)'s inverse).
+    pub fn to_u8(self) -> u8 {
+        self as u8
+    }
+
     /// From the header byte.
     pub fn from_u8(b: u8) -> Option<ModelKind> {
         Some(match b {
@@ -474,7 +493,12 @@ mod write {
         b.extend_from_slice(&MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
         b.extend_from_slice(&(HEADER_LEN as u16).to_le_bytes());
-        b.extend_from_slice(&[h.model as u8, h.variant, h.precision as u8, h.origin_order]);
+        b.extend_from_slice(&[
+            h.model.to_u8(),
+            h.variant,
+            h.precision as u8,
+            h.origin_order,
+        ]);
         for v in [h.eta, h.g] {
             b.extend_from_slice(&v.to_le_bytes());
         }

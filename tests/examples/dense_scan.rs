@@ -23,9 +23,7 @@ fn main() {
         let t = Table::from_bytes(&bytes).expect("valid table");
         // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model, tested
         // in the generator): the adaptive one takes ~15 min per dense scan.
-        let model = spec_from_header(t.header())
-            .expect("model")
-            .build_for_bake();
+        let model = spec_from_header(t.header()).build_for_bake();
         let start = std::time::Instant::now();
         let e = measure_dense(model.as_ref(), &t, &DensePlan::SUITE);
         println!("{name} ({:.1} s)", start.elapsed().as_secs_f64());

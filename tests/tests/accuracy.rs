@@ -31,7 +31,7 @@ fn check_with(name: &str, plan: &Plan) {
     );
     let t = Table::from_bytes(&bytes).expect("valid table");
     assert_eq!(t.precision(), Precision::F16);
-    let spec = spec_from_header(t.header()).expect("diffusion model");
+    let spec = spec_from_header(t.header());
     assert_targets(name, &measure(spec.build().as_ref(), &t, plan));
     assert_targets(
         &format!("{name} (dense)"),
@@ -85,7 +85,7 @@ fn monte_carlo_eta_1_33() {
     let bytes = read_table(name);
     assert!(bytes.len() <= 32 * 1024);
     let t = Table::from_bytes(&bytes).expect("valid table");
-    let model = spec_from_header(t.header()).expect("model").build();
+    let model = spec_from_header(t.header()).build();
     let e = measure(model.as_ref(), &t, &Plan::SUITE);
     let bounds = [
         ("profile core", e.profile_core.error, 1e-2),

@@ -54,7 +54,7 @@ fn bake_is_identical_for_any_thread_count() {
         ModelKind::Dipole,
         ModelKind::Burley,
         ModelKind::BetterDipole,
-        ModelKind::Pbd,
+        ModelKind::PhotonBeam,
     ] {
         let spec = BakeSpec {
             model: ModelSpec::new(kind),

@@ -10,17 +10,12 @@ use bssrdf_tests::read_table;
 use glam::Vec3;
 
 fn model_for(t: &Table<'_>) -> Box<dyn bssrdf_generator::models::Model> {
-    let h = t.header();
-    let kind = match h.model {
-        bssrdf_runtime::ModelKind::Dipole => ModelKind::Dipole,
-        bssrdf_runtime::ModelKind::BetterDipole => ModelKind::BetterDipole,
-        bssrdf_runtime::ModelKind::Burley => ModelKind::Burley,
-        bssrdf_runtime::ModelKind::PhotonBeam => ModelKind::Pbd,
-        other => panic!("no exact model for {other:?}"),
-    };
-    let mut spec = ModelSpec::new(kind);
-    spec.eta = f64::from(h.eta);
-    spec.g = f64::from(h.g);
+    let spec = ModelSpec::from_header(t.header());
+    assert!(
+        spec.kind != ModelKind::MonteCarlo,
+        "no closed-form or quadrature model for {:?}",
+        spec.kind
+    );
     spec.build()
 }
 

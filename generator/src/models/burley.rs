@@ -25,6 +25,25 @@ pub enum BurleyFit {
 }
 
 impl BurleyFit {
+    /// The table header's variant byte for this fit (1, 2, 3).
+    pub fn variant_byte(self) -> u8 {
+        match self {
+            BurleyFit::Searchlight => 1,
+            BurleyFit::Transmission => 2,
+            BurleyFit::Mfp => 3,
+        }
+    }
+
+    /// The fit a header's variant byte names ([`variant_byte`](Self::variant_byte)'s inverse;
+    /// anything else is the default, diffuse transmission).
+    pub fn from_variant_byte(b: u8) -> BurleyFit {
+        match b {
+            1 => BurleyFit::Searchlight,
+            3 => BurleyFit::Mfp,
+            _ => BurleyFit::Transmission,
+        }
+    }
+
     /// Every fit, in CLI order.
     pub const ALL: [BurleyFit; 3] = [
         BurleyFit::Searchlight,

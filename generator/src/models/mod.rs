@@ -25,7 +25,7 @@ pub use pbd_fast::{FastPbdProfile, FastPhotonBeamDiffusion};
 pub use single_scattering::SingleScattering;
 pub use total::{Total, TotalModel};
 pub use valid_range::{
-    HEADER_ETA, HEADER_G, PBD_MAX_WHITE_RHO_EFF, Range, RangeError, show_number,
+    HEADER_ETA, HEADER_G, PBD_MAX_WHITE_RHO_EFF, Range, RangeError, eta_range, g_range, show_number,
 };
 
 use crate::quad::{illinois, solve_increasing};
@@ -34,6 +34,7 @@ use crate::quad::{illinois, solve_increasing};
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModelSpec {
     /// The model family.
+    #[serde(with = "kind_serde")]
     pub kind: ModelKind,
     /// Relative index of refraction η = n_inside/n_outside (unused by Burley).
     pub eta: f64,
@@ -53,45 +54,47 @@ fn default_mc_photons_log2() -> u8 {
     DEFAULT_MC_PHOTONS_LOG2
 }
 
-/// The model families.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum ModelKind {
-    /// Classical dipole, Jensen et al. 2001.
-    Dipole,
-    /// Better dipole, d'Eon 2012.
-    BetterDipole,
-    /// Photon beam diffusion, Habel et al. 2013.
-    Pbd,
-    /// Normalized diffusion, Christensen & Burley 2015.
-    Burley,
-    /// Monte Carlo radiative transport (the ground truth, with statistical noise).
-    MonteCarlo,
-}
+/// The model families: the runtime's own enum (the header's model byte), so the format and the
+/// generator name each model once. Adding a model is one variant there and one file here.
+pub use bssrdf_runtime::ModelKind;
 
-impl ModelKind {
-    /// Every model, in CLI order.
-    pub const ALL: [ModelKind; 5] = [
-        ModelKind::Dipole,
-        ModelKind::BetterDipole,
-        ModelKind::Pbd,
-        ModelKind::Burley,
-        ModelKind::MonteCarlo,
-    ];
+/// `serde` for [`ModelKind`] (the runtime has no serde): the archive encoding the derive on the
+/// generator's former enum produced (variant index and name), so tally and master files keep
+/// their bytes.
+mod kind_serde {
+    use super::ModelKind;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    /// The CLI name (`dipole`, `better-dipole`, `pbd`, `burley`, `mc`).
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Dipole => "dipole",
-            ModelKind::BetterDipole => "better-dipole",
-            ModelKind::Pbd => "pbd",
-            ModelKind::Burley => "burley",
-            ModelKind::MonteCarlo => "mc",
-        }
+    /// The wire form: variants in [`ModelKind::ALL`] order with their archived names.
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename = "ModelKind")]
+    enum Wire {
+        Dipole,
+        BetterDipole,
+        Pbd,
+        Burley,
+        MonteCarlo,
     }
 
-    /// Parses a CLI name.
-    pub fn from_name(s: &str) -> Option<ModelKind> {
-        Self::ALL.into_iter().find(|k| k.name() == s)
+    pub(super) fn serialize<S: Serializer>(k: &ModelKind, s: S) -> Result<S::Ok, S::Error> {
+        match k {
+            ModelKind::Dipole => Wire::Dipole,
+            ModelKind::BetterDipole => Wire::BetterDipole,
+            ModelKind::PhotonBeam => Wire::Pbd,
+            ModelKind::Burley => Wire::Burley,
+            ModelKind::MonteCarlo => Wire::MonteCarlo,
+        }
+        .serialize(s)
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ModelKind, D::Error> {
+        Ok(match Wire::deserialize(d)? {
+            Wire::Dipole => ModelKind::Dipole,
+            Wire::BetterDipole => ModelKind::BetterDipole,
+            Wire::Pbd => ModelKind::PhotonBeam,
+            Wire::Burley => ModelKind::Burley,
+            Wire::MonteCarlo => ModelKind::MonteCarlo,
+        })
     }
 }
 
@@ -107,13 +110,40 @@ impl ModelSpec {
         }
     }
 
+    /// The header's variant byte for this spec: the Burley fit ([`BurleyFit::variant_byte`])
+    /// or, for Monte Carlo, log₂ of the photon count; 0 for the others.
+    pub fn header_variant(&self) -> u8 {
+        match self.kind {
+            ModelKind::Burley => self.burley_fit.variant_byte(),
+            ModelKind::MonteCarlo => self.mc_photons_log2,
+            ModelKind::Dipole | ModelKind::BetterDipole | ModelKind::PhotonBeam => 0,
+        }
+    }
+
+    /// The exact model a table header describes (η and g as stored, in f32; the variant byte
+    /// read back as [`header_variant`](Self::header_variant) wrote it).
+    pub fn from_header(h: &bssrdf_runtime::Header) -> ModelSpec {
+        let defaults = ModelSpec::new(h.model);
+        ModelSpec {
+            eta: f64::from(h.eta),
+            g: f64::from(h.g),
+            burley_fit: BurleyFit::from_variant_byte(h.variant),
+            mc_photons_log2: if h.model == ModelKind::MonteCarlo {
+                h.variant
+            } else {
+                defaults.mc_photons_log2
+            },
+            ..defaults
+        }
+    }
+
     /// The model the baker tabulates: [`build`](Self::build), except that photon beam
     /// diffusion is evaluated on fixed-order rules ([`FastPhotonBeamDiffusion`], within 1e-9
     /// of the adaptive model over the table domain) instead of nested adaptive quadrature.
     /// Its profiles are [`Total`].
     pub fn build_for_bake(&self) -> Box<dyn Model> {
         match self.kind {
-            ModelKind::Pbd => Box::new(TotalModel(Box::new(FastPhotonBeamDiffusion::new(
+            ModelKind::PhotonBeam => Box::new(TotalModel(Box::new(FastPhotonBeamDiffusion::new(
                 self.eta, self.g,
             )))),
             _ => self.build(),
@@ -130,7 +160,7 @@ impl ModelSpec {
         match self.kind {
             ModelKind::Dipole => Box::new(Dipole::new(self.eta)),
             ModelKind::BetterDipole => Box::new(BetterDipole::new(self.eta)),
-            ModelKind::Pbd => Box::new(PhotonBeamDiffusion::new(self.eta, self.g)),
+            ModelKind::PhotonBeam => Box::new(PhotonBeamDiffusion::new(self.eta, self.g)),
             ModelKind::Burley => Box::new(Burley::new(self.burley_fit)),
             ModelKind::MonteCarlo => Box::new(MonteCarloModel::new(
                 self.eta,
@@ -260,3 +290,27 @@ pub(crate) fn clamp_albedo(a: f64) -> f64 {
 
 #[cfg(test)]
 pub(crate) mod checks;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The archived form of a spec's kind is what the generator's own enum's derive wrote
+    /// (bincode: the variant index in `ModelKind::ALL` order), and it reads back; the header
+    /// variant byte round-trips through `from_header`.
+    #[test]
+    fn kind_archives_as_before_and_headers_round_trip() {
+        let cfg = bincode::config::standard();
+        for (i, kind) in ModelKind::ALL.into_iter().enumerate() {
+            let spec = ModelSpec::new(kind);
+            let bytes = bincode::serde::encode_to_vec(spec, cfg).unwrap();
+            assert_eq!(usize::from(bytes[0]), i, "{kind:?}");
+            let (back, _): (ModelSpec, usize) =
+                bincode::serde::decode_from_slice(&bytes, cfg).unwrap();
+            assert_eq!(back, spec);
+        }
+        for fit in BurleyFit::ALL {
+            assert_eq!(BurleyFit::from_variant_byte(fit.variant_byte()), fit);
+        }
+    }
+}

@@ -142,29 +142,27 @@ impl std::fmt::Display for RangeError {
 
 impl std::error::Error for RangeError {}
 
-impl ModelKind {
-    /// The η this model accepts.
-    pub fn eta_range(self) -> Range {
-        match self {
-            ModelKind::Dipole => Range { min: 0.3, max: 3.5 },
-            ModelKind::BetterDipole | ModelKind::Burley => HEADER_ETA,
-            ModelKind::Pbd | ModelKind::MonteCarlo => Range { min: 0.5, max: 3.5 },
-        }
+/// The η `kind` accepts.
+pub fn eta_range(kind: ModelKind) -> Range {
+    match kind {
+        ModelKind::Dipole => Range { min: 0.3, max: 3.5 },
+        ModelKind::BetterDipole | ModelKind::Burley => HEADER_ETA,
+        ModelKind::PhotonBeam | ModelKind::MonteCarlo => Range { min: 0.5, max: 3.5 },
     }
+}
 
-    /// The g this model accepts.
-    pub fn g_range(self) -> Range {
-        match self {
-            ModelKind::Pbd => Range {
-                min: -0.95,
-                max: 0.95,
-            },
-            ModelKind::MonteCarlo => Range {
-                min: -0.9,
-                max: 0.9,
-            },
-            ModelKind::Dipole | ModelKind::BetterDipole | ModelKind::Burley => HEADER_G,
-        }
+/// The g `kind` accepts.
+pub fn g_range(kind: ModelKind) -> Range {
+    match kind {
+        ModelKind::PhotonBeam => Range {
+            min: -0.95,
+            max: 0.95,
+        },
+        ModelKind::MonteCarlo => Range {
+            min: -0.9,
+            max: 0.9,
+        },
+        ModelKind::Dipole | ModelKind::BetterDipole | ModelKind::Burley => HEADER_G,
     }
 }
 
@@ -172,7 +170,7 @@ impl ModelSpec {
     /// Checks η and g against the model's ranges (and photon beam diffusion's energy bound,
     /// which evaluates ρ_eff(1) once), before any work.
     pub fn check_range(&self) -> Result<(), RangeError> {
-        let (eta, g) = (self.kind.eta_range(), self.kind.g_range());
+        let (eta, g) = (eta_range(self.kind), g_range(self.kind));
         if !eta.contains(self.eta) {
             return Err(RangeError::Eta {
                 model: self.kind,
@@ -187,7 +185,7 @@ impl ModelSpec {
                 range: g,
             });
         }
-        if self.kind == ModelKind::Pbd {
+        if self.kind == ModelKind::PhotonBeam {
             let white = super::FastPhotonBeamDiffusion::new(self.eta, self.g).rho_eff(1.0);
             if !(white <= PBD_MAX_WHITE_RHO_EFF) {
                 return Err(RangeError::Energy {
@@ -215,7 +213,7 @@ mod tests {
             ModelKind::BetterDipole,
             ModelKind::Burley,
         ] {
-            let r = kind.eta_range();
+            let r = eta_range(kind);
             for eta in [r.min, r.max] {
                 let mut spec = ModelSpec::new(kind);
                 spec.eta = eta;
@@ -274,7 +272,7 @@ mod tests {
 
     #[test]
     fn pbd_energy_bound_refuses_backward_scattering() {
-        let ok = ModelSpec::new(ModelKind::Pbd);
+        let ok = ModelSpec::new(ModelKind::PhotonBeam);
         ok.check_range().unwrap();
         let bad = ModelSpec { g: -0.5, ..ok };
         assert!(matches!(bad.check_range(), Err(RangeError::Energy { .. })));

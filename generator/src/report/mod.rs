@@ -15,8 +15,9 @@ use std::fmt::Write as _;
 
 use crate::accuracy::{DensePlan, Errors, Plan, measure, measure_dense};
 use crate::bake::spec_from_header;
-use crate::goodness::{ChiSquare, SplitMix, chi_square};
+use crate::goodness::{ChiSquare, chi_square};
 use crate::models::Model;
+use crate::rng::SplitMix;
 use bssrdf_runtime::Table;
 use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 
@@ -139,8 +140,7 @@ pub fn render_report(
     progress: &dyn Fn(&str),
 ) -> Result<(Findings, Files), String> {
     let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
-    let spec = spec_from_header(t.header())
-        .ok_or_else(|| format!("{name}: no exact model for this table's model"))?;
+    let spec = spec_from_header(t.header());
     spec.check_range()
         .map_err(|e| format!("{name}: the table's {e}"))?;
     if let Some(bad) = first_non_finite(&t) {

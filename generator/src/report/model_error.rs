@@ -21,7 +21,7 @@ pub const PROFILE_ALBEDOS: [f64; 3] = [0.5, 0.9, 0.99];
 const MODELS: [ModelKind; 4] = [
     ModelKind::Dipole,
     ModelKind::BetterDipole,
-    ModelKind::Pbd,
+    ModelKind::PhotonBeam,
     ModelKind::Burley,
 ];
 

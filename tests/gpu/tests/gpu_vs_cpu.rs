@@ -822,7 +822,7 @@ fn gpu_matches_cpu_on_f32_tables() {
         .map(|name| {
             let f16 = read_table(name);
             let t = Table::from_bytes(&f16).expect("valid table");
-            let model = spec_from_header(t.header()).expect("diffusion model");
+            let model = spec_from_header(t.header());
             let grid = GridSpec::for_model(model.kind);
             let bytes = bake(&BakeSpec { model, grid }, &|| {}).encode(Precision::F32);
             let t32 = Table::from_bytes(&bytes).expect("valid f32 table");
@@ -1034,9 +1034,7 @@ fn gpu_meets_the_accuracy_targets_against_the_exact_models() {
     for name in DEFAULT_TABLES {
         let bytes = read_table(name);
         let t = Table::from_bytes(&bytes).expect("valid table");
-        let model = spec_from_header(t.header())
-            .expect("diffusion model")
-            .build_for_bake();
+        let model = spec_from_header(t.header()).build_for_bake();
         // What the generator's `measure_at` evaluates, batched: per albedo, pdf / profile /
         // cdf at exact quantile radii, sample at u ≤ 0.999, rho_eff, the ρ_eff round trip and
         // r_max(0.999).
