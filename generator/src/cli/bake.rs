@@ -8,8 +8,8 @@ use std::path::PathBuf;
 use super::output::OutputSet;
 use super::{CliError, ModelArgs};
 use crate::accuracy::{Plan, measure_with_progress};
-use crate::bake::{BakeSpec, GridSpec, Master, bake};
-use crate::models::{Model, ModelKind, MonteCarloModel};
+use crate::bake::{BakeSpec, GridSpec, Master, bake, bake_model};
+use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
 use bssrdf_runtime::{Precision, Table};
 
 /// Payload precision on the command line.
@@ -117,9 +117,9 @@ fn photons_log2_for(
     }
 }
 
-/// The white run of a Monte Carlo bake, with a photons/s progress bar (the model is cached, so
-/// the bake and its check reuse it).
-fn run_white(spec: &crate::models::ModelSpec, quiet: bool) {
+/// The model of a Monte Carlo bake, its white run simulated under a photons/s progress bar; the
+/// bake, its noise summary and its accuracy check all use this one value.
+fn run_white(spec: &crate::models::ModelSpec, quiet: bool) -> MonteCarloModel {
     use std::io::IsTerminal;
     let photons = 1u64 << spec.mc_photons_log2;
     let bar = if quiet || !std::io::stderr().is_terminal() {
@@ -133,8 +133,9 @@ fn run_white(spec: &crate::models::ModelSpec, quiet: bool) {
         }
         b
     };
-    MonteCarloModel::with_progress(spec.eta, spec.g, photons, &|n| bar.inc(n));
+    let m = MonteCarloModel::with_progress(spec.eta, spec.g, photons, &|n| bar.inc(n));
     bar.finish_and_clear();
+    m
 }
 
 /// The Monte Carlo run's own noise over the table's rows with α' > 0, one line for stderr:
@@ -250,16 +251,21 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
     let outputs = reserve(&a.out, a.archive.as_deref(), &[])?;
     let started = std::time::Instant::now();
     let run = || {
-        if spec.model.kind == ModelKind::MonteCarlo {
-            run_white(&spec.model, a.out.quiet);
-        }
+        // What `build_for_bake` returns, built once: its answers total like every model's.
+        let mc = (spec.model.kind == ModelKind::MonteCarlo).then(|| {
+            let m = run_white(&spec.model, a.out.quiet);
+            (TotalModel(Box::new(m.clone())), m)
+        });
         let bar = progress(Master::work(&spec), a.out.quiet);
         bar.set_message(format!("baking {}", spec.model.kind.name()));
-        let m = bake(&spec, &|| bar.inc(1));
+        let m = match &mc {
+            Some((model, _)) => bake_model(&spec, model, &|| bar.inc(1)),
+            None => bake(&spec, &|| bar.inc(1)),
+        };
         bar.finish_and_clear();
-        m
+        (m, mc)
     };
-    let master = match a.threads {
+    let (master, mc) = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(usize::from(n))
             .build()
@@ -276,15 +282,16 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
         None => None,
     };
     eprintln!("baked {} in {:.2?}", spec.model.kind.name(), elapsed);
-    if spec.model.kind == ModelKind::MonteCarlo {
-        let m = MonteCarloModel::new(
-            spec.model.eta,
-            spec.model.g,
-            1 << spec.model.mc_photons_log2,
-        );
-        eprintln!("{}", mc_noise(&m, &spec.grid));
+    if let Some((_, m)) = &mc {
+        eprintln!("{}", mc_noise(m, &spec.grid));
     }
-    emit(&master, &a.out, outputs, archive, None)
+    emit(
+        &master,
+        &a.out,
+        outputs,
+        archive,
+        mc.as_ref().map(|(m, _)| m as &dyn Model),
+    )
 }
 
 /// Checks and reserves the table (`-o`), `--exr` and `--archive` outputs, in that order.

@@ -137,6 +137,13 @@ impl ModelSpec {
         }
     }
 
+    /// The Monte Carlo model this spec describes (its white run simulated now, whatever the
+    /// kind): what [`build`](Self::build) wraps for [`ModelKind::MonteCarlo`]. Callers that need
+    /// the run's statistics besides the model keep this value (cloning shares the run).
+    pub fn monte_carlo(&self) -> MonteCarloModel {
+        MonteCarloModel::new(self.eta, self.g, 1u64 << self.mc_photons_log2.min(40))
+    }
+
     /// The model the baker tabulates: [`build`](Self::build), except that photon beam
     /// diffusion is evaluated on fixed-order rules ([`FastPhotonBeamDiffusion`], within 1e-9
     /// of the adaptive model over the table domain) instead of nested adaptive quadrature.
@@ -162,11 +169,7 @@ impl ModelSpec {
             ModelKind::BetterDipole => Box::new(BetterDipole::new(self.eta)),
             ModelKind::PhotonBeam => Box::new(PhotonBeamDiffusion::new(self.eta, self.g)),
             ModelKind::Burley => Box::new(Burley::new(self.burley_fit)),
-            ModelKind::MonteCarlo => Box::new(MonteCarloModel::new(
-                self.eta,
-                self.g,
-                1u64 << self.mc_photons_log2.min(40),
-            )),
+            ModelKind::MonteCarlo => Box::new(self.monte_carlo()),
         }
     }
 }

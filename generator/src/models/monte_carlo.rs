@@ -25,10 +25,11 @@
 //! measurable (weight ≤ e^{−13}); above that the missing mass grows to the truncated fraction
 //! (≈ 0.8 % at η = 1.33) at α' = 1.
 //!
-//! The run is seeded and deterministic; runs are cached per (η, g, photons) in the process, so
-//! a bake and its accuracy check share one.
+//! The run is seeded and deterministic, and it is a value: there is no process-wide cache.
+//! A caller that needs the same run twice (a bake, its accuracy check and its noise summary)
+//! builds the model once and passes it, or clones it (the run is shared, not copied).
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use super::single_scattering::SingleScattering;
 use super::{Model, Profile};
@@ -48,7 +49,8 @@ const R_TOP: f64 = 5000.0;
 /// Seed of the white run behind every Monte Carlo table (recorded in shard tallies).
 pub const WHITE_RUN_SEED: u64 = 0xC011;
 
-/// The Monte Carlo model at one (η, g): a white run of `photons`.
+/// The Monte Carlo model at one (η, g): a white run of `photons`. Cloning shares the run.
+#[derive(Clone, Debug)]
 pub struct MonteCarloModel {
     eta: f64,
     g: f64,
@@ -56,9 +58,6 @@ pub struct MonteCarloModel {
     /// (k, exits) for k ≥ 2.
     counts: Vec<(u32, u64)>,
 }
-
-type Key = (u64, u64, u64);
-static CACHE: Mutex<Vec<(Key, Arc<WhiteRun>)>> = Mutex::new(Vec::new());
 
 impl MonteCarloModel {
     /// The model from a white run of `photons` (at least 2¹²).
@@ -74,29 +73,14 @@ impl MonteCarloModel {
         progress: &(dyn Fn(u64) + Sync),
     ) -> MonteCarloModel {
         let photons = photons.max(1 << 12);
-        let key = (eta.to_bits(), g.to_bits(), photons);
-        let cached = CACHE
-            .lock()
-            .ok()
-            .and_then(|c| c.iter().find(|e| e.0 == key).map(|e| e.1.clone()));
-        let run = cached.unwrap_or_else(|| {
-            let run = Arc::new(white_run_capped(
-                eta,
-                g,
-                photons,
-                WHITE_RUN_SEED,
-                COLLISION_CAP,
-                progress,
-            ));
-            if let Ok(mut c) = CACHE.lock() {
-                // Bounded: a process rarely needs more than a couple of runs.
-                if c.len() >= 4 {
-                    c.remove(0);
-                }
-                c.push((key, run.clone()));
-            }
-            run
-        });
+        let run = Arc::new(white_run_capped(
+            eta,
+            g,
+            photons,
+            WHITE_RUN_SEED,
+            COLLISION_CAP,
+            progress,
+        ));
         let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
         MonteCarloModel {
             eta,
@@ -109,7 +93,7 @@ impl MonteCarloModel {
     /// The model from a white run simulated elsewhere (the chunks of `bake --shard` tallies,
     /// assembled by [`WhiteRun::from_chunks`]): the model of [`MonteCarloModel::new`] when the
     /// run is the one it would simulate (same η, g, photons, [`WHITE_RUN_SEED`] and
-    /// [`COLLISION_CAP`]). Not cached.
+    /// [`COLLISION_CAP`]).
     pub fn from_run(run: WhiteRun) -> MonteCarloModel {
         let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
         MonteCarloModel {

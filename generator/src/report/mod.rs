@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use crate::accuracy::{DensePlan, Errors, Plan, measure, measure_dense};
 use crate::bake::spec_from_header;
 use crate::goodness::{ChiSquare, chi_square};
-use crate::models::Model;
+use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
 use crate::rng::SplitMix;
 use bssrdf_runtime::Table;
 use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
@@ -146,7 +146,12 @@ pub fn render_report(
     if let Some(bad) = first_non_finite(&t) {
         return Err(format!("{name}: the table answers {bad}"));
     }
-    let model = spec.build();
+    // A Monte Carlo table's model is built once: the noise section below reads its run.
+    let mc = (spec.kind == ModelKind::MonteCarlo).then(|| spec.monte_carlo());
+    let model: Box<dyn Model> = match &mc {
+        Some(m) => Box::new(TotalModel(Box::new(m.clone()))),
+        None => spec.build(),
+    };
     let png = |c: Canvas| c.png();
     progress("profile plot");
     let profile = png(profile_plot(&t, model.as_ref())?)?;
@@ -177,7 +182,8 @@ pub fn render_report(
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
     // the adaptive one would take ~15 min per dense scan.
     progress("dense scan");
-    let dense = (spec.kind != crate::models::ModelKind::MonteCarlo)
+    let dense = mc
+        .is_none()
         .then(|| measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense));
     progress("χ² of sample");
     // Each albedo its own stream (one shared seed made the rows share their noise).
@@ -205,8 +211,8 @@ pub fn render_report(
         chi,
     };
     let mut md = markdown(&findings, &t, bytes.len(), effort);
-    if spec.kind == crate::models::ModelKind::MonteCarlo {
-        md.push_str(&monte_carlo_noise(&spec));
+    if let Some(m) = &mc {
+        md.push_str(&monte_carlo_noise(&spec, m));
     }
     files.push(("report.md", md.into_bytes()));
     Ok((findings, files))
@@ -214,10 +220,8 @@ pub fn render_report(
 
 /// The statistical side of a Monte Carlo table: what the errors above (table against its own
 /// model, i.e. against the same smoothed run) do not show.
-fn monte_carlo_noise(spec: &crate::models::ModelSpec) -> String {
-    use crate::models::MonteCarloModel;
+fn monte_carlo_noise(spec: &crate::models::ModelSpec, m: &MonteCarloModel) -> String {
     let photons = 1u64 << spec.mc_photons_log2;
-    let m = MonteCarloModel::new(spec.eta, spec.g, photons);
     let run = m.run();
     let mut s = String::new();
     let _ = writeln!(
