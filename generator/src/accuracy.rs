@@ -7,7 +7,7 @@
 //! from 1e-5 to r_end (cdf down to ~1e-10), albedos between every pair of table rows, 1 − α'
 //! down to 1e-12 as absorption fractions, and u up to 1 − 1e-6.
 
-use bssrdf_runtime::{Albedo, Table};
+use bssrdf_runtime::{Albedo, R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -100,6 +100,75 @@ impl Errors {
             ("albedo_from_rho_eff (abs)", self.albedo_roundtrip),
             ("r_max(0.999) (rel)", self.r_max),
         ]
+    }
+}
+
+/// The accuracy targets of a default f16 table (issue 3): one bound per line of [`Errors`], in
+/// the same units. The one definition the test suite asserts (`bssrdf_tests::targets`), the
+/// report draws and the README's accuracy section quotes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Targets {
+    /// Relative profile error where 2πrR ≥ 1e-3 × the row's peak.
+    pub profile_core: f64,
+    /// Relative profile error where 2πrR ≥ 1e-6 × the row's peak.
+    pub profile_tail: f64,
+    /// Relative pdf error where pdf ≥ 1e-3 × peak.
+    pub pdf_core: f64,
+    /// Relative pdf error where pdf ≥ 1e-6 × peak.
+    pub pdf_tail: f64,
+    /// |cdf_table(r) − cdf_exact(r)|.
+    pub cdf: f64,
+    /// |cdf_exact(sample(u)) − u| for u ∈ [0, 0.999].
+    pub sample: f64,
+    /// |cdf_exact(sample(u)) − u| for u ∈ (0.999, 1).
+    pub sample_top: f64,
+    /// |ρ_eff table − exact|.
+    pub rho_eff: f64,
+    /// |albedo_from_rho_eff(ρ_exact(α')) − α'|.
+    pub albedo_roundtrip: f64,
+    /// Relative error of r_max(α', 0.999).
+    pub r_max: f64,
+}
+
+impl Targets {
+    /// What every default table in `tables/` meets (f16, off-grid points, α' ∈ [0, 0.9999]).
+    pub const DEFAULT_TABLE: Targets = Targets {
+        profile_core: 2e-3,
+        profile_tail: 2e-2,
+        pdf_core: 2e-3,
+        pdf_tail: 2e-2,
+        cdf: 5e-4,
+        sample: 3e-4,
+        sample_top: 3e-4,
+        rho_eff: 2e-4,
+        albedo_roundtrip: 2e-4,
+        r_max: 2e-3,
+    };
+
+    /// (name, bound) pairs, with the names and in the order of [`Errors::lines`].
+    pub fn lines(&self) -> [(&'static str, f64); 10] {
+        let e = Errors::default().lines();
+        let b = [
+            self.profile_core,
+            self.profile_tail,
+            self.pdf_core,
+            self.pdf_tail,
+            self.cdf,
+            self.sample,
+            self.sample_top,
+            self.rho_eff,
+            self.albedo_roundtrip,
+            self.r_max,
+        ];
+        core::array::from_fn(|i| (e[i].0, b[i]))
+    }
+}
+
+impl Errors {
+    /// (name, measured worst error, bound) per line, against `targets`.
+    pub fn against(&self, targets: &Targets) -> [(&'static str, f64, f64); 10] {
+        let (e, t) = (self.lines(), targets.lines());
+        core::array::from_fn(|i| (e[i].0, e[i].1.error, t[i].1))
     }
 }
 
@@ -393,9 +462,9 @@ fn measure_point(
         a,
         rho,
     );
-    let rm = p.r_max(0.999);
+    let rm = p.r_max(R_MAX_QUANTILE_F64);
     e.r_max.see(
-        ((f64::from(table.r_max(af, 0.999)) - rm) / rm).abs(),
+        ((f64::from(table.r_max(af, R_MAX_QUANTILE)) - rm) / rm).abs(),
         a,
         0.999,
     );

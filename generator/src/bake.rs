@@ -4,6 +4,7 @@
 //! Each albedo row is independent and computed sequentially inside, so the rayon map over
 //! rows (collected in order) is bit-identical for any thread count.
 
+use bssrdf_runtime::R_MAX_QUANTILE_F64;
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp, UAxis};
 use bssrdf_runtime::format::{Header, Precision, ROW_FIELDS, Sections, write_table};
 use rayon::prelude::*;
@@ -178,7 +179,7 @@ const T_CAP: f64 = 80.0;
 
 fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
-    let r999 = p.r_max(0.999);
+    let r999 = p.r_max(R_MAX_QUANTILE_F64);
     let r_end = g.tail_factor * r999;
     let t_end = (-p.ccdf(r_end).ln()).min(T_CAP);
     let total_w = warp.w_f64(r_end, r_end);

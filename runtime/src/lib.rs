@@ -79,4 +79,4 @@ pub use prepared::{Cubic, PreparedTable, StorageTooSmall};
 pub use presets::{PRESET_UNIT, PRESETS, Preset};
 pub use probe::{Frame, Probe};
 pub use radial_lut::{LUT_INTERVALS, RGB_LUT_INTERVALS, RadialLut, SampleLut};
-pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
+pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};

@@ -17,7 +17,11 @@ pub const MIN_PROFILE_RADIUS: f32 = 1e-6;
 pub const INVERSE_SCALE: f32 = 32768.0;
 
 /// The energy fraction whose radius every row stores ([`Table::r_max`] reads it directly).
-pub const R_MAX_QUANTILE: f32 = 0.999;
+pub const R_MAX_QUANTILE: f32 = R_MAX_QUANTILE_F64 as f32;
+
+/// [`R_MAX_QUANTILE`] as the generator's f64 models take it (exactly 0.999, not the f32 value
+/// widened): the baker stores r_max(α', `R_MAX_QUANTILE_F64`) in every row record.
+pub const R_MAX_QUANTILE_F64: f64 = 0.999;
 
 /// Bounds on stored values (FORMAT.md, "Validation"): ln r_end ∈ [−10, 20] (r_end from 4.5e-5
 /// to 4.9e8 mean free paths; the default tables span 0.6–11).

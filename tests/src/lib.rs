@@ -9,7 +9,7 @@ pub mod pbrt_style;
 pub mod rng;
 pub mod speed;
 
-use bssrdf_generator::accuracy::Errors;
+use bssrdf_generator::accuracy::{Errors, Targets};
 use std::path::PathBuf;
 
 /// The repository's `tables/` folder.
@@ -39,37 +39,11 @@ pub const DEFAULT_TABLES: [&str; 8] = [
 /// smoothed estimate, see `accuracy.rs`).
 pub const MONTE_CARLO_TABLE: &str = "mc-eta1.33.bssrdf";
 
-/// The accuracy targets of a default f16 table (issue 3), as (line, bound) pairs checked
-/// against the measured [`Errors`].
+/// The accuracy targets of a default f16 table (issue 3), as (line, measured, bound) triples
+/// checked against the measured [`Errors`]: the generator's [`Targets::DEFAULT_TABLE`], the one
+/// definition the report and the README use too.
 pub fn targets(e: &Errors) -> [(&'static str, f64, f64); 10] {
-    [
-        (
-            "profile where 2πrR ≥ 1e-3 peak (rel)",
-            e.profile_core.error,
-            2e-3,
-        ),
-        (
-            "profile where 2πrR ≥ 1e-6 peak (rel)",
-            e.profile_tail.error,
-            2e-2,
-        ),
-        ("pdf where ≥ 1e-3 peak (rel)", e.pdf_core.error, 2e-3),
-        ("pdf where ≥ 1e-6 peak (rel)", e.pdf_tail.error, 2e-2),
-        ("sample |cdf_exact(sample(u)) − u|", e.sample.error, 3e-4),
-        (
-            "sample for u > 0.999 (the energy lumped at r_end)",
-            e.sample_top.error,
-            3e-4,
-        ),
-        ("rho_eff (abs)", e.rho_eff.error, 2e-4),
-        (
-            "albedo_from_rho_eff round trip (abs)",
-            e.albedo_roundtrip.error,
-            2e-4,
-        ),
-        ("r_max(0.999) (rel)", e.r_max.error, 2e-3),
-        ("cdf (abs)", e.cdf.error, 5e-4),
-    ]
+    e.against(&Targets::DEFAULT_TABLE)
 }
 
 /// Asserts every target, listing all misses (not just the first) with where they occur.

@@ -13,12 +13,12 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
-use crate::accuracy::{DensePlan, Errors, Plan, measure, measure_dense};
+use crate::accuracy::{DensePlan, Errors, Plan, Targets, measure, measure_dense};
 use crate::bake::spec_from_header;
 use crate::goodness::{ChiSquare, chi_square};
 use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
 use crate::rng::SplitMix;
-use bssrdf_runtime::Table;
+use bssrdf_runtime::{R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};
 use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 
 /// How much work a report does.
@@ -88,13 +88,16 @@ pub type Files = Vec<(&'static str, Vec<u8>)>;
 /// plots and statistics would otherwise carry into NaN axes or a panic), named.
 pub fn first_non_finite(t: &Table<'_>) -> Option<String> {
     let radii = |a: f32| {
-        let end = t.r_max(a, 0.999) * 4.0;
+        let end = t.r_max(a, R_MAX_QUANTILE) * 4.0;
         (0..=48).map(move |k| end * (k as f32 / 48.0).powi(2))
     };
     for i in 0..=32 {
         let a = i as f32 / 32.0;
         let a = 1.0 - (1.0 - a) * (1.0 - a);
-        for (name, v) in [("rho_eff", t.rho_eff(a)), ("r_max", t.r_max(a, 0.999))] {
+        for (name, v) in [
+            ("rho_eff", t.rho_eff(a)),
+            ("r_max", t.r_max(a, R_MAX_QUANTILE)),
+        ] {
             if !v.is_finite() {
                 return Some(format!("{name}(α'={a}) = {v}"));
             }
@@ -365,7 +368,7 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
         .par_iter()
         .map(|&a| {
             let p = model.at(a);
-            let hi = 3.0 * p.r_max(0.999);
+            let hi = 3.0 * p.r_max(R_MAX_QUANTILE_F64);
             let rs = logspace(1e-3, hi, 240);
             let peak = rs.iter().map(|&r| p.pdf(r)).fold(0.0, f64::max);
             let pts = rs
@@ -717,9 +720,14 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
             .fold(1e-5, f64::min)
             .max(1e-10)
             * 0.5;
+        let target = Targets::DEFAULT_TABLE.rho_eff;
+        // The axis reaches at least 1.5 × the target (3e-4).
         let hi = errs.fold(3e-4, f64::max) * 2.0;
         let mut ch = ChartBuilder::on(&lower)
-            .caption("absolute errors (target 2e-4, dashed)", (FAMILY, 18))
+            .caption(
+                format!("absolute errors (target {target:.0e}, dashed)"),
+                (FAMILY, 18),
+            )
             .margin(12)
             .x_label_area_size(34)
             .y_label_area_size(60)
@@ -747,7 +755,7 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
         .label("|albedo_from_rho_eff(ρ_exact(α')) − α'|")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
         ch.draw_series(DashedLineSeries::new(
-            [(1e-5, 2e-4), (1.0, 2e-4)],
+            [(1e-5, target), (1.0, target)],
             8,
             6,
             BLACK.stroke_width(1),
