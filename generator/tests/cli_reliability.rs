@@ -382,6 +382,14 @@ fn bad_paths_exit_2_before_any_work_and_create_nothing() {
     assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
     let (rc, _, err) = run(&["inspect", s(&d)]);
     assert_eq!((rc, err.contains("directory")), (2, true), "{err}");
+    // A missing table is bad input (exit 2), for `inspect` as for `query`, plain and --json.
+    for json in [&[][..], &["--json"][..]] {
+        let mut args = vec!["inspect", s(&missing)];
+        args.extend_from_slice(json);
+        let (rc, out, err) = run(&args);
+        assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
+        assert!(out.is_empty(), "{out}");
+    }
     let (rc, _, err) = run(&["report", s(&missing), "-o", s(&d.join("r")), "--quick"]);
     assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
     let side = d.join("side.exr");

@@ -106,3 +106,14 @@ impl From<crate::models::RangeError> for CliError {
         CliError::Usage(e.to_string())
     }
 }
+
+/// A report's bad input (the table) is exit 2, a failure to draw or write it exit 1.
+impl From<crate::report::ReportError> for CliError {
+    fn from(e: crate::report::ReportError) -> CliError {
+        if e.is_bad_input() {
+            CliError::Usage(e.to_string())
+        } else {
+            CliError::Io(e.to_string())
+        }
+    }
+}

@@ -149,8 +149,7 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
                 bar.set_message(format!("{name}: {stage}"));
                 bar.inc(1);
             };
-            let (f, report) =
-                render_report(name, &bytes, &effort, &step).map_err(CliError::Usage)?;
+            let (f, report) = render_report(name, &bytes, &effort, &step)?;
             for (file, (got, data)) in REPORT_FILES.iter().zip(report) {
                 debug_assert_eq!(*file, got);
                 contents.push(data);
@@ -166,8 +165,7 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         if a.model_error {
             bar.set_message(format!("model error ({} photons per run)", a.mc_photons));
             bar.inc(1);
-            let section = crate::report::model_error::render_model_error(a.eta, a.mc_photons)
-                .map_err(CliError::Io)?;
+            let section = crate::report::model_error::render_model_error(a.eta, a.mc_photons)?;
             contents.extend(section.into_iter().map(|(_, bytes)| bytes));
         }
         bar.finish_and_clear();

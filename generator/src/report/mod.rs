@@ -6,6 +6,7 @@
 //! profile error over albedo × radius), `histogram.png` (10⁶ samples against pdf) and
 //! `rho_eff.png` (ρ_eff table vs exact, and the albedo inversion round trip).
 
+mod error;
 pub mod model_error;
 pub mod plot;
 
@@ -19,6 +20,7 @@ use crate::goodness::{ChiSquare, chi_square};
 use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
 use crate::rng::SplitMix;
 use bssrdf_runtime::{R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};
+pub use error::ReportError;
 use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 
 /// How much work a report does.
@@ -141,13 +143,21 @@ pub fn render_report(
     bytes: &[u8],
     effort: &Effort,
     progress: &dyn Fn(&str),
-) -> Result<(Findings, Files), String> {
-    let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
+) -> Result<(Findings, Files), ReportError> {
+    let t = Table::from_bytes(bytes).map_err(|source| ReportError::Table {
+        name: name.to_string(),
+        source,
+    })?;
     let spec = spec_from_header(t.header());
-    spec.check_range()
-        .map_err(|e| format!("{name}: the table's {e}"))?;
+    spec.check_range().map_err(|source| ReportError::Range {
+        name: name.to_string(),
+        source,
+    })?;
     if let Some(bad) = first_non_finite(&t) {
-        return Err(format!("{name}: the table answers {bad}"));
+        return Err(ReportError::NotFinite {
+            name: name.to_string(),
+            what: format!("the table answers {bad}"),
+        });
     }
     // A Monte Carlo table's model is built once: the noise section below reads its run.
     let mc = (spec.kind == ModelKind::MonteCarlo).then(|| spec.monte_carlo());
@@ -177,10 +187,13 @@ pub fn render_report(
         .into_iter()
         .find(|(_, w)| !w.error.is_finite())
     {
-        return Err(format!(
-            "{name}: {line} error is {} (at α'={}, r|u={})",
-            w.error, w.albedo, w.at
-        ));
+        return Err(ReportError::NotFinite {
+            name: name.to_string(),
+            what: format!(
+                "{line} error is {} (at α'={}, r|u={})",
+                w.error, w.albedo, w.at
+            ),
+        });
     }
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
     // the adaptive one would take ~15 min per dense scan.
@@ -362,7 +375,7 @@ fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// (r, table, exact, whether 2πrR ≥ 1e-6 of its peak there).
 type CurvePoint = (f64, f64, f64, bool);
 
-fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
+fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, ReportError> {
     let mut c = Canvas::new(960, 760);
     let curves: Vec<(f64, Vec<CurvePoint>)> = ALBEDOS
         .par_iter()
@@ -463,7 +476,11 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
     Ok(c)
 }
 
-fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Result<Canvas, String> {
+fn error_map(
+    t: &Table<'_>,
+    model: &dyn Model,
+    (nx, ny): (usize, usize),
+) -> Result<Canvas, ReportError> {
     let axis = t.header().albedo_axis;
     // Rows: radius in mean free paths on a log scale, from 1e-3 to the longest row's r_end
     // (α' = 1); cells at or beyond a column's own r_end are grey like the far tail.
@@ -570,7 +587,7 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
     Ok(c)
 }
 
-fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, String> {
+fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, ReportError> {
     let albedos = [0.5f64, 0.99, 0.9999];
     let mut c = Canvas::new(1260, 440);
     let panels: Vec<_> = albedos
@@ -668,7 +685,7 @@ fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, S
     Ok(c)
 }
 
-fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String> {
+fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, ReportError> {
     // x = 1 − α' from 1e-5 to 1 (log), i.e. α' from 0.99999 down to 0.
     let pts: Vec<(f64, f64, f64, f64)> = logspace(1e-5, 1.0, n)
         .into_par_iter()

@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::ReportError;
 use super::plot::{Canvas, FAMILY, PALETTE, err, legend, sci};
 use crate::atomic::write_atomic;
 use crate::models::{ModelKind, ModelSpec};
@@ -30,17 +31,24 @@ pub const FILES: [&str; 3] = ["model_rho_eff.png", "model_profiles.png", "model_
 
 /// Writes `model_error.md`, `model_rho_eff.png` and `model_profiles.png` into `dir`, for η and
 /// g = 0, with `photons` per Monte Carlo run. Returns the Markdown.
-pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, String> {
+pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, ReportError> {
     let files = render_model_error(eta, photons)?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     for (name, bytes) in &files {
-        write_atomic(&dir.join(name), bytes).map_err(|e| e.to_string())?;
+        let path = dir.join(name);
+        write_atomic(&path, bytes).map_err(|source| ReportError::Io { path, source })?;
     }
     Ok(String::from_utf8_lossy(&files[2].1).into_owned())
 }
 
 /// The model-error section's [`FILES`] in memory, nothing written.
-pub fn render_model_error(eta: f64, photons: u64) -> Result<Vec<(&'static str, Vec<u8>)>, String> {
+pub fn render_model_error(
+    eta: f64,
+    photons: u64,
+) -> Result<Vec<(&'static str, Vec<u8>)>, ReportError> {
     let mut files = Vec::new();
     let build = |k: ModelKind| {
         let mut s = ModelSpec::new(k);

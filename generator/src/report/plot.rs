@@ -1,6 +1,7 @@
 //! Drawing the report's PNGs with plotters into memory, with the font shipped in
 //! `generator/assets` (so a plot renders the same on any machine), then encoding PNG.
 
+use super::ReportError;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::sync::Once;
@@ -42,7 +43,7 @@ impl Canvas {
     }
 
     /// PNG bytes (8-bit RGB, deterministic: fixed compression, no timestamps).
-    pub fn png(&self) -> Result<Vec<u8>, String> {
+    pub fn png(&self) -> Result<Vec<u8>, ReportError> {
         let mut out = Vec::new();
         {
             let mut enc = png::Encoder::new(&mut out, self.w, self.h);
@@ -52,10 +53,8 @@ impl Canvas {
             // make them about 3× smaller than the defaults.
             enc.set_compression(png::Compression::Best);
             enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
-            let mut writer = enc.write_header().map_err(|e| e.to_string())?;
-            writer
-                .write_image_data(&self.rgb)
-                .map_err(|e| e.to_string())?;
+            let mut writer = enc.write_header().map_err(png_err)?;
+            writer.write_image_data(&self.rgb).map_err(png_err)?;
         }
         Ok(out)
     }
@@ -93,7 +92,7 @@ pub fn legend<'a, DB, CT>(
     ch: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
     font_size: u32,
-) -> Result<(), String>
+) -> Result<(), ReportError>
 where
     DB: DrawingBackend + 'a,
     CT: plotters::coord::CoordTranslate,
@@ -107,9 +106,14 @@ where
         .map_err(err)
 }
 
-/// A plotters error as a string.
-pub fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("plot: {e:?}")
+/// A plotters error as a [`ReportError::Plot`].
+pub fn err<E: std::fmt::Debug>(e: E) -> ReportError {
+    ReportError::Plot(format!("plot: {e:?}"))
+}
+
+/// A PNG encoder error as a [`ReportError::Plot`].
+fn png_err(e: png::EncodingError) -> ReportError {
+    ReportError::Plot(e.to_string())
 }
 
 /// Shortest readable label for a log axis value.
