@@ -6,6 +6,7 @@
 
 use bssrdf_runtime::R_MAX_QUANTILE_F64;
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp, UAxis};
+use bssrdf_runtime::encoding::{encode_forward, encode_inverse, encode_profile, encode_t_end};
 use bssrdf_runtime::format::{Header, Precision, ROW_FIELDS, Sections, write_table};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -172,16 +173,11 @@ pub fn origin_order(kind: ModelKind) -> u8 {
     }
 }
 
-/// Cap on T = −ln(1 − cdf) (t_end and the forward grid): a tabulated (Monte Carlo)
-/// distribution can hold all of its mass inside r_end, and the format wants finite values
-/// (e^−80 is zero at any precision that matters).
-const T_CAP: f64 = 80.0;
-
 fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
     let warp = g.radius_warp();
     let r999 = p.r_max(R_MAX_QUANTILE_F64);
     let r_end = g.tail_factor * r999;
-    let t_end = (-p.ccdf(r_end).ln()).min(T_CAP);
+    let t_end = encode_t_end(p.ccdf(r_end));
     let total_w = warp.w_f64(r_end, r_end);
     let nr = usize::from(g.n_radius);
     let mut profile = Vec::with_capacity(nr);
@@ -202,22 +198,9 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             )
         };
         let (r0, r1) = (f64::from(g.r0), f64::from(g.r1));
-        profile.push(if m == 1 {
-            // (r + r₁)/r × density, its limit at r = 0 from the (exactly linear) pdf there.
-            let rr = r.max(1e-12);
-            p.pdf(rr) / rr * (r + r1) * total_w / warp.dw_dr_f64(r, r_end)
-        } else {
-            p.pdf(r) * (r + r1) / (r + r0) * total_w / warp.dw_dr_f64(r, r_end)
-        });
-        let c = p.cdf(r);
-        forward.push(
-            if c < 0.5 {
-                -(-c).ln_1p()
-            } else {
-                -p.ccdf(r).ln()
-            }
-            .min(T_CAP),
-        );
+        let dw_dr = warp.dw_dr_f64(r, r_end);
+        profile.push(encode_profile(|r| p.pdf(r), r, r0, r1, m, total_w, dw_dr));
+        forward.push(encode_forward(p.cdf(r), || p.ccdf(r)));
     }
     let nu = usize::from(g.n_u);
     let inverse = (0..nu)
@@ -225,16 +208,7 @@ fn bake_row(p: &dyn Profile, g: &GridSpec, m: u8) -> Row {
             let nu_j = j as f64 / (nu - 1) as f64;
             let u = UAxis::u_of_tau_f64(nu_j * nu_j * g.tau_top);
             let rho = (p.sample(u) / r_end).min(1.0);
-            let y = rho * rho * f64::from(bssrdf_runtime::INVERSE_SCALE);
-            if m == 1 {
-                y
-            } else if j == 0 {
-                0.0
-            } else {
-                // 1/r models: (r/r_end)² ∝ ν⁴ at the origin; stored over ν² it starts like ν²,
-                // as the dipoles' does, which Catmull-Rom reproduces.
-                y / (nu_j * nu_j)
-            }
+            encode_inverse(rho, nu_j, m)
         })
         .collect();
     Row {

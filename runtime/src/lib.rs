@@ -53,6 +53,7 @@ pub mod axis;
 mod bit_warp;
 mod channel;
 pub mod checksum;
+pub mod encoding;
 #[doc = include_str!("../FORMAT.md")]
 pub mod format;
 pub mod fresnel;

@@ -3,9 +3,10 @@
 use crate::Albedo;
 use crate::axis::UAxis;
 use crate::axis::plog2_with_derivative;
+use crate::encoding::{decode_forward, decode_inverse, decode_profile};
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
 use crate::interp::{F32s, Grid, taps_on};
-use crate::math::{clamp_or, exp, exp_m1, sqrt};
+use crate::math::{clamp_or, exp, sqrt};
 use core::f32::consts::PI;
 
 /// Smallest radius `profile` evaluates at (its value at r = 0 is the value here: finite for
@@ -301,15 +302,14 @@ impl<'a> Table<'a> {
             .profile
             .bicubic(&p.taps, w * self.recip.radius_last)
             .max(0.0);
-        // The grid stores the density times (r + r₁)/(r + r₀) · ((r + r₀)/r)^m.
-        let num = if self.header.origin_order == 1 {
-            r
-        } else {
-            r + self.header.radius_warp.r0
-        };
-        // max: dŵ/dr from row constants blended across rows (1/w_end) may overshoot below 0
-        // when neighbouring rows differ wildly; a density is never negative.
-        (stored * num / (r + self.header.origin_scale) * dw).max(0.0)
+        decode_profile(
+            stored,
+            r,
+            self.header.radius_warp.r0,
+            self.header.origin_scale,
+            self.header.origin_order,
+            dw,
+        )
     }
 
     /// Diffuse reflectance R(r) per unit area (optical units): ρ_eff · pdf / (2πr).
@@ -338,7 +338,7 @@ impl<'a> Table<'a> {
             .forward
             .bicubic(&p.taps, w * self.recip.radius_last)
             .max(0.0);
-        -exp_m1(-t)
+        decode_forward(t)
     }
 
     /// The radius r with cdf(r) = u (inverse CDF), in optical units.
@@ -366,22 +366,10 @@ impl<'a> Table<'a> {
         u_position(u, self.recip.tau_top, self.recip.u_last)
     }
 
-    /// The radius from the stored inverse-CDF value G at ν².
-    ///
-    /// The grid holds 2¹⁵ (r/r_end)²: f16 rounding is relative, so on the square it costs half
-    /// the relative error in r (sampling accuracy was bounded by exactly that); the scale keeps
-    /// the square of radii down to ~5e-5 r_end in f16's normal range. Origin order 1
-    /// (cdf ∝ r²) stores Y = 2¹⁵ (r/r_end)², which starts like ν²; order 0 (cdf ∝ r, where
-    /// Y ∝ ν⁴) stores Y/ν², which starts like ν² too. Catmull-Rom reproduces quadratics; a ν⁴
-    /// start cost 5 % relative error in u below u ≈ 0.01.
+    /// The radius from the stored inverse-CDF value G at ν² ([`decode_inverse`]).
     #[inline(always)]
     fn radius_from_inverse(&self, stored: f32, nu2: f32, r_end: f32) -> f32 {
-        let y = if self.header.origin_order == 1 {
-            stored
-        } else {
-            stored * nu2
-        };
-        sqrt(y.clamp(0.0, INVERSE_SCALE) / INVERSE_SCALE) * r_end
+        decode_inverse(stored, nu2, self.header.origin_order, r_end)
     }
 
     /// [`sample`](Self::sample) over slices: `out[i] = sample(albedo[i], u[i])` for every i below
