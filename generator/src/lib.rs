@@ -12,21 +12,40 @@
 //! assert!((p.cdf(r) - 0.5).abs() < 1e-13);
 //! ```
 
-pub mod accuracy;
-pub mod atomic;
-pub mod bake;
-#[cfg(feature = "tool")]
-pub mod cli;
-pub mod coefficients;
-#[cfg(feature = "tool")]
-pub mod exr_export;
+//! # Layers
+//!
+//! The modules form three layers, each using only those below it (see `runtime/ARCHITECTURE.md`):
+//!
+//! - **physics** — [`models`] (the exact models behind one trait), [`monte_carlo`] (the
+//!   transport walker), [`quad`], [`fresnel`], [`rng`]; internal: smoothing, coefficients.
+//! - **baker** — [`bake`] (grids, encoded through the runtime's format and encoders),
+//!   [`accuracy`] (a table against its model, and the accuracy [`Targets`](accuracy::Targets)),
+//!   [`goodness`] (χ² of a table's sampler), [`tally`] (shard tallies of a Monte Carlo bake).
+//! - **tool** (feature `tool`, on by default) — `cli` (the `bssrdf-bake` command line),
+//!   `report`, `exr_export` (and its atomic file writes). Only this layer compiles clap, plotters, png, exr, indicatif,
+//!   ctrlc and serde_json; depend with `default-features = false` for the library alone.
+
+// Physics.
+mod coefficients;
 pub mod fresnel;
-pub mod goodness;
 pub mod models;
 pub mod monte_carlo;
 pub mod quad;
+pub mod rng;
+mod smoothing;
+
+// Baker.
+pub mod accuracy;
+pub mod bake;
+pub mod goodness;
+pub mod tally;
+
+// Tool.
+#[cfg(feature = "tool")]
+mod atomic;
+#[cfg(feature = "tool")]
+pub mod cli;
+#[cfg(feature = "tool")]
+pub mod exr_export;
 #[cfg(feature = "tool")]
 pub mod report;
-pub mod rng;
-pub mod smoothing;
-pub mod tally;

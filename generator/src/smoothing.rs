@@ -68,6 +68,7 @@ fn fit(y: &[f64], w: &[f64], lambda: f64) -> Option<Vec<f64>> {
 /// discrepancy principle. Returns the data unchanged when there are fewer than five weighted
 /// points (nothing to smooth) and the least-squares quadratic's values when even the
 /// smoothest fit stays within the noise.
+#[cfg(test)]
 pub fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     smooth_to(y, w, m as f64)
