@@ -69,14 +69,14 @@ fn fit(y: &[f64], w: &[f64], lambda: f64) -> Option<Vec<f64>> {
 /// points (nothing to smooth) and the least-squares quadratic's values when even the
 /// smoothest fit stays within the noise.
 #[cfg(test)]
-pub fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
+pub(crate) fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     smooth_to(y, w, m as f64)
 }
 
 /// [`smooth`] with the χ² the fit may reach given explicitly (Σ over points of the expected
 /// χ² contribution: 1 for a fully weighted point, less for down-weighted ones).
-pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
+pub(crate) fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     if m < 5 || y.len() != w.len() {
         return y.to_vec();

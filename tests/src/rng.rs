@@ -1,6 +1,7 @@
 //! xorshift64*: a fixed-seed generator for the robustness tests, so failures reproduce.
 
 /// The generator's state (any nonzero seed).
+#[derive(Clone, Debug)]
 pub struct Rng(pub u64);
 
 impl Rng {

@@ -10,6 +10,14 @@ pub struct ExactAnswerer<'m> {
     cached: Option<(f64, Box<dyn Profile + Send + 'm>)>,
 }
 
+impl std::fmt::Debug for ExactAnswerer<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExactAnswerer")
+            .field("cached_albedo", &self.cached.as_ref().map(|c| c.0))
+            .finish_non_exhaustive()
+    }
+}
+
 impl<'m> ExactAnswerer<'m> {
     /// Wraps a model.
     pub fn new(model: &'m dyn Model) -> Self {

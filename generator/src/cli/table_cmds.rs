@@ -135,6 +135,7 @@ fn shortest(v: f32) -> f64 {
 
 /// Answers queries from a table through the runtime (f32 in, f32 out, printed with the
 /// shortest digits that give the f32 back).
+#[derive(Debug)]
 pub struct TableAnswerer<'a> {
     table: Table<'a>,
 }

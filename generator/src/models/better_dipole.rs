@@ -13,7 +13,7 @@ use core::f64::consts::PI;
 
 /// Boundary constants from the exact Fresnel moments, shared with photon beam diffusion.
 #[derive(Clone, Copy, Debug)]
-pub struct Boundary {
+pub(crate) struct Boundary {
     /// A = (1 + 3ρ₂)/(1 − 2ρ₁).
     pub a: f64,
     /// C_φ = (1 − 2ρ₁)/4.
@@ -24,7 +24,7 @@ pub struct Boundary {
 
 impl Boundary {
     /// The constants for relative index η, moments integrated exactly.
-    pub fn new(eta: f64) -> Boundary {
+    pub(crate) fn new(eta: f64) -> Boundary {
         let rho1 = internal_moment(1, eta);
         let rho2 = internal_moment(2, eta);
         Boundary {
@@ -36,7 +36,7 @@ impl Boundary {
 }
 
 /// Grosjean's D and σ_tr in optical units for albedo α'.
-pub fn diffusion_constants(albedo: f64) -> (f64, f64) {
+pub(crate) fn diffusion_constants(albedo: f64) -> (f64, f64) {
     let d = (2.0 - albedo) / 3.0;
     (d, ((1.0 - albedo) / d).sqrt())
 }
@@ -58,7 +58,7 @@ impl BetterDipole {
 
 /// The better dipole at one albedo.
 #[derive(Clone, Copy, Debug)]
-pub struct BetterDipoleProfile {
+pub(crate) struct BetterDipoleProfile {
     albedo: f64,
     real: Source,
     virt: Source,

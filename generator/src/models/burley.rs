@@ -77,13 +77,13 @@ impl BurleyFit {
 
 /// van de Hulst's A(α') divided by α' (finite at α' = 0): (1 − 0.139s′)/((1 + s′)(1 + 1.17s′)),
 /// using (1 − s′) = α'/(1 + s′).
-pub fn surface_albedo_per_albedo(albedo: f64) -> f64 {
+pub(crate) fn surface_albedo_per_albedo(albedo: f64) -> f64 {
     let s = (1.0 - albedo).sqrt();
     (1.0 - 0.139 * s) / ((1.0 + s) * (1.0 + 1.17 * s))
 }
 
 /// The exact inverse of van de Hulst's relation: α' from the surface albedo A ∈ [0, 1].
-pub fn albedo_from_surface_albedo(a: f64) -> f64 {
+pub(crate) fn albedo_from_surface_albedo(a: f64) -> f64 {
     // A(1 + 1.17s) = (1 − s)(1 − 0.139s)  ⇔  0.139s² − (1.139 + 1.17A)s + (1 − A) = 0.
     let b = 1.139 + 1.17 * a;
     let c = 1.0 - a;
@@ -107,7 +107,7 @@ impl Burley {
 
 /// Normalized diffusion at one albedo.
 #[derive(Clone, Copy, Debug)]
-pub struct BurleyProfile {
+pub(crate) struct BurleyProfile {
     albedo: f64,
     a_per_albedo: f64,
     s: f64,

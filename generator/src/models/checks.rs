@@ -9,7 +9,7 @@ use crate::quad::{integrate, integrate_to_infinity};
 use core::f64::consts::PI;
 
 /// Albedos covering both ends of the axis.
-pub const ALBEDOS: [f64; 9] = [0.0, 0.01, 0.3, 0.7, 0.9, 0.99, 0.999, 0.9999, 1.0];
+pub(crate) const ALBEDOS: [f64; 9] = [0.0, 0.01, 0.3, 0.7, 0.9, 0.99, 0.999, 0.9999, 1.0];
 
 fn rel(a: f64, b: f64) -> f64 {
     if a == b {
@@ -20,7 +20,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Runs every check with relative tolerance `tol` on the quadrature comparisons.
-pub fn all_checks(m: &dyn Model, tol: f64) {
+pub(crate) fn all_checks(m: &dyn Model, tol: f64) {
     for &a in &ALBEDOS {
         let p = m.at(a);
         let scale = p.length_scale();

@@ -28,7 +28,7 @@ impl Dipole {
 
 /// The dipole at one albedo.
 #[derive(Clone, Copy, Debug)]
-pub struct DipoleProfile {
+pub(crate) struct DipoleProfile {
     albedo: f64,
     real: Source,
     virt: Source,

@@ -41,7 +41,7 @@ use std::f64::consts::PI;
 /// Collision cap of the white run (work per photon grows like √cap).
 pub const COLLISION_CAP: u32 = 1 << 17;
 /// Radial bins of the multiple-scattering tallies.
-pub const BINS: usize = 128;
+pub(crate) const BINS: usize = 128;
 /// Bins are uniform in ln(1 + r/R0) …
 const R0: f64 = 0.02;
 /// … up to R_TOP (optical radius).
@@ -363,6 +363,7 @@ impl Model for MonteCarloModel {
 }
 
 /// One albedo of the Monte Carlo model: exact single scattering plus the tallied rest.
+#[derive(Debug)]
 pub struct McProfile {
     albedo: f64,
     ss: SingleScattering,

@@ -61,7 +61,7 @@ impl PhotonBeamDiffusion {
 
 /// PBD at one albedo, with its radial cumulative sums.
 #[derive(Clone, Debug)]
-pub struct PbdProfile {
+pub(crate) struct PbdProfile {
     albedo: f64,
     sigma_tr: f64,
     zb: f64,
@@ -86,7 +86,7 @@ impl Model for PhotonBeamDiffusion {
 
 impl PbdProfile {
     /// Builds the profile and its radial cumulative sums.
-    pub fn new(m: &PhotonBeamDiffusion, albedo: f64) -> PbdProfile {
+    pub(crate) fn new(m: &PhotonBeamDiffusion, albedo: f64) -> PbdProfile {
         let albedo = clamp_albedo(albedo);
         let (d, sigma_tr) = diffusion_constants(albedo);
         let mut p = PbdProfile {

@@ -21,13 +21,13 @@ use core::f64::consts::PI;
 const TOL: f64 = 1e-12;
 
 /// Henyey–Greenstein phase function of the scattering cosine.
-pub fn hg(cos_theta: f64, g: f64) -> f64 {
+pub(crate) fn hg(cos_theta: f64, g: f64) -> f64 {
     let denom = 1.0 + g * g - 2.0 * g * cos_theta;
     (1.0 - g * g) / (4.0 * PI * denom * denom.sqrt())
 }
 
 /// Largest angle from the normal at which light inside can leave (π/2 when η ≤ 1).
-pub fn critical_angle(eta: f64) -> f64 {
+pub(crate) fn critical_angle(eta: f64) -> f64 {
     if eta > 1.0 {
         (1.0 / eta).asin()
     } else {

@@ -12,13 +12,13 @@ use super::{Model, Profile};
 /// slowest tail, α' = 1, has ccdf ≈ 2.6e3/r), while the models misbehave further out (the
 /// dipole's r² overflows near 1e154 into NaN; adaptive PBD at α' = 1 does not finish at
 /// r = 1e99): [`Total`] answers the limits there.
-pub const FAR: f64 = 1e30;
+pub(crate) const FAR: f64 = 1e30;
 
 /// Below this optical radius (but above 0) [`Total`] answers at `NEAR` itself: cdf, ccdf and
 /// pdf are then within 1e-100 absolute of their r → 0 limits, and the profile of a 1/r model
 /// is that at 1e-100 (≈ 1e100) instead of overflowing the models' integrands (α' r·MS(r)
 /// at α' = 0 gave 0·∞ = NaN at r = 2.2e-308).
-pub const NEAR: f64 = 1e-100;
+pub(crate) const NEAR: f64 = 1e-100;
 
 /// `r` moved up to [`NEAR`] when it is in (0, NEAR); 0 and everything else unchanged.
 fn near(r: f64) -> f64 {
@@ -31,6 +31,14 @@ fn near(r: f64) -> f64 {
 
 /// A profile that is total in its argument.
 pub struct Total<'a>(pub Box<dyn Profile + Send + 'a>);
+
+impl std::fmt::Debug for Total<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Total")
+            .field("albedo", &self.0.albedo())
+            .finish_non_exhaustive()
+    }
+}
 
 impl Profile for Total<'_> {
     fn albedo(&self) -> f64 {
@@ -107,6 +115,12 @@ impl Profile for Total<'_> {
 
 /// A model whose profiles are [`Total`].
 pub struct TotalModel(pub Box<dyn Model>);
+
+impl std::fmt::Debug for TotalModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TotalModel").finish_non_exhaustive()
+    }
+}
 
 impl Model for TotalModel {
     fn at(&self, albedo: f64) -> Box<dyn Profile + Send + '_> {

@@ -22,6 +22,7 @@ pub fn register_font() {
 }
 
 /// An RGB canvas of `w × h` pixels that plotters draws into.
+#[derive(Clone, Debug)]
 pub struct Canvas {
     /// Width in pixels.
     pub w: u32,

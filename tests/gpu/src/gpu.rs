@@ -113,6 +113,7 @@ pub fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterInfo, wg
 }
 
 /// A device with the batch pipeline built.
+#[derive(Debug)]
 pub struct Gpu {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -123,6 +124,7 @@ pub struct Gpu {
 }
 
 /// A batch's results and how long the device took.
+#[derive(Debug)]
 pub struct Answers {
     /// Per query: the eight result words (f32 bits; unused ones 0).
     pub values: Vec<[u32; 8]>,
