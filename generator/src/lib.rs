@@ -25,6 +25,9 @@
 //!   `report`, `exr_export` (and its atomic file writes). Only this layer compiles clap, plotters, png, exr, indicatif,
 //!   ctrlc and serde_json; depend with `default-features = false` for the library alone.
 
+// Library code reports through return values; only the command line prints.
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
 // Physics.
 mod coefficients;
 pub mod fresnel;
@@ -44,6 +47,7 @@ pub mod tally;
 #[cfg(feature = "tool")]
 mod atomic;
 #[cfg(feature = "tool")]
+#[allow(clippy::print_stdout, clippy::print_stderr)] // printing is the command line's job
 pub mod cli;
 #[cfg(feature = "tool")]
 pub mod exr_export;

@@ -1,6 +1,9 @@
 //! The table file format (version 3): header, sections, validation, and (with `std`) the
 //! writer. `FORMAT.md` is the normative description; this module is its implementation.
 
+// Every narrowing cast in the format code is checked or justified where it is made.
+#![warn(clippy::cast_possible_truncation)]
+
 use crate::axis::{AlbedoAxis, RadiusWarp};
 use crate::checksum::Fnv1a;
 use core::fmt;
@@ -11,6 +14,9 @@ pub const MAGIC: [u8; 8] = *b"BSSRDFtb";
 pub const VERSION: u16 = 4;
 /// Header length in bytes.
 pub const HEADER_LEN: usize = 104;
+/// [`HEADER_LEN`] as the header's u16 field stores it.
+const HEADER_LEN_U16: u16 = 104;
+const _: () = assert!(HEADER_LEN_U16 as usize == HEADER_LEN);
 /// Byte offset of the checksum inside the header.
 const CHECKSUM_AT: usize = 88;
 /// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999),
@@ -492,7 +498,7 @@ mod write {
         let mut b = Vec::with_capacity(l.len);
         b.extend_from_slice(&MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
-        b.extend_from_slice(&(HEADER_LEN as u16).to_le_bytes());
+        b.extend_from_slice(&HEADER_LEN_U16.to_le_bytes());
         b.extend_from_slice(&[
             h.model.to_u8(),
             h.variant,
@@ -522,7 +528,9 @@ mod write {
             l.inverse,
             l.len,
         ] {
-            b.extend_from_slice(&(off as u32).to_le_bytes());
+            // MAX_AXIS bounds every section far below 4 GiB (checked by `Layout`).
+            let off = u32::try_from(off).expect("a table layout fits u32 offsets");
+            b.extend_from_slice(&off.to_le_bytes());
         }
         b.extend_from_slice(&h.albedo_axis.b.to_le_bytes());
         b.extend_from_slice(&h.tau_top.to_le_bytes());
@@ -531,12 +539,12 @@ mod write {
         b.extend_from_slice(&h.origin_scale.to_le_bytes());
         b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
-            b.extend_from_slice(&(v as f32).to_le_bytes());
+            b.extend_from_slice(&stored_f32(v).to_le_bytes());
         }
         for &v in s.profile.iter().chain(s.forward).chain(s.inverse) {
             match h.precision {
                 Precision::F16 => b.extend_from_slice(&half::f16::from_f64(v).to_le_bytes()),
-                Precision::F32 => b.extend_from_slice(&(v as f32).to_le_bytes()),
+                Precision::F32 => b.extend_from_slice(&stored_f32(v).to_le_bytes()),
             }
         }
         debug_assert_eq!(b.len(), l.len);
@@ -548,3 +556,10 @@ mod write {
 
 #[cfg(feature = "std")]
 pub use write::{Sections, write_table};
+
+/// An f64 value as the file stores an f32 (round to nearest: the stored precision is the point).
+#[cfg(feature = "std")]
+#[allow(clippy::cast_possible_truncation)]
+fn stored_f32(v: f64) -> f32 {
+    v as f32
+}
