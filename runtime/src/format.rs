@@ -18,12 +18,107 @@ pub const HEADER_LEN: usize = 104;
 const HEADER_LEN_U16: u16 = 104;
 const _: () = assert!(HEADER_LEN_U16 as usize == HEADER_LEN);
 /// Byte offset of the checksum inside the header.
-const CHECKSUM_AT: usize = 88;
+const CHECKSUM_AT: usize = at::CHECKSUM;
 /// Floats per row record: ln r_end, −ln(1 − cdf(r_end)), ρ_eff/α', r_max(0.999),
 /// 1/w(r_end).
 pub const ROW_FIELDS: usize = 5;
 /// Limit on every axis size (keeps the layout arithmetic far from overflow on 32-bit targets).
 pub const MAX_AXIS: u16 = 4096;
+
+/// Byte offsets of the header fields (FORMAT.md, "Header"): the one place the reader and the
+/// writer take them from.
+mod at {
+    pub(super) const MAGIC: usize = 0;
+    pub(super) const VERSION: usize = 8;
+    pub(super) const HEADER_LEN: usize = 10;
+    pub(super) const MODEL: usize = 12;
+    pub(super) const VARIANT: usize = 13;
+    pub(super) const PRECISION: usize = 14;
+    pub(super) const ORIGIN_ORDER: usize = 15;
+    pub(super) const ETA: usize = 16;
+    pub(super) const G: usize = 20;
+    pub(super) const N_ALBEDO: usize = 24;
+    pub(super) const N_RADIUS: usize = 26;
+    pub(super) const N_U: usize = 28;
+    pub(super) const N_RHO: usize = 30;
+    pub(super) const ALBEDO_D: usize = 32;
+    pub(super) const R0: usize = 36;
+    pub(super) const WARP_K: usize = 40;
+    pub(super) const RHO_MAX: usize = 44;
+    pub(super) const TAIL_FACTOR: usize = 48;
+    pub(super) const ROWS: usize = 52;
+    pub(super) const INVERSE_ALBEDO: usize = 56;
+    pub(super) const PROFILE: usize = 60;
+    pub(super) const FORWARD: usize = 64;
+    pub(super) const INVERSE: usize = 68;
+    pub(super) const FILE_LEN: usize = 72;
+    pub(super) const ALBEDO_B: usize = 76;
+    pub(super) const TAU_TOP: usize = 80;
+    pub(super) const ALBEDO_K: usize = 84;
+    pub(super) const CHECKSUM: usize = 88;
+    pub(super) const ORIGIN_SCALE: usize = 96;
+    /// Zero to the end of the header.
+    pub(super) const RESERVED: usize = 100;
+}
+
+/// The closed range of legal values of an f32 header field (finite, `min ≤ v ≤ max`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldRange {
+    /// Smallest legal value.
+    pub min: f32,
+    /// Largest legal value.
+    pub max: f32,
+}
+
+impl FieldRange {
+    /// Whether `v` is finite and inside the range.
+    pub fn contains(self, v: f32) -> bool {
+        v.is_finite() && v >= self.min && v <= self.max
+    }
+}
+
+/// Legal η (n_inside / n_outside).
+pub const ETA_RANGE: FieldRange = FieldRange {
+    min: 0.01,
+    max: 100.0,
+};
+/// Legal Henyey–Greenstein g.
+pub const G_RANGE: FieldRange = FieldRange {
+    min: -0.9999,
+    max: 0.9999,
+};
+/// Legal albedo-axis d.
+pub const ALBEDO_D_RANGE: FieldRange = FieldRange { min: 1.0, max: 1e9 };
+/// Legal albedo-axis k.
+pub const ALBEDO_K_RANGE: FieldRange = FieldRange { min: 0.0, max: 1e3 };
+/// Legal albedo-axis b.
+pub const ALBEDO_B_RANGE: FieldRange = FieldRange { min: 0.0, max: 1e9 };
+/// Legal radius-warp r₀.
+pub const R0_RANGE: FieldRange = FieldRange {
+    min: 1e-6,
+    max: 1e3,
+};
+/// Legal radius-warp k.
+pub const WARP_K_RANGE: FieldRange = FieldRange { min: 0.0, max: 1e3 };
+/// Legal ρ_eff(1).
+pub const RHO_MAX_RANGE: FieldRange = FieldRange {
+    min: 1e-6,
+    max: 4.0,
+};
+/// Legal tail factor (r_end / r_max).
+pub const TAIL_FACTOR_RANGE: FieldRange = FieldRange { min: 1.0, max: 1e3 };
+/// Legal τ_top of the inverse-CDF axis.
+pub const TAU_TOP_RANGE: FieldRange = FieldRange {
+    min: 0.1,
+    max: 120.0,
+};
+/// Legal origin scale r₁, which depends on r₀: [r₀, min(1e3, 1e4 r₀)].
+pub fn origin_scale_range(r0: f32) -> FieldRange {
+    FieldRange {
+        min: r0,
+        max: 1e3f32.min(1e4 * r0),
+    }
+}
 
 /// Which diffusion model a table was baked from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -95,6 +190,18 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// From the header byte.
+    pub fn from_u8(b: u8) -> Option<Precision> {
+        match b {
+            1 => Some(Precision::F16),
+            2 => Some(Precision::F32),
+            _ => None,
+        }
+    }
+    /// The header byte ([`from_u8`](Self::from_u8)'s inverse).
+    pub fn to_u8(self) -> u8 {
+        self as u8
+    }
     /// Bytes per value.
     pub fn size(self) -> usize {
         match self {
@@ -116,7 +223,8 @@ impl Precision {
 pub struct Header {
     /// Source model.
     pub model: ModelKind,
-    /// Model variant byte (Burley's s(A) fit: 1 searchlight, 2 transmission, 3 mfp; else 0).
+    /// Model variant byte (Burley's s(A) fit: 1 searchlight, 2 transmission, 3 mfp; Monte
+    /// Carlo: log₂ of the white run's photons; else 0).
     pub variant: u8,
     /// Payload precision of the 2-D grids.
     pub precision: Precision,
@@ -329,27 +437,25 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if bytes.len() < HEADER_LEN {
         return Err(FormatError::TooShort { len: bytes.len() });
     }
-    if bytes[..8] != MAGIC {
+    if bytes[at::MAGIC..at::MAGIC + 8] != MAGIC {
         return Err(FormatError::BadMagic);
     }
-    let version = u16_at(bytes, 8);
+    let version = u16_at(bytes, at::VERSION);
     if version != VERSION {
         return Err(FormatError::UnsupportedVersion { found: version });
     }
     let bad = |field| Err(FormatError::BadHeaderField { field });
-    if usize::from(u16_at(bytes, 10)) != HEADER_LEN {
+    if usize::from(u16_at(bytes, at::HEADER_LEN)) != HEADER_LEN {
         return bad("header_len");
     }
-    let Some(model) = ModelKind::from_u8(bytes[12]) else {
+    let Some(model) = ModelKind::from_u8(bytes[at::MODEL]) else {
         return bad("model");
     };
-    let variant = bytes[13];
-    let precision = match bytes[14] {
-        1 => Precision::F16,
-        2 => Precision::F32,
-        _ => return bad("precision"),
+    let variant = bytes[at::VARIANT];
+    let Some(precision) = Precision::from_u8(bytes[at::PRECISION]) else {
+        return bad("precision");
     };
-    let origin_order = bytes[15];
+    let origin_order = bytes[at::ORIGIN_ORDER];
     if origin_order > 1 {
         return bad("origin_order");
     }
@@ -357,33 +463,31 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         model,
         variant,
         precision,
-        eta: f32_at(bytes, 16),
-        g: f32_at(bytes, 20),
+        eta: f32_at(bytes, at::ETA),
+        g: f32_at(bytes, at::G),
         origin_order,
-        n_albedo: u16_at(bytes, 24),
-        n_radius: u16_at(bytes, 26),
-        n_u: u16_at(bytes, 28),
-        n_rho: u16_at(bytes, 30),
+        n_albedo: u16_at(bytes, at::N_ALBEDO),
+        n_radius: u16_at(bytes, at::N_RADIUS),
+        n_u: u16_at(bytes, at::N_U),
+        n_rho: u16_at(bytes, at::N_RHO),
         albedo_axis: AlbedoAxis {
-            d: f32_at(bytes, 32),
-            b: f32_at(bytes, 76),
-            k: f32_at(bytes, 84),
+            d: f32_at(bytes, at::ALBEDO_D),
+            b: f32_at(bytes, at::ALBEDO_B),
+            k: f32_at(bytes, at::ALBEDO_K),
         },
         radius_warp: RadiusWarp {
-            r0: f32_at(bytes, 36),
-            k: f32_at(bytes, 40),
+            r0: f32_at(bytes, at::R0),
+            k: f32_at(bytes, at::WARP_K),
         },
-        origin_scale: f32_at(bytes, 96),
-        rho_max: f32_at(bytes, 44),
-        tail_factor: f32_at(bytes, 48),
-        tau_top: f32_at(bytes, 80),
+        origin_scale: f32_at(bytes, at::ORIGIN_SCALE),
+        rho_max: f32_at(bytes, at::RHO_MAX),
+        tail_factor: f32_at(bytes, at::TAIL_FACTOR),
+        tau_top: f32_at(bytes, at::TAU_TOP),
     };
-    let in_range = |v: f32, lo: f32, hi: f32| v.is_finite() && v >= lo && v <= hi;
-    if !in_range(h.eta, 0.01, 100.0) {
-        return bad("eta");
-    }
-    if !in_range(h.g, -0.9999, 0.9999) {
-        return bad("g");
+    for (v, range, field) in [(h.eta, ETA_RANGE, "eta"), (h.g, G_RANGE, "g")] {
+        if !range.contains(v) {
+            return bad(field);
+        }
     }
     for (n, field) in [
         (h.n_albedo, "n_albedo"),
@@ -395,54 +499,42 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
             return bad(field);
         }
     }
-    if !in_range(h.albedo_axis.d, 1.0, 1e9) {
-        return bad("albedo_d");
-    }
-    if !in_range(h.albedo_axis.k, 0.0, 1e3) {
-        return bad("albedo_k");
-    }
-    if !in_range(h.albedo_axis.b, 0.0, 1e9) {
-        return bad("albedo_b");
-    }
-    if !in_range(h.radius_warp.r0, 1e-6, 1e3) {
-        return bad("r0");
-    }
-    if !in_range(h.radius_warp.k, 0.0, 1e3) {
-        return bad("k");
-    }
-    if !in_range(
-        h.origin_scale,
-        h.radius_warp.r0,
-        1e3f32.min(1e4 * h.radius_warp.r0),
-    ) {
-        return bad("origin_scale");
-    }
-    if !in_range(h.rho_max, 1e-6, 4.0) {
-        return bad("rho_max");
-    }
-    if !in_range(h.tail_factor, 1.0, 1e3) {
-        return bad("tail_factor");
-    }
-    if !in_range(h.tau_top, 0.1, 120.0) {
-        return bad("tau_top");
+    for (v, range, field) in [
+        (h.albedo_axis.d, ALBEDO_D_RANGE, "albedo_d"),
+        (h.albedo_axis.k, ALBEDO_K_RANGE, "albedo_k"),
+        (h.albedo_axis.b, ALBEDO_B_RANGE, "albedo_b"),
+        (h.radius_warp.r0, R0_RANGE, "r0"),
+        (h.radius_warp.k, WARP_K_RANGE, "k"),
+        (
+            h.origin_scale,
+            origin_scale_range(h.radius_warp.r0),
+            "origin_scale",
+        ),
+        (h.rho_max, RHO_MAX_RANGE, "rho_max"),
+        (h.tail_factor, TAIL_FACTOR_RANGE, "tail_factor"),
+        (h.tau_top, TAU_TOP_RANGE, "tau_top"),
+    ] {
+        if !range.contains(v) {
+            return bad(field);
+        }
     }
     let layout = h.layout();
     let sections = [
-        (52, layout.rows, "rows"),
-        (56, layout.inverse_albedo, "inverse_albedo"),
-        (60, layout.profile, "profile"),
-        (64, layout.forward, "forward"),
-        (68, layout.inverse, "inverse"),
+        (at::ROWS, layout.rows, "rows"),
+        (at::INVERSE_ALBEDO, layout.inverse_albedo, "inverse_albedo"),
+        (at::PROFILE, layout.profile, "profile"),
+        (at::FORWARD, layout.forward, "forward"),
+        (at::INVERSE, layout.inverse, "inverse"),
     ];
     for (at, expected, section) in sections {
         if u32_at(bytes, at) as usize != expected {
             return Err(FormatError::BadOffset { section });
         }
     }
-    if u32_at(bytes, 72) as usize != layout.len {
+    if u32_at(bytes, at::FILE_LEN) as usize != layout.len {
         return bad("file_len");
     }
-    if bytes[100..HEADER_LEN].iter().any(|&b| b != 0) {
+    if bytes[at::RESERVED..HEADER_LEN].iter().any(|&b| b != 0) {
         return bad("reserved");
     }
     Ok(h)
@@ -496,48 +588,50 @@ mod write {
         assert_eq!(s.forward.len(), na * nr, "forward");
         assert_eq!(s.inverse.len(), na * nu, "inverse");
         let mut b = Vec::with_capacity(l.len);
-        b.extend_from_slice(&MAGIC);
-        b.extend_from_slice(&VERSION.to_le_bytes());
-        b.extend_from_slice(&HEADER_LEN_U16.to_le_bytes());
-        b.extend_from_slice(&[
-            h.model.to_u8(),
-            h.variant,
-            h.precision as u8,
-            h.origin_order,
-        ]);
-        for v in [h.eta, h.g] {
-            b.extend_from_slice(&v.to_le_bytes());
-        }
-        for n in [h.n_albedo, h.n_radius, h.n_u, h.n_rho] {
-            b.extend_from_slice(&n.to_le_bytes());
-        }
-        for v in [
-            h.albedo_axis.d,
-            h.radius_warp.r0,
-            h.radius_warp.k,
-            h.rho_max,
-            h.tail_factor,
+        b.resize(HEADER_LEN, 0);
+        let mut put = |at: usize, bytes: &[u8]| b[at..at + bytes.len()].copy_from_slice(bytes);
+        put(at::MAGIC, &MAGIC);
+        put(at::VERSION, &VERSION.to_le_bytes());
+        put(at::HEADER_LEN, &HEADER_LEN_U16.to_le_bytes());
+        put(at::MODEL, &[h.model.to_u8()]);
+        put(at::VARIANT, &[h.variant]);
+        put(at::PRECISION, &[h.precision.to_u8()]);
+        put(at::ORIGIN_ORDER, &[h.origin_order]);
+        for (at, n) in [
+            (at::N_ALBEDO, h.n_albedo),
+            (at::N_RADIUS, h.n_radius),
+            (at::N_U, h.n_u),
+            (at::N_RHO, h.n_rho),
         ] {
-            b.extend_from_slice(&v.to_le_bytes());
+            put(at, &n.to_le_bytes());
         }
-        for off in [
-            l.rows,
-            l.inverse_albedo,
-            l.profile,
-            l.forward,
-            l.inverse,
-            l.len,
+        for (at, v) in [
+            (at::ETA, h.eta),
+            (at::G, h.g),
+            (at::ALBEDO_D, h.albedo_axis.d),
+            (at::R0, h.radius_warp.r0),
+            (at::WARP_K, h.radius_warp.k),
+            (at::RHO_MAX, h.rho_max),
+            (at::TAIL_FACTOR, h.tail_factor),
+            (at::ALBEDO_B, h.albedo_axis.b),
+            (at::TAU_TOP, h.tau_top),
+            (at::ALBEDO_K, h.albedo_axis.k),
+            (at::ORIGIN_SCALE, h.origin_scale),
+        ] {
+            put(at, &v.to_le_bytes());
+        }
+        for (at, off) in [
+            (at::ROWS, l.rows),
+            (at::INVERSE_ALBEDO, l.inverse_albedo),
+            (at::PROFILE, l.profile),
+            (at::FORWARD, l.forward),
+            (at::INVERSE, l.inverse),
+            (at::FILE_LEN, l.len),
         ] {
             // MAX_AXIS bounds every section far below 4 GiB (checked by `Layout`).
             let off = u32::try_from(off).expect("a table layout fits u32 offsets");
-            b.extend_from_slice(&off.to_le_bytes());
+            put(at, &off.to_le_bytes());
         }
-        b.extend_from_slice(&h.albedo_axis.b.to_le_bytes());
-        b.extend_from_slice(&h.tau_top.to_le_bytes());
-        b.extend_from_slice(&h.albedo_axis.k.to_le_bytes());
-        b.resize(CHECKSUM_AT + 8, 0);
-        b.extend_from_slice(&h.origin_scale.to_le_bytes());
-        b.resize(HEADER_LEN, 0);
         for &v in s.rows.iter().chain(s.inverse_albedo) {
             b.extend_from_slice(&stored_f32(v).to_le_bytes());
         }

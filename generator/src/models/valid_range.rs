@@ -270,6 +270,21 @@ mod tests {
         assert!(worst > 1.0, "{worst}");
     }
 
+    /// The header ranges here are the runtime's `ETA_RANGE` and `G_RANGE` (kept in f64
+    /// decimals for the messages; the f32 bounds are the same numbers).
+    #[test]
+    fn header_ranges_are_the_runtimes() {
+        use bssrdf_runtime::format::{ETA_RANGE, G_RANGE};
+        assert_eq!(
+            (HEADER_ETA.min as f32, HEADER_ETA.max as f32),
+            (ETA_RANGE.min, ETA_RANGE.max)
+        );
+        assert_eq!(
+            (HEADER_G.min as f32, HEADER_G.max as f32),
+            (G_RANGE.min, G_RANGE.max)
+        );
+    }
+
     #[test]
     fn pbd_energy_bound_refuses_backward_scattering() {
         let ok = ModelSpec::new(ModelKind::PhotonBeam);
