@@ -518,11 +518,6 @@ impl WhiteRun {
     }
 }
 
-/// Collision counts of the exits of a white run of `photons` (see [`WhiteRun::counts`]).
-pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(u32, u64)> {
-    white_run(eta, g, photons, seed, &|_| {}).counts()
-}
-
 /// Runs `setup` and tallies exits into `bins` (parallel on rayon, deterministic).
 pub fn simulate(setup: &Setup, bins: &Bins, progress: &(dyn Fn(u64) + Sync)) -> Tally {
     let chunks = setup.photons.div_ceil(CHUNK);

@@ -1,7 +1,8 @@
 //! The model-error section: each diffusion model against the Monte Carlo transport truth.
 //!
-//! ρ_eff(α') of every model against the white-Monte-Carlo ρ_eff (one non-absorbing run gives
-//! every albedo; its standard error is computed from the same paths), and the radial profile at
+//! ρ_eff(α') of every model against the Monte Carlo model's ρ_eff (`MonteCarloModel`, the one
+//! `bake --model mc` tabulates: one non-absorbing run gives every albedo, its standard error
+//! from the same paths), and the radial profile at
 //! a few albedos against per-albedo runs with their per-bin standard errors.
 
 use plotters::prelude::*;
@@ -12,8 +13,8 @@ use std::path::Path;
 use super::ReportError;
 use super::plot::{Canvas, FAMILY, PALETTE, err, legend, sci};
 use crate::atomic::write_atomic;
-use crate::models::{ModelKind, ModelSpec};
-use crate::monte_carlo::{Bins, Setup, exit_collision_counts, simulate};
+use crate::models::{Model, ModelKind, ModelSpec, MonteCarloModel};
+use crate::monte_carlo::{Bins, Setup, simulate};
 
 /// Albedos of the profile comparison.
 pub const PROFILE_ALBEDOS: [f64; 3] = [0.5, 0.9, 0.99];
@@ -56,21 +57,11 @@ pub fn render_model_error(
         s.build()
     };
     let models: Vec<_> = MODELS.iter().map(|&k| (k, build(k))).collect();
-    // White run: ρ(a) = (1/N) Σ a^k per unit power entering (the models' convention); its
-    // standard error from the per-photon second moment.
-    let counts = exit_collision_counts(eta, 0.0, photons, 0xC011);
-    let n = photons as f64;
-    let mc_rho = |alpha: f64| {
-        // g = 0: a = α'.
-        let (mut s1, mut s2) = (0.0, 0.0);
-        for &(k, c) in &counts {
-            let w = alpha.powi(k as i32);
-            s1 += c as f64 * w;
-            s2 += c as f64 * w * w;
-        }
-        let mean = s1 / n;
-        (mean, ((s2 / n - mean * mean).max(0.0) / n).sqrt())
-    };
+    // ρ_eff and its standard error from the one Monte Carlo estimator: the tabulated model
+    // `bake --model mc` uses (white run of `photons`, exact single scattering), per unit power
+    // entering (the models' convention).
+    let mc = MonteCarloModel::new(eta, 0.0, photons);
+    let mc_rho = |alpha: f64| (mc.rho_eff(alpha), mc.rho_eff_stderr(alpha));
     // 1 − α' log-spaced from 1 (α' = 0) to 1e-4, 60 steps.
     let albedos: Vec<f64> = (0..=60)
         .map(|i| 1.0 - 10f64.powf(-4.0 * i as f64 / 60.0))
