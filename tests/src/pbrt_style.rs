@@ -191,7 +191,9 @@ impl PbrtStyleTable {
                 let mut rho = 0.0;
                 for (i, &w) in aw.iter().enumerate() {
                     if w != 0.0 {
-                        rho += w * self.rho_eff[ao + i];
+                        // `ao` is the first tap's row, −1 (wrapped) on the first interval,
+                        // where that tap's weight is 0 and skipped.
+                        rho += w * self.rho_eff[ao.wrapping_add(i)];
                     }
                 }
                 if rho > 0.0 { (sr / rho).max(0.0) } else { 0.0 }
