@@ -18,7 +18,7 @@
 use rayon::prelude::*;
 
 use crate::fresnel::dielectric;
-use crate::goodness::SplitMix;
+use crate::rng::SplitMix;
 
 /// Photons per deterministic chunk.
 pub const CHUNK: u64 = 1 << 14;
@@ -516,11 +516,6 @@ impl WhiteRun {
             .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
         run
     }
-}
-
-/// Collision counts of the exits of a white run of `photons` (see [`WhiteRun::counts`]).
-pub fn exit_collision_counts(eta: f64, g: f64, photons: u64, seed: u64) -> Vec<(u32, u64)> {
-    white_run(eta, g, photons, seed, &|_| {}).counts()
 }
 
 /// Runs `setup` and tallies exits into `bins` (parallel on rayon, deterministic).

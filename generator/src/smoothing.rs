@@ -68,14 +68,15 @@ fn fit(y: &[f64], w: &[f64], lambda: f64) -> Option<Vec<f64>> {
 /// discrepancy principle. Returns the data unchanged when there are fewer than five weighted
 /// points (nothing to smooth) and the least-squares quadratic's values when even the
 /// smoothest fit stays within the noise.
-pub fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
+#[cfg(test)]
+pub(crate) fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     smooth_to(y, w, m as f64)
 }
 
 /// [`smooth`] with the χ² the fit may reach given explicitly (Σ over points of the expected
 /// χ² contribution: 1 for a fully weighted point, less for down-weighted ones).
-pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
+pub(crate) fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     if m < 5 || y.len() != w.len() {
         return y.to_vec();
@@ -117,7 +118,7 @@ pub fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::goodness::SplitMix;
+    use crate::rng::SplitMix;
 
     fn gauss(rng: &mut SplitMix) -> f64 {
         // Box–Muller from two uniforms.

@@ -382,6 +382,14 @@ fn bad_paths_exit_2_before_any_work_and_create_nothing() {
     assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
     let (rc, _, err) = run(&["inspect", s(&d)]);
     assert_eq!((rc, err.contains("directory")), (2, true), "{err}");
+    // A missing table is bad input (exit 2), for `inspect` as for `query`, plain and --json.
+    for json in [&[][..], &["--json"][..]] {
+        let mut args = vec!["inspect", s(&missing)];
+        args.extend_from_slice(json);
+        let (rc, out, err) = run(&args);
+        assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
+        assert!(out.is_empty(), "{out}");
+    }
     let (rc, _, err) = run(&["report", s(&missing), "-o", s(&d.join("r")), "--quick"]);
     assert_eq!((rc, err.contains("nope.bssrdf")), (2, true), "{err}");
     let side = d.join("side.exr");
@@ -707,14 +715,14 @@ fn help_states_the_exit_rule_and_the_ranges_the_code_checks() {
             "{sub}"
         );
         for kind in ModelKind::ALL {
-            let eta = kind.eta_range().to_string();
+            let eta = bssrdf_generator::models::eta_range(kind).to_string();
             assert!(
                 flat.contains(&eta),
                 "{sub}: {} η {eta} not in help",
                 kind.name()
             );
-            if matches!(kind, ModelKind::Pbd | ModelKind::MonteCarlo) {
-                let g = kind.g_range().to_string();
+            if matches!(kind, ModelKind::PhotonBeam | ModelKind::MonteCarlo) {
+                let g = bssrdf_generator::models::g_range(kind).to_string();
                 assert!(
                     flat.contains(&g),
                     "{sub}: {} g {g} not in help",

@@ -9,7 +9,8 @@ use crate::format::{Precision, f32_at};
 /// what limits relative accuracy of a profile that starts like r). `s` is clamped into
 /// [0, n − 1].
 #[inline(always)]
-pub fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
+#[cfg(test)]
+pub(crate) fn taps(s: f32, n: usize) -> ([usize; 4], [f32; 4]) {
     taps_on(s, n.saturating_sub(1) as f32, n)
 }
 
@@ -63,7 +64,8 @@ pub(crate) fn end_ghost(p0: f32, p1: f32, p2: f32) -> f32 {
 /// (zero weight on the one that falls outside at either end), so a lookup reads one contiguous
 /// run of four values. Needs `n ≥ 4`.
 #[inline(always)]
-pub fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
+#[cfg(test)]
+pub(crate) fn taps_run(s: f32, n: usize) -> (usize, [f32; 4]) {
     taps_run_on(s, n.saturating_sub(1) as f32, n)
 }
 
@@ -86,7 +88,7 @@ pub(crate) fn taps_run_on(s: f32, last_f: f32, n: usize) -> (usize, [f32; 4]) {
 /// (t = 0) and p2 (t = 1), its neighbours p0 and p3: the same function as the weights of
 /// [`taps`] applied to the four values.
 #[inline]
-pub fn interval_cubic(p0: f32, p1: f32, p2: f32, p3: f32) -> [f32; 4] {
+pub(crate) fn interval_cubic(p0: f32, p1: f32, p2: f32, p3: f32) -> [f32; 4] {
     [
         p1,
         0.5 * (p2 - p0),
@@ -110,7 +112,7 @@ pub(crate) fn cubic_through_thirds([f0, f1, f2, f3]: [f64; 4]) -> [f32; 4] {
 /// NaN): the bits move to f32 position and the exponent bias is fixed by one multiply by 2¹¹²
 /// (about twice as fast as a general conversion, which must branch on the class).
 #[inline(always)]
-pub fn f16_bits_to_f32(h: u16) -> f32 {
+pub(crate) fn f16_bits_to_f32(h: u16) -> f32 {
     let h = u32::from(h);
     let magnitude = f32::from_bits((h & 0x7fff) << 13) * f32::from_bits(0x7780_0000);
     // The sign bit moved into place (no branch).
@@ -119,7 +121,7 @@ pub fn f16_bits_to_f32(h: u16) -> f32 {
 
 /// A row-major `rows × cols` grid of f16 or f32 values inside the table bytes.
 #[derive(Clone, Copy, Debug)]
-pub struct Grid<'a> {
+pub(crate) struct Grid<'a> {
     bytes: &'a [u8],
     cols: usize,
     /// cols − 1 as f32.
@@ -129,7 +131,7 @@ pub struct Grid<'a> {
 
 impl<'a> Grid<'a> {
     /// A view of `bytes` (exactly the section).
-    pub fn new(bytes: &'a [u8], cols: usize, precision: Precision) -> Self {
+    pub(crate) fn new(bytes: &'a [u8], cols: usize, precision: Precision) -> Self {
         Grid {
             bytes,
             cols,
@@ -141,7 +143,7 @@ impl<'a> Grid<'a> {
     /// Value at flat index `i` (0 when out of range, which validation rules out), by the fast
     /// conversion that assumes the finite values validation guarantees.
     #[inline(always)]
-    pub fn get(&self, i: usize) -> f32 {
+    pub(crate) fn get(&self, i: usize) -> f32 {
         match self.precision {
             Precision::F16 => match self.bytes.get(2 * i..2 * i + 2) {
                 Some(b) => f16_bits_to_f32(u16::from_le_bytes([b[0], b[1]])),
@@ -153,7 +155,7 @@ impl<'a> Grid<'a> {
 
     /// Value at flat index `i` with a full conversion that keeps ∞ and NaN (for validation:
     /// the fast conversion of [`get`](Self::get) assumes finite values).
-    pub fn get_checked(&self, i: usize) -> f32 {
+    pub(crate) fn get_checked(&self, i: usize) -> f32 {
         match self.precision {
             Precision::F16 => match self.bytes.get(2 * i..2 * i + 2) {
                 Some(b) => half::f16::from_le_bytes([b[0], b[1]]).to_f32(),
@@ -168,18 +170,13 @@ impl<'a> Grid<'a> {
 
     /// Value at (row, col).
     #[inline(always)]
-    pub fn at(&self, row: usize, col: usize) -> f32 {
+    pub(crate) fn at(&self, row: usize, col: usize) -> f32 {
         self.get(row * self.cols + col)
     }
 
     /// Number of values.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.bytes.len() / self.precision.size()
-    }
-
-    /// Whether the grid is empty.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     /// Bicubic value: albedo taps across rows, Catmull-Rom along the row at column position `s`.
@@ -187,7 +184,7 @@ impl<'a> Grid<'a> {
     /// Reads one run of four consecutive values per row (one bounds check each); the sum runs
     /// in the same order as over [`taps`], so the result is the same to the bit.
     #[inline(always)]
-    pub fn bicubic(&self, rows: &([usize; 4], [f32; 4]), s: f32) -> f32 {
+    pub(crate) fn bicubic(&self, rows: &([usize; 4], [f32; 4]), s: f32) -> f32 {
         let (c0, cw) = taps_run_on(s, self.last, self.cols);
         let mut acc = 0.0;
         for k in 0..4 {
@@ -222,25 +219,26 @@ impl<'a> Grid<'a> {
 
 /// `n` little-endian f32 values inside the table bytes.
 #[derive(Clone, Copy, Debug)]
-pub struct F32s<'a>(pub &'a [u8]);
+pub(crate) struct F32s<'a>(pub &'a [u8]);
 
 impl F32s<'_> {
     /// Value `i` (0 when out of range).
     #[inline(always)]
-    pub fn get(&self, i: usize) -> f32 {
+    pub(crate) fn get(&self, i: usize) -> f32 {
         f32_at(self.0, 4 * i)
     }
     /// Number of values.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.0.len() / 4
-    }
-    /// Whether there are none.
-    pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
     }
     /// Σ wₖ·v[idx_k · stride + offset].
     #[inline(always)]
-    pub fn weighted(&self, taps: &([usize; 4], [f32; 4]), stride: usize, offset: usize) -> f32 {
+    pub(crate) fn weighted(
+        &self,
+        taps: &([usize; 4], [f32; 4]),
+        stride: usize,
+        offset: usize,
+    ) -> f32 {
         let mut acc = 0.0;
         for k in 0..4 {
             if taps.1[k] != 0.0 {

@@ -53,10 +53,11 @@ pub mod axis;
 mod bit_warp;
 mod channel;
 pub mod checksum;
+pub mod encoding;
 #[doc = include_str!("../FORMAT.md")]
 pub mod format;
 pub mod fresnel;
-pub mod interp;
+mod interp;
 pub mod kernel;
 pub mod material;
 mod math;
@@ -79,4 +80,6 @@ pub use prepared::{Cubic, PreparedTable, StorageTooSmall};
 pub use presets::{PRESET_UNIT, PRESETS, Preset};
 pub use probe::{Frame, Probe};
 pub use radial_lut::{LUT_INTERVALS, RGB_LUT_INTERVALS, RadialLut, SampleLut};
-pub use table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Section, Table};
+pub use table::{
+    INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Section, Table,
+};

@@ -3,7 +3,7 @@
 //! trips, kernel taps. Each reference is computed independently of the code under test
 //! (quadrature of the table's own pdf, closed-form areas, the colour that went in).
 
-use bssrdf_generator::goodness::SplitMix;
+use bssrdf_generator::rng::SplitMix;
 use bssrdf_runtime::probe::{Frame, axis_probability, select_axis};
 use bssrdf_runtime::{KernelTap, Material, PRESETS, Preset, Table};
 use glam::{Vec2, Vec3};

@@ -18,7 +18,7 @@ const MULTIPART: u32 = 1 << 12;
 ///
 /// The byte offset at which the header layout does not parse (bad magic, a name or type
 /// without its terminator, a size running past the end, a negative size, a duplicate name).
-pub fn sort_attributes(bytes: &mut [u8]) -> Result<(), usize> {
+pub(super) fn sort_attributes(bytes: &mut [u8]) -> Result<(), usize> {
     if bytes.len() < 8 || bytes[..4] != MAGIC {
         return Err(0);
     }

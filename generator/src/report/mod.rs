@@ -6,6 +6,7 @@
 //! profile error over albedo × radius), `histogram.png` (10⁶ samples against pdf) and
 //! `rho_eff.png` (ρ_eff table vs exact, and the albedo inversion round trip).
 
+mod error;
 pub mod model_error;
 pub mod plot;
 
@@ -13,11 +14,13 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
-use crate::accuracy::{DensePlan, Errors, Plan, measure, measure_dense};
+use crate::accuracy::{DensePlan, Errors, Plan, Targets, measure, measure_dense};
 use crate::bake::spec_from_header;
-use crate::goodness::{ChiSquare, SplitMix, chi_square};
-use crate::models::Model;
-use bssrdf_runtime::Table;
+use crate::goodness::{ChiSquare, chi_square};
+use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
+use crate::rng::SplitMix;
+use bssrdf_runtime::{R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};
+pub use error::ReportError;
 use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
 
 /// How much work a report does.
@@ -87,13 +90,16 @@ pub type Files = Vec<(&'static str, Vec<u8>)>;
 /// plots and statistics would otherwise carry into NaN axes or a panic), named.
 pub fn first_non_finite(t: &Table<'_>) -> Option<String> {
     let radii = |a: f32| {
-        let end = t.r_max(a, 0.999) * 4.0;
+        let end = t.r_max(a, R_MAX_QUANTILE) * 4.0;
         (0..=48).map(move |k| end * (k as f32 / 48.0).powi(2))
     };
     for i in 0..=32 {
         let a = i as f32 / 32.0;
         let a = 1.0 - (1.0 - a) * (1.0 - a);
-        for (name, v) in [("rho_eff", t.rho_eff(a)), ("r_max", t.r_max(a, 0.999))] {
+        for (name, v) in [
+            ("rho_eff", t.rho_eff(a)),
+            ("r_max", t.r_max(a, R_MAX_QUANTILE)),
+        ] {
             if !v.is_finite() {
                 return Some(format!("{name}(α'={a}) = {v}"));
             }
@@ -137,16 +143,28 @@ pub fn render_report(
     bytes: &[u8],
     effort: &Effort,
     progress: &dyn Fn(&str),
-) -> Result<(Findings, Files), String> {
-    let t = Table::from_bytes(bytes).map_err(|e| format!("{name}: {e}"))?;
-    let spec = spec_from_header(t.header())
-        .ok_or_else(|| format!("{name}: no exact model for this table's model"))?;
-    spec.check_range()
-        .map_err(|e| format!("{name}: the table's {e}"))?;
+) -> Result<(Findings, Files), ReportError> {
+    let t = Table::from_bytes(bytes).map_err(|source| ReportError::Table {
+        name: name.to_string(),
+        source,
+    })?;
+    let spec = spec_from_header(t.header());
+    spec.check_range().map_err(|source| ReportError::Range {
+        name: name.to_string(),
+        source,
+    })?;
     if let Some(bad) = first_non_finite(&t) {
-        return Err(format!("{name}: the table answers {bad}"));
+        return Err(ReportError::NotFinite {
+            name: name.to_string(),
+            what: format!("the table answers {bad}"),
+        });
     }
-    let model = spec.build();
+    // A Monte Carlo table's model is built once: the noise section below reads its run.
+    let mc = (spec.kind == ModelKind::MonteCarlo).then(|| spec.monte_carlo());
+    let model: Box<dyn Model> = match &mc {
+        Some(m) => Box::new(TotalModel(Box::new(m.clone()))),
+        None => spec.build(),
+    };
     let png = |c: Canvas| c.png();
     progress("profile plot");
     let profile = png(profile_plot(&t, model.as_ref())?)?;
@@ -169,15 +187,19 @@ pub fn render_report(
         .into_iter()
         .find(|(_, w)| !w.error.is_finite())
     {
-        return Err(format!(
-            "{name}: {line} error is {} (at α'={}, r|u={})",
-            w.error, w.albedo, w.at
-        ));
+        return Err(ReportError::NotFinite {
+            name: name.to_string(),
+            what: format!(
+                "{line} error is {} (at α'={}, r|u={})",
+                w.error, w.albedo, w.at
+            ),
+        });
     }
     // Photon beam diffusion on its fixed-order rules (within 1e-9 of the adaptive model):
     // the adaptive one would take ~15 min per dense scan.
     progress("dense scan");
-    let dense = (spec.kind != crate::models::ModelKind::MonteCarlo)
+    let dense = mc
+        .is_none()
         .then(|| measure_dense(spec.build_for_bake().as_ref(), &t, &effort.dense));
     progress("χ² of sample");
     // Each albedo its own stream (one shared seed made the rows share their noise).
@@ -205,8 +227,8 @@ pub fn render_report(
         chi,
     };
     let mut md = markdown(&findings, &t, bytes.len(), effort);
-    if spec.kind == crate::models::ModelKind::MonteCarlo {
-        md.push_str(&monte_carlo_noise(&spec));
+    if let Some(m) = &mc {
+        md.push_str(&monte_carlo_noise(&spec, m));
     }
     files.push(("report.md", md.into_bytes()));
     Ok((findings, files))
@@ -214,10 +236,8 @@ pub fn render_report(
 
 /// The statistical side of a Monte Carlo table: what the errors above (table against its own
 /// model, i.e. against the same smoothed run) do not show.
-fn monte_carlo_noise(spec: &crate::models::ModelSpec) -> String {
-    use crate::models::MonteCarloModel;
+fn monte_carlo_noise(spec: &crate::models::ModelSpec, m: &MonteCarloModel) -> String {
     let photons = 1u64 << spec.mc_photons_log2;
-    let m = MonteCarloModel::new(spec.eta, spec.g, photons);
     let run = m.run();
     let mut s = String::new();
     let _ = writeln!(
@@ -355,13 +375,13 @@ fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// (r, table, exact, whether 2πrR ≥ 1e-6 of its peak there).
 type CurvePoint = (f64, f64, f64, bool);
 
-fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
+fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, ReportError> {
     let mut c = Canvas::new(960, 760);
     let curves: Vec<(f64, Vec<CurvePoint>)> = ALBEDOS
         .par_iter()
         .map(|&a| {
             let p = model.at(a);
-            let hi = 3.0 * p.r_max(0.999);
+            let hi = 3.0 * p.r_max(R_MAX_QUANTILE_F64);
             let rs = logspace(1e-3, hi, 240);
             let peak = rs.iter().map(|&r| p.pdf(r)).fold(0.0, f64::max);
             let pts = rs
@@ -456,7 +476,11 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, String> {
     Ok(c)
 }
 
-fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Result<Canvas, String> {
+fn error_map(
+    t: &Table<'_>,
+    model: &dyn Model,
+    (nx, ny): (usize, usize),
+) -> Result<Canvas, ReportError> {
     let axis = t.header().albedo_axis;
     // Rows: radius in mean free paths on a log scale, from 1e-3 to the longest row's r_end
     // (α' = 1); cells at or beyond a column's own r_end are grey like the far tail.
@@ -563,7 +587,7 @@ fn error_map(t: &Table<'_>, model: &dyn Model, (nx, ny): (usize, usize)) -> Resu
     Ok(c)
 }
 
-fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, String> {
+fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, ReportError> {
     let albedos = [0.5f64, 0.99, 0.9999];
     let mut c = Canvas::new(1260, 440);
     let panels: Vec<_> = albedos
@@ -661,7 +685,7 @@ fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, S
     Ok(c)
 }
 
-fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String> {
+fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, ReportError> {
     // x = 1 − α' from 1e-5 to 1 (log), i.e. α' from 0.99999 down to 0.
     let pts: Vec<(f64, f64, f64, f64)> = logspace(1e-5, 1.0, n)
         .into_par_iter()
@@ -713,9 +737,14 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
             .fold(1e-5, f64::min)
             .max(1e-10)
             * 0.5;
+        let target = Targets::DEFAULT_TABLE.rho_eff;
+        // The axis reaches at least 1.5 × the target (3e-4).
         let hi = errs.fold(3e-4, f64::max) * 2.0;
         let mut ch = ChartBuilder::on(&lower)
-            .caption("absolute errors (target 2e-4, dashed)", (FAMILY, 18))
+            .caption(
+                format!("absolute errors (target {target:.0e}, dashed)"),
+                (FAMILY, 18),
+            )
             .margin(12)
             .x_label_area_size(34)
             .y_label_area_size(60)
@@ -743,7 +772,7 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, String
         .label("|albedo_from_rho_eff(ρ_exact(α')) − α'|")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
         ch.draw_series(DashedLineSeries::new(
-            [(1e-5, 2e-4), (1.0, 2e-4)],
+            [(1e-5, target), (1.0, target)],
             8,
             6,
             BLACK.stroke_width(1),

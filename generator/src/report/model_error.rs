@@ -1,7 +1,8 @@
 //! The model-error section: each diffusion model against the Monte Carlo transport truth.
 //!
-//! ρ_eff(α') of every model against the white-Monte-Carlo ρ_eff (one non-absorbing run gives
-//! every albedo; its standard error is computed from the same paths), and the radial profile at
+//! ρ_eff(α') of every model against the Monte Carlo model's ρ_eff (`MonteCarloModel`, the one
+//! `bake --model mc` tabulates: one non-absorbing run gives every albedo, its standard error
+//! from the same paths), and the radial profile at
 //! a few albedos against per-albedo runs with their per-bin standard errors.
 
 use plotters::prelude::*;
@@ -9,10 +10,11 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::ReportError;
 use super::plot::{Canvas, FAMILY, PALETTE, err, legend, sci};
 use crate::atomic::write_atomic;
-use crate::models::{ModelKind, ModelSpec};
-use crate::monte_carlo::{Bins, Setup, exit_collision_counts, simulate};
+use crate::models::{Model, ModelKind, ModelSpec, MonteCarloModel};
+use crate::monte_carlo::{Bins, Setup, simulate};
 
 /// Albedos of the profile comparison.
 pub const PROFILE_ALBEDOS: [f64; 3] = [0.5, 0.9, 0.99];
@@ -21,7 +23,7 @@ pub const PROFILE_ALBEDOS: [f64; 3] = [0.5, 0.9, 0.99];
 const MODELS: [ModelKind; 4] = [
     ModelKind::Dipole,
     ModelKind::BetterDipole,
-    ModelKind::Pbd,
+    ModelKind::PhotonBeam,
     ModelKind::Burley,
 ];
 
@@ -30,17 +32,24 @@ pub const FILES: [&str; 3] = ["model_rho_eff.png", "model_profiles.png", "model_
 
 /// Writes `model_error.md`, `model_rho_eff.png` and `model_profiles.png` into `dir`, for η and
 /// g = 0, with `photons` per Monte Carlo run. Returns the Markdown.
-pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, String> {
+pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, ReportError> {
     let files = render_model_error(eta, photons)?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     for (name, bytes) in &files {
-        write_atomic(&dir.join(name), bytes).map_err(|e| e.to_string())?;
+        let path = dir.join(name);
+        write_atomic(&path, bytes).map_err(|source| ReportError::Io { path, source })?;
     }
     Ok(String::from_utf8_lossy(&files[2].1).into_owned())
 }
 
 /// The model-error section's [`FILES`] in memory, nothing written.
-pub fn render_model_error(eta: f64, photons: u64) -> Result<Vec<(&'static str, Vec<u8>)>, String> {
+pub fn render_model_error(
+    eta: f64,
+    photons: u64,
+) -> Result<Vec<(&'static str, Vec<u8>)>, ReportError> {
     let mut files = Vec::new();
     let build = |k: ModelKind| {
         let mut s = ModelSpec::new(k);
@@ -48,21 +57,11 @@ pub fn render_model_error(eta: f64, photons: u64) -> Result<Vec<(&'static str, V
         s.build()
     };
     let models: Vec<_> = MODELS.iter().map(|&k| (k, build(k))).collect();
-    // White run: ρ(a) = (1/N) Σ a^k per unit power entering (the models' convention); its
-    // standard error from the per-photon second moment.
-    let counts = exit_collision_counts(eta, 0.0, photons, 0xC011);
-    let n = photons as f64;
-    let mc_rho = |alpha: f64| {
-        // g = 0: a = α'.
-        let (mut s1, mut s2) = (0.0, 0.0);
-        for &(k, c) in &counts {
-            let w = alpha.powi(k as i32);
-            s1 += c as f64 * w;
-            s2 += c as f64 * w * w;
-        }
-        let mean = s1 / n;
-        (mean, ((s2 / n - mean * mean).max(0.0) / n).sqrt())
-    };
+    // ρ_eff and its standard error from the one Monte Carlo estimator: the tabulated model
+    // `bake --model mc` uses (white run of `photons`, exact single scattering), per unit power
+    // entering (the models' convention).
+    let mc = MonteCarloModel::new(eta, 0.0, photons);
+    let mc_rho = |alpha: f64| (mc.rho_eff(alpha), mc.rho_eff_stderr(alpha));
     // 1 − α' log-spaced from 1 (α' = 0) to 1e-4, 60 steps.
     let albedos: Vec<f64> = (0..=60)
         .map(|i| 1.0 - 10f64.powf(-4.0 * i as f64 / 60.0))
