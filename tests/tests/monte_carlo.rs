@@ -118,7 +118,7 @@ fn reflectance_matches_chandrasekhar_for_eta_1_isotropic() {
 fn without_absorption_no_energy_is_lost() {
     // a = 1: every photon that enters leaves (or is still walking at the collision cap, which
     // is counted); with a Fresnel boundary too, total internal reflection included.
-    for (eta, g) in [(1.0, 0.0), (1.33, 0.0), (1.5, 0.6)] {
+    for (eta, g) in [(1.0, 0.0), (1.33, 0.0), (1.5, 0.6), (1.33, 0.8)] {
         let setup = Setup {
             albedo: 1.0,
             eta,
@@ -136,9 +136,13 @@ fn without_absorption_no_energy_is_lost() {
             "η={eta} g={g}: out {} + walking {still_walking} vs in {entered}",
             t.reflectance
         );
+        // Walks still going at the cap: in a non-absorbing half-space P(K > c) ∝ c^(−1/2), and
+        // with anisotropy g a walk of K collisions diffuses like (1 − g)K isotropic ones
+        // (similarity), so the share at a fixed cap grows as 1/√(1 − g).
+        eprintln!("η={eta} g={g}: {still_walking:.2e} still walking at the cap");
         assert!(
-            still_walking < 5e-3,
-            "η={eta}: {still_walking} still walking"
+            still_walking < 5e-3 / (1.0 - g).sqrt(),
+            "η={eta} g={g}: {still_walking} still walking"
         );
     }
 }
@@ -150,7 +154,7 @@ fn low_albedo_limit_is_single_scattering() {
     // direction of cosine μ with HG(−μ), escapes with e^{−τ/μ} and transmittance 1 − F_int(μ):
     //   R/a → T₀ · 2π ∫₀¹ HG(−μ) (1 − F_int(μ)) μ/(1 + μ) dμ.
     // Double scattering adds O(a²): at α' = 1e-4 below 0.1 % of R, the allowance added to 3σ.
-    for (eta, g) in [(1.33, 0.0), (1.33, 0.5), (1.5, -0.3)] {
+    for (eta, g) in [(1.33, 0.0), (1.33, 0.5), (1.5, -0.3), (1.33, 0.8)] {
         let hg = |c: f64| {
             (1.0 - g * g) / (4.0 * std::f64::consts::PI * (1.0 + g * g - 2.0 * g * c).powf(1.5))
         };
@@ -207,7 +211,7 @@ fn one_collision_exits_are_the_single_scattering_integral() {
     use bssrdf_generator::models::SingleScattering;
     use bssrdf_generator::monte_carlo::white_run_capped;
     let photons = 1u64 << 21;
-    for (eta, g) in [(1.33, 0.0), (1.5, 0.6), (1.0, -0.3)] {
+    for (eta, g) in [(1.33, 0.0), (1.5, 0.6), (1.0, -0.3), (1.33, 0.8)] {
         let ss = SingleScattering::new(1.0, eta, g);
         let run = white_run_capped(eta, g, photons, 99, 2, &|_| {});
         // Exit radii in σ't units (the run stores mean free paths).
