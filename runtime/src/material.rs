@@ -650,24 +650,19 @@ impl<'a> Material<'a> {
     pub fn sample_radius_many(&self, u: &[f32], radius: &mut [f32], pdf: &mut [f32]) {
         let n = u.len().min(radius.len()).min(pdf.len());
         let (u, radius, pdf) = (&u[..n], &mut radius[..n], &mut pdf[..n]);
-        let (Some(luts), Some(_)) = (&self.sample_luts, &self.lut) else {
-            for ((r, p), &u) in radius.iter_mut().zip(pdf.iter_mut()).zip(u) {
-                *r = self.sample_radius(u).1;
-                *p = self.pdf_radius(*r);
+        let one = |u: f32| self.sample_radius(u).1;
+        match &self.sample_luts {
+            Some(luts) => {
+                let lanes = |u: &[f32; LANES]| {
+                    let pick = u.map(Self::select_channel);
+                    sample_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1))
+                };
+                many(u, radius, lanes, one);
             }
-            return;
-        };
-        let (us, u_rest) = u.as_chunks::<LANES>();
-        let (rs, r_rest) = radius.as_chunks_mut::<LANES>();
-        let (ps, p_rest) = pdf.as_chunks_mut::<LANES>();
-        for ((r, p), u) in rs.iter_mut().zip(ps.iter_mut()).zip(us) {
-            let pick: [(usize, f32); LANES] = u.map(Self::select_channel);
-            *r = sample_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1));
-            *p = r.map(|r| self.pdf_radius(r));
+            None => many(u, radius, |u| u.map(one), one),
         }
-        for ((r, p), &u) in r_rest.iter_mut().zip(p_rest.iter_mut()).zip(u_rest) {
-            *r = self.sample_radius(u).1;
-            *p = self.pdf_radius(*r);
+        for (p, &r) in pdf.iter_mut().zip(radius.iter()) {
+            *p = self.pdf_radius(r);
         }
     }
 

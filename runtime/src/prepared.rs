@@ -409,9 +409,8 @@ impl<'s> PreparedTable<'s> {
         for (j, c) in row.iter_mut().enumerate().take(n) {
             *c = blend(self.inverse, j * self.c.padded + a.row, &a.w);
         }
-        let one = |u: f32| {
-            let (s, nu2) = self.column(u);
-            // grid_at's arithmetic on the pre-blended row.
+        // grid_at's arithmetic on the pre-blended row, from a column position and ν².
+        let at = |(s, nu2): (f32, f32)| {
             let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
             let j = floor_index(sc).min(n - 1);
             let t = sc - j as f32;
@@ -419,18 +418,9 @@ impl<'s> PreparedTable<'s> {
             let g = (p + t * q) + (t * t) * (r + t * w);
             self.radius(g, s, nu2, r_end)
         };
-        // The same arithmetic, each step across LANES numbers (SIMD where the target has it).
-        let lanes = |u: &[f32; LANES]| {
-            let col: [(f32, f32); LANES] = core::array::from_fn(|k| self.column(u[k]));
-            let g: [f32; LANES] = core::array::from_fn(|k| {
-                let sc = min_or_b(max_or_b(col[k].0.max(1.0), 0.0), self.c.u_last);
-                let j = floor_index(sc).min(n - 1);
-                let t = sc - j as f32;
-                let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
-                (p + t * q) + (t * t) * (r + t * w)
-            });
-            core::array::from_fn(|k| self.radius(g[k], col[k].0, col[k].1, r_end))
-        };
+        let one = |u: f32| at(self.column(u));
+        // The positions first, across LANES numbers (SIMD where the target has it).
+        let lanes = |u: &[f32; LANES]| u.map(|u| self.column(u)).map(at);
         crate::material::many(u, out, lanes, one);
     }
 
