@@ -190,47 +190,6 @@ fn prepared_tables_are_the_runtimes() {
     }
 }
 
-#[test]
-fn openpbr_material_is_the_runtimes() {
-    let t = Table::from_bytes(BYTES).unwrap();
-    let want = bssrdf_runtime::Material::from_openpbr(
-        t,
-        bssrdf_runtime::glam::Vec3::new(0.8, 0.5, 0.3),
-        2.0,
-        bssrdf_runtime::glam::Vec3::new(1.0, 0.5, 0.25),
-        0.7,
-        1.3,
-    );
-    let (mut h, mut m): (*mut BssrdfTable, *mut BssrdfMaterial) =
-        (std::ptr::null_mut(), std::ptr::null_mut());
-    let v = |x: f32, y: f32, z: f32| BssrdfVec3 { x, y, z };
-    // SAFETY: BYTES is 'static; out-pointers valid; handles freed once.
-    unsafe {
-        assert_eq!(
-            bssrdf_table_load(BYTES.as_ptr(), BYTES.len(), &mut h),
-            BSSRDF_OK
-        );
-        let st = bssrdf_material_from_openpbr(
-            h,
-            v(0.8, 0.5, 0.3),
-            2.0,
-            v(1.0, 0.5, 0.25),
-            0.7,
-            1.3,
-            &mut m,
-        );
-        assert_eq!(st, BSSRDF_OK);
-        let mut r = 0.0f32;
-        for i in 0..50 {
-            let u = i as f32 / 50.0;
-            assert_eq!(bssrdf_material_sample(m, 1, u, &mut r), BSSRDF_OK);
-            assert_eq!(r.to_bits(), want.sample(1, u).to_bits());
-        }
-        bssrdf_material_free(m);
-        bssrdf_table_free(h);
-    }
-}
-
 /// The C constructor `make` (on a live table handle) builds the runtime's `want`: sampled radii
 /// agree bit for bit.
 fn same_material(
@@ -261,10 +220,24 @@ fn same_material(
 }
 
 #[test]
-fn gltf_and_unreal_materials_are_the_runtimes() {
+fn artist_parameter_materials_are_the_runtimes() {
     use bssrdf_runtime::glam::Vec3;
     let t = Table::from_bytes(BYTES).unwrap();
     let v = |x: f32, y: f32, z: f32| BssrdfVec3 { x, y, z };
+    same_material(
+        bssrdf_runtime::Material::from_openpbr(
+            t,
+            Vec3::new(0.8, 0.5, 0.3),
+            2.0,
+            Vec3::new(1.0, 0.5, 0.25),
+            0.7,
+            1.3,
+        ),
+        // SAFETY: forwarded from same_material's valid handles and out-pointer.
+        |h, out| unsafe {
+            bssrdf_material_from_openpbr(h, v(0.8, 0.5, 0.3), 2.0, v(1.0, 0.5, 0.25), 0.7, 1.3, out)
+        },
+    );
     same_material(
         bssrdf_runtime::Material::from_gltf(
             t,
@@ -274,7 +247,7 @@ fn gltf_and_unreal_materials_are_the_runtimes() {
             0.4,
             1.5,
         ),
-        // SAFETY: forwarded from same_material's valid handles and out-pointer.
+        // SAFETY: as above.
         |h, out| unsafe {
             bssrdf_material_from_gltf(h, v(0.8, 0.5, 0.3), v(0.5, 0.25, 0.1), 0.002, 0.4, 1.5, out)
         },
