@@ -14,16 +14,24 @@
 //!   origin that no histogram can resolve, and most of the energy at low albedo. The tallies
 //!   supply k ≥ 2 only.
 //! - The multiple-scattering part is tallied on [`BINS`] radial bins (uniform in ln(1 + r/r₀))
-//!   and smoothed (Whittaker–Henderson on the log bin area densities, λ by the discrepancy
-//!   principle: the smoothest curve the tallies cannot reject); its profile is the Catmull–Rom
-//!   interpolant of ln R through the bin centres (C¹), scaled so it integrates to the tallies.
-//!   The raw tallies' noise is ~1/√(exits per bin); [`MonteCarloModel::bin_noise`] reports it.
+//!   and smoothed as a ratio to a smooth reference ([`Reference`]: the dipole's shape with
+//!   transport's asymptotic decay constant): Whittaker–Henderson on ln(R_ms/R_ref), λ by the
+//!   discrepancy principle (the smoothest ratio the tallies cannot reject). The ratio is nearly
+//!   flat where ln R falls by decades, so the fit follows the profile without its noise, and the
+//!   model is smooth enough for a table's radial nodes to follow (the table-vs-model lines meet
+//!   the diffusion tables' targets). Bins whose exits are a few long walks (fewer than 16
+//!   effective exits, blending in by 256) do not weigh in: their means sit far below the truth.
+//!   Past the last reliable bin the ratio is held constant, so the tail continues at transport's
+//!   decay rate and the reference's closed-form tail integral carries it to r = ∞. The raw
+//!   tallies' noise is ~1/√(exits per bin); [`MonteCarloModel::bin_noise`] reports it.
+//! - Walks are capped at [`COLLISION_CAP`] collisions; the capped ones are put back
+//!   analytically ([`CapTail`]: the first-return law P(K > k) ∝ k^{−1/2} for how many, a
+//!   lateral Gaussian of variance ∝ K for where), so a non-absorbing row keeps its energy
+//!   (ρ_eff(1) = 1 within the run's noise; without it the cap took 0.7 % at η = 1.33).
 //!
 //! Values are per unit power *entering* the medium, the convention of every model here (the
 //! entry Fresnel factor 1 − F(1) of a normally incident beam is the renderer's to apply).
-//! Walks are capped at [`COLLISION_CAP`] collisions: rows with 1 − α' ≥ 1e-4 lose nothing
-//! measurable (weight ≤ e^{−13}); above that the missing mass grows to the truncated fraction
-//! (≈ 0.8 % at η = 1.33) at α' = 1.
+//! The profile integrates to ρ_eff over [0, ∞).
 //!
 //! The run is seeded and deterministic, and it is a value: there is no process-wide cache.
 //! A caller that needs the same run twice (a bake, its accuracy check and its noise summary)
@@ -31,9 +39,11 @@
 
 use std::sync::Arc;
 
+use super::kernels::Source;
 use super::single_scattering::SingleScattering;
 use super::{Model, Profile};
 use crate::coefficients::unreduced;
+use crate::fresnel::fdr_polynomial;
 use crate::monte_carlo::{Bins, WhiteRun, white_run_capped};
 use crate::quad::{integrate, solve_increasing};
 use std::f64::consts::PI;
@@ -117,7 +127,8 @@ impl MonteCarloModel {
 
     /// The multiple-scattering (k ≥ 2) reflectance at α' and its standard error.
     pub fn multiple_scattering(&self, albedo: f64) -> (f64, f64) {
-        let (a, _) = self.coefficients(albedo.clamp(0.0, 1.0));
+        let albedo = albedo.clamp(0.0, 1.0);
+        let (a, _) = self.coefficients(albedo);
         let (mut s1, mut s2) = (0.0, 0.0);
         for &(k, n) in &self.counts {
             let w = a.powi(k as i32);
@@ -129,7 +140,29 @@ impl MonteCarloModel {
         }
         let n = self.run.photons as f64;
         let mean = s1 / n;
-        (mean, ((s2 / n - mean * mean).max(0.0) / n).sqrt())
+        let var = (s2 / n - mean * mean).max(0.0) / n;
+        // The capped walks: their share T is a binomial estimate, its variance T(1 − T)/n
+        // scaled by the row's weight per unit share.
+        let cap = self.cap_tail(albedo);
+        let cap_total = cap.total();
+        let t = cap.share;
+        let cap_var = if t > 0.0 {
+            (cap_total / t).powi(2) * t * (1.0 - t) / n
+        } else {
+            0.0
+        };
+        (mean + cap_total, (var + cap_var).sqrt())
+    }
+
+    /// The capped walks' analytic tail at α'.
+    fn cap_tail(&self, albedo: f64) -> CapTail {
+        let (a, sigma_t) = self.coefficients(albedo);
+        CapTail::new(
+            self.run.truncated as f64 / self.run.photons as f64,
+            a,
+            sigma_t,
+            self.g,
+        )
     }
 
     /// The standard error of ρ_eff(α') (single scattering is exact; this is the tallies').
@@ -239,14 +272,184 @@ impl MonteCarloModel {
     }
 }
 
-/// Bins with at least this many effective exits are smoothed fully, …
-const FULL_EXITS: f64 = 16.0;
-/// … bins with fewer than this keep their raw tallies, and in between the two blend smoothly
-/// (so the model stays a continuous function of α': a hard cut would move in steps).
-const RAW_EXITS: f64 = 2.0;
+/// The walks the collision cap stopped, put back analytically: their exits carry the energy
+/// the cap would otherwise take from rows near α' = 1 (all of the 0.7 % a non-absorbing row
+/// loses at η = 1.33).
+///
+/// - How many: a walk still in the medium after c collisions returns at collision K > k with
+///   P(K > k) = T·√(c/k) (the first-return law of a diffusing walk, measured to hold within
+///   ≤ 0.8 % for k = 2¹⁰ … 2¹⁶ by `examples/cap_tail.rs`), T the run's truncated share. With
+///   v = √(c/K), uniform on (0, 1), a row's share is T ∫₀¹ a^{c/v²} dv.
+/// - Where: after K ≫ 1 collisions the exit point is the sum of K lateral steps, a 2-D
+///   Gaussian of variance σ²K per axis, σ² = 2/(3(1 − g)) mean free paths² (⟨l²⟩ = 2 of an
+///   exponential step, directions correlated by g per collision; `caps_lateral_spread` checks
+///   ⟨r²⟩ = 2σ²K on the run's long walks).
+///
+/// Exact in the limit the law holds, and smooth in r and α' (no tallies).
+#[derive(Clone, Copy, Debug)]
+struct CapTail {
+    /// T: the share of walks stopped at the cap.
+    share: f64,
+    /// x = c ln(1/a): the weight a^{c/v²} is e^{−x/v²}.
+    x: f64,
+    /// q = σt²/(2σ²c) in σ't units: the Gaussian of a walk of K = c/v² is e^{−q r² v²}.
+    q: f64,
+}
 
-/// How much bin i is smoothed, from its effective exits (Σw)²/Σw²: a smoothstep in ln exits.
-fn smoothing_share(exits: f64) -> f64 {
+impl CapTail {
+    fn new(share: f64, a: f64, sigma_t: f64, g: f64) -> CapTail {
+        let c = f64::from(COLLISION_CAP);
+        let lateral = 2.0 / (3.0 * (1.0 - g));
+        CapTail {
+            share,
+            x: if a > 0.0 { -c * a.ln() } else { f64::INFINITY },
+            q: sigma_t * sigma_t / (2.0 * lateral * c),
+        }
+    }
+
+    /// Whether the row gets anything from the capped walks (e^{−x} underflows otherwise).
+    fn active(&self) -> bool {
+        self.share > 0.0 && self.x < 700.0
+    }
+
+    /// T ∫₀¹ e^{−x/v²} f(v) dv.
+    fn over_walks(&self, f: impl Fn(f64) -> f64) -> f64 {
+        if !self.active() {
+            return 0.0;
+        }
+        let x = self.x;
+        self.share
+            * integrate(
+                |v| {
+                    if v > 0.0 {
+                        (-x / (v * v)).exp() * f(v)
+                    } else {
+                        0.0
+                    }
+                },
+                0.0,
+                1.0,
+                1e-11,
+                0.0,
+            )
+    }
+
+    /// Energy of the capped walks per entering photon.
+    fn total(&self) -> f64 {
+        self.over_walks(|_| 1.0)
+    }
+
+    /// Their energy inside radius r.
+    fn head(&self, r: f64) -> f64 {
+        let q = self.q * r * r;
+        self.over_walks(|v| -(-q * v * v).exp_m1())
+    }
+
+    /// Their energy beyond radius r.
+    fn tail(&self, r: f64) -> f64 {
+        let q = self.q * r * r;
+        self.over_walks(|v| (-q * v * v).exp())
+    }
+
+    /// Their area density at r.
+    fn density(&self, r: f64) -> f64 {
+        let (q, q2) = (self.q, self.q * r * r);
+        self.over_walks(|v| q * v * v / PI * (-q2 * v * v).exp())
+    }
+}
+
+/// The smooth reference the tallies are smoothed against: the classical dipole's flux shape at
+/// the same η, with the transport's asymptotic decay constant ν₀ in place of diffusion's σ_tr
+/// (closed form). Dividing by it takes out the decades that ln R falls over a row, so what is
+/// smoothed, ln(R_ms/R_ref), is nearly flat: a strong smoother then follows it without
+/// following the noise, and past the last reliable bin the ratio is held constant, which
+/// continues the tail at the rate transport decays (diffusion's σ_tr decays too fast at low
+/// albedo: √3 against 1 at α' → 0).
+#[derive(Clone, Copy, Debug)]
+struct Reference {
+    real: Source,
+    virt: Source,
+}
+
+/// The asymptotic decay constant ν₀ of transport in an infinite isotropically scattering
+/// medium of albedo α' (σ't = 1): the root in [0, 1) of α' artanh(ν) = ν (Case & Zweifel),
+/// ≈ √(3(1 − α')) near α' = 1 and → 1 as α' → 0. Used for every g through the similarity
+/// relation (the reduced albedo and σ't), which is all a reference needs.
+fn decay_constant(albedo: f64) -> f64 {
+    if albedo >= 1.0 {
+        return 0.0;
+    }
+    // f(ν) = α' artanh ν − ν is > 0 near 1 and < 0 just above 0 (for α' < 1): bisect.
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if albedo * mid.atanh() > mid {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+impl Reference {
+    fn new(albedo: f64, eta: f64) -> Reference {
+        let fdr = fdr_polynomial(eta);
+        let gap = 4.0 * (1.0 + fdr) / (1.0 - fdr) / 3.0;
+        let sigma = decay_constant(albedo);
+        Reference {
+            real: Source { z: 1.0, sigma },
+            virt: Source {
+                z: 1.0 + gap,
+                sigma,
+            },
+        }
+    }
+
+    /// ln of the reference area density at r (no underflow far out: the exponentials are
+    /// kept in the log).
+    fn ln_density(&self, r: f64) -> f64 {
+        let ln_flux = |s: &Source| {
+            let d = (r * r + s.z * s.z).sqrt();
+            (s.z * (1.0 + s.sigma * d) / (4.0 * PI * d * d * d)).ln() - s.sigma * d
+        };
+        let (a, b) = (ln_flux(&self.real), ln_flux(&self.virt));
+        let (hi, lo) = if a >= b { (a, b) } else { (b, a) };
+        hi + (lo - hi).exp().ln_1p()
+    }
+
+    /// ln of the reference's mean area density over the annulus [a, b].
+    fn ln_mean_density(&self, a: f64, b: f64) -> f64 {
+        let mid = 0.5 * (a + b);
+        let at = self.ln_density(mid);
+        let area = PI * (b * b - a * a);
+        let scaled = integrate(
+            |r| 2.0 * PI * r * (self.ln_density(r) - at).exp(),
+            a,
+            b,
+            1e-12,
+            0.0,
+        );
+        at + (scaled / area).ln()
+    }
+}
+
+/// Bins with at least this many effective exits weigh fully in the fit, …
+const FULL_EXITS: f64 = 256.0;
+/// … bins with fewer than this weigh nothing, and in between the weight blends smoothly (so
+/// the model stays a continuous function of α'). Far out a bin's exits are a few long walks
+/// whose weights a^k span decades: its effective-exit count overstates what it knows, and its
+/// mean sits far below the truth (the short walks that dominate it are rarely drawn).
+const RAW_EXITS: f64 = 16.0;
+
+/// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
+const EASE: f64 = 4.0;
+
+/// How much bin i weighs in the fit, from its effective exits (Σw)²/Σw²: a smoothstep in ln exits.
+fn reliability(exits: f64) -> f64 {
     if !(exits > RAW_EXITS) {
         return 0.0;
     }
@@ -254,19 +457,21 @@ fn smoothing_share(exits: f64) -> f64 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// The bins' masses per entering photon after Whittaker–Henderson smoothing of the log bin
-/// area densities, with each bin's share of smoothing (see [`smoothing_share`]). The fit's
-/// weights are share × effective exits (the inverse variance of the log) and its χ² target is
-/// Σ share; each bin is then share × smoothed + (1 − share) × raw, and the smoothed bins are
-/// rescaled so the row keeps its tallied energy (ρ_eff stays the unbiased sum).
-fn smoothed_masses(t: &RowTally, n: f64) -> (Vec<f64>, Vec<f64>) {
-    let raw: Vec<f64> = t.sum.iter().map(|s| s / n).collect();
-    // Area of bin i: the smoothed quantity is ln R (the area density), which near the origin
-    // behaves like ln ln(1/r) — far smoother in the bin index than the radial density.
+/// Smoothing of one row's k ≥ 2 tallies: ln of each bin's mean area density over the
+/// reference's, one value per bin, and the bin coordinate past which the ratio is held
+/// constant (the end of the reliable bins).
+///
+/// Whittaker–Henderson (third differences) with weights reliability × effective exits (the
+/// inverse variance of the log), bias-corrected by 1/(2 exits) (delta method), and λ by
+/// Morozov's discrepancy principle with τ = 1 + 2√(2/m): the smoothest ratio the tallies
+/// reject at < 2σ. One reweighting by the fit's expected counts: weights from observed counts
+/// favour bins that fluctuated up. Bins that weigh nothing are filled by the penalty.
+fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: &Reference) -> (Vec<f64>, f64) {
+    let nb = t.sum.len();
     let area = |i: usize| PI * (t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i]);
-    let exits: Vec<f64> = (0..raw.len())
+    let exits: Vec<f64> = (0..nb)
         .map(|i| {
-            let mean = raw[i];
+            let mean = t.sum[i] / n;
             let var = (t.sum_sq[i] / n - mean * mean).max(0.0) / n;
             if mean > 0.0 && var > 0.0 {
                 mean * mean / var
@@ -275,50 +480,39 @@ fn smoothed_masses(t: &RowTally, n: f64) -> (Vec<f64>, Vec<f64>) {
             }
         })
         .collect();
-    let share: Vec<f64> = exits.iter().map(|&e| smoothing_share(e)).collect();
+    let share: Vec<f64> = exits.iter().map(|&e| reliability(e)).collect();
     let Some(last) = share.iter().rposition(|&s| s > 0.0) else {
-        return (raw, share);
+        return (vec![0.0; nb], 0.0);
     };
-    // ln of the observed density is biased low by ≈ 1/(2 exits) (delta method); corrected.
+    // The end of the reliable bins, continuous in the shares (hence in α'): the largest
+    // centre i + ½ of a fully reliable bin, and a partly reliable one's centre pulled back.
+    let end = (0..=last)
+        .map(|i| i as f64 - 4.0 * (1.0 - share[i]))
+        .fold(0.0, f64::max)
+        .min(nb as f64 - 1.5 - EASE);
     let y: Vec<f64> = (0..=last)
         .map(|i| {
-            if raw[i] > 0.0 {
-                (raw[i] / area(i)).ln() + 0.5 / exits[i]
+            if share[i] > 0.0 {
+                (t.sum[i] / n / area(i)).ln() + 0.5 / exits[i]
+                    - reference.ln_mean_density(t.edges[i], t.edges[i + 1])
             } else {
                 0.0
             }
         })
         .collect();
-    // Morozov's discrepancy principle with τ = 1 + 2√(2/m): the fit may sit two standard
-    // deviations of χ²_m above its mean — the smoothest curve the tallies reject at < 2σ.
+    let mut w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
     let m: f64 = share.iter().sum();
     let target = m + 2.0 * (2.0 * m).sqrt();
-    let mut w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
     let mut z = crate::smoothing::smooth_to(&y, &w, target);
-    // The variance of ln is 1/(expected exits), not 1/(observed): weights from the observed
-    // counts favour bins that fluctuated up. One reweighting with the fit's expectation.
     for i in 0..=last {
         if w[i] > 0.0 {
             w[i] *= (z[i] - y[i]).exp().clamp(0.25, 4.0);
         }
     }
     z = crate::smoothing::smooth_to(&y, &w, target);
-    // Rescale the smoothed part so the row's total is the tallied one.
-    let (mut smooth_part, mut raw_part) = (0.0, 0.0);
-    for i in 0..=last {
-        smooth_part += share[i] * z[i].exp() * area(i);
-        raw_part += share[i] * raw[i];
-    }
-    let scale = if smooth_part > 0.0 && smooth_part.is_finite() {
-        raw_part / smooth_part
-    } else {
-        return (raw, vec![0.0; share.len()]);
-    };
-    let mut out = raw;
-    for i in 0..=last {
-        out[i] = share[i] * z[i].exp() * area(i) * scale + (1.0 - share[i]) * out[i];
-    }
-    (out, share)
+    let tail = z[last];
+    z.resize(nb, tail);
+    (z, end)
 }
 
 /// One albedo's k ≥ 2 exits on the radial bins: weight sums, squared-weight sums (per-bin
@@ -330,6 +524,29 @@ struct RowTally {
     beyond: f64,
 }
 
+impl MonteCarloModel {
+    /// The row at α' (already clamped) as its concrete type.
+    fn profile_at(&self, albedo: f64) -> McProfile {
+        let ss = SingleScattering::new(albedo, self.eta, self.g);
+        let t = self.tally(albedo);
+        let n = self.run.photons as f64;
+        let reference = Reference::new(albedo, self.eta);
+        let (ln_ratio, end) = smoothed_ln_ratio(&t, n, &reference);
+        let tallied = t.sum.iter().sum::<f64>() / n;
+        McProfile::new(
+            albedo,
+            ss,
+            self.cap_tail(albedo),
+            t.edges,
+            ln_ratio,
+            end,
+            reference,
+            tallied,
+            t.beyond / n,
+        )
+    }
+}
+
 impl Model for MonteCarloModel {
     fn at(&self, albedo: f64) -> Box<dyn Profile + Send + '_> {
         let albedo = if albedo.is_nan() {
@@ -337,18 +554,7 @@ impl Model for MonteCarloModel {
         } else {
             albedo.clamp(0.0, 1.0)
         };
-        let ss = SingleScattering::new(albedo, self.eta, self.g);
-        let t = self.tally(albedo);
-        let n = self.run.photons as f64;
-        let (masses, share) = smoothed_masses(&t, n);
-        Box::new(McProfile::new(
-            albedo,
-            ss,
-            t.edges,
-            &masses,
-            share,
-            t.beyond / n,
-        ))
+        Box::new(self.profile_at(albedo))
     }
 
     fn rho_eff(&self, albedo: f64) -> f64 {
@@ -372,12 +578,17 @@ pub struct McProfile {
     edges: Vec<f64>,
     /// Cumulative single-scattering energy ∫₀^{r_k} 2πr SS at the edges (per α').
     ss_head: Vec<f64>,
-    /// ln of the multiple-scattering area density R of each bin (−∞ where empty), placed at
-    /// the bin centres of the bin coordinate and interpolated by Catmull–Rom (C¹) across
-    /// smoothed bins, linearly in R across raw ones (sparse tallies), blended by `share`.
-    ln_r: Vec<f64>,
-    /// Each bin's share of smoothing.
-    share: Vec<f64>,
+    /// The smoothed ln(R_ms/R_ref) of each bin, placed at the bin centres of the bin
+    /// coordinate and interpolated by Catmull–Rom (C¹).
+    ln_ratio: Vec<f64>,
+    /// Bin coordinate (of the centres' axis) past which the ratio is held constant.
+    end: f64,
+    /// The reference profile the ratio is taken against.
+    reference: Reference,
+    /// The capped walks, added as they are (not smoothed, not rescaled).
+    cap: CapTail,
+    /// Their energy inside each edge.
+    cap_head: Vec<f64>,
     /// Scale of that density so its integral is the tallied energy.
     ms_scale: f64,
     /// Cumulative multiple-scattering energy at the edges (per entering photon).
@@ -397,9 +608,12 @@ impl McProfile {
     fn new(
         albedo: f64,
         ss: SingleScattering,
+        cap: CapTail,
         edges: Vec<f64>,
-        masses: &[f64],
-        share: Vec<f64>,
+        ln_ratio: Vec<f64>,
+        end: f64,
+        reference: Reference,
+        tallied: f64,
         ms_beyond: f64,
     ) -> McProfile {
         let n = edges.len();
@@ -426,53 +640,68 @@ impl McProfile {
             };
             ss_head[k + 1] = ss_head[k] + part;
         }
-        let ln_r = (0..n - 1)
-            .map(|k| {
-                let area = PI * (edges[k + 1] * edges[k + 1] - edges[k] * edges[k]);
-                (masses[k] / area).ln()
-            })
-            .collect();
         let mut p = McProfile {
             albedo,
             ss,
             rho_per_albedo: 0.0,
             edges,
             ss_head,
-            ln_r,
-            share,
+            ln_ratio,
+            end,
+            reference,
+            cap,
+            cap_head: Vec::new(),
             ms_scale: 1.0,
             ms_head: vec![0.0; n],
             total: 0.0,
             edge_cdf: Vec::new(),
         };
-        let tallied: f64 = masses.iter().sum();
-        for k in 0..n - 1 {
-            let part = if masses[k] > 0.0 || (k > 0 && masses[k - 1] > 0.0) {
-                integrate(
-                    |r| p.ms_density(r),
-                    p.edges[k],
-                    p.edges[k + 1],
-                    1e-10,
-                    1e-16 * tallied,
-                )
-            } else {
-                0.0
-            };
-            p.ms_head[k + 1] = p.ms_head[k] + part;
+        // The smoothed density by cells, until two cells in a row add < 1e-17 of the total.
+        if tallied > 0.0 {
+            let mut quiet = 0;
+            for k in 0..n - 1 {
+                let part = if quiet < 2 {
+                    integrate(
+                        |r| p.ms_density(r),
+                        p.edges[k],
+                        p.edges[k + 1],
+                        1e-10,
+                        1e-18 * p.ms_head[k].max(f64::MIN_POSITIVE),
+                    )
+                } else {
+                    0.0
+                };
+                quiet = if part < 1e-17 * p.ms_head[k] && k > 8 {
+                    quiet + 1
+                } else {
+                    0
+                };
+                p.ms_head[k + 1] = p.ms_head[k] + part;
+            }
         }
-        if p.ms_head[n - 1] > 0.0 {
-            p.ms_scale = tallied / p.ms_head[n - 1];
+        // Past the last edge the ratio is constant, so the reference's closed-form tail
+        // integral carries the smoothed part to infinity; the whole smoothed part holds every
+        // tallied exit, the few beyond the last edge included.
+        let last = p.edges[n - 1];
+        let tail = if tallied > 0.0 { p.ms_tail_unscaled(last) } else { 0.0 };
+        if p.ms_head[n - 1] + tail > 0.0 {
+            p.ms_scale = (tallied + ms_beyond) / (p.ms_head[n - 1] + tail);
             for h in &mut p.ms_head {
                 *h *= p.ms_scale;
             }
         }
-        let ms_all = tallied + ms_beyond;
+        p.cap_head = p.edges.iter().map(|&e| cap.head(e)).collect();
+        for (h, c) in p.ms_head.iter_mut().zip(&p.cap_head) {
+            *h += c;
+        }
+        let cap_total = cap.total();
+        let ms_all = tallied + ms_beyond + cap_total;
         p.rho_per_albedo = if albedo > 0.0 {
             ss_total + ms_all / albedo
         } else {
             ss_total
         };
-        p.total = albedo * p.ss_head[n - 1] + p.ms_head[n - 1];
+        p.total = albedo * p.ss_head[n - 1] + p.ms_all_beyond_edges(last, n, cap_total, tail);
         p.edge_cdf = (0..n)
             .map(|k| {
                 if albedo > 0.0 {
@@ -485,41 +714,71 @@ impl McProfile {
         p
     }
 
+    /// Everything inside the last edge plus the two analytic tails beyond it (the smoothed
+    /// part's, `tail` unscaled, and the capped walks').
+    fn ms_all_beyond_edges(&self, _last: f64, n: usize, cap_total: f64, tail: f64) -> f64 {
+        self.ms_head[n - 1] + self.ms_scale * tail + (cap_total - self.cap_head[n - 1])
+    }
+
+    /// ∫_r^∞ of the unscaled smoothed density, for r past the last reliable bin (where the
+    /// ratio is constant): the ratio times the reference's closed-form tail.
+    fn ms_tail_unscaled(&self, r: f64) -> f64 {
+        let c = self.ln_ratio_at(r);
+        c.exp() * (self.reference.real.flux_tail(r) + self.reference.virt.flux_tail(r))
+    }
+
+    /// The energy beyond r ≥ the last edge, unnormalised.
+    fn beyond(&self, r: f64) -> f64 {
+        if self.albedo > 0.0 {
+            self.ms_scale * self.ms_tail_unscaled(r) + self.cap.tail(r)
+        } else {
+            0.0
+        }
+    }
+
     /// The cell [e_k, e_{k+1}) holding r (None past the last edge).
     fn cell(&self, r: f64) -> Option<usize> {
         let k = self.edges.partition_point(|&e| e <= r);
         (k >= 1 && k < self.edges.len()).then(|| k - 1)
     }
 
-    /// Unscaled multiple-scattering density 2πr R_ms(r): Catmull–Rom of ln R through the bin
-    /// centres where the bins are smoothed, linear in R where they are raw, blended by the
-    /// least share of the four; constant before the first centre.
+    /// Unscaled multiple-scattering density 2πr R_ms(r): the reference times the exponential
+    /// of the Catmull–Rom interpolant of the smoothed ln ratio through the bin centres
+    /// (constant before the first centre and past the last).
     fn ms_density(&self, r: f64) -> f64 {
-        let nb = self.ln_r.len();
+        2.0 * PI * r * (self.ln_ratio_at(r) + self.reference.ln_density(r)).exp()
+    }
+
+    /// The smoothed ln ratio at r: the Catmull–Rom interpolant through the bin centres up to
+    /// the end of the reliable bins, then eased to a constant over [`EASE`] bins with a
+    /// quadratic that keeps it C¹ (a hard stop put a kink in the tail that no table follows).
+    fn ln_ratio_at(&self, r: f64) -> f64 {
         let x = (bin_coordinate(r) - 0.5).max(0.0);
+        if x <= self.end {
+            return self.catmull_rom(x).0;
+        }
+        let (c, slope) = self.catmull_rom(self.end);
+        let u = ((x - self.end) / EASE).min(1.0);
+        c + slope * EASE * (u - 0.5 * u * u)
+    }
+
+    /// The Catmull–Rom interpolant of the smoothed ln ratio at bin coordinate x, and its slope.
+    fn catmull_rom(&self, x: f64) -> (f64, f64) {
+        let nb = self.ln_ratio.len();
         let i = (x as usize).min(nb - 1);
-        let t = x - i as f64;
-        let at = |j: isize| self.ln_r[j.clamp(0, nb as isize - 1) as usize];
+        let t = (x - i as f64).min(1.0);
+        let at = |j: isize| self.ln_ratio[j.clamp(0, nb as isize - 1) as usize];
         let i = i as isize;
         let (p0, p1, p2, p3) = (at(i - 1), at(i), at(i + 1), at(i + 2));
-        let share = |j: isize| self.share[j.clamp(0, nb as isize - 1) as usize];
-        let s = share(i - 1)
-            .min(share(i))
-            .min(share(i + 1))
-            .min(share(i + 2));
-        let linear = (1.0 - t) * p1.exp() + t * p2.exp();
-        let density = if s > 0.0 {
-            let (t2, t3) = (t * t, t * t * t);
-            let cr = 0.5
-                * (2.0 * p1
-                    + (p2 - p0) * t
-                    + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
-                    + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t3);
-            s * cr.exp() + (1.0 - s) * linear
-        } else {
-            linear
-        };
-        2.0 * PI * r * density
+        let (b, c, d) = (
+            p2 - p0,
+            2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3,
+            3.0 * p1 - p0 - 3.0 * p2 + p3,
+        );
+        (
+            0.5 * (2.0 * p1 + b * t + c * t * t + d * t * t * t),
+            0.5 * (b + 2.0 * c * t + 3.0 * d * t * t),
+        )
     }
 
     /// Unnormalised energy inside r on cell k.
@@ -528,7 +787,8 @@ impl McProfile {
             + integrate(|x| 2.0 * PI * self.ss.r_ss(x), self.edges[k], r, 1e-12, 0.0);
         if self.albedo > 0.0 {
             let ms = self.ms_head[k]
-                + self.ms_scale * integrate(|x| self.ms_density(x), self.edges[k], r, 1e-12, 0.0);
+                + self.ms_scale * integrate(|x| self.ms_density(x), self.edges[k], r, 1e-12, 0.0)
+                + (self.cap.head(r) - self.cap_head[k]);
             self.albedo * ss + ms
         } else {
             ss
@@ -539,7 +799,7 @@ impl McProfile {
     fn density(&self, r: f64) -> f64 {
         let ss = 2.0 * PI * self.ss.r_ss(r);
         if self.albedo > 0.0 {
-            self.albedo * ss + self.ms_scale * self.ms_density(r)
+            self.albedo * ss + self.ms_scale * self.ms_density(r) + 2.0 * PI * r * self.cap.density(r)
         } else {
             ss
         }
@@ -569,7 +829,7 @@ impl Profile for McProfile {
         self.rho_per_albedo
     }
     fn pdf(&self, r: f64) -> f64 {
-        if !(r >= 0.0) || r >= *self.edges.last().unwrap_or(&0.0) {
+        if !(r >= 0.0) {
             return 0.0;
         }
         self.density(r) / self.norm()
@@ -580,7 +840,16 @@ impl Profile for McProfile {
         }
         match self.cell(r) {
             Some(k) => (self.head(k, r) / self.norm()).clamp(0.0, 1.0),
-            None => 1.0,
+            None => (1.0 - self.beyond(r) / self.norm()).clamp(0.0, 1.0),
+        }
+    }
+    fn ccdf(&self, r: f64) -> f64 {
+        if !(r > 0.0) {
+            return 1.0;
+        }
+        match self.cell(r) {
+            Some(k) => (1.0 - self.head(k, r) / self.norm()).clamp(0.0, 1.0),
+            None => (self.beyond(r) / self.norm()).clamp(0.0, 1.0),
         }
     }
     fn length_scale(&self) -> f64 {
@@ -593,7 +862,23 @@ impl Profile for McProfile {
         }
         let n = self.edges.len();
         if u >= 1.0 {
-            return self.edges[n - 1];
+            return f64::INFINITY;
+        }
+        if u > self.edge_cdf[n - 1] {
+            // In the analytic tail: bracket by doubling, then the same safeguarded Newton.
+            let (a, mut b) = (self.edges[n - 1], 2.0 * self.edges[n - 1]);
+            while self.ccdf(b) > 1.0 - u && b < 1e300 {
+                b *= 2.0;
+            }
+            return solve_increasing(
+                |r| self.cdf(r) - u,
+                |r| self.pdf(r),
+                a,
+                b,
+                0.5 * (a + b),
+                1e-14,
+                1e-300,
+            );
         }
         let k = self.edge_cdf.partition_point(|&c| c < u).clamp(1, n - 1) - 1;
         let (c0, c1) = (self.edge_cdf[k], self.edge_cdf[k + 1]);
@@ -618,12 +903,13 @@ mod tests {
     #[test]
     fn profile_pdf_cdf_sample_are_one_function() {
         let m = MonteCarloModel::new(1.33, 0.0, 1 << 14);
-        for albedo in [0.0, 0.3, 0.9, 0.999] {
+        for albedo in [0.0, 0.3, 0.9, 0.999, 1.0] {
             let p = m.at(albedo);
-            // ∫ pdf = cdf (Simpson on log-spaced panels), sample inverts cdf.
+            // ∫ pdf = cdf (Simpson on log-spaced panels, across the last edge into the analytic
+            // tail), sample inverts cdf.
             let mut r = 1e-4;
             let mut acc = p.cdf(r);
-            while r < 200.0 {
+            while r < 2e4 {
                 let r2 = r * 1.02;
                 let mid = 0.5 * (r + r2);
                 acc += (r2 - r) / 6.0 * (p.pdf(r) + 4.0 * p.pdf(mid) + p.pdf(r2));
@@ -634,7 +920,7 @@ mod tests {
                     p.cdf(r)
                 );
             }
-            for u in [1e-4, 0.1, 0.5, 0.9, 0.999] {
+            for u in [1e-4, 0.1, 0.5, 0.9, 0.999, 0.999_99] {
                 let s = p.sample(u);
                 assert!((p.cdf(s) - u).abs() < 1e-10, "α'={albedo} u={u}");
             }
@@ -670,6 +956,62 @@ mod tests {
     }
 
     #[test]
+    fn decay_constant_is_the_published_one() {
+        // Case & Zweifel's ν₀ (also Bell & Glasstone, table 2.1), and the diffusion limit.
+        for (albedo, nu) in [(0.5, 0.9575), (0.9, 0.5254), (0.99, 0.1725)] {
+            let got = decay_constant(albedo);
+            assert!((got - nu).abs() < 1e-4, "α'={albedo}: {got}");
+            assert!((albedo * got.atanh() - got).abs() < 1e-12);
+        }
+        let near = decay_constant(0.9999);
+        assert!((near / (3.0f64 * 1e-4).sqrt() - 1.0).abs() < 1e-3, "{near}");
+        assert_eq!(decay_constant(1.0), 0.0);
+        assert!(decay_constant(1e-3) > 0.999_999);
+    }
+
+    #[test]
+    fn capped_walks_give_back_the_energy_of_a_white_row() {
+        // Without absorption every walk returns, so ρ_eff(α' = 1) = 1 exactly. The cap takes
+        // ≈ 0.7 % (≈ 6σ of this run); the analytic tail must put it back within 3σ.
+        for (eta, g) in [(1.33, 0.0), (1.0, 0.6)] {
+            let m = MonteCarloModel::new(eta, g, 1 << 16);
+            let (rho, se) = (m.rho_eff(1.0), m.rho_eff_stderr(1.0));
+            let cap = m.cap_tail(1.0).total();
+            eprintln!("η={eta} g={g}: ρ_eff(1) = {rho:.5} ± {se:.1e}, cap part {cap:.2e}");
+            assert!((rho - 1.0).abs() < 3.0 * se, "η={eta} g={g}: {rho} ± {se}");
+            assert!(cap > 3.0 * se, "the test must be able to fail: cap {cap} vs σ {se}");
+            // The profile carries it: the cdf reaches 1 only at infinity, ∫pdf = ρ_eff.
+            let p = m.at(1.0);
+            assert!(p.ccdf(1e4) > 0.0 && p.ccdf(1e4) < 1e-2);
+            assert!((p.rho_eff() - rho).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn capped_walks_spread_like_a_lateral_gaussian() {
+        // The cap tail places a walk of K collisions at a 2-D Gaussian of variance σ²K per
+        // axis, σ² = 2/(3(1 − g)): on the run's own long walks, ⟨r²⟩ = 2σ²K within 4 standard
+        // errors of the ratio's mean (measured: 0.98–1.03 for K = 2⁸ … 2¹⁷ at g = 0).
+        for (g, photons) in [(0.0, 1u64 << 16), (0.6, 1 << 15)] {
+            let run = white_run_capped(1.33, g, photons, 5, COLLISION_CAP, &|_| {});
+            let var = 2.0 / (3.0 * (1.0 - g));
+            let ratios: Vec<f64> = run
+                .exits
+                .iter()
+                .filter(|e| e.0 >= 1 << 12)
+                .map(|&(k, r)| f64::from(r).powi(2) / (2.0 * var * f64::from(k)))
+                .collect();
+            let n = ratios.len() as f64;
+            let mean = ratios.iter().sum::<f64>() / n;
+            let sd = (ratios.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let se = sd / n.sqrt();
+            eprintln!("g={g}: {n} long walks, ⟨r²⟩/(2σ²K) = {mean:.4} ± {se:.4}");
+            assert!(n > 500.0);
+            assert!((mean - 1.0).abs() < 4.0 * se, "g={g}: {mean} ± {se}");
+        }
+    }
+
+    #[test]
     fn rho_eff_is_monotone_and_deterministic() {
         let a = MonteCarloModel::new(1.33, 0.3, 1 << 13);
         let mut last = -1.0;
@@ -687,10 +1029,14 @@ mod tests {
     /// estimated from the raw tallies of an independent `reference` run: the mean squared
     /// difference minus the reference's own variance (known per bin), over bins holding ≥ 1 %
     /// of the peak bin.
-    fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
+    pub(super) fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
         let (t, tr) = (m.tally(albedo), reference.tally(albedo));
         let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
-        let sm = smoothed_masses(&t, n).0;
+        let p = m.profile_at(albedo);
+        // The smoothed tallies alone (the capped walks' analytic part taken out).
+        let sm: Vec<f64> = (0..p.edges.len() - 1)
+            .map(|i| p.ms_head[i + 1] - p.ms_head[i] - (p.cap_head[i + 1] - p.cap_head[i]))
+            .collect();
         let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
         let (mut raw, mut smooth, mut ref_var, mut bins) = (0.0, 0.0, 0.0, 0.0);
         for (i, &truth) in tr.sum.iter().enumerate() {
@@ -742,22 +1088,56 @@ mod tests {
         }
     }
 
-    /// The default table's run (2²⁰) against an independent 2²² run (≈ 2 min):
-    /// `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_against`.
+    /// rms relative error of the total profile's bin energies (exact single scattering, the
+    /// smoothed k ≥ 2 part and the capped walks) of `m` against an independent `reference` run
+    /// (its raw tallies plus its own capped walks), over the bins whose area density is ≥ 1e-3
+    /// of the peak bin's; the reference's own variance (known per bin) is subtracted.
+    fn total_profile_error(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> f64 {
+        let tr = reference.tally(albedo);
+        let nr = reference.run.photons as f64;
+        let (p, rc) = (m.profile_at(albedo), reference.profile_at(albedo));
+        let e = &p.edges;
+        let mass = |h: &[f64], i: usize| h[i + 1] - h[i];
+        let area = |i: usize| PI * (e[i + 1] * e[i + 1] - e[i] * e[i]);
+        let nb = e.len() - 1;
+        let truth: Vec<f64> = (0..nb)
+            .map(|i| albedo * mass(&p.ss_head, i) + tr.sum[i] / nr + mass(&rc.cap_head, i))
+            .collect();
+        let peak = (0..nb).map(|i| truth[i] / area(i)).fold(0.0, f64::max);
+        let (mut sq, mut var, mut bins) = (0.0, 0.0, 0.0);
+        for i in (0..nb).filter(|&i| truth[i] / area(i) >= 1e-3 * peak) {
+            let model = albedo * mass(&p.ss_head, i) + mass(&p.ms_head, i);
+            let mean = tr.sum[i] / nr;
+            sq += (model / truth[i] - 1.0).powi(2);
+            var += (tr.sum_sq[i] / nr - mean * mean).max(0.0) / nr / truth[i].powi(2);
+            bins += 1.0;
+        }
+        ((sq - var) / bins).max(0.0).sqrt()
+    }
+
+    /// The default table's run (2²¹, `tables/regenerate.sh`) against an independent 2²² run
+    /// (≈ 4 min): `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_against`.
+    /// Measured: ρ_eff within 2σ; the total profile's rms bin error 0.6e-3–1.9e-3 at 2²⁰ (where
+    /// ≥ 1e-3 of the peak; asserted ≤ 5e-3, issue 18 §1).
     #[test]
-    #[ignore = "≈ 2 min"]
+    #[ignore = "≈ 4 min"]
     fn table_run_against_an_independent_larger_run() {
-        let m = MonteCarloModel::new(1.33, 0.0, 1 << 20);
+        let m = MonteCarloModel::new(1.33, 0.0, 1 << 21);
         let reference = independent(1 << 22);
-        for albedo in [0.3, 0.5, 0.9, 0.97, 0.99, 0.999, 0.9999] {
+        for albedo in [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 0.9999, 1.0] {
             let (raw, smooth) = bin_errors(&m, &reference, albedo);
+            let total = total_profile_error(&m, &reference, albedo);
             let (rho, se) = m.multiple_scattering(albedo);
             let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
             let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
+            let rel = se / m.rho_eff(albedo);
             eprintln!(
-                "α'={albedo}: rms bin error raw {raw:.4}, smoothed {smooth:.4}; ρ_ms z = {z:+.2}"
+                "α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; total \
+                 profile {total:.2e}; ρ_eff rel. stderr {rel:.1e}, z = {z:+.2}"
             );
-            assert!(smooth < raw, "α'={albedo}");
+            assert!(smooth <= raw, "α'={albedo}");
+            assert!(total <= 5e-3, "α'={albedo}: {total}");
+            assert!(rel <= 1e-3, "α'={albedo}: {rel}");
             assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
         }
     }
