@@ -5,30 +5,11 @@
 use bssrdf_runtime::{Albedo, Section, Table};
 use exr::prelude::*;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn bake_cmd(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
-        .args(args)
-        .output()
-        .expect("run bssrdf-bake");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bssrdf-cli-exr-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{run, s, scratch};
 
 /// Bakes a small table and its EXR; returns (table bytes, EXR bytes).
 fn bake(d: &Path, tag: &str, model: &[&str], precision: &str) -> (Vec<u8>, Vec<u8>) {
@@ -54,7 +35,7 @@ fn bake(d: &Path, tag: &str, model: &[&str], precision: &str) -> (Vec<u8>, Vec<u
         "--quiet",
         "--no-check",
     ]);
-    let (rc, err) = bake_cmd(&args);
+    let (rc, _, err) = run(&args);
     assert_eq!(rc, 0, "{err}");
     (std::fs::read(&t).unwrap(), std::fs::read(&e).unwrap())
 }

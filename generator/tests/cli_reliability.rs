@@ -2,50 +2,12 @@
 //! naming the option and the value, before any work; nothing is lost or mixed (outputs land
 //! together, aliases are refused, locks, temporaries cleaned after signals and dead runs).
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
+
+use common::{run, run_with_stdin, s, scratch, spawn};
+use std::path::Path;
+use std::process::Command;
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_bssrdf-bake");
-
-/// Runs the binary; returns (exit code, stdout, stderr).
-fn run(args: &[&str]) -> (i32, String, String) {
-    run_with_stdin(args, None)
-}
-
-fn run_with_stdin(args: &[&str], stdin: Option<&[u8]>) -> (i32, String, String) {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn bssrdf-bake");
-    let mut input = child.stdin.take().expect("stdin");
-    if let Some(bytes) = stdin {
-        // The program may stop reading early (that is the point of a cap).
-        let _ = input.write_all(bytes);
-    }
-    drop(input);
-    let out = child.wait_with_output().expect("wait");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bssrdf-rel-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// Every entry of `dir` (hidden ones too), sorted.
 fn listing(dir: &Path) -> Vec<String> {
@@ -582,25 +544,19 @@ fn leftovers_of_dead_runs_are_removed_and_live_locks_respected() {
 /// Starts a Monte Carlo bake (its white run takes seconds) and waits until it has reserved its
 /// outputs (its temporary exists).
 fn start_slow_bake(d: &Path) -> std::process::Child {
-    let child = Command::new(BIN)
-        .args([
-            "bake",
-            "--model",
-            "mc",
-            "--mc-photons-log2",
-            "24",
-            "-q",
-            "--no-check",
-        ])
-        .args(SMALL)
-        .arg("-o")
-        .arg(d.join("t.bssrdf"))
-        .arg("--exr")
-        .arg(d.join("t.exr"))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (t, exr) = (d.join("t.bssrdf"), d.join("t.exr"));
+    let mut args = vec![
+        "bake",
+        "--model",
+        "mc",
+        "--mc-photons-log2",
+        "24",
+        "-q",
+        "--no-check",
+    ];
+    args.extend(SMALL);
+    args.extend(["-o", s(&t), "--exr", s(&exr)]);
+    let child = spawn(&args);
     let tmp = d.join(format!(".t.bssrdf.tmp-{}", child.id()));
     let started = Instant::now();
     while !tmp.exists() {

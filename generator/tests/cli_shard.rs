@@ -3,10 +3,11 @@
 //! incomplete, duplicated, mismatched and corrupted sets are named errors (exit 2) that write
 //! nothing.
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_bssrdf-bake");
+use common::{run, s, scratch, spawn};
+use std::path::{Path, PathBuf};
+use std::process::Child;
 
 /// A small Monte Carlo bake: 2¹⁶ photons (4 chunks), a tiny grid.
 const SMALL: &[&str] = &[
@@ -24,38 +25,6 @@ const SMALL: &[&str] = &[
     "16",
     "--quiet",
 ];
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("run bssrdf-bake");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn spawn(args: &[String]) -> Child {
-    Command::new(BIN)
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn bssrdf-bake")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bssrdf-shard-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// Bakes shards `ks` of `n` of `SMALL` + `extra` at once, one process each, into `dir`.
 fn bake_shards(dir: &Path, n: u32, ks: &[u32], extra: &[&str], tag: &str) -> Vec<PathBuf> {

@@ -1,30 +1,9 @@
 //! `bake`, `export`, `inspect` and `query` end to end on small, fast tables.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn bake_cmd(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
-        .args(args)
-        .output()
-        .expect("run bssrdf-bake");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bssrdf-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use common::{run as bake_cmd, run_with_stdin, s, scratch};
+use std::path::PathBuf;
 
 #[test]
 fn bake_export_inspect_query_round_trip() {
@@ -122,22 +101,12 @@ fn bake_export_inspect_query_round_trip() {
         );
     }
     // Batch mode through the table.
-    let out = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
-        .args(["query", s(&t), "--stdin"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .and_then(|mut c| {
-            use std::io::Write;
-            c.stdin
-                .take()
-                .unwrap()
-                .write_all(b"{\"albedo\":0.5,\"u\":0.25}\n{\"albedo\":0.99}\n")?;
-            c.wait_with_output()
-        })
-        .unwrap();
-    assert!(out.status.success());
-    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 2);
+    let (rc, out, _) = run_with_stdin(
+        &["query", s(&t), "--stdin"],
+        Some(b"{\"albedo\":0.5,\"u\":0.25}\n{\"albedo\":0.99}\n"),
+    );
+    assert_eq!(rc, 0);
+    assert_eq!(out.lines().count(), 2);
     // Table answers are f32: printed with the shortest digits that give the f32 back, in text
     // and JSON alike (not the 17 digits of the f64 widening).
     let bytes = std::fs::read(&t).unwrap();
