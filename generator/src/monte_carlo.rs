@@ -559,19 +559,6 @@ pub fn simulate(setup: &Setup, bins: &Bins, progress: &(dyn Fn(u64) + Sync)) -> 
     }
 }
 
-/// Photons for a target standard error of the reflectance, from a pilot run of 2¹⁶ (at least
-/// 2¹⁶; not capped: the caller bounds it).
-pub fn photons_for_stderr(setup: &Setup, target: f64) -> u64 {
-    let pilot = Setup {
-        photons: 1 << 16,
-        ..*setup
-    };
-    let t = simulate(&pilot, &Bins::log_linear(1, 1.0, 1.0), &|_| {});
-    let per_photon_var = t.stderr * t.stderr * pilot.photons as f64;
-    // Saturating (f64 → u64 casts clamp): callers compare with their own cap.
-    ((per_photon_var / (target * target)).ceil() as u64).max(1 << 16)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,54 +1,29 @@
 //! The `exact` command end to end: values, keys, batch mode and bad input.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
-fn bake(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bssrdf-bake"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn bssrdf-bake");
-    let mut input = child.stdin.take().expect("stdin");
-    if let Some(s) = stdin {
-        input.write_all(s.as_bytes()).expect("write stdin");
-    }
-    drop(input);
-    let out = child.wait_with_output().expect("wait");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(s: &str) -> serde_json::Value {
-    serde_json::from_str(s.trim()).expect("valid JSON")
-}
+use bssrdf_generator::models::{MIN_PHOTONS, Model, ModelKind, ModelSpec, TotalModel};
+use common::{json, run, run_with_stdin};
+use std::collections::BTreeMap;
 
 #[test]
 fn json_has_exactly_the_asked_keys() {
-    let (rc, out, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--eta",
-            "1.3",
-            "--albedo",
-            "0.9",
-            "--radius",
-            "1",
-            "--u",
-            "0.5",
-            "--rho-eff",
-            "0.3",
-            "--json",
-        ],
-        None,
-    );
+    let (rc, out, _) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--eta",
+        "1.3",
+        "--albedo",
+        "0.9",
+        "--radius",
+        "1",
+        "--u",
+        "0.5",
+        "--rho-eff",
+        "0.3",
+        "--json",
+    ]);
     assert_eq!(rc, 0);
     let v = json(&out);
     let mut keys: Vec<_> = v.as_object().unwrap().keys().cloned().collect();
@@ -69,28 +44,22 @@ fn json_has_exactly_the_asked_keys() {
     // The published value (Jensen et al. 2001 dipole, η = 1.3, α' = 0.9).
     assert!((v["rho_eff"].as_f64().unwrap() - 0.299129).abs() < 5e-7);
     // Without --radius/--u/--rho-eff only the three row values appear.
-    let (_, out, _) = bake(
-        &["exact", "--model", "burley", "--albedo", "0.5", "--json"],
-        None,
-    );
+    let (_, out, _) = run(&["exact", "--model", "burley", "--albedo", "0.5", "--json"]);
     let v = json(&out);
     assert_eq!(v.as_object().unwrap().len(), 3);
 }
 
 #[test]
 fn text_output_is_key_value_lines() {
-    let (rc, out, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "better-dipole",
-            "--eta",
-            "1.3",
-            "--albedo",
-            "0.9",
-        ],
-        None,
-    );
+    let (rc, out, _) = run(&[
+        "exact",
+        "--model",
+        "better-dipole",
+        "--eta",
+        "1.3",
+        "--albedo",
+        "0.9",
+    ]);
     assert_eq!(rc, 0);
     let rho: f64 = out
         .lines()
@@ -104,7 +73,10 @@ fn text_output_is_key_value_lines() {
 #[test]
 fn batch_answers_each_line_and_names_the_bad_one() {
     let input = "{\"albedo\":0.9,\"radius\":1.5,\"u\":0.3}\n\n{\"albedo\":0.5}\n{\"albedo\":1.5}\n";
-    let (rc, out, err) = bake(&["exact", "--model", "burley", "--stdin"], Some(input));
+    let (rc, out, err) = run_with_stdin(
+        &["exact", "--model", "burley", "--stdin"],
+        Some(input.as_bytes()),
+    );
     assert_eq!(rc, 2);
     // One output line per question (the blank line is not one): two answers, one error record.
     let lines: Vec<_> = out.lines().collect();
@@ -116,15 +88,15 @@ fn batch_answers_each_line_and_names_the_bad_one() {
     assert_eq!(bad["line"].as_u64(), Some(4));
     assert!(bad["error"].as_str().unwrap().contains("1.5"), "{bad}");
     assert!(err.contains("line 4") && err.contains("1.5"), "{err}");
-    let (rc, _, err) = bake(
+    let (rc, _, err) = run_with_stdin(
         &["exact", "--model", "dipole", "--stdin"],
-        Some("{albedo\n"),
+        Some("{albedo\n".as_bytes()),
     );
     assert_eq!(rc, 2);
     assert!(err.contains("line 1"), "{err}");
-    let (rc, _, err) = bake(
+    let (rc, _, err) = run_with_stdin(
         &["exact", "--model", "dipole", "--stdin"],
-        Some("{\"albedo\":0.5,\"radiu\":1}\n"),
+        Some("{\"albedo\":0.5,\"radiu\":1}\n".as_bytes()),
     );
     assert_eq!(rc, 2, "unknown field must be rejected");
     assert!(err.contains("radiu"), "{err}");
@@ -133,7 +105,10 @@ fn batch_answers_each_line_and_names_the_bad_one() {
 #[test]
 fn batch_goes_on_past_bad_lines_unless_fail_fast() {
     let input = "{\"albedo\":2}\n{\"albedo\":0.5}\n{albedo\n{\"albedo\":0.9,\"u\":0.5}\n";
-    let (rc, out, err) = bake(&["exact", "--model", "dipole", "--stdin"], Some(input));
+    let (rc, out, err) = run_with_stdin(
+        &["exact", "--model", "dipole", "--stdin"],
+        Some(input.as_bytes()),
+    );
     assert_eq!(rc, 2, "any failed line fails the batch");
     let lines: Vec<_> = out.lines().map(json).collect();
     assert_eq!(lines.len(), 4);
@@ -146,31 +121,28 @@ fn batch_goes_on_past_bad_lines_unless_fail_fast() {
         "{err}"
     );
     // --fail-fast: the first bad line stops the batch, nothing after it is answered.
-    let (rc, out, err) = bake(
+    let (rc, out, err) = run_with_stdin(
         &["exact", "--model", "dipole", "--stdin", "--fail-fast"],
-        Some(input),
+        Some(input.as_bytes()),
     );
     assert_eq!(rc, 2);
     assert_eq!(out.lines().count(), 0, "{out}");
     assert!(err.contains("line 1"), "{err}");
     // All good: exit 0.
-    let (rc, out, _) = bake(
+    let (rc, out, _) = run_with_stdin(
         &["exact", "--model", "dipole", "--stdin"],
-        Some("{\"albedo\":0.5}\n{\"albedo\":0.7}\n"),
+        Some("{\"albedo\":0.5}\n{\"albedo\":0.7}\n".as_bytes()),
     );
     assert_eq!((rc, out.lines().count()), (0, 2));
     // --fail-fast needs --stdin.
-    let (rc, _, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--albedo",
-            "0.5",
-            "--fail-fast",
-        ],
-        None,
-    );
+    let (rc, _, err) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--albedo",
+        "0.5",
+        "--fail-fast",
+    ]);
     assert_eq!(rc, 2);
     assert!(err.contains("--stdin"), "{err}");
 }
@@ -218,7 +190,7 @@ fn bad_values_exit_2_with_one_line_naming_them() {
     ] {
         let mut full = vec!["exact"];
         full.extend(args.iter().copied());
-        let (rc, out, err) = bake(&full, None);
+        let (rc, out, err) = run(&full);
         assert_eq!(rc, 2, "{args:?}");
         assert!(out.is_empty(), "{args:?}");
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
@@ -228,26 +200,20 @@ fn bad_values_exit_2_with_one_line_naming_them() {
 
 #[test]
 fn sample_and_cdf_agree() {
-    let (_, out, _) = bake(
-        &[
-            "exact", "--model", "pbd", "--albedo", "0.95", "--u", "0.7", "--json",
-        ],
-        None,
-    );
+    let (_, out, _) = run(&[
+        "exact", "--model", "pbd", "--albedo", "0.95", "--u", "0.7", "--json",
+    ]);
     let r = json(&out)["sample"].as_f64().unwrap();
-    let (_, out, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "pbd",
-            "--albedo",
-            "0.95",
-            "--radius",
-            &r.to_string(),
-            "--json",
-        ],
-        None,
-    );
+    let (_, out, _) = run(&[
+        "exact",
+        "--model",
+        "pbd",
+        "--albedo",
+        "0.95",
+        "--radius",
+        &r.to_string(),
+        "--json",
+    ]);
     let u = json(&out)["cdf"].as_f64().unwrap();
     assert!((u - 0.7).abs() < 1e-12, "{u}");
 }
@@ -265,17 +231,14 @@ fn dipole_rho_eff(sigma_a: f64, sigma_s_prime: f64, eta: f64) -> f64 {
 
 #[test]
 fn material_presets_answer_per_channel_in_mm() {
-    let (rc, out, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--material",
-            "skin1",
-            "--json",
-        ],
-        None,
-    );
+    let (rc, out, err) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--material",
+        "skin1",
+        "--json",
+    ]);
     assert_eq!(rc, 0, "{err}");
     let v = json(&out);
     assert_eq!(v["material"], "skin1");
@@ -296,35 +259,29 @@ fn material_presets_answer_per_channel_in_mm() {
         assert!(v["r_max"][c].as_f64().unwrap() > 0.0);
     }
     // r_max in mm is the optical r_max over σ't: compare with the optical query.
-    let (_, opt, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--eta",
-            "1.3",
-            "--albedo",
-            &format!("{}", 0.74 / 0.772),
-            "--json",
-        ],
-        None,
-    );
+    let (_, opt, _) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--eta",
+        "1.3",
+        "--albedo",
+        &format!("{}", 0.74 / 0.772),
+        "--json",
+    ]);
     let r_opt = json(&opt)["r_max"].as_f64().unwrap();
     assert!((v["r_max"][0].as_f64().unwrap() * 0.772 - r_opt).abs() < 1e-9 * r_opt);
     // --eta overrides the preset's.
-    let (_, out2, _) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--material",
-            "skin1",
-            "--eta",
-            "1.5",
-            "--json",
-        ],
-        None,
-    );
+    let (_, out2, _) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--material",
+        "skin1",
+        "--eta",
+        "1.5",
+        "--json",
+    ]);
     let v2 = json(&out2);
     assert_eq!(v2["eta"], 1.5);
     assert!((v2["rho_eff"][1].as_f64().unwrap() - dipole_rho_eff(0.17, 0.88, 1.5)).abs() < 1e-12);
@@ -332,41 +289,35 @@ fn material_presets_answer_per_channel_in_mm() {
 
 #[test]
 fn material_radius_and_u_are_physical() {
-    let (rc, out, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "burley",
-            "--material",
-            "marble",
-            "--radius",
-            "2",
-            "--u",
-            "0.5",
-            "--json",
-        ],
-        None,
-    );
+    let (rc, out, err) = run(&[
+        "exact",
+        "--model",
+        "burley",
+        "--material",
+        "marble",
+        "--radius",
+        "2",
+        "--u",
+        "0.5",
+        "--json",
+    ]);
     assert_eq!(rc, 0, "{err}");
     let v = json(&out);
     for c in 0..3 {
         let st = v["sigma_t_prime"][c].as_f64().unwrap();
         let a = v["albedo"][c].as_f64().unwrap();
-        let (_, opt, _) = bake(
-            &[
-                "exact",
-                "--model",
-                "burley",
-                "--albedo",
-                &a.to_string(),
-                "--radius",
-                &(2.0 * st).to_string(),
-                "--u",
-                "0.5",
-                "--json",
-            ],
-            None,
-        );
+        let (_, opt, _) = run(&[
+            "exact",
+            "--model",
+            "burley",
+            "--albedo",
+            &a.to_string(),
+            "--radius",
+            &(2.0 * st).to_string(),
+            "--u",
+            "0.5",
+            "--json",
+        ]);
         let o = json(&opt);
         let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
         assert!(
@@ -392,103 +343,166 @@ fn material_radius_and_u_are_physical() {
 
 #[test]
 fn unknown_material_is_named() {
-    let (rc, _, err) = bake(
-        &["exact", "--model", "dipole", "--material", "unobtainium"],
-        None,
-    );
+    let (rc, _, err) = run(&["exact", "--model", "dipole", "--material", "unobtainium"]);
     assert_eq!(rc, 2);
     assert!(
         err.contains("unobtainium") && err.contains("skin1"),
         "{err}"
     );
-    let (rc, _, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "dipole",
-            "--material",
-            "skin1",
-            "--albedo",
-            "0.5",
-        ],
-        None,
-    );
+    let (rc, _, err) = run(&[
+        "exact",
+        "--model",
+        "dipole",
+        "--material",
+        "skin1",
+        "--albedo",
+        "0.5",
+    ]);
     assert_eq!(rc, 2, "{err}");
 }
 
+/// `exact --model mc` at (η, α') with `extra` options: its `key value` lines (the text form,
+/// whose numbers Rust parses back to the printed bits; serde_json's parser may round the last
+/// bit).
+fn mc(eta: f64, albedo: f64, extra: &[&str]) -> BTreeMap<String, String> {
+    let (eta, albedo) = (eta.to_string(), albedo.to_string());
+    let mut args = vec!["exact", "--model", "mc", "--eta", &eta, "--albedo", &albedo];
+    args.extend(extra);
+    let (rc, out, err) = run(&args);
+    assert_eq!(rc, 0, "{args:?}: {err}");
+    out.lines()
+        .map(|l| {
+            let (k, v) = l.split_once(' ').expect("key value");
+            (k.to_owned(), v.to_owned())
+        })
+        .collect()
+}
+
+fn num(v: &BTreeMap<String, String>, key: &str) -> f64 {
+    v.get(key)
+        .unwrap_or_else(|| panic!("{key} missing: {v:?}"))
+        .parse()
+        .unwrap()
+}
+
+/// The answers are `MonteCarloModel`'s, the one Monte Carlo estimator: with the bake's seed
+/// (the default) and photons they are the model `bake --model mc` tabulates, bit for bit.
 #[test]
-fn monte_carlo_estimates_with_standard_errors() {
-    let args = [
-        "exact",
-        "--model",
-        "mc",
-        "--albedo",
-        "0.9",
-        "--eta",
-        "1.0",
-        "--photons",
-        "200000",
-        "--radius",
-        "1",
-        "--u",
-        "0.5",
-        "--json",
-    ];
-    let (rc, out, err) = bake(&args, None);
-    assert_eq!(rc, 0, "{err}");
-    let v = json(&out);
-    for key in [
-        "rho_eff",
-        "rho_eff_stderr",
-        "r_max",
-        "profile",
-        "profile_stderr",
-        "cdf",
-        "sample",
-    ] {
-        assert!(v[key].is_number(), "{key} missing: {out}");
-    }
-    let (rho, se) = (
-        v["rho_eff"].as_f64().unwrap(),
-        v["rho_eff_stderr"].as_f64().unwrap(),
+fn monte_carlo_answers_are_the_tabulated_models() {
+    let v = mc(
+        1.0,
+        0.9,
+        &["--photons", "8192", "--radius", "1", "--u", "0.5"],
     );
-    // η = 1, isotropic, a = 0.9: 1 − H(1)√(1 − a) = 0.414947 (Chandrasekhar; tests/monte_carlo.rs).
-    assert!((rho - 0.414947).abs() < 4.0 * se, "{rho} ± {se}");
-    assert!(se > 0.0 && se < 2e-3);
+    let keys: Vec<_> = v.keys().cloned().collect();
+    assert_eq!(
+        keys,
+        [
+            "albedo",
+            "cdf",
+            "collisions_per_photon",
+            "diffuse_reflectance",
+            "eta",
+            "g",
+            "model",
+            "pdf",
+            "photons",
+            "profile",
+            "profile_stderr",
+            "r_max",
+            "rho_eff",
+            "rho_eff_stderr",
+            "sample",
+            "truncated"
+        ]
+    );
+    // What `bake --model mc --eta 1 --mc-photons-log2 13` builds and tabulates (its profiles
+    // through `TotalModel`, as the bake's).
+    let spec = ModelSpec {
+        eta: 1.0,
+        mc_photons_log2: 13,
+        ..ModelSpec::new(ModelKind::MonteCarlo)
+    };
+    let m = spec.monte_carlo();
+    let total = TotalModel(Box::new(m.clone()));
+    let p = total.at(0.9);
+    let same = |key: &str, want: f64| {
+        assert_eq!(num(&v, key).to_bits(), want.to_bits(), "{key}: {v:?}");
+    };
+    same("rho_eff", m.rho_eff(0.9));
+    same("rho_eff_stderr", m.rho_eff_stderr(0.9));
+    same("profile", p.profile(1.0));
+    same("profile_stderr", m.profile_stderr(0.9, 1.0).unwrap());
+    same("pdf", p.pdf(1.0));
+    same("cdf", p.cdf(1.0));
+    same("sample", p.sample(0.5));
+    same("r_max", p.r_max(0.999));
+    let run = m.run();
+    assert_eq!(v["photons"], run.photons.to_string());
+    assert_eq!(v["truncated"], run.truncated.to_string());
+    same(
+        "collisions_per_photon",
+        run.collisions as f64 / run.photons as f64,
+    );
+    // The profile's standard error is the raw bin's: positive, and smaller than the value.
+    let (r, se) = (num(&v, "profile"), num(&v, "profile_stderr"));
+    assert!(se > 0.0 && se < r, "{r} ± {se}");
     // The same seed gives the same bits.
-    let (_, again, _) = bake(&args, None);
-    assert_eq!(out, again);
+    assert_eq!(
+        mc(
+            1.0,
+            0.9,
+            &["--photons", "8192", "--radius", "1", "--u", "0.5"]
+        ),
+        v
+    );
+}
+
+/// Another seed is an independent estimate of the same quantity; both agree with the exact
+/// value within their standard errors, which shrink like 1/√N.
+#[test]
+fn monte_carlo_seeds_agree_within_their_standard_errors() {
+    // η = 1, isotropic, a = 0.9: 1 − H(1)√(1 − a) = 0.414947 (Chandrasekhar; tests/monte_carlo.rs).
+    let exact = 0.414947;
+    let a = mc(1.0, 0.9, &["--photons", "16384"]);
+    let b = mc(1.0, 0.9, &["--photons", "16384", "--seed", "7"]);
+    let (ra, sa) = (num(&a, "rho_eff"), num(&a, "rho_eff_stderr"));
+    let (rb, sb) = (num(&b, "rho_eff"), num(&b, "rho_eff_stderr"));
+    assert_ne!(ra, rb, "seed 7 must be another run");
+    assert!(
+        (ra - rb).abs() < 4.0 * (sa * sa + sb * sb).sqrt(),
+        "{ra} ± {sa} vs {rb} ± {sb}"
+    );
+    for (r, se) in [(ra, sa), (rb, sb)] {
+        assert!((r - exact).abs() < 4.0 * se, "{r} ± {se}");
+    }
+    // A quarter of the photons, twice the standard error (up to the estimate's own noise).
+    let c = mc(1.0, 0.9, &["--photons", "4096", "--seed", "7"]);
+    let ratio = num(&c, "rho_eff_stderr") / sb;
+    assert!((1.6..2.5).contains(&ratio), "stderr ratio {ratio}");
+    // --target-stderr sizes the run from a pilot: the standard error it gets is the target's.
+    let t = mc(1.0, 0.9, &["--target-stderr", "3e-3"]);
+    let se = num(&t, "rho_eff_stderr");
+    assert!(se > 0.75 * 3e-3 && se < 1.25 * 3e-3, "{se}");
+    let n: u64 = t["photons"].parse().unwrap();
+    assert!(n > 4096, "{n}");
+    // At α' = 0 only single scattering remains (exact): no noise, the smallest run.
+    let z = mc(1.33, 0.0, &["--target-stderr", "1e-3"]);
+    assert_eq!(num(&z, "rho_eff_stderr"), 0.0);
+    assert_eq!(z["photons"], MIN_PHOTONS.to_string());
+}
+
+#[test]
+fn monte_carlo_reflectance_conventions_and_refusals() {
     // ρ_eff is per unit power entering (the models' convention); the diffuse reflectance per
     // incident power carries the entry Fresnel factor 1 − F(1) = 1 − ((η − 1)/(η + 1))².
-    let (rc, out, err) = bake(
-        &[
-            "exact",
-            "--model",
-            "mc",
-            "--albedo",
-            "0.9",
-            "--eta",
-            "1.5",
-            "--photons",
-            "20000",
-            "--json",
-        ],
-        None,
-    );
-    assert_eq!(rc, 0, "{err}");
-    let v = json(&out);
-    let (rho, diffuse) = (
-        v["rho_eff"].as_f64().unwrap(),
-        v["diffuse_reflectance"].as_f64().unwrap(),
-    );
+    let v = mc(1.5, 0.9, &["--photons", "4096"]);
+    let (rho, diffuse) = (num(&v, "rho_eff"), num(&v, "diffuse_reflectance"));
     assert!(
         (diffuse / rho - (1.0 - 0.04)).abs() < 1e-12,
         "{diffuse} / {rho}"
     );
-    let (rc, _, err) = bake(
-        &["exact", "--model", "mc", "--albedo", "0.9", "--stdin"],
-        None,
-    );
+    let (rc, _, err) = run(&["exact", "--model", "mc", "--albedo", "0.9", "--stdin"]);
     assert_eq!(rc, 2, "{err}");
 }
 
@@ -498,19 +512,16 @@ fn monte_carlo_estimates_with_standard_errors() {
 #[test]
 fn rho_eff_above_one_is_answered_up_to_the_models_maximum() {
     let albedo = |rho: &str| {
-        let (code, out, err) = bake(
-            &[
-                "exact",
-                "--model",
-                "pbd",
-                "--albedo",
-                "1",
-                "--rho-eff",
-                rho,
-                "--json",
-            ],
-            None,
-        );
+        let (code, out, err) = run(&[
+            "exact",
+            "--model",
+            "pbd",
+            "--albedo",
+            "1",
+            "--rho-eff",
+            rho,
+            "--json",
+        ]);
         assert_eq!(code, 0, "{err}");
         let v = json(&out);
         (

@@ -6,6 +6,7 @@ use std::io::{BufRead, Write};
 
 use super::CliError;
 use super::args::{check_albedo, check_radius, check_rho_eff, check_u};
+use super::error::BadValue;
 use super::input::{LineError, read_line_capped};
 use super::limits::MAX_LINE_BYTES;
 
@@ -28,7 +29,7 @@ pub struct Query {
 
 impl Query {
     /// Checks every field, naming the offending one.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), BadValue> {
         check_albedo(self.albedo)?;
         if let Some(r) = self.radius {
             check_radius(r)?;
@@ -146,7 +147,7 @@ pub fn single(
     json: bool,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    q.validate().map_err(CliError::Usage)?;
+    q.validate()?;
     let ans = a.answer(q);
     let text = if json { ans.json() + "\n" } else { ans.text() };
     out.write_all(text.as_bytes()).map_err(CliError::io)?;

@@ -1,5 +1,7 @@
-//! Argument checks shared by every subcommand: each names the bad value.
+//! Argument checks shared by every subcommand: each names the bad value (a [`BadValue`]:
+//! the option or query field, the value, why).
 
+use super::error::BadValue;
 use crate::models::show_number;
 
 /// Parses a finite float (clap value parser).
@@ -12,21 +14,21 @@ pub fn finite(s: &str) -> Result<f64, String> {
     }
 }
 
-fn in_unit(name: &str, v: f64) -> Result<f64, String> {
+fn in_unit(name: &'static str, v: f64) -> Result<f64, BadValue> {
     if v.is_finite() && (0.0..=1.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!("{name} {} is outside [0, 1]", show_number(v)))
+        Err(BadValue::new(name, show_number(v), "is outside [0, 1]"))
     }
 }
 
 /// Reduced albedo α' ∈ [0, 1].
-pub fn check_albedo(v: f64) -> Result<f64, String> {
+pub fn check_albedo(v: f64) -> Result<f64, BadValue> {
     in_unit("albedo", v)
 }
 
 /// Random number u ∈ [0, 1].
-pub fn check_u(v: f64) -> Result<f64, String> {
+pub fn check_u(v: f64) -> Result<f64, BadValue> {
     in_unit("u", v)
 }
 
@@ -35,40 +37,27 @@ pub fn check_u(v: f64) -> Result<f64, String> {
 /// Not capped at 1: photon beam diffusion's ρ_eff(α' = 1) is 1.033 at η = 1.33. Any ρ_eff up to
 /// 4 (the largest ρ_max a table may hold) is accepted; at or above the model's (or table's)
 /// ρ_eff(α' = 1) the albedo that answers it is 1, and below ρ_eff(0) = 0 it is 0.
-pub fn check_rho_eff(v: f64) -> Result<f64, String> {
+pub fn check_rho_eff(v: f64) -> Result<f64, BadValue> {
     if v.is_finite() && (0.0..=4.0).contains(&v) {
         Ok(v)
     } else {
-        Err(format!(
-            "rho_eff {} must be finite and in [0, 4] (albedo 1 answers any rho_eff at or above the model's rho_eff(1))",
-            show_number(v)
+        Err(BadValue::new(
+            "rho_eff",
+            show_number(v),
+            "must be finite and in [0, 4] (albedo 1 answers any rho_eff at or above the model's rho_eff(1))",
         ))
     }
 }
 
 /// Radius ≥ 0, finite.
-pub fn check_radius(v: f64) -> Result<f64, String> {
+pub fn check_radius(v: f64) -> Result<f64, BadValue> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(format!("radius {} must be finite and ≥ 0", show_number(v)))
-    }
-}
-
-/// Relative index η > 0, finite.
-pub fn check_eta(v: f64) -> Result<f64, String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(format!("eta {} must be finite and > 0", show_number(v)))
-    }
-}
-
-/// Anisotropy g ∈ (−1, 1).
-pub fn check_g(v: f64) -> Result<f64, String> {
-    if v.is_finite() && v > -1.0 && v < 1.0 {
-        Ok(v)
-    } else {
-        Err(format!("g {} is outside (-1, 1)", show_number(v)))
+        Err(BadValue::new(
+            "radius",
+            show_number(v),
+            "must be finite and ≥ 0",
+        ))
     }
 }

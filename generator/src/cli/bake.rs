@@ -5,6 +5,7 @@ use clap::Args;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use super::error::BadValue;
 use super::output::OutputSet;
 use super::{CliError, ModelArgs};
 use crate::accuracy::{Plan, measure_with_progress};
@@ -212,17 +213,20 @@ pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
             ));
         }
         if !(target > 0.0 && target < 1.0) {
-            return Err(CliError::Usage(format!(
-                "--mc-target-rel-stderr {} must be in (0, 1)",
-                crate::models::show_number(target)
-            )));
+            return Err(BadValue::new(
+                "--mc-target-rel-stderr",
+                crate::models::show_number(target),
+                "must be in (0, 1)",
+            )
+            .into());
         }
         spec.model.mc_photons_log2 =
             photons_log2_for(&spec.model, &spec.grid, target).map_err(|k| {
-                CliError::Usage(format!(
-                    "--mc-target-rel-stderr {} needs 2^{k} photons, more than the cap 2^34",
-                    crate::models::show_number(target)
-                ))
+                BadValue::new(
+                    "--mc-target-rel-stderr",
+                    crate::models::show_number(target),
+                    format!("needs 2^{k} photons, more than the cap 2^34"),
+                )
             })?;
         eprintln!(
             "mc: 2^{} photons for a relative standard error of rho_eff <= {target}",

@@ -11,10 +11,47 @@
 
 use std::path::{Path, PathBuf};
 
+/// A value an option or a query field cannot take, shown as `{option} {value} {why}`
+/// (`--target-stderr -1 must be finite and > 0`, `albedo 1.5 is outside [0, 1]`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadValue {
+    /// The option (`--target-stderr`), or the query field (`albedo`, `radius`, `u`,
+    /// `rho_eff`: the same check answers `--albedo` and a `--stdin` line's `"albedo"`).
+    pub option: &'static str,
+    /// The value as given (for numbers, their shortest decimal).
+    pub value: String,
+    /// Why it is refused (`is outside [0, 1]`, `needs 2^40 photons, more than the cap 2^34`).
+    pub why: String,
+}
+
+impl BadValue {
+    /// The refusal of `value` for `option`.
+    pub fn new(option: &'static str, value: impl Into<String>, why: impl Into<String>) -> BadValue {
+        BadValue {
+            option,
+            value: value.into(),
+            why: why.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for BadValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {} {}", self.option, self.value, self.why)
+    }
+}
+
+impl std::error::Error for BadValue {}
+
 /// Errors that end a command.
 #[derive(Debug)]
 pub enum CliError {
-    /// The user gave a bad value; the message names the option and the value.
+    /// One option's value is refused (exit 2).
+    BadValue(BadValue),
+    /// η or g outside the model's range, or photon beam diffusion gaining energy (exit 2).
+    Range(crate::models::RangeError),
+    /// Any other bad command line (options that need or exclude each other, a bad line of a
+    /// batch, an unknown name); the message names what was given.
     Usage(String),
     /// An input file the user named cannot be used.
     Input {
@@ -73,7 +110,9 @@ impl CliError {
     /// The process exit code for this error (see the module docs).
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::Usage(_)
+            CliError::BadValue(_)
+            | CliError::Range(_)
+            | CliError::Usage(_)
             | CliError::Input { .. }
             | CliError::Output { .. }
             | CliError::NotFinite(_) => 2,
@@ -85,6 +124,8 @@ impl CliError {
 impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            CliError::BadValue(e) => e.fmt(f),
+            CliError::Range(e) => e.fmt(f),
             CliError::Usage(m) | CliError::Io(m) | CliError::NotFinite(m) => f.write_str(m),
             CliError::Input { path, reason } => write!(f, "input {}: {reason}", path.display()),
             CliError::Output { path, reason } => {
@@ -101,9 +142,15 @@ impl std::fmt::Display for CliError {
 
 impl std::error::Error for CliError {}
 
+impl From<BadValue> for CliError {
+    fn from(e: BadValue) -> CliError {
+        CliError::BadValue(e)
+    }
+}
+
 impl From<crate::models::RangeError> for CliError {
     fn from(e: crate::models::RangeError) -> CliError {
-        CliError::Usage(e.to_string())
+        CliError::Range(e)
     }
 }
 

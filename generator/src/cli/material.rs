@@ -97,10 +97,10 @@ pub fn answer(
     u: Option<f64>,
 ) -> Result<MaterialAnswer, CliError> {
     if let Some(r) = radius {
-        check_radius(r).map_err(CliError::Usage)?;
+        check_radius(r)?;
     }
     if let Some(u) = u {
-        check_u(u).map_err(CliError::Usage)?;
+        check_u(u)?;
     }
     let st: [f64; 3] =
         std::array::from_fn(|c| decimal(preset.sigma_a[c]) + decimal(preset.sigma_s_prime[c]));

@@ -1,26 +1,44 @@
-//! `exact --model mc`: Monte Carlo estimates of the exact-query keys, with standard errors.
+//! `exact --model mc`: the Monte Carlo model's values at one albedo, with standard errors.
+//!
+//! The answers come from the one Monte Carlo estimator, [`MonteCarloModel`] (a white run
+//! reweighted to the albedo, exact single scattering, smoothed k ≥ 2 tallies): the model
+//! `bake --model mc` tabulates and `report` measures a Monte Carlo table against. With the
+//! photons and seed of a bake (`--photons 2^n --seed 49169`, [`WHITE_RUN_SEED`]) the answers
+//! are the bake's model's; another seed is an independent estimate of the same model.
+//!
+//! The steps of [`run`]: [`check_query`] (the asked albedo, radius and u), [`budget`] (the
+//! white run's photons: given, or from a pilot's standard error; refused over the work cap),
+//! [`simulate`] (the white run, under a progress bar), [`answer`] (the keys), then printing.
 
 use clap::Args;
 use serde::Serialize;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 
+use super::answer::{Answerer, Query};
 use super::args::{check_albedo, check_radius, check_u};
+use super::error::BadValue;
+use super::exact::ExactAnswerer;
 use super::limits::{MAX_COLLISIONS, MAX_PHOTONS};
 use super::{CliError, ExactArgs};
-use crate::models::show_number;
-use crate::monte_carlo::{Bins, Setup, Tally, photons_for_stderr, simulate};
+use crate::fresnel::dielectric;
+use crate::models::{
+    MIN_PHOTONS, Model, ModelSpec, MonteCarloModel, TotalModel, WHITE_RUN_SEED, show_number,
+};
+use crate::monte_carlo::CHUNK;
 
 /// Monte Carlo options.
 #[derive(Args, Debug, Clone)]
 pub struct McArgs {
-    /// Photon budget, at most 2^34 (default: enough for --target-stderr, from a pilot run).
+    /// Photons of the white run, at most 2^34, at least 4096 (default: enough for
+    /// --target-stderr, from a pilot run).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=super::limits::MAX_PHOTONS), allow_hyphen_values = true)]
     pub photons: Option<u64>,
     /// Target standard error of ρ_eff when --photons is not given [default: 1e-3]; refused
     /// when it needs more than 2^34 photons.
     #[arg(long, value_parser = super::args::finite, allow_hyphen_values = true)]
     pub target_stderr: Option<f64>,
-    /// Seed of the deterministic random streams [default: 1].
+    /// Seed of the white run's deterministic random streams [default: 49169, the seed every
+    /// Monte Carlo table is baked with].
     #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<u64>,
 }
@@ -32,8 +50,7 @@ impl McArgs {
     }
 }
 
-/// The estimates (standard errors beside each value; profile, pdf and cdf are bin averages of
-/// the radial histogram around the asked radius).
+/// The Monte Carlo model's values at one albedo, standard errors beside ρ_eff and the profile.
 #[derive(Clone, Debug, Serialize)]
 pub struct McAnswer {
     /// Model name.
@@ -44,89 +61,55 @@ pub struct McAnswer {
     pub eta: f64,
     /// g.
     pub g: f64,
-    /// Photons simulated.
+    /// Photons of the white run (at least 4096).
     pub photons: u64,
     /// Total diffuse reflectance per unit power entering the medium (the convention of every
-    /// model and table here: the entry Fresnel factor is the renderer's).
+    /// model and table here: the entry Fresnel factor is the renderer's):
+    /// [`MonteCarloModel`]'s ρ_eff.
     pub rho_eff: f64,
-    /// Its standard error.
+    /// Its standard error ([`MonteCarloModel::rho_eff_stderr`]: single scattering is exact,
+    /// this is the k ≥ 2 tallies').
     pub rho_eff_stderr: f64,
     /// Total diffuse reflectance per unit incident power, specular reflection excluded:
     /// (1 − F(1)) ρ_eff.
     pub diffuse_reflectance: f64,
-    /// Radius holding 0.999 of the exiting energy (from the histogram; bin resolution).
+    /// Radius holding 0.999 of the exiting energy (the model's profile).
     pub r_max: f64,
-    /// R(radius), the histogram bin's average (per unit power entering).
+    /// R(radius), the model's (smoothed) profile, per unit power entering.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<f64>,
-    /// Standard error of `profile`.
+    /// Standard error of `profile`: the raw k ≥ 2 tally's noise in the radial bin holding the
+    /// radius, as an area density ([`MonteCarloModel::profile_stderr`]). It is the raw bin's
+    /// noise applied to the smoothed value, usually an overstatement of the smoothed profile's
+    /// error; absent past the bins' last edge (5000 optical radii).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile_stderr: Option<f64>,
-    /// Radial pdf at radius (bin average).
+    /// Radial pdf at radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pdf: Option<f64>,
-    /// CDF at radius (interpolated in the bin).
+    /// CDF at radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cdf: Option<f64>,
-    /// Inverse CDF at u (interpolated in the bin).
+    /// Inverse CDF at u.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sample: Option<f64>,
-    /// Collisions per photon, on average.
+    /// Collisions per photon of the white run, on average (the cost; the white run does not
+    /// depend on the albedo).
     pub collisions_per_photon: f64,
-    /// Photons stopped at the collision cap (only near α' = 1).
+    /// Walks of the white run stopped at the collision cap and left out (they matter only
+    /// near α' = 1).
     pub truncated: u64,
 }
 
-/// Cumulative exiting weight at the bin edges, normalised to the reflectance.
-fn cumulative(t: &Tally) -> Vec<f64> {
-    let mut c = vec![0.0];
-    let mut acc = 0.0;
-    for &(w, _) in &t.radial {
-        acc += w;
-        c.push(acc / t.reflectance.max(f64::MIN_POSITIVE));
-    }
-    c
-}
+/// Photons of the pilot white run that measures the work per photon and, without `--photons`,
+/// the standard error per photon (one chunk: the first chunk of the run itself).
+const PILOT_PHOTONS: u64 = CHUNK;
 
-fn invert(t: &Tally, cum: &[f64], u: f64) -> f64 {
-    let k = cum.partition_point(|&c| c < u).clamp(1, cum.len() - 1) - 1;
-    let span = (cum[k + 1] - cum[k]).max(f64::MIN_POSITIVE);
-    let f = ((u - cum[k]) / span).clamp(0.0, 1.0);
-    t.bins.edges[k] + f * (t.bins.edges[k + 1] - t.bins.edges[k])
-}
+/// Default target standard error of ρ_eff.
+const DEFAULT_TARGET_STDERR: f64 = 1e-3;
 
-/// Refuses a run whose work, in collisions (what the time is proportional to), exceeds
-/// [`MAX_COLLISIONS`]: collisions per photon are measured on a pilot of at most 2¹² photons of
-/// the same setup (another seed), then multiplied by the budget.
-fn check_cost(setup: &Setup, photons_given: bool, target: f64) -> Result<(), CliError> {
-    let pilot = Setup {
-        photons: setup.photons.min(1 << 12),
-        seed: setup.seed ^ 0x5EED_C057,
-        ..*setup
-    };
-    let t = simulate(&pilot, &Bins::log_linear(1, 1.0, 1.0), &|_| {});
-    let per_photon = t.collisions as f64 / pilot.photons as f64;
-    let total = per_photon * setup.photons as f64;
-    if total <= MAX_COLLISIONS as f64 {
-        return Ok(());
-    }
-    let asked = if photons_given {
-        format!("--photons {}", setup.photons)
-    } else {
-        format!(
-            "--target-stderr {} ({} photons)",
-            show_number(target),
-            setup.photons
-        )
-    };
-    Err(CliError::Usage(format!(
-        "{asked} at albedo {} needs ≈ {total:.2e} collisions ({per_photon:.0} per photon), more than the cap 2^37 (≈ 90 min); ask for fewer photons",
-        setup.albedo
-    )))
-}
-
-/// Runs `exact --model mc`.
-pub fn run(a: &ExactArgs) -> Result<(), CliError> {
+/// The asked albedo, radius and u, checked (model mc answers one albedo from the command line).
+fn check_query(a: &ExactArgs) -> Result<(f64, Option<f64>, Option<f64>), CliError> {
     let q = &a.query;
     if q.stdin || q.material.is_some() || q.rho_eff.is_some() {
         return Err(CliError::Usage(
@@ -134,51 +117,79 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
-    let albedo = check_albedo(q.albedo.unwrap_or(f64::NAN)).map_err(CliError::Usage)?;
-    let spec = a.model.spec()?;
-    let (eta, g) = (spec.eta, spec.g);
+    let albedo = check_albedo(q.albedo.unwrap_or(f64::NAN))?;
     if let Some(r) = q.radius {
-        check_radius(r).map_err(CliError::Usage)?;
+        check_radius(r)?;
     }
     if let Some(u) = q.u {
-        check_u(u).map_err(CliError::Usage)?;
+        check_u(u)?;
     }
-    let target = a.mc.target_stderr.unwrap_or(1e-3);
+    Ok((albedo, q.radius, q.u))
+}
+
+/// The white run's photons: `--photons`, or what `--target-stderr` needs at `albedo` (the
+/// pilot's standard error scaled by 1/√N). Refused when that is over [`MAX_PHOTONS`], or when
+/// the work, in collisions (what the time is proportional to; measured on the pilot), is over
+/// [`MAX_COLLISIONS`].
+fn budget(a: &ExactArgs, spec: &ModelSpec, albedo: f64, seed: u64) -> Result<u64, CliError> {
+    let target = a.mc.target_stderr.unwrap_or(DEFAULT_TARGET_STDERR);
     if !(target.is_finite() && target > 0.0) {
-        return Err(CliError::Usage(format!(
-            "--target-stderr {} must be finite and > 0",
-            show_number(target)
-        )));
+        return Err(BadValue::new(
+            "--target-stderr",
+            show_number(target),
+            "must be finite and > 0",
+        )
+        .into());
     }
-    let mut setup = Setup {
-        albedo,
-        eta,
-        g,
-        photons: 0,
-        seed: a.mc.seed.unwrap_or(1),
-        analog: true,
-    };
-    setup.photons = match a.mc.photons {
-        Some(0) => return Err(CliError::Usage("--photons 0 must be > 0".into())),
-        Some(n) => n,
+    // The pilot is a prefix of the run itself (chunk 0 of the same seed); no larger than it.
+    let pilot_photons =
+        a.mc.photons
+            .map_or(PILOT_PHOTONS, |n| n.clamp(MIN_PHOTONS, PILOT_PHOTONS));
+    let pilot = MonteCarloModel::with_seed(spec.eta, spec.g, pilot_photons, seed, &|_| {});
+    let photons = match a.mc.photons {
+        Some(n) => n.max(MIN_PHOTONS),
         None => {
-            let n = photons_for_stderr(&setup, target);
+            let per_photon_var = pilot.rho_eff_stderr(albedo).powi(2) * pilot.run().photons as f64;
+            // Saturating (f64 → u64 casts clamp), compared with the cap next.
+            let n = ((per_photon_var / (target * target)).ceil() as u64).max(MIN_PHOTONS);
             if n > MAX_PHOTONS {
-                return Err(CliError::Usage(format!(
-                    "--target-stderr {} needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target",
-                    show_number(target)
-                )));
+                return Err(BadValue::new(
+                    "--target-stderr",
+                    show_number(target),
+                    format!("needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target"),
+                )
+                .into());
             }
             n
         }
     };
-    check_cost(&setup, a.mc.photons.is_some(), target)?;
-    // Bins: fine near the origin, out to where α' = 1 still holds most of the energy.
-    let bins = Bins::log_linear(400, 0.01, 2000.0);
+    let per_photon = pilot.run().collisions as f64 / pilot.run().photons as f64;
+    let total = per_photon * photons as f64;
+    if total <= MAX_COLLISIONS as f64 {
+        return Ok(photons);
+    }
+    let why = format!(
+        "needs ≈ {total:.2e} collisions ({per_photon:.0} per photon of the white run at eta {}, g {}), more than the cap 2^37 (≈ 90 min); ask for fewer photons",
+        spec.eta, spec.g
+    );
+    Err(match a.mc.photons {
+        Some(n) => BadValue::new("--photons", n.to_string(), why),
+        None => BadValue::new(
+            "--target-stderr",
+            format!("{} ({photons} photons)", show_number(target)),
+            why,
+        ),
+    }
+    .into())
+}
+
+/// The white run of `photons` seeded with `seed`, under a progress bar when stderr is a
+/// terminal.
+fn simulate(spec: &ModelSpec, photons: u64, seed: u64) -> MonteCarloModel {
     let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(setup.photons);
+        let b = indicatif::ProgressBar::new(photons);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "mc [{bar:40}] {human_pos}/{human_len} photons, {per_sec}, eta {eta}",
+            "mc white run [{bar:40}] {human_pos}/{human_len} photons, {per_sec}, eta {eta}",
         ) {
             b.set_style(style.progress_chars("=> "));
         }
@@ -186,67 +197,83 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let t = simulate(&setup, &bins, &|n| bar.inc(n));
+    let model = MonteCarloModel::with_seed(spec.eta, spec.g, photons, seed, &|n| bar.inc(n));
     bar.finish_and_clear();
-    let cum = cumulative(&t);
-    // The tally is per incident photon; the answer is per unit power entering.
-    let diffuse_reflectance = t.reflectance;
-    let t = t.per_entering();
-    let bin_of = |r: f64| {
-        let k = t.bins.edges.partition_point(|&e| e <= r);
-        (k >= 1 && k < t.bins.edges.len()).then(|| k - 1)
-    };
-    let at = q.radius.and_then(bin_of);
-    let ans = McAnswer {
+    model
+}
+
+/// The model's values at `albedo`: ρ_eff and its standard error from the model, profile, pdf,
+/// cdf, sample and r_max from its profile through the answerer every `exact` model uses.
+pub fn answer(
+    model: &MonteCarloModel,
+    albedo: f64,
+    radius: Option<f64>,
+    u: Option<f64>,
+) -> McAnswer {
+    let total = TotalModel(Box::new(model.clone()));
+    let p = ExactAnswerer::new(&total).answer(&Query {
+        albedo,
+        radius,
+        u,
+        rho_eff: None,
+    });
+    let rho_eff = model.rho_eff(albedo);
+    let run = model.run();
+    McAnswer {
         model: "mc",
         albedo,
-        eta,
-        g,
-        photons: setup.photons,
-        rho_eff: t.reflectance,
-        rho_eff_stderr: t.stderr,
-        diffuse_reflectance,
-        r_max: invert(&t, &cum, 0.999),
-        profile: at.map(|k| t.profile(k).0),
-        profile_stderr: at.map(|k| t.profile(k).1),
-        pdf: at.map(|k| {
-            let width = t.bins.edges[k + 1] - t.bins.edges[k];
-            t.radial[k].0 / t.reflectance.max(f64::MIN_POSITIVE) / width
-        }),
-        cdf: q.radius.map(|r| match bin_of(r) {
-            Some(k) => {
-                let f = (r - t.bins.edges[k]) / (t.bins.edges[k + 1] - t.bins.edges[k]);
-                cum[k] + f * (cum[k + 1] - cum[k])
-            }
-            None => 1.0,
-        }),
-        sample: q.u.map(|u| invert(&t, &cum, u)),
-        collisions_per_photon: t.collisions as f64 / setup.photons as f64,
-        truncated: t.truncated,
-    };
-    let text = if q.json {
-        serde_json::to_string(&ans).unwrap_or_default() + "\n"
-    } else {
-        let v = serde_json::to_value(&ans).unwrap_or_default();
-        let mut s = String::new();
-        if let Some(map) = v.as_object() {
-            for (k, v) in map {
-                s.push_str(&format!("{k} {}\n", v.to_string().trim_matches('"')));
-            }
+        eta: run.eta,
+        g: run.g,
+        photons: run.photons,
+        rho_eff,
+        rho_eff_stderr: model.rho_eff_stderr(albedo),
+        diffuse_reflectance: (1.0 - dielectric(1.0, run.eta)) * rho_eff,
+        r_max: p.r_max,
+        profile: p.profile,
+        profile_stderr: radius.and_then(|r| model.profile_stderr(albedo, r)),
+        pdf: p.pdf,
+        cdf: p.cdf,
+        sample: p.sample,
+        collisions_per_photon: run.collisions as f64 / run.photons as f64,
+        truncated: run.truncated,
+    }
+}
+
+/// `key value` lines, or one JSON object.
+fn render(ans: &McAnswer, json: bool) -> String {
+    if json {
+        return serde_json::to_string(ans).unwrap_or_default() + "\n";
+    }
+    let v = serde_json::to_value(ans).unwrap_or_default();
+    let mut s = String::new();
+    if let Some(map) = v.as_object() {
+        for (k, v) in map {
+            s.push_str(&format!("{k} {}\n", v.to_string().trim_matches('"')));
         }
-        s
-    };
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    out.write_all(text.as_bytes())
-        .and_then(|()| out.flush())
-        .map_err(CliError::io)?;
-    let values = serde_json::to_value(&ans).unwrap_or_default();
-    match values
+    }
+    s
+}
+
+/// The first key whose value is not finite (JSON prints it as null).
+fn first_non_finite(ans: &McAnswer) -> Option<String> {
+    let values = serde_json::to_value(ans).unwrap_or_default();
+    values
         .as_object()
         .and_then(|m| m.iter().find(|(_, v)| v.is_null()))
-    {
-        Some((k, _)) => Err(CliError::NotFinite(format!(
+        .map(|(k, _)| k.clone())
+}
+
+/// Runs `exact --model mc`.
+pub fn run(a: &ExactArgs) -> Result<(), CliError> {
+    let (albedo, radius, u) = check_query(a)?;
+    let spec = a.model.spec()?;
+    let seed = a.mc.seed.unwrap_or(WHITE_RUN_SEED);
+    let photons = budget(a, &spec, albedo, seed)?;
+    let model = simulate(&spec, photons, seed);
+    let ans = answer(&model, albedo, radius, u);
+    super::stdout(&render(&ans, a.query.json))?;
+    match first_non_finite(&ans) {
+        Some(k) => Err(CliError::NotFinite(format!(
             "{k} is not finite (printed as null)"
         ))),
         None => Ok(()),

@@ -7,6 +7,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 use super::CliError;
+use super::error::BadValue;
 use super::output::OutputSet;
 use crate::bake::{BakeSpec, Master, bake_model};
 use crate::models::{ModelKind, MonteCarloModel, TotalModel};
@@ -58,12 +59,15 @@ pub fn run_shard(
     quiet: bool,
 ) -> Result<(), CliError> {
     if spec.model.kind != ModelKind::MonteCarlo {
-        return Err(CliError::Usage(format!(
-            "--shard {}/{} needs --model mc (only Monte Carlo bakes are sharded; --model {} bakes in one process)",
-            shard.k,
-            shard.n,
-            spec.model.kind.name()
-        )));
+        return Err(BadValue::new(
+            "--shard",
+            format!("{}/{}", shard.k, shard.n),
+            format!(
+                "needs --model mc (only Monte Carlo bakes are sharded; --model {} bakes in one process)",
+                spec.model.kind.name()
+            ),
+        )
+        .into());
     }
     let id = RunId::new(spec, precision, shard.n);
     let chunks = chunk_count(id.photons());

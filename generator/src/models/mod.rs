@@ -19,7 +19,7 @@ mod valid_range;
 pub use better_dipole::BetterDipole;
 pub use burley::{Burley, BurleyFit};
 pub use dipole::Dipole;
-pub use monte_carlo::{COLLISION_CAP, McProfile, MonteCarloModel, WHITE_RUN_SEED};
+pub use monte_carlo::{COLLISION_CAP, MIN_PHOTONS, McProfile, MonteCarloModel, WHITE_RUN_SEED};
 pub use pbd::PhotonBeamDiffusion;
 pub use pbd_fast::{FastPbdProfile, FastPhotonBeamDiffusion};
 pub use single_scattering::SingleScattering;

@@ -48,6 +48,8 @@ const R0: f64 = 0.02;
 const R_TOP: f64 = 5000.0;
 /// Seed of the white run behind every Monte Carlo table (recorded in shard tallies).
 pub const WHITE_RUN_SEED: u64 = 0xC011;
+/// The smallest white run a model is built from (fewer photons are raised to this).
+pub const MIN_PHOTONS: u64 = 1 << 12;
 
 /// The Monte Carlo model at one (η, g): a white run of `photons`. Cloning shares the run.
 #[derive(Clone, Debug)]
@@ -60,7 +62,7 @@ pub struct MonteCarloModel {
 }
 
 impl MonteCarloModel {
-    /// The model from a white run of `photons` (at least 2¹²).
+    /// The model from a white run of `photons` (at least [`MIN_PHOTONS`]).
     pub fn new(eta: f64, g: f64, photons: u64) -> MonteCarloModel {
         Self::with_progress(eta, g, photons, &|_| {})
     }
@@ -72,12 +74,25 @@ impl MonteCarloModel {
         photons: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> MonteCarloModel {
-        let photons = photons.max(1 << 12);
+        Self::with_seed(eta, g, photons, WHITE_RUN_SEED, progress)
+    }
+
+    /// [`MonteCarloModel::with_progress`] from a white run seeded with `seed` instead of
+    /// [`WHITE_RUN_SEED`] (`exact --model mc --seed`: an independent estimate of the same
+    /// model). Tables are always baked from [`WHITE_RUN_SEED`].
+    pub fn with_seed(
+        eta: f64,
+        g: f64,
+        photons: u64,
+        seed: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> MonteCarloModel {
+        let photons = photons.max(MIN_PHOTONS);
         let run = Arc::new(white_run_capped(
             eta,
             g,
             photons,
-            WHITE_RUN_SEED,
+            seed,
             COLLISION_CAP,
             progress,
         ));
@@ -152,6 +167,24 @@ impl MonteCarloModel {
                 (mean / rho, if mean > 0.0 { se / mean } else { 0.0 })
             })
             .collect()
+    }
+
+    /// The standard error of the radial profile R(r) at α' from the raw tallies: the k ≥ 2
+    /// tally of the bin holding `r` (its [`bin_noise`](Self::bin_noise)), as an area density
+    /// (the bin mass's standard error over the bin's area; single scattering is exact and adds
+    /// none). It is the raw bin's noise: the smoothed profile the model answers is usually
+    /// closer to the truth than this. `None` for `r` outside the bins (NaN, negative, or past
+    /// the last edge, 5000 optical radii).
+    pub fn profile_stderr(&self, albedo: f64, r: f64) -> Option<f64> {
+        let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
+        let k = edges.partition_point(|&e| e <= r);
+        if !(k >= 1 && k < edges.len()) {
+            return None;
+        }
+        let (share, rel) = self.bin_noise(albedo)[k - 1];
+        let mass_stderr = rel * share * self.rho_eff(albedo).max(f64::MIN_POSITIVE);
+        let area = PI * (edges[k] * edges[k] - edges[k - 1] * edges[k - 1]);
+        Some(mass_stderr / area)
     }
 
     /// The run's own noise in the radial profile at α': the largest relative standard error
