@@ -434,6 +434,20 @@ pub fn checksum(bytes: &[u8]) -> u64 {
 /// A [`FormatError`] naming the first header check that fails (length, magic, version, a field
 /// out of range, a section offset that disagrees with the layout); never panics.
 pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
+    check_preamble(bytes)?;
+    let h = read_fields(bytes)?;
+    check_ranges(&h)?;
+    check_layout(bytes, &h)?;
+    Ok(h)
+}
+
+/// A header field outside its legal values.
+fn bad<T>(field: &'static str) -> Result<T, FormatError> {
+    Err(FormatError::BadHeaderField { field })
+}
+
+/// The fixed start of a header: long enough, the magic, this version, this header length.
+fn check_preamble(bytes: &[u8]) -> Result<(), FormatError> {
     if bytes.len() < HEADER_LEN {
         return Err(FormatError::TooShort { len: bytes.len() });
     }
@@ -444,10 +458,15 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if version != VERSION {
         return Err(FormatError::UnsupportedVersion { found: version });
     }
-    let bad = |field| Err(FormatError::BadHeaderField { field });
     if usize::from(u16_at(bytes, at::HEADER_LEN)) != HEADER_LEN {
         return bad("header_len");
     }
+    Ok(())
+}
+
+/// Every field at its offset; the enumerated bytes (model, precision, origin order) must name
+/// a value, the numbers are checked by [`check_ranges`].
+fn read_fields(bytes: &[u8]) -> Result<Header, FormatError> {
     let Some(model) = ModelKind::from_u8(bytes[at::MODEL]) else {
         return bad("model");
     };
@@ -459,7 +478,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if origin_order > 1 {
         return bad("origin_order");
     }
-    let h = Header {
+    Ok(Header {
         model,
         variant,
         precision,
@@ -483,7 +502,11 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         rho_max: f32_at(bytes, at::RHO_MAX),
         tail_factor: f32_at(bytes, at::TAIL_FACTOR),
         tau_top: f32_at(bytes, at::TAU_TOP),
-    };
+    })
+}
+
+/// Every number in its legal range (the `*_RANGE` constants), the first one outside named.
+fn check_ranges(h: &Header) -> Result<(), FormatError> {
     for (v, range, field) in [(h.eta, ETA_RANGE, "eta"), (h.g, G_RANGE, "g")] {
         if !range.contains(v) {
             return bad(field);
@@ -518,6 +541,12 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
             return bad(field);
         }
     }
+    Ok(())
+}
+
+/// The stored section offsets and file length are the layout the axes imply; the reserved
+/// bytes are zero.
+fn check_layout(bytes: &[u8], h: &Header) -> Result<(), FormatError> {
     let layout = h.layout();
     let sections = [
         (at::ROWS, layout.rows, "rows"),
@@ -537,7 +566,7 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
     if bytes[at::RESERVED..HEADER_LEN].iter().any(|&b| b != 0) {
         return bad("reserved");
     }
-    Ok(h)
+    Ok(())
 }
 
 /// The checksum stored in a header (no validation).

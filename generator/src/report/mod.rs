@@ -21,7 +21,7 @@ use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
 use crate::rng::SplitMix;
 use bssrdf_runtime::{R_MAX_QUANTILE, R_MAX_QUANTILE_F64, Table};
 pub use error::ReportError;
-use plot::{Canvas, FAMILY, PALETTE, err, legend, ramp, sci};
+use plot::{Area, Canvas, FAMILY, PALETTE, draw, err, frame, legend, ramp, sci};
 
 /// How much work a report does.
 #[derive(Clone, Copy, Debug)]
@@ -375,9 +375,28 @@ fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// (r, table, exact, whether 2πrR ≥ 1e-6 of its peak there).
 type CurvePoint = (f64, f64, f64, bool);
 
+/// `profile.png`: [`profile_curves`], drawn by [`profile_panel`] above [`profile_error_panel`].
 fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, ReportError> {
-    let mut c = Canvas::new(960, 760);
-    let curves: Vec<(f64, Vec<CurvePoint>)> = ALBEDOS
+    let curves = profile_curves(t, model);
+    let r_hi = curves
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|p| p.0))
+        .fold(1.0, f64::max);
+    let vals = curves
+        .iter()
+        .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| p.2));
+    let (lo, hi) = vals.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let (lo, hi) = (lo.max(1e-14) * 0.5, hi * 2.0);
+    draw(960, 760, |root| {
+        let (upper, lower) = root.split_vertically(470);
+        profile_panel(&upper, &curves, r_hi, (lo, hi))?;
+        profile_error_panel(&lower, &curves, r_hi)
+    })
+}
+
+/// Table and exact profile at each of [`ALBEDOS`], 240 log-spaced radii from 1e-3 to 3 r_max.
+fn profile_curves(t: &Table<'_>, model: &dyn Model) -> Vec<(f64, Vec<CurvePoint>)> {
+    ALBEDOS
         .par_iter()
         .map(|&a| {
             let p = model.at(a);
@@ -393,100 +412,124 @@ fn profile_plot(t: &Table<'_>, model: &dyn Model) -> Result<Canvas, ReportError>
                 .collect();
             (a, pts)
         })
-        .collect();
-    let r_hi = curves
-        .iter()
-        .flat_map(|(_, v)| v.iter().map(|p| p.0))
-        .fold(1.0, f64::max);
-    let vals = curves
-        .iter()
-        .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| p.2));
-    let (lo, hi) = vals.fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
-    let (lo, hi) = (lo.max(1e-14) * 0.5, hi * 2.0);
-    {
-        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
-        let (upper, lower) = root.split_vertically(470);
-        let mut ch = ChartBuilder::on(&upper)
-            .caption("profile R(r): table (lines) vs exact (dots)", (FAMILY, 22))
-            .margin(12)
-            .x_label_area_size(34)
-            .y_label_area_size(70)
-            .build_cartesian_2d((1e-3..r_hi).log_scale(), (lo..hi).log_scale())
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("optical radius r·σ't")
-            .y_desc("R(r)")
-            .x_label_formatter(&sci)
-            .y_label_formatter(&sci)
-            .label_style((FAMILY, 14))
-            .draw()
-            .map_err(err)?;
-        for (i, (a, pts)) in curves.iter().enumerate() {
-            let col = PALETTE[i % PALETTE.len()];
-            ch.draw_series(
-                pts.iter()
-                    .filter(|p| p.3)
-                    .step_by(6)
-                    .map(|p| Circle::new((p.0, p.2), 3, BLACK.filled())),
-            )
-            .map_err(err)?;
-            ch.draw_series(LineSeries::new(
-                pts.iter().filter(|p| p.3 && p.1 > 0.0).map(|p| (p.0, p.1)),
-                col.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(format!("α' = {a}"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-        }
-        legend(&mut ch, SeriesLabelPosition::LowerLeft, 15)?;
-        let worst = curves
-            .iter()
-            .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| (p.1 / p.2 - 1.0).abs()))
-            .fold(1e-4, f64::max)
-            .min(0.05);
-        let mut ch = ChartBuilder::on(&lower)
-            .caption(
-                "relative error (table − exact)/exact, where 2πrR ≥ 1e-6 of its peak",
-                (FAMILY, 18),
-            )
-            .margin(12)
-            .x_label_area_size(34)
-            .y_label_area_size(70)
-            .build_cartesian_2d((1e-3..r_hi).log_scale(), -worst * 1.1..worst * 1.1)
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("optical radius r·σ't")
-            .x_label_formatter(&sci)
-            .y_label_formatter(&|v| format!("{v:.1e}"))
-            .label_style((FAMILY, 14))
-            .draw()
-            .map_err(err)?;
-        for (i, (_, pts)) in curves.iter().enumerate() {
-            let col = PALETTE[i % PALETTE.len()];
-            ch.draw_series(LineSeries::new(
-                pts.iter()
-                    .filter(|p| p.3)
-                    .map(|p| (p.0, (p.1 / p.2 - 1.0).clamp(-worst * 1.1, worst * 1.1))),
-                col.stroke_width(1),
-            ))
-            .map_err(err)?;
-        }
-        root.present().map_err(err)?;
-    }
-    Ok(c)
+        .collect()
 }
 
+/// R(r) of the table (lines) and the exact model (dots), log-log.
+fn profile_panel(
+    area: &Area<'_>,
+    curves: &[(f64, Vec<CurvePoint>)],
+    r_hi: f64,
+    (lo, hi): (f64, f64),
+) -> Result<(), ReportError> {
+    let mut ch = frame(
+        area,
+        "profile R(r): table (lines) vs exact (dots)",
+        22,
+        12,
+        (34, 70),
+    )
+    .build_cartesian_2d((1e-3..r_hi).log_scale(), (lo..hi).log_scale())
+    .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("optical radius r·σ't")
+        .y_desc("R(r)")
+        .x_label_formatter(&sci)
+        .y_label_formatter(&sci)
+        .label_style((FAMILY, 14))
+        .draw()
+        .map_err(err)?;
+    for (i, (a, pts)) in curves.iter().enumerate() {
+        let col = PALETTE[i % PALETTE.len()];
+        ch.draw_series(
+            pts.iter()
+                .filter(|p| p.3)
+                .step_by(6)
+                .map(|p| Circle::new((p.0, p.2), 3, BLACK.filled())),
+        )
+        .map_err(err)?;
+        ch.draw_series(LineSeries::new(
+            pts.iter().filter(|p| p.3 && p.1 > 0.0).map(|p| (p.0, p.1)),
+            col.stroke_width(2),
+        ))
+        .map_err(err)?
+        .label(format!("α' = {a}"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+    }
+    legend(&mut ch, SeriesLabelPosition::LowerLeft, 15)
+}
+
+/// The relative profile error where 2πrR ≥ 1e-6 of its peak (axis to the worst, at most 5 %).
+fn profile_error_panel(
+    area: &Area<'_>,
+    curves: &[(f64, Vec<CurvePoint>)],
+    r_hi: f64,
+) -> Result<(), ReportError> {
+    let worst = curves
+        .iter()
+        .flat_map(|(_, v)| v.iter().filter(|p| p.3).map(|p| (p.1 / p.2 - 1.0).abs()))
+        .fold(1e-4, f64::max)
+        .min(0.05);
+    let mut ch = frame(
+        area,
+        "relative error (table − exact)/exact, where 2πrR ≥ 1e-6 of its peak",
+        18,
+        12,
+        (34, 70),
+    )
+    .build_cartesian_2d((1e-3..r_hi).log_scale(), -worst * 1.1..worst * 1.1)
+    .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("optical radius r·σ't")
+        .x_label_formatter(&sci)
+        .y_label_formatter(&|v| format!("{v:.1e}"))
+        .label_style((FAMILY, 14))
+        .draw()
+        .map_err(err)?;
+    for (i, (_, pts)) in curves.iter().enumerate() {
+        let col = PALETTE[i % PALETTE.len()];
+        ch.draw_series(LineSeries::new(
+            pts.iter()
+                .filter(|p| p.3)
+                .map(|p| (p.0, (p.1 / p.2 - 1.0).clamp(-worst * 1.1, worst * 1.1))),
+            col.stroke_width(1),
+        ))
+        .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Colour range of the error map, in log10 |relative error|.
+const MAP_RANGE: (f64, f64) = (-6.0, -1.5);
+
+/// `error_map.png`: [`error_cells`] drawn by [`error_cells_panel`], with [`colour_bar`].
 fn error_map(
     t: &Table<'_>,
     model: &dyn Model,
     (nx, ny): (usize, usize),
 ) -> Result<Canvas, ReportError> {
-    let axis = t.header().albedo_axis;
     // Rows: radius in mean free paths on a log scale, from 1e-3 to the longest row's r_end
     // (α' = 1); cells at or beyond a column's own r_end are grey like the far tail.
-    let (y_lo, y_hi) = (-3.0f64, f64::from(t.r_end(1.0f32)).log10());
-    // Cell centres: off the table's rows and nodes.
-    let cols: Vec<Vec<Option<f64>>> = (0..nx)
+    let ys = (-3.0f64, f64::from(t.r_end(1.0f32)).log10());
+    let cols = error_cells(t, model, (nx, ny), ys);
+    draw(960, 560, |root| {
+        let (main, bar) = root.split_horizontally(840);
+        error_cells_panel(&main, t, &cols, ys)?;
+        colour_bar(&bar)
+    })
+}
+
+/// log10 |relative profile error| at the centres of `nx` albedo columns (on the table's albedo
+/// axis, off its rows) × `ny` log-radius rows over `y_lo..y_hi`; `None` where 2πrR < 1e-6 of
+/// the column's peak, at or past the column's r_end, or at α' = 0.
+fn error_cells(
+    t: &Table<'_>,
+    model: &dyn Model,
+    (nx, ny): (usize, usize),
+    (y_lo, y_hi): (f64, f64),
+) -> Vec<Vec<Option<f64>>> {
+    let axis = t.header().albedo_axis;
+    (0..nx)
         .into_par_iter()
         .map(|i| {
             let x = (i as f64 + 0.5) / nx as f64;
@@ -511,183 +554,231 @@ fn error_map(
                 })
                 .collect()
         })
-        .collect();
-    let (vmin, vmax) = (-6.0, -1.5);
-    let mut c = Canvas::new(960, 560);
-    {
-        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
-        let (main, bar) = root.split_horizontally(840);
-        let fmt_a = |x: &f64| {
-            let absorption = axis.absorption_f64(*x);
-            if absorption < 1e-3 {
-                format!("1−α'={absorption:.0e}")
-            } else {
-                format!("{:.3}", 1.0 - absorption)
-            }
-        };
-        let mut ch = ChartBuilder::on(&main)
-            .caption(
-                "log10 |relative profile error| over albedo × radius (grey: 2πrR < 1e-6 peak or r ≥ r_end)",
-                (FAMILY, 18),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..1.0f64, y_lo..y_hi)
-            .map_err(err)?;
-        let fmt_r = |y: &f64| format!("{:.0e}", 10f64.powf(*y));
-        ch.configure_mesh()
-            .disable_mesh()
-            .x_desc("albedo α' (on the table's albedo axis: every decade of 1 − α' its share)")
-            .y_desc("radius r·σ't (mean free paths, log scale)")
-            .x_label_formatter(&fmt_a)
-            .y_label_formatter(&fmt_r)
-            .x_labels(8)
-            .label_style((FAMILY, 13))
-            .draw()
-            .map_err(err)?;
-        let (dx, dy) = (1.0 / nx as f64, (y_hi - y_lo) / ny as f64);
-        ch.draw_series(cols.iter().enumerate().flat_map(|(i, col)| {
-            col.iter().enumerate().map(move |(j, v)| {
-                let colour = match v {
-                    Some(v) => ramp((v - vmin) / (vmax - vmin)),
-                    None => RGBColor(200, 200, 200),
-                };
-                let (x0, y0) = (i as f64 * dx, y_lo + j as f64 * dy);
-                Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], colour.filled())
-            })
-        }))
-        .map_err(err)?;
-        let mut cb = ChartBuilder::on(&bar)
-            .margin_top(40)
-            .margin_bottom(52)
-            .margin_right(10)
-            .y_label_area_size(46)
-            .build_cartesian_2d(0.0..1.0f64, vmin..vmax)
-            .map_err(err)?;
-        cb.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_label_formatter(&|v| format!("10^{v:.1}"))
-            .label_style((FAMILY, 12))
-            .draw()
-            .map_err(err)?;
-        let steps = 100;
-        cb.draw_series((0..steps).map(|k| {
-            let v0 = vmin + (vmax - vmin) * k as f64 / steps as f64;
-            let v1 = vmin + (vmax - vmin) * (k + 1) as f64 / steps as f64;
-            Rectangle::new(
-                [(0.0, v0), (1.0, v1)],
-                ramp(k as f64 / steps as f64).filled(),
-            )
-        }))
-        .map_err(err)?;
-        root.present().map_err(err)?;
-    }
-    Ok(c)
+        .collect()
 }
 
+/// The error map's cells over albedo (on the table's axis) × log radius.
+fn error_cells_panel(
+    area: &Area<'_>,
+    t: &Table<'_>,
+    cols: &[Vec<Option<f64>>],
+    (y_lo, y_hi): (f64, f64),
+) -> Result<(), ReportError> {
+    let axis = t.header().albedo_axis;
+    let (vmin, vmax) = MAP_RANGE;
+    let fmt_a = |x: &f64| {
+        let absorption = axis.absorption_f64(*x);
+        if absorption < 1e-3 {
+            format!("1−α'={absorption:.0e}")
+        } else {
+            format!("{:.3}", 1.0 - absorption)
+        }
+    };
+    let mut ch = frame(
+        area,
+        "log10 |relative profile error| over albedo × radius (grey: 2πrR < 1e-6 peak or r ≥ r_end)",
+        18,
+        12,
+        (40, 60),
+    )
+    .build_cartesian_2d(0.0..1.0f64, y_lo..y_hi)
+    .map_err(err)?;
+    let fmt_r = |y: &f64| format!("{:.0e}", 10f64.powf(*y));
+    ch.configure_mesh()
+        .disable_mesh()
+        .x_desc("albedo α' (on the table's albedo axis: every decade of 1 − α' its share)")
+        .y_desc("radius r·σ't (mean free paths, log scale)")
+        .x_label_formatter(&fmt_a)
+        .y_label_formatter(&fmt_r)
+        .x_labels(8)
+        .label_style((FAMILY, 13))
+        .draw()
+        .map_err(err)?;
+    let (nx, ny) = (cols.len(), cols.first().map_or(0, Vec::len));
+    let (dx, dy) = (1.0 / nx as f64, (y_hi - y_lo) / ny as f64);
+    ch.draw_series(cols.iter().enumerate().flat_map(|(i, col)| {
+        col.iter().enumerate().map(move |(j, v)| {
+            let colour = match v {
+                Some(v) => ramp((v - vmin) / (vmax - vmin)),
+                None => RGBColor(200, 200, 200),
+            };
+            let (x0, y0) = (i as f64 * dx, y_lo + j as f64 * dy);
+            Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], colour.filled())
+        })
+    }))
+    .map_err(err)?;
+    Ok(())
+}
+
+/// The error map's colour bar over [`MAP_RANGE`].
+fn colour_bar(area: &Area<'_>) -> Result<(), ReportError> {
+    let (vmin, vmax) = MAP_RANGE;
+    let mut cb = ChartBuilder::on(area)
+        .margin_top(40)
+        .margin_bottom(52)
+        .margin_right(10)
+        .y_label_area_size(46)
+        .build_cartesian_2d(0.0..1.0f64, vmin..vmax)
+        .map_err(err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_label_formatter(&|v| format!("10^{v:.1}"))
+        .label_style((FAMILY, 12))
+        .draw()
+        .map_err(err)?;
+    let steps = 100;
+    cb.draw_series((0..steps).map(|k| {
+        let v0 = vmin + (vmax - vmin) * k as f64 / steps as f64;
+        let v1 = vmin + (vmax - vmin) * (k + 1) as f64 / steps as f64;
+        Rectangle::new(
+            [(0.0, v0), (1.0, v1)],
+            ramp(k as f64 / steps as f64).filled(),
+        )
+    }))
+    .map_err(err)?;
+    Ok(())
+}
+
+/// One histogram panel: the albedo, the radius range (u from 1e-4 to 0.9999), the histogram
+/// bins (r₀, r₁, density per ln r) and the curves (r, r·table pdf, r·exact pdf).
+struct HistogramPanel {
+    albedo: f64,
+    lo: f64,
+    hi: f64,
+    bins: Vec<(f64, f64, f64)>,
+    curve: Vec<(f64, f64, f64)>,
+}
+
+/// `histogram.png`: `samples` table samples at three albedos ([`histogram_data`]) against the
+/// table's and the exact pdf, one [`histogram_panel`] each.
 fn histogram(t: &Table<'_>, model: &dyn Model, samples: u64) -> Result<Canvas, ReportError> {
     let albedos = [0.5f64, 0.99, 0.9999];
-    let mut c = Canvas::new(1260, 440);
-    let panels: Vec<_> = albedos
+    let panels: Vec<HistogramPanel> = albedos
         .par_iter()
-        .map(|&a| {
-            let af = a as f32;
-            let p = model.at(a);
-            let (lo, hi) = (
-                f64::from(t.sample(af, 1e-4)).max(1e-6),
-                f64::from(t.sample(af, 0.9999)),
-            );
-            let bins = 60;
-            let (llo, lhi) = (lo.ln(), hi.ln());
-            let width = (lhi - llo) / bins as f64;
-            let mut counts = vec![0u64; bins];
-            let mut rng = SplitMix(0xB1A5 ^ a.to_bits());
-            for _ in 0..samples {
-                let r = f64::from(t.sample(af, rng.next_f32()));
-                let k = ((r.ln() - llo) / width).floor();
-                if k >= 0.0 && (k as usize) < bins {
-                    counts[k as usize] += 1;
-                }
-            }
-            // Density per unit ln r: r·pdf(r).
-            let hist: Vec<(f64, f64, f64)> = counts
-                .iter()
-                .enumerate()
-                .map(|(k, &n)| {
-                    let x0 = llo + k as f64 * width;
-                    (
-                        x0.exp(),
-                        (x0 + width).exp(),
-                        n as f64 / (samples as f64 * width),
-                    )
-                })
-                .collect();
-            let curve: Vec<(f64, f64, f64)> = logspace(lo, hi, 200)
-                .into_iter()
-                .map(|r| (r, r * f64::from(t.pdf(af, r as f32)), r * p.pdf(r)))
-                .collect();
-            (a, lo, hi, hist, curve)
-        })
+        .map(|&a| histogram_data(t, model, a, samples))
         .collect();
-    {
-        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
+    draw(1260, 440, |root| {
         let areas = root.split_evenly((1, 3));
-        for (area, (a, lo, hi, hist, curve)) in areas.iter().zip(&panels) {
-            let top = hist.iter().map(|h| h.2).fold(0.0, f64::max) * 1.15;
-            let mut ch = ChartBuilder::on(area)
-                .caption(format!("α' = {a}: {samples} samples"), (FAMILY, 18))
-                .margin(10)
-                .x_label_area_size(34)
-                .y_label_area_size(56)
-                .build_cartesian_2d((*lo..*hi).log_scale(), 0.0..top)
-                .map_err(err)?;
-            ch.configure_mesh()
-                .x_desc("r·σ't")
-                .y_desc("density per ln r")
-                .x_label_formatter(&sci)
-                .y_label_formatter(&|v| format!("{v:.2}"))
-                .label_style((FAMILY, 12))
-                .draw()
-                .map_err(err)?;
-            ch.draw_series(hist.iter().map(|&(x0, x1, v)| {
-                Rectangle::new([(x0, 0.0), (x1, v)], RGBColor(160, 190, 230).filled())
-            }))
-            .map_err(err)?
-            .label("table sample (histogram)")
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 5), (x + 18, y + 5)],
-                    RGBColor(160, 190, 230).filled(),
-                )
-            });
-            ch.draw_series(LineSeries::new(
-                curve.iter().map(|c| (c.0, c.1)),
-                PALETTE[1].stroke_width(2),
-            ))
-            .map_err(err)?
-            .label("table pdf")
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[1].stroke_width(2))
-            });
-            ch.draw_series(LineSeries::new(
-                curve.iter().map(|c| (c.0, c.2)),
-                BLACK.stroke_width(1),
-            ))
-            .map_err(err)?
-            .label("exact pdf")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1)));
-            legend(&mut ch, SeriesLabelPosition::UpperLeft, 12)?;
+        for (area, panel) in areas.iter().zip(&panels) {
+            histogram_panel(area, panel, samples)?;
         }
-        root.present().map_err(err)?;
-    }
-    Ok(c)
+        Ok(())
+    })
 }
 
+/// 60 log-radius bins of `samples` table samples at α' = `a` (its own random stream), and the
+/// pdfs on 200 log-spaced radii.
+fn histogram_data(t: &Table<'_>, model: &dyn Model, a: f64, samples: u64) -> HistogramPanel {
+    let af = a as f32;
+    let p = model.at(a);
+    let (lo, hi) = (
+        f64::from(t.sample(af, 1e-4)).max(1e-6),
+        f64::from(t.sample(af, 0.9999)),
+    );
+    let bins = 60;
+    let (llo, lhi) = (lo.ln(), hi.ln());
+    let width = (lhi - llo) / bins as f64;
+    let mut counts = vec![0u64; bins];
+    let mut rng = SplitMix(0xB1A5 ^ a.to_bits());
+    for _ in 0..samples {
+        let r = f64::from(t.sample(af, rng.next_f32()));
+        let k = ((r.ln() - llo) / width).floor();
+        if k >= 0.0 && (k as usize) < bins {
+            counts[k as usize] += 1;
+        }
+    }
+    // Density per unit ln r: r·pdf(r).
+    let hist: Vec<(f64, f64, f64)> = counts
+        .iter()
+        .enumerate()
+        .map(|(k, &n)| {
+            let x0 = llo + k as f64 * width;
+            (
+                x0.exp(),
+                (x0 + width).exp(),
+                n as f64 / (samples as f64 * width),
+            )
+        })
+        .collect();
+    let curve: Vec<(f64, f64, f64)> = logspace(lo, hi, 200)
+        .into_iter()
+        .map(|r| (r, r * f64::from(t.pdf(af, r as f32)), r * p.pdf(r)))
+        .collect();
+    HistogramPanel {
+        albedo: a,
+        lo,
+        hi,
+        bins: hist,
+        curve,
+    }
+}
+
+/// One albedo's histogram with the table's and the exact pdf.
+fn histogram_panel(area: &Area<'_>, h: &HistogramPanel, samples: u64) -> Result<(), ReportError> {
+    let top = h.bins.iter().map(|b| b.2).fold(0.0, f64::max) * 1.15;
+    let mut ch = frame(
+        area,
+        format!("α' = {}: {samples} samples", h.albedo),
+        18,
+        10,
+        (34, 56),
+    )
+    .build_cartesian_2d((h.lo..h.hi).log_scale(), 0.0..top)
+    .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("r·σ't")
+        .y_desc("density per ln r")
+        .x_label_formatter(&sci)
+        .y_label_formatter(&|v| format!("{v:.2}"))
+        .label_style((FAMILY, 12))
+        .draw()
+        .map_err(err)?;
+    ch.draw_series(h.bins.iter().map(|&(x0, x1, v)| {
+        Rectangle::new([(x0, 0.0), (x1, v)], RGBColor(160, 190, 230).filled())
+    }))
+    .map_err(err)?
+    .label("table sample (histogram)")
+    .legend(|(x, y)| {
+        Rectangle::new(
+            [(x, y - 5), (x + 18, y + 5)],
+            RGBColor(160, 190, 230).filled(),
+        )
+    });
+    ch.draw_series(LineSeries::new(
+        h.curve.iter().map(|c| (c.0, c.1)),
+        PALETTE[1].stroke_width(2),
+    ))
+    .map_err(err)?
+    .label("table pdf")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], PALETTE[1].stroke_width(2)));
+    ch.draw_series(LineSeries::new(
+        h.curve.iter().map(|c| (c.0, c.2)),
+        BLACK.stroke_width(1),
+    ))
+    .map_err(err)?
+    .label("exact pdf")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(1)));
+    legend(&mut ch, SeriesLabelPosition::UpperLeft, 12)
+}
+
+/// (1 − α', exact ρ_eff, table ρ_eff, |albedo_from_rho_eff(exact) − α'|).
+type RhoPoint = (f64, f64, f64, f64);
+
+/// `rho_eff.png`: [`rho_points`] drawn by [`rho_panel`] above [`rho_error_panel`].
 fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, ReportError> {
-    // x = 1 − α' from 1e-5 to 1 (log), i.e. α' from 0.99999 down to 0.
-    let pts: Vec<(f64, f64, f64, f64)> = logspace(1e-5, 1.0, n)
+    let pts = rho_points(t, model, n);
+    draw(960, 720, |root| {
+        let (upper, lower) = root.split_vertically(380);
+        rho_panel(&upper, &pts)?;
+        rho_error_panel(&lower, &pts)
+    })
+}
+
+/// ρ_eff of the table and the model, and the inversion round trip, at `n` values of 1 − α'
+/// log-spaced from 1e-5 to 1 (α' from 0.99999 down to 0).
+fn rho_points(t: &Table<'_>, model: &dyn Model, n: usize) -> Vec<RhoPoint> {
+    logspace(1e-5, 1.0, n)
         .into_par_iter()
         .map(|x| {
             let a = 1.0 - x;
@@ -696,92 +787,92 @@ fn rho_plot(t: &Table<'_>, model: &dyn Model, n: usize) -> Result<Canvas, Report
             let back = f64::from(t.albedo_from_rho_eff(exact as f32));
             (x, exact, tab, (back - a).abs())
         })
-        .collect();
-    let mut c = Canvas::new(960, 720);
-    {
-        let root = BitMapBackend::with_buffer(&mut c.rgb, (c.w, c.h)).into_drawing_area();
-        let (upper, lower) = root.split_vertically(380);
-        let top = pts.iter().map(|p| p.1.max(p.2)).fold(0.0, f64::max) * 1.05;
-        let mut ch = ChartBuilder::on(&upper)
-            .caption(
-                "effective albedo ρ_eff(α'): table (line) vs exact (dots)",
-                (FAMILY, 20),
-            )
-            .margin(12)
-            .x_label_area_size(34)
-            .y_label_area_size(60)
-            .build_cartesian_2d((1e-5..1.0f64).log_scale(), 0.0..top)
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("1 − α'")
-            .y_desc("ρ_eff")
-            .x_label_formatter(&sci)
-            .label_style((FAMILY, 14))
-            .draw()
-            .map_err(err)?;
-        ch.draw_series(LineSeries::new(
-            pts.iter().map(|p| (p.0, p.2)),
-            PALETTE[0].stroke_width(2),
-        ))
+        .collect()
+}
+
+/// ρ_eff of the table (line) and the exact model (dots) over 1 − α'.
+fn rho_panel(area: &Area<'_>, pts: &[RhoPoint]) -> Result<(), ReportError> {
+    let top = pts.iter().map(|p| p.1.max(p.2)).fold(0.0, f64::max) * 1.05;
+    let mut ch = frame(
+        area,
+        "effective albedo ρ_eff(α'): table (line) vs exact (dots)",
+        20,
+        12,
+        (34, 60),
+    )
+    .build_cartesian_2d((1e-5..1.0f64).log_scale(), 0.0..top)
+    .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("1 − α'")
+        .y_desc("ρ_eff")
+        .x_label_formatter(&sci)
+        .label_style((FAMILY, 14))
+        .draw()
         .map_err(err)?;
-        ch.draw_series(
-            pts.iter()
-                .step_by(4)
-                .map(|p| Circle::new((p.0, p.1), 3, BLACK.filled())),
-        )
+    ch.draw_series(LineSeries::new(
+        pts.iter().map(|p| (p.0, p.2)),
+        PALETTE[0].stroke_width(2),
+    ))
+    .map_err(err)?;
+    ch.draw_series(
+        pts.iter()
+            .step_by(4)
+            .map(|p| Circle::new((p.0, p.1), 3, BLACK.filled())),
+    )
+    .map_err(err)?;
+    Ok(())
+}
+
+/// |ρ_eff table − exact| and the inversion's |Δα'| against the target (dashed).
+fn rho_error_panel(area: &Area<'_>, pts: &[RhoPoint]) -> Result<(), ReportError> {
+    let errs = pts.iter().flat_map(|p| [(p.2 - p.1).abs(), p.3]);
+    let lo = errs
+        .clone()
+        .filter(|&e| e > 0.0)
+        .fold(1e-5, f64::min)
+        .max(1e-10)
+        * 0.5;
+    let target = Targets::DEFAULT_TABLE.rho_eff;
+    // The axis reaches at least 1.5 × the target (3e-4).
+    let hi = errs.fold(3e-4, f64::max) * 2.0;
+    let mut ch = frame(
+        area,
+        format!("absolute errors (target {target:.0e}, dashed)"),
+        18,
+        12,
+        (34, 60),
+    )
+    .build_cartesian_2d((1e-5..1.0f64).log_scale(), (lo..hi).log_scale())
+    .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("1 − α'")
+        .x_label_formatter(&sci)
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style((FAMILY, 14))
+        .draw()
         .map_err(err)?;
-        let errs = pts.iter().flat_map(|p| [(p.2 - p.1).abs(), p.3]);
-        let lo = errs
-            .clone()
-            .filter(|&e| e > 0.0)
-            .fold(1e-5, f64::min)
-            .max(1e-10)
-            * 0.5;
-        let target = Targets::DEFAULT_TABLE.rho_eff;
-        // The axis reaches at least 1.5 × the target (3e-4).
-        let hi = errs.fold(3e-4, f64::max) * 2.0;
-        let mut ch = ChartBuilder::on(&lower)
-            .caption(
-                format!("absolute errors (target {target:.0e}, dashed)"),
-                (FAMILY, 18),
-            )
-            .margin(12)
-            .x_label_area_size(34)
-            .y_label_area_size(60)
-            .build_cartesian_2d((1e-5..1.0f64).log_scale(), (lo..hi).log_scale())
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("1 − α'")
-            .x_label_formatter(&sci)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FAMILY, 14))
-            .draw()
-            .map_err(err)?;
-        ch.draw_series(LineSeries::new(
-            pts.iter().map(|p| (p.0, (p.2 - p.1).abs().max(lo))),
-            PALETTE[0].stroke_width(2),
-        ))
-        .map_err(err)?
-        .label("|ρ_eff table − exact|")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2)));
-        ch.draw_series(LineSeries::new(
-            pts.iter().map(|p| (p.0, p.3.max(lo))),
-            PALETTE[1].stroke_width(2),
-        ))
-        .map_err(err)?
-        .label("|albedo_from_rho_eff(ρ_exact(α')) − α'|")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
-        ch.draw_series(DashedLineSeries::new(
-            [(1e-5, target), (1.0, target)],
-            8,
-            6,
-            BLACK.stroke_width(1),
-        ))
-        .map_err(err)?;
-        legend(&mut ch, SeriesLabelPosition::UpperLeft, 14)?;
-        root.present().map_err(err)?;
-    }
-    Ok(c)
+    ch.draw_series(LineSeries::new(
+        pts.iter().map(|p| (p.0, (p.2 - p.1).abs().max(lo))),
+        PALETTE[0].stroke_width(2),
+    ))
+    .map_err(err)?
+    .label("|ρ_eff table − exact|")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0].stroke_width(2)));
+    ch.draw_series(LineSeries::new(
+        pts.iter().map(|p| (p.0, p.3.max(lo))),
+        PALETTE[1].stroke_width(2),
+    ))
+    .map_err(err)?
+    .label("|albedo_from_rho_eff(ρ_exact(α')) − α'|")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[1].stroke_width(2)));
+    ch.draw_series(DashedLineSeries::new(
+        [(1e-5, target), (1.0, target)],
+        8,
+        6,
+        BLACK.stroke_width(1),
+    ))
+    .map_err(err)?;
+    legend(&mut ch, SeriesLabelPosition::UpperLeft, 14)
 }
 
 /// One line per table for a cross-table summary (Markdown table rows): the quantile plan, then

@@ -2,6 +2,7 @@
 //! `generator/assets` (so a plot renders the same on any machine), then encoding PNG.
 
 use super::ReportError;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::sync::Once;
@@ -127,4 +128,40 @@ pub fn sci(v: &f64) -> String {
     } else {
         format!("{v:.0e}")
     }
+}
+
+/// A `w × h` canvas with `paint` drawn on it: the canvas, its drawing area and the final
+/// `present` every plot repeats.
+pub fn draw(
+    w: u32,
+    h: u32,
+    paint: impl FnOnce(&Area<'_>) -> Result<(), ReportError>,
+) -> Result<Canvas, ReportError> {
+    let mut c = Canvas::new(w, h);
+    {
+        let root = BitMapBackend::with_buffer(&mut c.rgb, (w, h)).into_drawing_area();
+        paint(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(c)
+}
+
+/// A drawing area of a canvas (the whole canvas or a panel of it).
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// The frame of a report chart on `area`: its caption (in the shipped font at `caption_size`),
+/// the margin and the x and y label areas; the caller builds the coordinates on it.
+pub fn frame<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: impl AsRef<str>,
+    caption_size: u32,
+    margin: u32,
+    (x_labels, y_labels): (u32, u32),
+) -> ChartBuilder<'a, 'b, BitMapBackend<'b>> {
+    let mut b = ChartBuilder::on(area);
+    b.caption(caption, (FAMILY, caption_size))
+        .margin(margin)
+        .x_label_area_size(x_labels)
+        .y_label_area_size(y_labels);
+    b
 }
