@@ -164,3 +164,39 @@ impl From<crate::report::ReportError> for CliError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::args::{check_albedo, check_radius, check_rho_eff};
+
+    #[test]
+    fn bad_values_are_typed_and_keep_their_one_line_message() {
+        let e = check_albedo(1.5).unwrap_err();
+        assert_eq!(e, BadValue::new("albedo", "1.5", "is outside [0, 1]"));
+        assert_eq!(e.to_string(), "albedo 1.5 is outside [0, 1]");
+        let e = check_radius(-1e-300).unwrap_err();
+        assert_eq!((e.option, e.value.as_str()), ("radius", "-1e-300"));
+        assert_eq!(check_rho_eff(f64::NAN).unwrap_err().option, "rho_eff");
+        // Through CliError: the same text, exit 2.
+        let c = CliError::from(check_albedo(-0.5).unwrap_err());
+        assert!(matches!(&c, CliError::BadValue(b) if b.option == "albedo"));
+        assert_eq!(c.to_string(), "albedo -0.5 is outside [0, 1]");
+        assert_eq!(c.exit_code(), 2);
+    }
+
+    #[test]
+    fn range_errors_are_kept_typed() {
+        let spec = crate::models::ModelSpec {
+            eta: 100.0,
+            ..crate::models::ModelSpec::new(crate::models::ModelKind::Dipole)
+        };
+        let c = CliError::from(spec.check_range().unwrap_err());
+        assert!(matches!(
+            c,
+            CliError::Range(crate::models::RangeError::Eta { .. })
+        ));
+        assert!(c.to_string().starts_with("--eta 100 is outside"), "{c}");
+        assert_eq!(c.exit_code(), 2);
+    }
+}

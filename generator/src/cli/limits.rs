@@ -21,14 +21,14 @@ pub const MAX_LINE_BYTES: usize = 64 * 1024;
 
 /// The largest Monte Carlo budget of `exact --model mc` (`--photons`, or what
 /// `--target-stderr` needs): 2³⁴ ≈ 1.7·10¹⁰ photons, the same as `bake --mc-photons-log2 34`.
-/// Measured cost on 2 cores: ≈ 3.6·10⁶ photons/s at α' = 0.9, g = 0 (≈ 80 min at the cap),
-/// ≈ 3.5·10⁴ at α' = 0.99, g = 0.95 (collisions grow like 1/(1 − α')), ≈ 2.9·10³ at α' = 1
-/// (walks run to the 10⁶-collision cap): the time is bounded by [`MAX_COLLISIONS`].
+/// The white run behind the answer costs the same at every albedo (≈ 1.9·10³ collisions per
+/// photon at η = 1.33, g = 0, walks capped at 2¹⁷ collisions), so [`MAX_COLLISIONS`] binds
+/// first, near 7·10⁷ photons; the run keeps 8 bytes per exit (≈ 0.6 GB there).
 pub const MAX_PHOTONS: u64 = 1 << 34;
 
-/// The largest Monte Carlo work `exact --model mc` accepts, in collisions (measured on a pilot
-/// of 2¹² photons): 2³⁷ ≈ 1.4·10¹¹, ≈ 90 min at the ≈ 2.5·10⁷ collisions/s measured on 2
-/// cores (the same rate at α' = 0.9, g = 0 and α' = 0.99, g = 0.95).
+/// The largest Monte Carlo work `exact --model mc` accepts, in collisions of the white run
+/// (per photon measured on a pilot of at most 2¹⁴ photons, the run's own first chunk):
+/// 2³⁷ ≈ 1.4·10¹¹, ≈ 35 min on 2 cores at the ≈ 3.5·10⁷ collisions/s measured per core.
 pub const MAX_COLLISIONS: u64 = 1 << 37;
 
 #[cfg(test)]

@@ -169,7 +169,7 @@ fn budget(a: &ExactArgs, spec: &ModelSpec, albedo: f64, seed: u64) -> Result<u64
         return Ok(photons);
     }
     let why = format!(
-        "needs ≈ {total:.2e} collisions ({per_photon:.0} per photon of the white run at eta {}, g {}), more than the cap 2^37 (≈ 90 min); ask for fewer photons",
+        "needs ≈ {total:.2e} collisions ({per_photon:.0} per photon of the white run at eta {}, g {}), more than the cap 2^37 (≈ 35 min on 2 cores); ask for fewer photons",
         spec.eta, spec.g
     );
     Err(match a.mc.photons {

@@ -38,7 +38,7 @@ Valid ranges (checked before any work): dipole eta [0.3, 3.5]; better-dipole and
 [0.01, 100]; pbd eta [0.5, 3.5], g [-0.95, 0.95] and rho_eff(albedo 1) <= 1.1; mc eta \
 [0.5, 3.5], g [-0.9, 0.9]; g of the other models is only recorded: [-0.9999, 0.9999]. \
 exact --model mc: at most 2^34 photons (--photons, or what --target-stderr needs) and 2^37 \
-collisions (about 90 min on 2 cores; measured on a 4096-photon pilot). \
+collisions (about 35 min on 2 cores; measured on a pilot of the white run, at most 16384 photons). \
 Input tables are read up to the largest legal table (201 MB); --stdin lines up to 64 KiB. \
 -o through a symlink replaces the file it points to.";
 
