@@ -6,9 +6,9 @@
 //! photons and seed of a bake (`--photons 2^n --seed 49169`, [`WHITE_RUN_SEED`]) the answers
 //! are the bake's model's; another seed is an independent estimate of the same model.
 //!
-//! The steps of [`run`]: [`check_query`] (the asked albedo, radius and u), [`budget`] (the
+//! The steps of [`run`]: `check_query` (the asked albedo, radius and u), `budget` (the
 //! white run's photons: given, or from a pilot's standard error; refused over the work cap),
-//! [`simulate`] (the white run, under a progress bar), [`answer`] (the keys), then printing.
+//! `simulate` (the white run, under a progress bar), [`answer`] (the keys), then printing.
 
 use clap::Args;
 use serde::Serialize;

@@ -45,7 +45,7 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, R
     Ok(String::from_utf8_lossy(&files[2].1).into_owned())
 }
 
-/// The model-error section's [`FILES`] in memory, nothing written: [`Comparison::compute`],
+/// The model-error section's [`FILES`] in memory, nothing written: the comparison computed once,
 /// then the Markdown and the two plots drawn from it.
 pub fn render_model_error(
     eta: f64,
