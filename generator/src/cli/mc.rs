@@ -130,8 +130,14 @@ fn check_query(a: &ExactArgs) -> Result<(f64, Option<f64>, Option<f64>), CliErro
 /// The white run's photons: `--photons`, or what `--target-stderr` needs at `albedo` (the
 /// pilot's standard error scaled by 1/√N). Refused when that is over [`MAX_PHOTONS`], or when
 /// the work, in collisions (what the time is proportional to; measured on the pilot), is over
-/// [`MAX_COLLISIONS`].
-fn budget(a: &ExactArgs, spec: &ModelSpec, albedo: f64, seed: u64) -> Result<u64, CliError> {
+/// [`MAX_COLLISIONS`]. Returns the pilot too: when the run is no longer than it, the pilot is
+/// the run.
+fn budget(
+    a: &ExactArgs,
+    spec: &ModelSpec,
+    albedo: f64,
+    seed: u64,
+) -> Result<(u64, MonteCarloModel), CliError> {
     let target = a.mc.target_stderr.unwrap_or(DEFAULT_TARGET_STDERR);
     if !(target.is_finite() && target > 0.0) {
         return Err(BadValue::new(
@@ -166,7 +172,7 @@ fn budget(a: &ExactArgs, spec: &ModelSpec, albedo: f64, seed: u64) -> Result<u64
     let per_photon = pilot.run().collisions as f64 / pilot.run().photons as f64;
     let total = per_photon * photons as f64;
     if total <= MAX_COLLISIONS as f64 {
-        return Ok(photons);
+        return Ok((photons, pilot));
     }
     let why = format!(
         "needs ≈ {total:.2e} collisions ({per_photon:.0} per photon of the white run at eta {}, g {}), more than the cap 2^37 (≈ 35 min on 2 cores); ask for fewer photons",
@@ -268,8 +274,13 @@ pub fn run(a: &ExactArgs) -> Result<(), CliError> {
     let (albedo, radius, u) = check_query(a)?;
     let spec = a.model.spec()?;
     let seed = a.mc.seed.unwrap_or(WHITE_RUN_SEED);
-    let photons = budget(a, &spec, albedo, seed)?;
-    let model = simulate(&spec, photons, seed);
+    let (photons, pilot) = budget(a, &spec, albedo, seed)?;
+    // The same (η, g, photons, seed) is the same run, bit for bit.
+    let model = if pilot.run().photons == photons {
+        pilot
+    } else {
+        simulate(&spec, photons, seed)
+    };
     let ans = answer(&model, albedo, radius, u);
     super::stdout(&render(&ans, a.query.json))?;
     match first_non_finite(&ans) {

@@ -649,6 +649,50 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_default_seed_is_the_tables_and_another_is_another_run() {
+        let table = MonteCarloModel::new(1.33, 0.0, MIN_PHOTONS);
+        let same = MonteCarloModel::with_seed(1.33, 0.0, MIN_PHOTONS, WHITE_RUN_SEED, &|_| {});
+        let other = MonteCarloModel::with_seed(1.33, 0.0, MIN_PHOTONS, 7, &|_| {});
+        assert_eq!(table.run().exits, same.run().exits);
+        assert_ne!(table.run().exits, other.run().exits);
+        // Fewer photons than the minimum are raised to it.
+        assert_eq!(
+            MonteCarloModel::new(1.33, 0.0, 10).run().photons,
+            MIN_PHOTONS
+        );
+    }
+
+    #[test]
+    fn profile_stderr_is_the_raw_bins_noise_as_an_area_density() {
+        let m = MonteCarloModel::new(1.33, 0.0, 1 << 14);
+        let albedo = 0.9;
+        let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
+        let noise = m.bin_noise(albedo);
+        let rho = m.rho_eff(albedo);
+        for k in [0, 10, 40, 80] {
+            let r = 0.5 * (edges[k] + edges[k + 1]);
+            let (share, rel) = noise[k];
+            let area = PI * (edges[k + 1] * edges[k + 1] - edges[k] * edges[k]);
+            let want = rel * share * rho / area;
+            let got = m.profile_stderr(albedo, r).unwrap();
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs(),
+                "bin {k}: {got} vs {want}"
+            );
+        }
+        // Where the tallies have exits the noise is below the value it describes.
+        let r = 1.0;
+        let se = m.profile_stderr(albedo, r).unwrap();
+        assert!(se > 0.0 && se < m.at(albedo).profile(r), "{se}");
+        // Outside the bins there is no bin to ask.
+        for r in [-1.0, f64::NAN, R_TOP, 1e9] {
+            assert_eq!(m.profile_stderr(albedo, r), None, "{r}");
+        }
+        // Single scattering is exact: at α' = 0 nothing is noisy.
+        assert_eq!(m.profile_stderr(0.0, 1.0), Some(0.0));
+    }
+
+    #[test]
     fn profile_pdf_cdf_sample_are_one_function() {
         let m = MonteCarloModel::new(1.33, 0.0, 1 << 14);
         for albedo in [0.0, 0.3, 0.9, 0.999] {
