@@ -127,11 +127,9 @@ fn check_query(a: &ExactArgs) -> Result<(f64, Option<f64>, Option<f64>), CliErro
     Ok((albedo, q.radius, q.u))
 }
 
-/// The white run's photons: `--photons`, or what `--target-stderr` needs at `albedo` (the
-/// pilot's standard error scaled by 1/√N). Refused when that is over [`MAX_PHOTONS`], or when
-/// the work, in collisions (what the time is proportional to; measured on the pilot), is over
-/// [`MAX_COLLISIONS`]. Returns the pilot too: when the run is no longer than it, the pilot is
-/// the run.
+/// The white run's photons ([`photons_for`]) and the pilot that sized and priced them
+/// ([`check_cost`]). The pilot is a prefix of the run itself (chunk 0 of the same seed), no
+/// longer than it: when the run is no longer than the pilot, the pilot is the run.
 fn budget(
     a: &ExactArgs,
     spec: &ModelSpec,
@@ -147,44 +145,69 @@ fn budget(
         )
         .into());
     }
-    // The pilot is a prefix of the run itself (chunk 0 of the same seed); no larger than it.
     let pilot_photons =
         a.mc.photons
             .map_or(PILOT_PHOTONS, |n| n.clamp(MIN_PHOTONS, PILOT_PHOTONS));
     let pilot = MonteCarloModel::with_seed(spec.eta, spec.g, pilot_photons, seed, &|_| {});
-    let photons = match a.mc.photons {
-        Some(n) => n.max(MIN_PHOTONS),
-        None => {
-            let per_photon_var = pilot.rho_eff_stderr(albedo).powi(2) * pilot.run().photons as f64;
-            // Saturating (f64 → u64 casts clamp), compared with the cap next.
-            let n = ((per_photon_var / (target * target)).ceil() as u64).max(MIN_PHOTONS);
-            if n > MAX_PHOTONS {
-                return Err(BadValue::new(
-                    "--target-stderr",
-                    show_number(target),
-                    format!("needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target"),
-                )
-                .into());
-            }
-            n
-        }
-    };
+    let photons = photons_for(a.mc.photons, &pilot, albedo, target)?;
+    check_cost(a.mc.photons.is_some(), spec, &pilot, photons, target)?;
+    Ok((photons, pilot))
+}
+
+/// `--photons` (at least [`MIN_PHOTONS`]), or what `target` needs at `albedo`: the pilot's
+/// standard error scaled by 1/√N; refused over [`MAX_PHOTONS`].
+fn photons_for(
+    given: Option<u64>,
+    pilot: &MonteCarloModel,
+    albedo: f64,
+    target: f64,
+) -> Result<u64, CliError> {
+    if let Some(n) = given {
+        return Ok(n.max(MIN_PHOTONS));
+    }
+    let per_photon_var = pilot.rho_eff_stderr(albedo).powi(2) * pilot.run().photons as f64;
+    // Saturating (f64 → u64 casts clamp), compared with the cap next.
+    let n = ((per_photon_var / (target * target)).ceil() as u64).max(MIN_PHOTONS);
+    if n > MAX_PHOTONS {
+        return Err(BadValue::new(
+            "--target-stderr",
+            show_number(target),
+            format!(
+                "needs {n} photons, more than the cap 2^34 = {MAX_PHOTONS}; ask for a larger target"
+            ),
+        )
+        .into());
+    }
+    Ok(n)
+}
+
+/// Refuses a run whose work, in collisions (what the time is proportional to; per photon
+/// measured on the pilot, the same at every albedo), is over [`MAX_COLLISIONS`], naming the
+/// option that asked for it.
+fn check_cost(
+    photons_given: bool,
+    spec: &ModelSpec,
+    pilot: &MonteCarloModel,
+    photons: u64,
+    target: f64,
+) -> Result<(), CliError> {
     let per_photon = pilot.run().collisions as f64 / pilot.run().photons as f64;
     let total = per_photon * photons as f64;
     if total <= MAX_COLLISIONS as f64 {
-        return Ok((photons, pilot));
+        return Ok(());
     }
     let why = format!(
         "needs ≈ {total:.2e} collisions ({per_photon:.0} per photon of the white run at eta {}, g {}), more than the cap 2^37 (≈ 35 min on 2 cores); ask for fewer photons",
         spec.eta, spec.g
     );
-    Err(match a.mc.photons {
-        Some(n) => BadValue::new("--photons", n.to_string(), why),
-        None => BadValue::new(
+    Err(if photons_given {
+        BadValue::new("--photons", photons.to_string(), why)
+    } else {
+        BadValue::new(
             "--target-stderr",
             format!("{} ({photons} photons)", show_number(target)),
             why,
-        ),
+        )
     }
     .into())
 }
