@@ -21,7 +21,7 @@ run dipole-eta1.3         --model dipole --eta 1.3
 run dipole-eta1.5         --model dipole --eta 1.5
 run pbd-eta1.3            --model pbd --eta 1.3
 run pbd-eta1.5            --model pbd --eta 1.5
-run mc-eta1.33            --model mc --eta 1.33
+run mc-eta1.33            --model mc --eta 1.33 --mc-photons-log2 21
 # The runtime package ships one default table for its doc examples and example (crates.io gets
 # no tables/): regenerating in place refreshes that copy; CI checks it is identical.
 if [ "$out" = "$here" ]; then

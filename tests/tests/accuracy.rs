@@ -73,32 +73,23 @@ fn pbd_eta_1_5() {
 }
 
 /// The Monte Carlo table against its model (the same white run, rebuilt from the header's
-/// photon count and the fixed seed): how well the table reproduces the function it tabulates.
-/// ρ_eff, its inversion, the cdf, sample and r_max meet the diffusion tables' targets. The
-/// pointwise profile and pdf do not: the smoothed tallies keep bin-scale wiggles of a few tenths
-/// of a percent that 80 radial nodes cannot follow, and the far tail (≥ 1e-6 of the peak) has
-/// too few exits to smooth (issue 18). Those lines are held to a margin above the measured
-/// level, as a regression guard, not as a claim of the targets.
+/// photon count and the fixed seed), at the diffusion tables' targets on both plans (issue 18
+/// §1): the model smooths the tallies as a ratio to a smooth reference and carries the tail
+/// analytically, so the table's nodes follow it like a closed form. The model is built once
+/// (one white run) for both plans.
 #[test]
 fn monte_carlo_eta_1_33() {
     let name = bssrdf_tests::MONTE_CARLO_TABLE;
     let bytes = read_table(name);
     assert!(bytes.len() <= 32 * 1024);
     let t = Table::from_bytes(&bytes).expect("valid table");
+    assert_eq!(t.precision(), Precision::F16);
     let model = spec_from_header(t.header()).build();
-    let e = measure(model.as_ref(), &t, &Plan::SUITE);
-    let bounds = [
-        ("profile core", e.profile_core.error, 1e-2),
-        ("profile tail", e.profile_tail.error, 0.3),
-        ("pdf core", e.pdf_core.error, 1e-2),
-        ("sample", e.sample.error, 3e-4),
-        ("sample for u > 0.999", e.sample_top.error, 3e-4),
-        ("rho_eff", e.rho_eff.error, 2e-4),
-        ("albedo round trip", e.albedo_roundtrip.error, 2e-4),
-        ("r_max(0.999)", e.r_max.error, 2e-3),
-        ("cdf", e.cdf.error, 5e-4),
-    ];
-    bssrdf_tests::assert_bounds(name, &e, &bounds);
+    assert_targets(name, &measure(model.as_ref(), &t, &Plan::SUITE));
+    assert_targets(
+        &format!("{name} (dense)"),
+        &measure_dense(model.as_ref(), &t, &DensePlan::SUITE),
+    );
 }
 
 #[test]
