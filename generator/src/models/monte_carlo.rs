@@ -14,7 +14,7 @@
 //!   origin that no histogram can resolve, and most of the energy at low albedo. The tallies
 //!   supply k ≥ 2 only.
 //! - The multiple-scattering part is tallied on [`BINS`] radial bins (uniform in ln(1 + r/r₀))
-//!   and smoothed as a ratio to a smooth reference ([`Reference`]: the dipole's shape with
+//!   and smoothed as a ratio to a smooth reference (`Reference`: the dipole's shape with
 //!   transport's asymptotic decay constant): Whittaker–Henderson on ln(R_ms/R_ref), λ by the
 //!   discrepancy principle (the smoothest ratio the tallies cannot reject). The ratio is nearly
 //!   flat where ln R falls by decades, so the fit follows the profile without its noise, and the
@@ -25,7 +25,7 @@
 //!   decay rate and the reference's closed-form tail integral carries it to r = ∞. The raw
 //!   tallies' noise is ~1/√(exits per bin); [`MonteCarloModel::bin_noise`] reports it.
 //! - Walks are capped at [`COLLISION_CAP`] collisions; the capped ones are put back
-//!   analytically ([`CapTail`]: the first-return law P(K > k) ∝ k^{−1/2} for how many, a
+//!   analytically (`CapTail`: the first-return law P(K > k) ∝ k^{−1/2} for how many, a
 //!   lateral Gaussian of variance ∝ K for where), so a non-absorbing row keeps its energy
 //!   (ρ_eff(1) = 1 within the run's noise; without it the cap took 0.7 % at η = 1.33).
 //!
@@ -508,7 +508,7 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
 ///   Morozov's discrepancy principle with τ = 1 + 2√(2/m): the smoothest ratio the tallies
 ///   reject at < 2σ. One reweighting by the fit's expected counts: weights from observed
 ///   counts favour bins that fluctuated up. Bins that weigh nothing are filled by the penalty.
-fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: &Reference) -> (Vec<f64>, f64, f64) {
+fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: Reference) -> SmoothedRatio {
     let nb = t.sum.len();
     let area = |i: usize| PI * (t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i]);
     let exits: Vec<f64> = (0..nb)
@@ -537,7 +537,12 @@ fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: &Reference) -> (Vec<f64>, 
         })
         .collect();
     let Some(last) = share.iter().rposition(|&s| s > 0.0) else {
-        return (vec![0.0; nb], 0.0, 0.0);
+        return SmoothedRatio {
+            ln_ratio: vec![0.0; nb],
+            start: 0.0,
+            end: 0.0,
+            reference,
+        };
     };
     let start = (0..=last)
         .map(|i| i as f64 + 2.0 * nb as f64 * (1.0 - share[i]))
@@ -565,7 +570,21 @@ fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: &Reference) -> (Vec<f64>, 
     z = crate::smoothing::smooth_to(&y, &w, target);
     let tail = z[last];
     z.resize(nb, tail);
-    (z, start, end)
+    SmoothedRatio {
+        ln_ratio: z,
+        start,
+        end,
+        reference,
+    }
+}
+
+/// One row's smoothed k ≥ 2 part, before its energy is fixed: the ln ratio per bin, the
+/// reliable range on the centres' axis and the reference.
+struct SmoothedRatio {
+    ln_ratio: Vec<f64>,
+    start: f64,
+    end: f64,
+    reference: Reference,
 }
 
 /// One albedo's k ≥ 2 exits on the radial bins: weight sums, squared-weight sums (per-bin
@@ -583,17 +602,14 @@ impl MonteCarloModel {
         let ss = SingleScattering::new(albedo, self.eta, self.g);
         let t = self.tally(albedo);
         let n = self.run.photons as f64;
-        let reference = Reference::new(albedo, self.eta);
-        let (ln_ratio, start, end) = smoothed_ln_ratio(&t, n, &reference);
+        let ratio = smoothed_ln_ratio(&t, n, Reference::new(albedo, self.eta));
         let tallied = t.sum.iter().sum::<f64>() / n;
         McProfile::new(
             albedo,
             ss,
             self.cap_tail(albedo),
             t.edges,
-            ln_ratio,
-            (start, end),
-            reference,
+            ratio,
             tallied,
             t.beyond / n,
         )
@@ -664,9 +680,7 @@ impl McProfile {
         ss: SingleScattering,
         cap: CapTail,
         edges: Vec<f64>,
-        ln_ratio: Vec<f64>,
-        (start, end): (f64, f64),
-        reference: Reference,
+        ratio: SmoothedRatio,
         tallied: f64,
         ms_beyond: f64,
     ) -> McProfile {
@@ -700,10 +714,10 @@ impl McProfile {
             rho_per_albedo: 0.0,
             edges,
             ss_head,
-            ln_ratio,
-            start,
-            end,
-            reference,
+            ln_ratio: ratio.ln_ratio,
+            start: ratio.start,
+            end: ratio.end,
+            reference: ratio.reference,
             cap,
             cap_head: Vec::new(),
             ms_scale: 1.0,
