@@ -484,7 +484,7 @@ const TAIL_FULL_EXITS: f64 = 256.0;
 const TAIL_RAW_EXITS: f64 = 16.0;
 
 /// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
-const EASE: f64 = 4.0;
+const EASE: f64 = 8.0;
 
 /// A smoothstep in ln exits from 0 at `raw` to 1 at `full`.
 fn ramp(exits: f64, raw: f64, full: f64) -> f64 {

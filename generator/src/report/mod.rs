@@ -242,7 +242,7 @@ fn monte_carlo_noise(spec: &crate::models::ModelSpec, m: &MonteCarloModel) -> St
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\n## Monte Carlo noise\n\nThe errors above compare the table with the function it tabulates: one white run of {photons} photons (seeded, so the model is rebuilt exactly), exact single scattering plus smoothed k ≥ 2 tallies. Against the true transport the table also carries the run's statistical error:\n\n- {:.1} collisions per photon; {} walks ({:.2e} of all) stopped at {} collisions — their energy is missing from rows with 1 − α' ≲ 1e-4 (at most that fraction of ρ_eff, at α' = 1).\n",
+        "\n## Monte Carlo noise\n\nThe errors above compare the table with the function it tabulates: one white run of {photons} photons (seeded, so the model is rebuilt exactly), exact single scattering plus smoothed k ≥ 2 tallies. Against the true transport the table also carries the run's statistical error:\n\n- {:.1} collisions per photon; {} walks ({:.2e} of all) stopped at {} collisions — put back analytically (their first-return law and lateral spread), which matters for rows with 1 − α' ≲ 1e-4: at α' = 1 they carry that fraction of ρ_eff.\n",
         run.collisions as f64 / photons as f64,
         run.truncated,
         run.truncated as f64 / photons as f64,
@@ -273,7 +273,7 @@ fn monte_carlo_noise(spec: &crate::models::ModelSpec, m: &MonteCarloModel) -> St
     }
     let _ = writeln!(
         s,
-        "\nThe smoothing (Whittaker–Henderson, λ by the discrepancy principle) cuts the bin error against the truth 1.3–15× (estimated against an independent larger run; unit test `smoothing_brings_the_tallies_closer_to_a_larger_run`); single scattering, most of the energy at low albedo, is exact."
+        "\nThe smoothing (Whittaker–Henderson on the ratio to a smooth reference, λ by the discrepancy principle) cuts the bin error against the truth 1.3–3.5× at 2¹⁷ photons and more at larger runs (estimated against an independent larger run; unit test `smoothing_brings_the_tallies_closer_to_a_larger_run`, and the ignored `table_run_against_an_independent_larger_run` for the default table's run); single scattering, most of the energy at low albedo, is exact."
     );
     s
 }
