@@ -1156,11 +1156,7 @@ mod tests {
     /// estimated from the raw tallies of an independent `reference` run: the mean squared
     /// difference minus the reference's own variance (known per bin), over bins holding ≥ 1 %
     /// of the peak bin.
-    pub(super) fn bin_errors(
-        m: &MonteCarloModel,
-        reference: &MonteCarloModel,
-        albedo: f64,
-    ) -> (f64, f64) {
+    fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
         let (t, tr) = (m.tally(albedo), reference.tally(albedo));
         let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
         let p = m.profile_at(albedo);
@@ -1180,10 +1176,12 @@ mod tests {
                 bins += 1.0;
             }
         }
-        // And the smoothed row keeps the tallied energy.
-        let sum: f64 = sm.iter().sum();
-        let tallied: f64 = t.sum.iter().sum::<f64>() / n;
-        assert!((sum / tallied - 1.0).abs() < 1e-12);
+        // And the smoothed part keeps the tallied energy: its bins plus its analytic tail past
+        // the last edge hold every tallied k ≥ 2 exit, those beyond the edge included.
+        let sum: f64 =
+            sm.iter().sum::<f64>() + p.ms_scale * p.ms_tail_unscaled(p.edges[p.edges.len() - 1]);
+        let tallied: f64 = (t.sum.iter().sum::<f64>() + t.beyond) / n;
+        assert!((sum / tallied - 1.0).abs() < 1e-12, "{sum} vs {tallied}");
         let true_rms = |x: f64| ((x - ref_var) / bins).max(0.0).sqrt();
         (true_rms(raw), true_rms(smooth))
     }
@@ -1224,7 +1222,12 @@ mod tests {
     /// smoothed k ≥ 2 part and the capped walks) of `m` against an independent `reference` run
     /// (its raw tallies plus its own capped walks), over the bins whose area density is ≥ 1e-3
     /// of the peak bin's; the reference's own variance (known per bin) is subtracted.
-    fn total_profile_error(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> f64 {
+    /// Also the reference's own rms relative noise over those bins (what "0" resolves to).
+    fn total_profile_error(
+        m: &MonteCarloModel,
+        reference: &MonteCarloModel,
+        albedo: f64,
+    ) -> (f64, f64) {
         let tr = reference.tally(albedo);
         let nr = reference.run.photons as f64;
         let (p, rc) = (m.profile_at(albedo), reference.profile_at(albedo));
@@ -1244,7 +1247,7 @@ mod tests {
             var += (tr.sum_sq[i] / nr - mean * mean).max(0.0) / nr / truth[i].powi(2);
             bins += 1.0;
         }
-        ((sq - var) / bins).max(0.0).sqrt()
+        (((sq - var) / bins).max(0.0).sqrt(), (var / bins).sqrt())
     }
 
     /// The default table's run (2²¹, `tables/regenerate.sh`) against an independent 2²² run
@@ -1258,14 +1261,14 @@ mod tests {
         let reference = independent(1 << 22);
         for albedo in [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 0.9999, 1.0] {
             let (raw, smooth) = bin_errors(&m, &reference, albedo);
-            let total = total_profile_error(&m, &reference, albedo);
+            let (total, noise) = total_profile_error(&m, &reference, albedo);
             let (rho, se) = m.multiple_scattering(albedo);
             let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
             let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
             let rel = se / m.rho_eff(albedo);
             eprintln!(
                 "α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; total \
-                 profile {total:.2e}; ρ_eff rel. stderr {rel:.1e}, z = {z:+.2}"
+                 profile {total:.2e} (reference's own noise {noise:.1e}); ρ_eff rel. stderr {rel:.1e}, z = {z:+.2}"
             );
             assert!(smooth <= raw, "α'={albedo}");
             assert!(total <= 5e-3, "α'={albedo}: {total}");
