@@ -1251,11 +1251,12 @@ mod tests {
     }
 
     /// The default table's run (2²¹, `tables/regenerate.sh`) against an independent 2²² run
-    /// (≈ 4 min): `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_against`.
-    /// Measured: ρ_eff within 2σ; the total profile's rms bin error 0.6e-3–1.9e-3 at 2²⁰ (where
-    /// ≥ 1e-3 of the peak; asserted ≤ 5e-3, issue 18 §1).
+    /// (≈ 10 min on 2 loaded cores): `cargo test --release -p bssrdf-generator --lib --
+    /// --ignored table_run_against`. Measured: ρ_eff within |z| ≤ 1.21; the total profile's rms
+    /// bin error where ≥ 1e-3 of the peak not distinguishable from zero at the reference's own
+    /// noise, 1.4e-3–4.5e-3 (asserted ≤ 5e-3, issue 18 §1).
     #[test]
-    #[ignore = "≈ 4 min"]
+    #[ignore = "≈ 10 min"]
     fn table_run_against_an_independent_larger_run() {
         let m = MonteCarloModel::new(1.33, 0.0, 1 << 21);
         let reference = independent(1 << 22);
