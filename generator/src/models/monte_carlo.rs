@@ -774,7 +774,10 @@ impl McProfile {
         } else {
             ss_total
         };
-        p.total = albedo * p.ss_head[n - 1] + p.ms_all_beyond_edges(last, n, cap_total, tail);
+        // Everything inside the last edge plus the two analytic tails beyond it (the smoothed
+        // part's and the capped walks').
+        p.total = albedo * p.ss_head[n - 1]
+            + (p.ms_head[n - 1] + p.ms_scale * tail + (cap_total - p.cap_head[n - 1]));
         p.edge_cdf = (0..n)
             .map(|k| {
                 if albedo > 0.0 {
@@ -785,12 +788,6 @@ impl McProfile {
             })
             .collect();
         p
-    }
-
-    /// Everything inside the last edge plus the two analytic tails beyond it (the smoothed
-    /// part's, `tail` unscaled, and the capped walks').
-    fn ms_all_beyond_edges(&self, _last: f64, n: usize, cap_total: f64, tail: f64) -> f64 {
-        self.ms_head[n - 1] + self.ms_scale * tail + (cap_total - self.cap_head[n - 1])
     }
 
     /// ∫_r^∞ of the unscaled smoothed density, for r past the last reliable bin (where the
