@@ -27,6 +27,52 @@ pub const CHUNK: u64 = 1 << 14;
 /// only near α' = 1, where a walk in a non-absorbing half-space has a heavy-tailed length).
 pub const MAX_COLLISIONS: u32 = 1_000_000;
 
+/// Collision cap of the short walks that can supplement a white run ([`RunPlan::short`]).
+/// A walk is the same random process whatever its cap until the cap is reached, so the exits
+/// of short walks after fewer than this many collisions sample exactly the white run's
+/// stratum k < SHORT_CAP, at a cost of at most SHORT_CAP collisions each (a white walk at
+/// g = 0.8 makes ≈ 4000 on average). At forward scattering that stratum holds nearly all of
+/// ρ_eff and of its variance for α' ≲ 0.97, where the white run alone is noisiest.
+pub const SHORT_CAP: u32 = 256;
+
+/// The chunks of a run: the white run's `photons`, then `short` photons walking at most
+/// [`SHORT_CAP`] collisions. Chunk c < [`chunk_count`]`(photons)` is a white chunk; the short
+/// chunks follow, numbered on, so every chunk has its own random stream and `--shard` splits
+/// both parts alike.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunPlan {
+    /// Photons of the white run (walks capped at the run's collision cap).
+    pub photons: u64,
+    /// Photons of the short walks (0: none).
+    pub short: u64,
+}
+
+impl RunPlan {
+    /// A white run of `photons` and no short walks.
+    pub fn white(photons: u64) -> RunPlan {
+        RunPlan { photons, short: 0 }
+    }
+
+    /// Chunks in all.
+    pub fn chunk_count(&self) -> u64 {
+        chunk_count(self.photons) + chunk_count(self.short)
+    }
+
+    /// Whether chunk `index` is one of the short walks'.
+    pub fn is_short(&self, index: u64) -> bool {
+        index >= chunk_count(self.photons)
+    }
+
+    /// Photons of chunk `index` (0 past the last chunk).
+    pub fn chunk_photons(&self, index: u64) -> u64 {
+        if self.is_short(index) {
+            chunk_photons(self.short, index - chunk_count(self.photons))
+        } else {
+            chunk_photons(self.photons, index)
+        }
+    }
+}
+
 /// What to simulate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Setup {
@@ -357,22 +403,46 @@ pub struct WhiteRun {
     pub exits: Vec<(u32, f32)>,
     /// Walks stopped at the collision cap (left out; see [`white_run_capped`]).
     pub truncated: u64,
-    /// Collisions simulated in all.
+    /// Collisions simulated in all (short walks included).
     pub collisions: u64,
+    /// Photons of the short walks ([`RunPlan::short`]; 0: none).
+    pub short_photons: u64,
+    /// The short walks' cap: min([`SHORT_CAP`], the run's cap). Their exits are the stratum
+    /// k < short_cap, which the white run's exits with k < short_cap sample too.
+    pub short_cap: u32,
+    /// The short walks' exits (all with k < short_cap), sorted like `exits`.
+    pub short_exits: Vec<(u32, f32)>,
 }
 
 impl WhiteRun {
-    /// (collision count, exits with that count), increasing in the count.
+    /// (collision count, exits with that count) of the white walks, increasing in the count.
     pub fn counts(&self) -> Vec<(u32, u64)> {
-        let mut out: Vec<(u32, u64)> = Vec::new();
-        for &(k, _) in &self.exits {
-            match out.last_mut() {
-                Some((last, n)) if *last == k => *n += 1,
-                _ => out.push((k, 1)),
-            }
-        }
-        out
+        counts_of(&self.exits)
     }
+
+    /// [`counts`](Self::counts) of the short walks.
+    pub fn short_counts(&self) -> Vec<(u32, u64)> {
+        counts_of(&self.short_exits)
+    }
+
+    /// The run's plan.
+    pub fn plan(&self) -> RunPlan {
+        RunPlan {
+            photons: self.photons,
+            short: self.short_photons,
+        }
+    }
+}
+
+fn counts_of(exits: &[(u32, f32)]) -> Vec<(u32, u64)> {
+    let mut out: Vec<(u32, u64)> = Vec::new();
+    for &(k, _) in exits {
+        match out.last_mut() {
+            Some((last, n)) if *last == k => *n += 1,
+            _ => out.push((k, 1)),
+        }
+    }
+    out
 }
 
 /// Runs `photons` walks without absorption (parallel on rayon; the same bits for any thread
@@ -402,12 +472,26 @@ pub fn white_run_capped(
     cap: u32,
     progress: &(dyn Fn(u64) + Sync),
 ) -> WhiteRun {
-    let all: Vec<u64> = (0..chunk_count(photons)).collect();
+    planned_run(eta, g, RunPlan::white(photons), seed, cap, progress)
+}
+
+/// [`white_run_capped`] for a plan that may add short walks: every chunk of `plan`, assembled
+/// by [`WhiteRun::from_chunks`].
+pub fn planned_run(
+    eta: f64,
+    g: f64,
+    plan: RunPlan,
+    seed: u64,
+    cap: u32,
+    progress: &(dyn Fn(u64) + Sync),
+) -> WhiteRun {
+    let all: Vec<u64> = (0..plan.chunk_count()).collect();
     WhiteRun::from_chunks(
         eta,
         g,
-        photons,
-        white_chunks(eta, g, photons, seed, cap, &all, progress),
+        plan,
+        cap,
+        white_chunks(eta, g, plan, seed, cap, &all, progress),
     )
 }
 
@@ -438,14 +522,14 @@ pub struct WhiteChunk {
     pub collisions: u64,
 }
 
-/// Simulates the chunks `indices` of a white run of `photons` (walks stopped at `cap`
-/// collisions), in parallel on rayon, returned in the order of `indices`; each chunk's bits do
-/// not depend on the thread count or on which other chunks run. `progress` gets the photons
-/// of each finished chunk.
+/// Simulates the chunks `indices` of a run of `plan` (white walks stopped at `cap`
+/// collisions, short ones at min([`SHORT_CAP`], `cap`)), in parallel on rayon, returned in the
+/// order of `indices`; each chunk's bits do not depend on the thread count or on which other
+/// chunks run. `progress` gets the photons of each finished chunk.
 pub fn white_chunks(
     eta: f64,
     g: f64,
-    photons: u64,
+    plan: RunPlan,
     seed: u64,
     cap: u32,
     indices: &[u64],
@@ -455,21 +539,26 @@ pub fn white_chunks(
         albedo: 1.0,
         eta,
         g,
-        photons,
+        photons: plan.photons,
         seed,
         analog: true,
     };
-    let walker = Walker {
+    let white = Walker {
         max_collisions: cap.max(1),
         ..Walker::new(&setup)
     };
+    let short = Walker {
+        max_collisions: SHORT_CAP.min(cap.max(1)),
+        ..Walker::new(&setup)
+    };
     // The walker's radii are in σ't units at α' = 1; σt r is in mean free paths.
-    let mfp = walker.sigma_t;
+    let mfp = white.sigma_t;
     indices
         .par_iter()
         .map(|&c| {
             let mut rng = stream(seed, c);
-            let n = chunk_photons(photons, c);
+            let n = plan.chunk_photons(c);
+            let walker = if plan.is_short(c) { &short } else { &white };
             let mut chunk = WhiteChunk {
                 index: c,
                 photons: n,
@@ -492,28 +581,45 @@ pub fn white_chunks(
 }
 
 impl WhiteRun {
-    /// The run of `photons` made of `chunks` (every chunk of the run, each once, in any
-    /// order): exits concatenated in chunk order and sorted by a total order on their values,
-    /// counts summed as integers — the same bits however the chunks were scheduled, split
-    /// into shards or listed.
-    pub fn from_chunks(eta: f64, g: f64, photons: u64, mut chunks: Vec<WhiteChunk>) -> WhiteRun {
+    /// The run of `plan` made of `chunks` (every chunk of the run, each once, in any order;
+    /// white walks capped at `cap`): exits concatenated in chunk order and sorted by a total
+    /// order on their values, counts summed as integers — the same bits however the chunks
+    /// were scheduled, split into shards or listed. The short chunks' exits go to
+    /// `short_exits`, their collisions to `collisions`.
+    pub fn from_chunks(
+        eta: f64,
+        g: f64,
+        plan: RunPlan,
+        cap: u32,
+        mut chunks: Vec<WhiteChunk>,
+    ) -> WhiteRun {
         chunks.sort_by_key(|c| c.index);
+        let (short, white): (Vec<WhiteChunk>, Vec<WhiteChunk>) =
+            chunks.into_iter().partition(|c| plan.is_short(c.index));
         let mut run = WhiteRun {
             eta,
             g,
-            photons,
-            exits: Vec::with_capacity(chunks.iter().map(|c| c.exits.len()).sum()),
+            photons: plan.photons,
+            exits: Vec::with_capacity(white.iter().map(|c| c.exits.len()).sum()),
             truncated: 0,
             collisions: 0,
+            short_photons: plan.short,
+            short_cap: SHORT_CAP.min(cap.max(1)),
+            short_exits: Vec::with_capacity(short.iter().map(|c| c.exits.len()).sum()),
         };
-        for c in chunks {
+        for c in white {
             run.exits.extend(c.exits);
             run.truncated += c.truncated;
             run.collisions += c.collisions;
         }
+        for c in short {
+            run.short_exits.extend(c.exits);
+            run.collisions += c.collisions;
+        }
         // A total order on the values: the result does not depend on how chunks were scheduled.
-        run.exits
-            .sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        let order = |x: &(u32, f32), y: &(u32, f32)| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1));
+        run.exits.sort_unstable_by(order);
+        run.short_exits.sort_unstable_by(order);
         run
     }
 }

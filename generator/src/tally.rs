@@ -17,14 +17,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::bake::BakeSpec;
 use crate::models::{COLLISION_CAP, ModelKind, WHITE_RUN_SEED};
-use crate::monte_carlo::{CHUNK, WhiteChunk, WhiteRun, chunk_count, chunk_photons};
+use crate::monte_carlo::{CHUNK, RunPlan, SHORT_CAP, WhiteChunk, WhiteRun};
 use bssrdf_runtime::Precision;
 use bssrdf_runtime::checksum::Fnv1a;
 
 /// First 8 bytes of every tally file.
 pub const MAGIC: [u8; 8] = *b"BSSRDFmc";
-/// The tally format version this build reads and writes.
-pub const VERSION: u32 = 1;
+/// The tally format version this build reads and writes (2: the spec holds the short walks,
+/// [`crate::models::ModelSpec::mc_short_log2`]).
+pub const VERSION: u32 = 2;
 /// Bytes before the payload: magic, version (u32), payload length (u64), checksum (u64).
 pub const PREFIX_LEN: usize = 28;
 /// Byte offset of the checksum in the prefix.
@@ -94,12 +95,17 @@ impl RunId {
 
     /// Photons of the white run.
     pub fn photons(&self) -> u64 {
-        1u64 << self.spec.model.mc_photons_log2.min(63)
+        self.plan().photons
+    }
+
+    /// The run's chunks: the white run's, then the short walks'.
+    pub fn plan(&self) -> RunPlan {
+        self.spec.model.mc_plan()
     }
 
     /// The chunks of shard `k`: c = k, k + N, k + 2N, … below the run's chunk count.
     pub fn shard_chunks(&self, k: u32) -> Vec<u64> {
-        (u64::from(k)..chunk_count(self.photons()))
+        (u64::from(k)..self.plan().chunk_count())
             .step_by(self.shards.max(1) as usize)
             .collect()
     }
@@ -122,8 +128,14 @@ impl RunId {
             ("g", a.model.g.to_string(), b.model.g.to_string()),
             (
                 "photons",
-                format!("2^{}", a.model.mc_photons_log2),
-                format!("2^{}", b.model.mc_photons_log2),
+                format!(
+                    "2^{} (short walks 2^{} per photon)",
+                    a.model.mc_photons_log2, a.model.mc_short_log2
+                ),
+                format!(
+                    "2^{} (short walks 2^{} per photon)",
+                    b.model.mc_photons_log2, b.model.mc_short_log2
+                ),
             ),
             ("grid", format!("{:?}", a.grid), format!("{:?}", b.grid)),
             ("precision", self.precision.clone(), other.precision.clone()),
@@ -168,6 +180,12 @@ impl RunId {
             ));
         }
         self.spec.model.check_range().map_err(|e| e.to_string())?;
+        if !crate::models::MC_SHORT_LOG2.contains(&self.spec.model.mc_short_log2) {
+            return Err(format!(
+                "short walks 2^{} per photon (this build walks 2^0, 2^2, 2^4 or 2^6)",
+                self.spec.model.mc_short_log2
+            ));
+        }
         if !(12..=34).contains(&self.spec.model.mc_photons_log2) {
             return Err(format!(
                 "photons 2^{} outside 2^12..=2^34",
@@ -234,17 +252,22 @@ impl ShardTally {
                 self.id.shards
             ));
         }
-        let photons = self.id.photons();
-        let cap = self.id.collision_cap;
+        let plan = self.id.plan();
         for c in &self.chunks {
-            if c.photons != chunk_photons(photons, c.index) {
+            if c.photons != plan.chunk_photons(c.index) {
                 return Err(format!(
                     "chunk {} has {} photons, not {}",
                     c.index,
                     c.photons,
-                    chunk_photons(photons, c.index)
+                    plan.chunk_photons(c.index)
                 ));
             }
+            // A white walk exits after 1 … cap − 1 collisions, a short one before SHORT_CAP.
+            let cap = if plan.is_short(c.index) {
+                SHORT_CAP.min(self.id.collision_cap)
+            } else {
+                self.id.collision_cap
+            };
             if c.exits.len() as u64 + c.truncated > c.photons {
                 return Err(format!(
                     "chunk {} has more exits and truncated walks than photons",
@@ -253,7 +276,7 @@ impl ShardTally {
             }
             if c.exits
                 .iter()
-                .any(|&(k, r)| k == 0 || k > cap || !(r >= 0.0 && r.is_finite()))
+                .any(|&(k, r)| k == 0 || k >= cap || !(r >= 0.0 && r.is_finite()))
             {
                 return Err(format!("chunk {} holds an exit no walk can make", c.index));
             }
@@ -385,7 +408,7 @@ pub fn simulate_shard(id: &RunId, k: u32, progress: &(dyn Fn(u64) + Sync)) -> Sh
     let chunks = crate::monte_carlo::white_chunks(
         m.eta,
         m.g,
-        id.photons(),
+        id.plan(),
         id.seed,
         id.collision_cap,
         &id.shard_chunks(k),
@@ -477,7 +500,7 @@ pub fn merge(tallies: Vec<ShardTally>) -> Result<(RunId, WhiteRun), MergeError> 
     }
     let chunks: Vec<WhiteChunk> = tallies.into_iter().flat_map(|t| t.chunks).collect();
     let m = &id.spec.model;
-    let run = WhiteRun::from_chunks(m.eta, m.g, id.photons(), chunks);
+    let run = WhiteRun::from_chunks(m.eta, m.g, id.plan(), id.collision_cap, chunks);
     Ok((id, run))
 }
 
@@ -505,7 +528,7 @@ mod tests {
             let id = id(n);
             let mut all: Vec<u64> = (0..n).flat_map(|k| id.shard_chunks(k)).collect();
             all.sort_unstable();
-            assert_eq!(all, (0..chunk_count(id.photons())).collect::<Vec<_>>());
+            assert_eq!(all, (0..id.plan().chunk_count()).collect::<Vec<_>>());
         }
     }
 

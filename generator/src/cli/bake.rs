@@ -10,7 +10,7 @@ use super::output::OutputSet;
 use super::{CliError, ModelArgs};
 use crate::accuracy::{Plan, measure_with_progress};
 use crate::bake::{BakeSpec, GridSpec, Master, bake, bake_model};
-use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel};
+use crate::models::{Model, ModelKind, MonteCarloModel, TotalModel, WHITE_RUN_SEED};
 use bssrdf_runtime::{Precision, Table};
 
 /// Payload precision on the command line.
@@ -102,7 +102,13 @@ fn photons_log2_for(
     target: f64,
 ) -> Result<u8, f64> {
     const PILOT: u8 = 14;
-    let pilot = MonteCarloModel::new(spec.eta, spec.g, 1 << PILOT);
+    let pilot = MonteCarloModel::with_plan(
+        spec.eta,
+        spec.g,
+        spec.mc_plan_with(1 << PILOT),
+        WHITE_RUN_SEED,
+        &|_| {},
+    );
     let worst = (0..usize::from(grid.n_albedo))
         .map(|i| grid.row_albedo(i))
         .filter(|&a| a > 0.0)
@@ -123,11 +129,11 @@ fn photons_log2_for(
 /// bake, its noise summary and its accuracy check all use this one value.
 fn run_white(spec: &crate::models::ModelSpec, quiet: bool) -> MonteCarloModel {
     use std::io::IsTerminal;
-    let photons = 1u64 << spec.mc_photons_log2;
+    let plan = spec.mc_plan();
     let bar = if quiet || !std::io::stderr().is_terminal() {
         indicatif::ProgressBar::hidden()
     } else {
-        let b = indicatif::ProgressBar::new(photons);
+        let b = indicatif::ProgressBar::new(plan.photons + plan.short);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
             "white run [{bar:40}] {human_pos}/{human_len} photons, {per_sec}, eta {eta}",
         ) {
@@ -135,7 +141,7 @@ fn run_white(spec: &crate::models::ModelSpec, quiet: bool) -> MonteCarloModel {
         }
         b
     };
-    let m = MonteCarloModel::with_progress(spec.eta, spec.g, photons, &|n| bar.inc(n));
+    let m = MonteCarloModel::with_plan(spec.eta, spec.g, plan, WHITE_RUN_SEED, &|n| bar.inc(n));
     bar.finish_and_clear();
     m
 }

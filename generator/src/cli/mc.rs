@@ -148,7 +148,13 @@ fn budget(
     let pilot_photons =
         a.mc.photons
             .map_or(PILOT_PHOTONS, |n| n.clamp(MIN_PHOTONS, PILOT_PHOTONS));
-    let pilot = MonteCarloModel::with_seed(spec.eta, spec.g, pilot_photons, seed, &|_| {});
+    let pilot = MonteCarloModel::with_plan(
+        spec.eta,
+        spec.g,
+        spec.mc_plan_with(pilot_photons),
+        seed,
+        &|_| {},
+    );
     let photons = photons_for(a.mc.photons, &pilot, albedo, target)?;
     check_cost(a.mc.photons.is_some(), spec, &pilot, photons, target)?;
     Ok((photons, pilot))
@@ -216,7 +222,9 @@ fn check_cost(
 /// terminal.
 fn simulate(spec: &ModelSpec, photons: u64, seed: u64) -> MonteCarloModel {
     let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(photons);
+        let b = indicatif::ProgressBar::new(
+            spec.mc_plan_with(photons).photons + spec.mc_plan_with(photons).short,
+        );
         if let Ok(style) = indicatif::ProgressStyle::with_template(
             "mc white run [{bar:40}] {human_pos}/{human_len} photons, {per_sec}, eta {eta}",
         ) {
@@ -226,7 +234,8 @@ fn simulate(spec: &ModelSpec, photons: u64, seed: u64) -> MonteCarloModel {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let model = MonteCarloModel::with_seed(spec.eta, spec.g, photons, seed, &|n| bar.inc(n));
+    let plan = spec.mc_plan_with(photons);
+    let model = MonteCarloModel::with_plan(spec.eta, spec.g, plan, seed, &|n| bar.inc(n));
     bar.finish_and_clear();
     model
 }

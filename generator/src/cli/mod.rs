@@ -91,6 +91,13 @@ pub struct ModelArgs {
     /// [default: 20]; the white run costs ≈ 27 s × 2^(K − 20) on 2 cores.
     #[arg(long, value_parser = clap::value_parser!(u8).range(12..=34), allow_hyphen_values = true)]
     pub mc_photons_log2: Option<u8>,
+    /// Monte Carlo: also walk 2^S short walks (at most 256 collisions each) per photon of the
+    /// white run, S = 0 (none), 2, 4 or 6; exits after < 256 collisions are then averaged over
+    /// both. At forward scattering this takes most of the noise out of every row but α' → 1 for
+    /// a fraction of the white run's cost (at g = 0.8, S = 4 costs ≈ 0.5× the white run and
+    /// acts like 17× its photons there).
+    #[arg(long, default_value_t = 0, value_parser = parse_short_log2)]
+    pub mc_short_log2: u8,
     /// Relative index of refraction η = n_inside/n_outside [default: 1.33, or the --material's];
     /// each model's valid range is listed below.
     #[arg(long, value_parser = finite, allow_hyphen_values = true)]
@@ -120,6 +127,7 @@ impl ModelArgs {
             mc_photons_log2: self
                 .mc_photons_log2
                 .unwrap_or(crate::models::DEFAULT_MC_PHOTONS_LOG2),
+            mc_short_log2: self.mc_short_log2,
         };
         spec.check_range()?;
         Ok(spec)
@@ -222,6 +230,13 @@ fn parse_model(s: &str) -> Result<ModelKind, String> {
         let names: Vec<_> = ModelKind::ALL.iter().map(|k| k.name()).collect();
         format!("unknown model (expected one of {})", names.join(", "))
     })
+}
+
+fn parse_short_log2(s: &str) -> Result<u8, String> {
+    s.parse::<u8>()
+        .ok()
+        .filter(|v| crate::models::MC_SHORT_LOG2.contains(v))
+        .ok_or_else(|| "expected 0 (no short walks), 2, 4 or 6".into())
 }
 
 fn parse_fit(s: &str) -> Result<BurleyFit, String> {

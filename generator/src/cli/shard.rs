@@ -11,7 +11,6 @@ use super::error::BadValue;
 use super::output::OutputSet;
 use crate::bake::{BakeSpec, Master, bake_model};
 use crate::models::{ModelKind, MonteCarloModel, TotalModel};
-use crate::monte_carlo::chunk_count;
 use crate::tally::{self, MAX_SHARDS, MergeError, ReadError, RunId};
 use bssrdf_runtime::Precision;
 
@@ -70,7 +69,7 @@ pub fn run_shard(
         .into());
     }
     let id = RunId::new(spec, precision, shard.n);
-    let chunks = chunk_count(id.photons());
+    let chunks = id.plan().chunk_count();
     if u64::from(shard.n) > chunks {
         return Err(CliError::Usage(format!(
             "--shard {}/{}: 2^{} photons are {chunks} chunks of {}; N must be at most {chunks}",
@@ -84,10 +83,7 @@ pub fn run_shard(
     let outputs = OutputSet::reserve(&[("-o", output)], &[])?;
     let started = std::time::Instant::now();
     let mine = id.shard_chunks(shard.k);
-    let photons: u64 = mine
-        .iter()
-        .map(|&c| crate::monte_carlo::chunk_photons(id.photons(), c))
-        .sum();
+    let photons: u64 = mine.iter().map(|&c| id.plan().chunk_photons(c)).sum();
     let bar = photon_bar(photons, quiet);
     let run = || tally::simulate_shard(&id, shard.k, &|n| bar.inc(n));
     let t = with_threads(threads, run)?;

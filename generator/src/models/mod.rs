@@ -45,7 +45,16 @@ pub struct ModelSpec {
     /// log₂ of the photons per albedo of the Monte Carlo model (unused by the others).
     #[serde(default = "default_mc_photons_log2")]
     pub mc_photons_log2: u8,
+    /// Monte Carlo: log₂ of the short walks ([`crate::monte_carlo::SHORT_CAP`]) per photon of
+    /// the white run: 0 (none), 2, 4 or 6 ([`MC_SHORT_LOG2`]). They take the noise out of the
+    /// rows whose energy comes from short walks (all but α' → 1 at forward scattering).
+    #[serde(default)]
+    pub mc_short_log2: u8,
 }
+
+/// The legal values of [`ModelSpec::mc_short_log2`]: the header's variant byte keeps them in
+/// its top two bits (value / 2), beside log₂ of the white run's photons.
+pub const MC_SHORT_LOG2: [u8; 4] = [0, 2, 4, 6];
 
 /// 2²⁰ photons in the white run behind every albedo of a Monte Carlo table (≈ 27 s on 2 cores).
 pub const DEFAULT_MC_PHOTONS_LOG2: u8 = 20;
@@ -107,15 +116,37 @@ impl ModelSpec {
             g: 0.0,
             burley_fit: BurleyFit::Transmission,
             mc_photons_log2: DEFAULT_MC_PHOTONS_LOG2,
+            mc_short_log2: 0,
+        }
+    }
+
+    /// The Monte Carlo run this spec describes: 2^`mc_photons_log2` white photons and
+    /// 2^`mc_short_log2` short walks per white photon (none for 0).
+    pub fn mc_plan(&self) -> crate::monte_carlo::RunPlan {
+        self.mc_plan_with(1u64 << self.mc_photons_log2.min(40))
+    }
+
+    /// [`mc_plan`](Self::mc_plan) with `photons` in the white run instead (`exact --photons`).
+    pub fn mc_plan_with(&self, photons: u64) -> crate::monte_carlo::RunPlan {
+        crate::monte_carlo::RunPlan {
+            photons,
+            short: if self.mc_short_log2 == 0 {
+                0
+            } else {
+                photons << self.mc_short_log2.min(6)
+            },
         }
     }
 
     /// The header's variant byte for this spec: the Burley fit ([`BurleyFit::variant_byte`])
-    /// or, for Monte Carlo, log₂ of the photon count; 0 for the others.
+    /// or, for Monte Carlo, log₂ of the photon count in the low six bits and
+    /// [`mc_short_log2`](Self::mc_short_log2) / 2 in the top two; 0 for the others.
     pub fn header_variant(&self) -> u8 {
         match self.kind {
             ModelKind::Burley => self.burley_fit.variant_byte(),
-            ModelKind::MonteCarlo => self.mc_photons_log2,
+            ModelKind::MonteCarlo => {
+                (self.mc_photons_log2 & 0x3f) | (((self.mc_short_log2 / 2) & 3) << 6)
+            }
             ModelKind::Dipole | ModelKind::BetterDipole | ModelKind::PhotonBeam => 0,
         }
     }
@@ -129,9 +160,14 @@ impl ModelSpec {
             g: f64::from(h.g),
             burley_fit: BurleyFit::from_variant_byte(h.variant),
             mc_photons_log2: if h.model == ModelKind::MonteCarlo {
-                h.variant
+                h.variant & 0x3f
             } else {
                 defaults.mc_photons_log2
+            },
+            mc_short_log2: if h.model == ModelKind::MonteCarlo {
+                (h.variant >> 6) * 2
+            } else {
+                0
             },
             ..defaults
         }
@@ -141,7 +177,7 @@ impl ModelSpec {
     /// kind): what [`build`](Self::build) wraps for [`ModelKind::MonteCarlo`]. Callers that need
     /// the run's statistics besides the model keep this value (cloning shares the run).
     pub fn monte_carlo(&self) -> MonteCarloModel {
-        MonteCarloModel::new(self.eta, self.g, 1u64 << self.mc_photons_log2.min(40))
+        MonteCarloModel::with_plan(self.eta, self.g, self.mc_plan(), WHITE_RUN_SEED, &|_| {})
     }
 
     /// The model the baker tabulates: [`build`](Self::build), except that photon beam

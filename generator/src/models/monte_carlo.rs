@@ -44,7 +44,7 @@ use super::single_scattering::SingleScattering;
 use super::{Model, Profile};
 use crate::coefficients::unreduced;
 use crate::fresnel::fdr_polynomial;
-use crate::monte_carlo::{Bins, WhiteRun, white_run_capped};
+use crate::monte_carlo::{Bins, RunPlan, WhiteRun, planned_run};
 use crate::quad::{integrate, solve_increasing};
 use std::f64::consts::PI;
 
@@ -67,8 +67,10 @@ pub struct MonteCarloModel {
     eta: f64,
     g: f64,
     run: Arc<WhiteRun>,
-    /// (k, exits) for k ≥ 2.
+    /// (k, exits) for k ≥ 2 of the white walks.
     counts: Vec<(u32, u64)>,
+    /// (k, exits) for k ≥ 2 of the short walks.
+    short_counts: Vec<(u32, u64)>,
 }
 
 impl MonteCarloModel {
@@ -97,22 +99,25 @@ impl MonteCarloModel {
         seed: u64,
         progress: &(dyn Fn(u64) + Sync),
     ) -> MonteCarloModel {
-        let photons = photons.max(MIN_PHOTONS);
-        let run = Arc::new(white_run_capped(
-            eta,
-            g,
-            photons,
-            seed,
-            COLLISION_CAP,
-            progress,
-        ));
-        let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
-        MonteCarloModel {
-            eta,
-            g,
-            run,
-            counts,
-        }
+        Self::with_plan(eta, g, RunPlan::white(photons), seed, progress)
+    }
+
+    /// [`MonteCarloModel::with_seed`] for a run that adds short walks to the white run
+    /// ([`RunPlan::short`], [`crate::monte_carlo::SHORT_CAP`]): exits after fewer than
+    /// SHORT_CAP collisions are then averaged over every photon of both, the rest over the
+    /// white run's (a stratified estimate, unbiased like the white run alone).
+    pub fn with_plan(
+        eta: f64,
+        g: f64,
+        plan: RunPlan,
+        seed: u64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> MonteCarloModel {
+        let plan = RunPlan {
+            photons: plan.photons.max(MIN_PHOTONS),
+            ..plan
+        };
+        Self::from_run(planned_run(eta, g, plan, seed, COLLISION_CAP, progress))
     }
 
     /// The model from a white run simulated elsewhere (the chunks of `bake --shard` tallies,
@@ -121,11 +126,37 @@ impl MonteCarloModel {
     /// [`COLLISION_CAP`]).
     pub fn from_run(run: WhiteRun) -> MonteCarloModel {
         let counts = run.counts().into_iter().filter(|c| c.0 >= 2).collect();
+        let short_counts = run
+            .short_counts()
+            .into_iter()
+            .filter(|c| c.0 >= 2)
+            .collect();
         MonteCarloModel {
             eta: run.eta,
             g: run.g,
             run: Arc::new(run),
             counts,
+            short_counts,
+        }
+    }
+
+    /// How the run's exits are averaged: over every photon below the short walks' cap, over
+    /// the white run's above it.
+    fn strata(&self) -> Strata {
+        let run = &self.run;
+        let n_high = run.photons as f64;
+        if run.short_photons == 0 {
+            Strata {
+                boundary: 0,
+                n_low: n_high,
+                n_high,
+            }
+        } else {
+            Strata {
+                boundary: run.short_cap,
+                n_low: (run.photons + run.short_photons) as f64,
+                n_high,
+            }
         }
     }
 
@@ -144,18 +175,24 @@ impl MonteCarloModel {
     pub fn multiple_scattering(&self, albedo: f64) -> (f64, f64) {
         let albedo = albedo.clamp(0.0, 1.0);
         let (a, _) = self.coefficients(albedo);
-        let (mut s1, mut s2) = (0.0, 0.0);
+        let strata = self.strata();
+        let mut m = Moments::default();
         for &(k, n) in &self.counts {
             let w = a.powi(k as i32);
             if w == 0.0 {
                 break;
             }
-            s1 += n as f64 * w;
-            s2 += n as f64 * w * w;
+            m.add(k < strata.boundary, n as f64 * w, n as f64 * w * w);
         }
+        for &(k, n) in &self.short_counts {
+            let w = a.powi(k as i32);
+            if w == 0.0 {
+                break;
+            }
+            m.add(true, n as f64 * w, n as f64 * w * w);
+        }
+        let (mean, var) = m.mean_var(&strata);
         let n = self.run.photons as f64;
-        let mean = s1 / n;
-        let var = (s2 / n - mean * mean).max(0.0) / n;
         // The capped walks: their share T is a binomial estimate, its variance T(1 − T)/n
         // scaled by the row's weight per unit share.
         let cap = self.cap_tail(albedo);
@@ -190,13 +227,10 @@ impl MonteCarloModel {
     pub fn bin_noise(&self, albedo: f64) -> Vec<(f64, f64)> {
         let t = self.tally(albedo.clamp(0.0, 1.0));
         let rho = self.rho_eff(albedo).max(f64::MIN_POSITIVE);
-        let n = self.run.photons as f64;
-        t.sum
-            .iter()
-            .zip(&t.sum_sq)
-            .map(|(&s, &q)| {
-                let mean = s / n;
-                let se = ((q / n - mean * mean).max(0.0) / n).sqrt();
+        (0..t.bins())
+            .map(|i| {
+                let (mean, var) = t.mean_var(i);
+                let se = var.sqrt();
                 (mean / rho, if mean > 0.0 { se / mean } else { 0.0 })
             })
             .collect()
@@ -228,14 +262,13 @@ impl MonteCarloModel {
         let albedo = albedo.clamp(0.0, 1.0);
         let t = self.tally(albedo);
         let ss = SingleScattering::new(albedo, self.eta, self.g);
-        let n = self.run.photons as f64;
         let e = &t.edges;
         let area = |i: usize| PI * (e[i + 1] * e[i + 1] - e[i] * e[i]);
         let ss_total = albedo * ss.total_per_albedo();
-        let bins: Vec<(f64, f64)> = (0..t.sum.len())
+        let bins: Vec<(f64, f64)> = (0..t.bins())
             .map(|i| {
-                let mean = t.sum[i] / n;
-                let se = ((t.sum_sq[i] / n - mean * mean).max(0.0) / n).sqrt();
+                let (mean, var) = t.mean_var(i);
+                let se = var.sqrt();
                 let single = albedo
                     * integrate(
                         |r| 2.0 * PI * ss.r_ss(r),
@@ -259,28 +292,35 @@ impl MonteCarloModel {
     /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
     fn tally(&self, albedo: f64) -> RowTally {
         let (a, sigma_t) = self.coefficients(albedo);
+        let strata = self.strata();
         let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
-        let mut sum = vec![0.0; BINS];
-        let mut sum_sq = vec![0.0; BINS];
-        let mut beyond = 0.0;
+        let mut bins = vec![Moments::default(); BINS];
+        let mut beyond = Moments::default();
+        let white = self
+            .run
+            .exits
+            .iter()
+            .map(|&(k, r)| (k, r, k < strata.boundary));
+        let short = self.run.short_exits.iter().map(|&(k, r)| (k, r, true));
         let mut last_k = 0;
         let mut w = 0.0;
-        for &(k, r) in &self.run.exits {
+        for (k, r, low) in white.chain(short) {
             if k < 2 {
                 continue;
             }
             if k != last_k {
                 w = a.powi(k as i32);
                 last_k = k;
-                if w == 0.0 {
-                    break;
-                }
+            }
+            if w == 0.0 {
+                // Sorted by k: the rest of this list weighs nothing either.
+                continue;
             }
             // Mean free paths → σ't units at this albedo.
             let r = f64::from(r) / sigma_t;
             let mut b = bin_coordinate(r) as usize;
             if b >= BINS {
-                beyond += w;
+                beyond.add(low, w, w * w);
                 continue;
             }
             // The closed form can be one off at an edge; the edges decide.
@@ -289,18 +329,17 @@ impl MonteCarloModel {
             } else if b + 1 < edges.len() && r >= edges[b + 1] {
                 b += 1;
                 if b >= BINS {
-                    beyond += w;
+                    beyond.add(low, w, w * w);
                     continue;
                 }
             }
-            sum[b] += w;
-            sum_sq[b] += w * w;
+            bins[b].add(low, w, w * w);
         }
         RowTally {
             edges,
-            sum,
-            sum_sq,
+            bins,
             beyond,
+            strata,
         }
     }
 }
@@ -508,13 +547,12 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
 ///   Morozov's discrepancy principle with τ = 1 + 2√(2/m): the smoothest ratio the tallies
 ///   reject at < 2σ. One reweighting by the fit's expected counts: weights from observed
 ///   counts favour bins that fluctuated up. Bins that weigh nothing are filled by the penalty.
-fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: Reference) -> SmoothedRatio {
-    let nb = t.sum.len();
+fn smoothed_ln_ratio(t: &RowTally, reference: Reference) -> SmoothedRatio {
+    let nb = t.bins();
     let area = |i: usize| PI * (t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i]);
     let exits: Vec<f64> = (0..nb)
         .map(|i| {
-            let mean = t.sum[i] / n;
-            let var = (t.sum_sq[i] / n - mean * mean).max(0.0) / n;
+            let (mean, var) = t.mean_var(i);
             if mean > 0.0 && var > 0.0 {
                 mean * mean / var
             } else {
@@ -551,7 +589,7 @@ fn smoothed_ln_ratio(t: &RowTally, n: f64, reference: Reference) -> SmoothedRati
     let y: Vec<f64> = (0..=last)
         .map(|i| {
             if share[i] > 0.0 {
-                (t.sum[i] / n / area(i)).ln() + 0.5 / exits[i]
+                (t.mean_var(i).0 / area(i)).ln() + 0.5 / exits[i]
                     - reference.ln_mean_density(t.edges[i], t.edges[i + 1])
             } else {
                 0.0
@@ -587,13 +625,71 @@ struct SmoothedRatio {
     reference: Reference,
 }
 
-/// One albedo's k ≥ 2 exits on the radial bins: weight sums, squared-weight sums (per-bin
-/// variance), and the weight beyond the last edge.
+/// One albedo's k ≥ 2 exits on the radial bins: each bin's weight sums and squared-weight
+/// sums per stratum, and the weight beyond the last edge.
 struct RowTally {
     edges: Vec<f64>,
-    sum: Vec<f64>,
-    sum_sq: Vec<f64>,
-    beyond: f64,
+    bins: Vec<Moments>,
+    beyond: Moments,
+    strata: Strata,
+}
+
+impl RowTally {
+    fn bins(&self) -> usize {
+        self.bins.len()
+    }
+
+    /// Bin i's energy per entering photon and the variance of that estimate.
+    fn mean_var(&self, i: usize) -> (f64, f64) {
+        self.bins[i].mean_var(&self.strata)
+    }
+
+    /// The energy in the bins per entering photon (each stratum summed, then divided).
+    fn total(&self) -> f64 {
+        let (mut low, mut high) = (0.0, 0.0);
+        for b in &self.bins {
+            low += b.low.0;
+            high += b.high.0;
+        }
+        low / self.strata.n_low + high / self.strata.n_high
+    }
+}
+
+/// How a run's exits are averaged: those after fewer than `boundary` collisions over `n_low`
+/// photons (the white run's and the short walks'), the rest over the white run's `n_high`.
+/// Without short walks, `boundary` is 0.
+#[derive(Clone, Copy, Debug)]
+struct Strata {
+    boundary: u32,
+    n_low: f64,
+    n_high: f64,
+}
+
+/// Σw and Σw² of one quantity's exits, per stratum (low, high).
+#[derive(Clone, Copy, Debug, Default)]
+struct Moments {
+    low: (f64, f64),
+    high: (f64, f64),
+}
+
+impl Moments {
+    fn add(&mut self, low: bool, w: f64, w2: f64) {
+        let s = if low { &mut self.low } else { &mut self.high };
+        s.0 += w;
+        s.1 += w2;
+    }
+
+    /// The stratified mean per entering photon and its variance: each stratum's mean over its
+    /// photons, their variances, and the covariance −m_low·m_high/n_low (a white photon exits
+    /// in one stratum or the other, never both). Without a low stratum, the white run's plain
+    /// mean and variance, to the bit.
+    fn mean_var(&self, s: &Strata) -> (f64, f64) {
+        let ml = self.low.0 / s.n_low;
+        let mh = self.high.0 / s.n_high;
+        let vl = (self.low.1 / s.n_low - ml * ml).max(0.0) / s.n_low;
+        let vh = (self.high.1 / s.n_high - mh * mh).max(0.0) / s.n_high;
+        (ml + mh, (vl + vh - 2.0 * ml * mh / s.n_low).max(0.0))
+    }
 }
 
 impl MonteCarloModel {
@@ -601,9 +697,9 @@ impl MonteCarloModel {
     fn profile_at(&self, albedo: f64) -> McProfile {
         let ss = SingleScattering::new(albedo, self.eta, self.g);
         let t = self.tally(albedo);
-        let n = self.run.photons as f64;
-        let ratio = smoothed_ln_ratio(&t, n, Reference::new(albedo, self.eta));
-        let tallied = t.sum.iter().sum::<f64>() / n;
+        let ratio = smoothed_ln_ratio(&t, Reference::new(albedo, self.eta));
+        let tallied = t.total();
+        let beyond = t.beyond.mean_var(&t.strata).0;
         McProfile::new(
             albedo,
             ss,
@@ -611,7 +707,7 @@ impl MonteCarloModel {
             t.edges,
             ratio,
             tallied,
-            t.beyond / n,
+            beyond,
         )
     }
 }
@@ -976,6 +1072,7 @@ impl Profile for McProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::monte_carlo::white_run_capped;
 
     #[test]
     fn the_default_seed_is_the_tables_and_another_is_another_run() {
@@ -1155,20 +1252,18 @@ mod tests {
     /// of the peak bin.
     fn bin_errors(m: &MonteCarloModel, reference: &MonteCarloModel, albedo: f64) -> (f64, f64) {
         let (t, tr) = (m.tally(albedo), reference.tally(albedo));
-        let (n, nr) = (m.run.photons as f64, reference.run.photons as f64);
         let p = m.profile_at(albedo);
         // The smoothed tallies alone (the capped walks' analytic part taken out).
         let sm: Vec<f64> = (0..p.edges.len() - 1)
             .map(|i| p.ms_head[i + 1] - p.ms_head[i] - (p.cap_head[i + 1] - p.cap_head[i]))
             .collect();
-        let peak = tr.sum.iter().cloned().fold(0.0, f64::max) / nr;
+        let peak = (0..tr.bins()).map(|i| tr.mean_var(i).0).fold(0.0, f64::max);
         let (mut raw, mut smooth, mut ref_var, mut bins) = (0.0, 0.0, 0.0, 0.0);
-        for (i, &truth) in tr.sum.iter().enumerate() {
-            let r = truth / nr;
+        for i in 0..tr.bins() {
+            let (r, var) = tr.mean_var(i);
             if r >= 1e-2 * peak {
-                raw += (t.sum[i] / n / r - 1.0).powi(2);
+                raw += (t.mean_var(i).0 / r - 1.0).powi(2);
                 smooth += (sm[i] / r - 1.0).powi(2);
-                let var = (tr.sum_sq[i] / nr - r * r).max(0.0) / nr;
                 ref_var += var / (r * r);
                 bins += 1.0;
             }
@@ -1177,7 +1272,7 @@ mod tests {
         // the last edge hold every tallied k ≥ 2 exit, those beyond the edge included.
         let sum: f64 =
             sm.iter().sum::<f64>() + p.ms_scale * p.ms_tail_unscaled(p.edges[p.edges.len() - 1]);
-        let tallied: f64 = (t.sum.iter().sum::<f64>() + t.beyond) / n;
+        let tallied: f64 = t.total() + t.beyond.mean_var(&t.strata).0;
         assert!((sum / tallied - 1.0).abs() < 1e-12, "{sum} vs {tallied}");
         let true_rms = |x: f64| ((x - ref_var) / bins).max(0.0).sqrt();
         (true_rms(raw), true_rms(smooth))
@@ -1185,13 +1280,14 @@ mod tests {
 
     /// A model from a run with another seed.
     fn independent(photons: u64) -> MonteCarloModel {
-        let run = white_run_capped(1.33, 0.0, photons, 77, COLLISION_CAP, &|_| {});
-        MonteCarloModel {
-            eta: 1.33,
-            g: 0.0,
-            counts: run.counts().into_iter().filter(|c| c.0 >= 2).collect(),
-            run: Arc::new(run),
-        }
+        MonteCarloModel::from_run(white_run_capped(
+            1.33,
+            0.0,
+            photons,
+            77,
+            COLLISION_CAP,
+            &|_| {},
+        ))
     }
 
     #[test]
@@ -1226,22 +1322,20 @@ mod tests {
         albedo: f64,
     ) -> (f64, f64) {
         let tr = reference.tally(albedo);
-        let nr = reference.run.photons as f64;
         let (p, rc) = (m.profile_at(albedo), reference.profile_at(albedo));
         let e = &p.edges;
         let mass = |h: &[f64], i: usize| h[i + 1] - h[i];
         let area = |i: usize| PI * (e[i + 1] * e[i + 1] - e[i] * e[i]);
         let nb = e.len() - 1;
         let truth: Vec<f64> = (0..nb)
-            .map(|i| albedo * mass(&p.ss_head, i) + tr.sum[i] / nr + mass(&rc.cap_head, i))
+            .map(|i| albedo * mass(&p.ss_head, i) + tr.mean_var(i).0 + mass(&rc.cap_head, i))
             .collect();
         let peak = (0..nb).map(|i| truth[i] / area(i)).fold(0.0, f64::max);
         let (mut sq, mut var, mut bins) = (0.0, 0.0, 0.0);
         for i in (0..nb).filter(|&i| truth[i] / area(i) >= 1e-3 * peak) {
             let model = albedo * mass(&p.ss_head, i) + mass(&p.ms_head, i);
-            let mean = tr.sum[i] / nr;
             sq += (model / truth[i] - 1.0).powi(2);
-            var += (tr.sum_sq[i] / nr - mean * mean).max(0.0) / nr / truth[i].powi(2);
+            var += tr.mean_var(i).1 / truth[i].powi(2);
             bins += 1.0;
         }
         (((sq - var) / bins).max(0.0).sqrt(), (var / bins).sqrt())
