@@ -140,24 +140,42 @@ impl MonteCarloModel {
         }
     }
 
-    /// How the run's exits are averaged: over every photon below the short walks' cap, over
-    /// the white run's above it.
-    fn strata(&self) -> Strata {
+    /// How the run's exits at α' are combined ([`Strata`]): the short walks' weight `c` is
+    /// the one that minimises the variance of the row's k ≥ 2 energy.
+    fn strata(&self, albedo: f64) -> Strata {
         let run = &self.run;
-        let n_high = run.photons as f64;
-        if run.short_photons == 0 {
-            Strata {
-                boundary: 0,
-                n_low: n_high,
-                n_high,
+        let plain = Strata {
+            boundary: if run.short_photons == 0 {
+                0
+            } else {
+                run.short_cap
+            },
+            n_white: run.photons as f64,
+            n_short: run.short_photons as f64,
+            c: 0.0,
+        };
+        plain.mixed_for(&self.row_moments(albedo, &plain))
+    }
+
+    /// The moments of the k ≥ 2 energy at α' per part of the run.
+    fn row_moments(&self, albedo: f64, strata: &Strata) -> Moments {
+        let (a, _) = self.coefficients(albedo.clamp(0.0, 1.0));
+        let mut m = Moments::default();
+        for &(k, n) in &self.counts {
+            let w = a.powi(k as i32);
+            if w == 0.0 {
+                break;
             }
-        } else {
-            Strata {
-                boundary: run.short_cap,
-                n_low: (run.photons + run.short_photons) as f64,
-                n_high,
-            }
+            m.add(strata.part(k), n as f64 * w, n as f64 * w * w);
         }
+        for &(k, n) in &self.short_counts {
+            let w = a.powi(k as i32);
+            if w == 0.0 {
+                break;
+            }
+            m.add(Part::Short, n as f64 * w, n as f64 * w * w);
+        }
+        m
     }
 
     /// The white run behind the model.
@@ -174,24 +192,8 @@ impl MonteCarloModel {
     /// The multiple-scattering (k ≥ 2) reflectance at α' and its standard error.
     pub fn multiple_scattering(&self, albedo: f64) -> (f64, f64) {
         let albedo = albedo.clamp(0.0, 1.0);
-        let (a, _) = self.coefficients(albedo);
-        let strata = self.strata();
-        let mut m = Moments::default();
-        for &(k, n) in &self.counts {
-            let w = a.powi(k as i32);
-            if w == 0.0 {
-                break;
-            }
-            m.add(k < strata.boundary, n as f64 * w, n as f64 * w * w);
-        }
-        for &(k, n) in &self.short_counts {
-            let w = a.powi(k as i32);
-            if w == 0.0 {
-                break;
-            }
-            m.add(true, n as f64 * w, n as f64 * w * w);
-        }
-        let (mean, var) = m.mean_var(&strata);
+        let strata = self.strata(albedo);
+        let (mean, var) = self.row_moments(albedo, &strata).mean_var(&strata);
         let n = self.run.photons as f64;
         // The capped walks: their share T is a binomial estimate, its variance T(1 − T)/n
         // scaled by the row's weight per unit share.
@@ -292,16 +294,16 @@ impl MonteCarloModel {
     /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
     fn tally(&self, albedo: f64) -> RowTally {
         let (a, sigma_t) = self.coefficients(albedo);
-        let strata = self.strata();
+        let strata = self.strata(albedo);
         let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
         let mut bins = vec![Moments::default(); BINS];
         let mut beyond = Moments::default();
-        let white = self
+        let white = self.run.exits.iter().map(|&(k, r)| (k, r, strata.part(k)));
+        let short = self
             .run
-            .exits
+            .short_exits
             .iter()
-            .map(|&(k, r)| (k, r, k < strata.boundary));
-        let short = self.run.short_exits.iter().map(|&(k, r)| (k, r, true));
+            .map(|&(k, r)| (k, r, Part::Short));
         let mut last_k = 0;
         let mut w = 0.0;
         for (k, r, low) in white.chain(short) {
@@ -639,56 +641,131 @@ impl RowTally {
         self.bins.len()
     }
 
-    /// Bin i's energy per entering photon and the variance of that estimate.
+    /// Bin i's energy per entering photon and the variance of that estimate, with the bin's
+    /// own c* ([`Strata`]): where a bin is small against the row (all bins, nearly), the two
+    /// strata hardly anticorrelate and the short walks weigh in fully, also at α' = 1. The
+    /// row's energy ([`total`](Self::total)) keeps the row's c*; the smoothed shape is scaled
+    /// to it.
     fn mean_var(&self, i: usize) -> (f64, f64) {
-        self.bins[i].mean_var(&self.strata)
+        let b = &self.bins[i];
+        b.mean_var(&self.strata.mixed_for(b))
     }
 
-    /// The energy in the bins per entering photon (each stratum summed, then divided).
+    /// The energy in the bins per entering photon.
     fn total(&self) -> f64 {
-        let (mut low, mut high) = (0.0, 0.0);
+        let mut all = Moments::default();
         for b in &self.bins {
-            low += b.low.0;
-            high += b.high.0;
+            all.wl.0 += b.wl.0;
+            all.wh.0 += b.wh.0;
+            all.sh.0 += b.sh.0;
         }
-        low / self.strata.n_low + high / self.strata.n_high
+        all.mean_var(&self.strata).0
     }
 }
 
-/// How a run's exits are averaged: those after fewer than `boundary` collisions over `n_low`
-/// photons (the white run's and the short walks'), the rest over the white run's `n_high`.
-/// Without short walks, `boundary` is 0.
+/// Which part of the run an exit belongs to.
+#[derive(Clone, Copy, Debug)]
+enum Part {
+    /// A white walk's exit after fewer than the short walks' cap of collisions.
+    WhiteLow,
+    /// A white walk's exit after more.
+    WhiteHigh,
+    /// A short walk's exit.
+    Short,
+}
+
+/// How a run's exits are combined into one estimate per quantity X (a row's energy, a bin's).
+/// Split X = X_low + X_high at the short walks' cap (`boundary` collisions; 0 without short
+/// walks). The white run estimates both; the short walks (`n_short` photons) estimate X_low
+/// again, independently. The estimate is m̂_white(X) + c·(m̂_short(X_low) − m̂_white(X_low)):
+/// unbiased for any fixed c. c = n_s/(n_w + n_s) would pool the low stratum, but it drops the
+/// white run's anticorrelation between the strata (a walk exits in one or the other), which
+/// near α' = 1 is what keeps ρ_eff's noise small; the variance is least at
+/// c* = n_s/(n_w + n_s) · (1 − m_low·m_high/V_low), which falls from pooling at low albedo
+/// (m_high ≈ 0) to ≈ 0 at α' = 1 for a row's energy. c is set from the run's own moments (a
+/// bias of order 1/n, far below the noise), per row for its energy and per bin for the shape.
 #[derive(Clone, Copy, Debug)]
 struct Strata {
     boundary: u32,
-    n_low: f64,
-    n_high: f64,
+    n_white: f64,
+    n_short: f64,
+    c: f64,
 }
 
-/// Σw and Σw² of one quantity's exits, per stratum (low, high).
+impl Strata {
+    fn part(&self, k: u32) -> Part {
+        if k < self.boundary {
+            Part::WhiteLow
+        } else {
+            Part::WhiteHigh
+        }
+    }
+
+    /// These strata with c* for the quantity of moments `m`.
+    fn mixed_for(self, m: &Moments) -> Strata {
+        if self.n_short == 0.0 {
+            return self;
+        }
+        let n_low = self.n_white + self.n_short;
+        let m_low = (m.wl.0 + m.sh.0) / n_low;
+        let v_low = ((m.wl.1 + m.sh.1) / n_low - m_low * m_low).max(0.0);
+        let m_high = m.wh.0 / self.n_white;
+        let share = if v_low > 0.0 {
+            (1.0 - m_low * m_high / v_low).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        Strata {
+            c: self.n_short / n_low * share,
+            ..self
+        }
+    }
+}
+
+/// Σw and Σw² of one quantity's exits, per part of the run.
 #[derive(Clone, Copy, Debug, Default)]
 struct Moments {
-    low: (f64, f64),
-    high: (f64, f64),
+    wl: (f64, f64),
+    wh: (f64, f64),
+    sh: (f64, f64),
 }
 
 impl Moments {
-    fn add(&mut self, low: bool, w: f64, w2: f64) {
-        let s = if low { &mut self.low } else { &mut self.high };
+    fn add(&mut self, part: Part, w: f64, w2: f64) {
+        let s = match part {
+            Part::WhiteLow => &mut self.wl,
+            Part::WhiteHigh => &mut self.wh,
+            Part::Short => &mut self.sh,
+        };
         s.0 += w;
         s.1 += w2;
     }
 
-    /// The stratified mean per entering photon and its variance: each stratum's mean over its
-    /// photons, their variances, and the covariance −m_low·m_high/n_low (a white photon exits
-    /// in one stratum or the other, never both). Without a low stratum, the white run's plain
-    /// mean and variance, to the bit.
+    /// The estimate per entering photon and its variance ([`Strata`]). Without short walks,
+    /// the white run's plain mean and variance, to the bit.
     fn mean_var(&self, s: &Strata) -> (f64, f64) {
-        let ml = self.low.0 / s.n_low;
-        let mh = self.high.0 / s.n_high;
-        let vl = (self.low.1 / s.n_low - ml * ml).max(0.0) / s.n_low;
-        let vh = (self.high.1 / s.n_high - mh * mh).max(0.0) / s.n_high;
-        (ml + mh, (vl + vh - 2.0 * ml * mh / s.n_low).max(0.0))
+        let nw = s.n_white;
+        let mean_w = (self.wl.0 + self.wh.0) / nw;
+        if s.n_short == 0.0 {
+            let var_w = ((self.wl.1 + self.wh.1) / nw - mean_w * mean_w).max(0.0) / nw;
+            return (mean_w, var_w);
+        }
+        let ns = s.n_short;
+        let n_low = nw + ns;
+        let (m_lw, m_ls) = (self.wl.0 / nw, self.sh.0 / ns);
+        let m_low = (self.wl.0 + self.sh.0) / n_low;
+        let v_low = ((self.wl.1 + self.sh.1) / n_low - m_low * m_low).max(0.0);
+        let m_high = self.wh.0 / nw;
+        let v_high = (self.wh.1 / nw - m_high * m_high).max(0.0);
+        let c = s.c;
+        let mean = mean_w + c * (m_ls - m_lw);
+        // From the per-photon moments (the low stratum's from both parts): the white run's
+        // own sample variance is far noisier than the pooled one, and a difference of the two
+        // could fall to 0.
+        let cov = -m_low * m_high;
+        let var = (v_low + v_high + 2.0 * cov) / nw + c * c * v_low * (1.0 / ns + 1.0 / nw)
+            - 2.0 * c * (v_low + cov) / nw;
+        (mean, var.max(0.0))
     }
 }
 
