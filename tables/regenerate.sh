@@ -22,6 +22,12 @@ run dipole-eta1.5         --model dipole --eta 1.5
 run pbd-eta1.3            --model pbd --eta 1.3
 run pbd-eta1.5            --model pbd --eta 1.5
 run mc-eta1.33            --model mc --eta 1.33 --mc-photons-log2 21
+# Forward scattering (issue 18 §3): 88 radial nodes (80 left PBD's profile at 2.2e-3 against
+# 2e-3; 88 fit 32 KiB); the Monte Carlo runs add 16 short walks per white photon (≈ 5 min each).
+run pbd-eta1.33-g0.8      --model pbd --eta 1.33 --g 0.8 --radius-nodes 88
+run pbd-eta1.4-g0.8       --model pbd --eta 1.4 --g 0.8 --radius-nodes 88
+run mc-eta1.33-g0.8       --model mc --eta 1.33 --g 0.8 --radius-nodes 88 --mc-photons-log2 21 --mc-short-log2 4
+run mc-eta1.4-g0.8        --model mc --eta 1.4 --g 0.8 --radius-nodes 88 --mc-photons-log2 21 --mc-short-log2 4
 # The runtime package ships one default table for its doc examples and example (crates.io gets
 # no tables/): regenerating in place refreshes that copy; CI checks it is identical.
 if [ "$out" = "$here" ]; then

@@ -35,6 +35,16 @@ pub const DEFAULT_TABLES: [&str; 8] = [
     "pbd-eta1.5.bssrdf",
 ];
 
+/// The anisotropic default tables (g = 0.8, issue 18 §3): photon beam diffusion and Monte Carlo
+/// transport at η = 1.33 and 1.4, on 88 radial nodes (80 left PBD's profile at 2.2e-3 of its
+/// target 2e-3; 88 is the most that fits 32 KiB).
+pub const ANISOTROPIC_TABLES: [&str; 4] = [
+    "pbd-eta1.33-g0.8.bssrdf",
+    "pbd-eta1.4-g0.8.bssrdf",
+    "mc-eta1.33-g0.8.bssrdf",
+    "mc-eta1.4-g0.8.bssrdf",
+];
+
 /// The Monte Carlo table in `tables/` (tested on its own terms: it tabulates a noisy,
 /// smoothed estimate, see `accuracy.rs`).
 pub const MONTE_CARLO_TABLE: &str = "mc-eta1.33.bssrdf";

@@ -72,6 +72,32 @@ fn pbd_eta_1_5() {
     check("pbd-eta1.5.bssrdf");
 }
 
+#[test]
+fn pbd_eta_1_33_g_0_8() {
+    check("pbd-eta1.33-g0.8.bssrdf");
+}
+#[test]
+fn pbd_eta_1_4_g_0_8() {
+    check("pbd-eta1.4-g0.8.bssrdf");
+}
+
+/// The Monte Carlo tables at g = 0.8 against their models, as `monte_carlo_eta_1_33`. Not in
+/// CI: rebuilding each model is its run, 2²¹ white photons and 2²⁵ short walks (≈ 5 min a table
+/// on 2 cores); CI re-bakes both tables byte for byte instead (`tables/regenerate.sh`), so the
+/// bytes measured here are the bytes shipped. `cargo test --release -p bssrdf-tests --test
+/// accuracy -- --ignored monte_carlo_g_0_8`.
+#[test]
+#[ignore = "≈ 10 min: both models' runs"]
+fn monte_carlo_g_0_8() {
+    for name in ["mc-eta1.33-g0.8.bssrdf", "mc-eta1.4-g0.8.bssrdf"] {
+        let bytes = read_table(name);
+        assert!(bytes.len() <= 32 * 1024);
+        let t = Table::from_bytes(&bytes).expect("valid table");
+        let model = spec_from_header(t.header()).build();
+        assert_targets(name, &measure(model.as_ref(), &t, &Plan::SUITE));
+    }
+}
+
 /// The Monte Carlo table against its model (the same white run, rebuilt from the header's
 /// photon count and the fixed seed), at the diffusion tables' targets on the suite plan (issue
 /// 18 §1): the model smooths the tallies as a ratio to a smooth reference and carries the tail

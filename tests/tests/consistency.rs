@@ -4,7 +4,7 @@
 use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::models::{ModelKind, ModelSpec};
 use bssrdf_runtime::{Precision, Table};
-use bssrdf_tests::{DEFAULT_TABLES, read_table};
+use bssrdf_tests::{ANISOTROPIC_TABLES, DEFAULT_TABLES, read_table};
 
 /// ∫ pdf over [a, b] by composite Simpson on `n` panels.
 fn integral(t: &Table<'_>, albedo: f32, a: f32, b: f32, n: usize) -> f64 {
@@ -19,7 +19,7 @@ fn integral(t: &Table<'_>, albedo: f32, a: f32, b: f32, n: usize) -> f64 {
 
 #[test]
 fn pdf_integrates_to_the_samplers_cdf() {
-    for name in DEFAULT_TABLES {
+    for name in DEFAULT_TABLES.into_iter().chain(ANISOTROPIC_TABLES) {
         let bytes = read_table(name);
         let t = Table::from_bytes(&bytes).unwrap();
         let mut worst = 0.0f64;

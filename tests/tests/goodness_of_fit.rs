@@ -18,7 +18,7 @@ use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::goodness::{ChiSquare, chi_square};
 use bssrdf_generator::models::{ModelKind, ModelSpec};
 use bssrdf_runtime::{Precision, Table};
-use bssrdf_tests::{DEFAULT_TABLES, MONTE_CARLO_TABLE, read_table};
+use bssrdf_tests::{ANISOTROPIC_TABLES, DEFAULT_TABLES, MONTE_CARLO_TABLE, read_table};
 
 const SAMPLES: u64 = 10_000_000;
 const BINS: usize = 100;
@@ -26,17 +26,21 @@ const SEED: u64 = 0x5EED_2026;
 const ALBEDOS: [f32; 5] = [0.3, 0.9, 0.99, 0.999, 0.9999];
 /// Bound on √(max(0, χ² − dof)/N) for the default f16 tables.
 const MAX_RMS_DISCREPANCY: f64 = 5e-3;
-/// Strict p-value threshold per test where the test is asserted strictly (20 PBD/Burley tests
-/// and 9 f32 tests: family-wise false alarm ≤ 3e-3).
+/// Strict p-value threshold per test where the test is asserted strictly (25 PBD/Burley/Monte
+/// Carlo tests, 20 of the g = 0.8 tables and 9 f32 tests: family-wise false alarm ≤ 6e-3).
 const P_MIN: f64 = 1e-4;
 /// Default tables asserted strictly (the Monte Carlo table has the same origin order and
 /// inverse-CDF layout as PBD).
-const STRICT: [&str; 5] = [
+const STRICT: [&str; 9] = [
     "pbd-eta1.33.bssrdf",
     "pbd-eta1.3.bssrdf",
     "pbd-eta1.5.bssrdf",
     "burley.bssrdf",
     MONTE_CARLO_TABLE,
+    ANISOTROPIC_TABLES[0],
+    ANISOTROPIC_TABLES[1],
+    ANISOTROPIC_TABLES[2],
+    ANISOTROPIC_TABLES[3],
 ];
 
 fn report(name: &str, c: &ChiSquare) {
@@ -49,7 +53,11 @@ fn report(name: &str, c: &ChiSquare) {
 #[test]
 fn default_tables_sample_their_pdf() {
     let mut failures = Vec::new();
-    for name in DEFAULT_TABLES.into_iter().chain([MONTE_CARLO_TABLE]) {
+    for name in DEFAULT_TABLES
+        .into_iter()
+        .chain([MONTE_CARLO_TABLE])
+        .chain(ANISOTROPIC_TABLES)
+    {
         let bytes = read_table(name);
         let t = Table::from_bytes(&bytes).unwrap();
         for a in ALBEDOS {

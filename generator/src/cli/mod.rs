@@ -232,7 +232,7 @@ fn parse_model(s: &str) -> Result<ModelKind, String> {
     })
 }
 
-fn parse_short_log2(s: &str) -> Result<u8, String> {
+pub(crate) fn parse_short_log2(s: &str) -> Result<u8, String> {
     s.parse::<u8>()
         .ok()
         .filter(|v| crate::models::MC_SHORT_LOG2.contains(v))

@@ -29,6 +29,15 @@ pub struct ReportArgs {
     /// η of the model-error section.
     #[arg(long, default_value_t = 1.33, value_parser = super::args::finite, allow_hyphen_values = true)]
     pub eta: f64,
+    /// Henyey–Greenstein anisotropy g of the model-error section (Monte Carlo walks it; the
+    /// diffusion models see it through the reduced coefficients, PBD also in its single
+    /// scattering).
+    #[arg(long, default_value_t = 0.0, value_parser = super::args::finite, allow_hyphen_values = true)]
+    pub g: f64,
+    /// log₂ of the short walks per photon of the model-error section's white run: 0, 2, 4 or
+    /// 6 (`bake --mc-short-log2`; 4 is what the g = 0.8 tables use).
+    #[arg(long, default_value_t = 0, value_parser = super::parse_short_log2)]
+    pub mc_short_log2: u8,
     /// Photons per Monte Carlo run of the model-error section, at most 2^24: the section costs
     /// ≈ 11 s + 1.4e-4 s per photon on 2 cores (2^20: ≈ 2.6 min, 2^24: ≈ 40 min).
     #[arg(long, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..=1 << 24), allow_hyphen_values = true)]
@@ -77,6 +86,7 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         for kind in crate::models::ModelKind::ALL {
             crate::models::ModelSpec {
                 eta: a.eta,
+                g: a.g,
                 ..crate::models::ModelSpec::new(kind)
             }
             .check_range()?;
@@ -165,7 +175,14 @@ pub fn run_report(a: &ReportArgs) -> Result<(), CliError> {
         if a.model_error {
             bar.set_message(format!("model error ({} photons per run)", a.mc_photons));
             bar.inc(1);
-            let section = crate::report::model_error::render_model_error(a.eta, a.mc_photons)?;
+            let section = crate::report::model_error::render_model_error(
+                crate::report::model_error::Setting {
+                    eta: a.eta,
+                    g: a.g,
+                    photons: a.mc_photons,
+                    short_log2: a.mc_short_log2,
+                },
+            )?;
             contents.extend(section.into_iter().map(|(_, bytes)| bytes));
         }
         bar.finish_and_clear();

@@ -1149,7 +1149,7 @@ impl Profile for McProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::monte_carlo::white_run_capped;
+    use crate::monte_carlo::{SHORT_CAP, white_run_capped};
 
     #[test]
     fn the_default_seed_is_the_tables_and_another_is_another_run() {
@@ -1307,6 +1307,66 @@ mod tests {
             assert!(n > 500.0);
             assert!((mean - 1.0).abs() < 4.0 * se, "g={g}: {mean} ± {se}");
         }
+    }
+
+    #[test]
+    fn short_walks_cut_the_noise_and_keep_the_mean() {
+        // g = 0.8: a white run of 2¹⁴ with 16 short walks per photon against an independent
+        // white run of 2¹⁶ (seed 77). The means agree (|z| < 4 with both errors), the short
+        // walks cut the stated error where short walks carry the row (measured ≈ √17 ≈ 4.1×
+        // at α' ≤ 0.7), and at α' = 1, where c* ≈ 0, the error is the white run's.
+        let (eta, g) = (1.33, 0.8);
+        let white = MonteCarloModel::with_seed(eta, g, 1 << 14, WHITE_RUN_SEED, &|_| {});
+        let plan = RunPlan {
+            photons: 1 << 14,
+            short: 1 << 18,
+        };
+        let both = MonteCarloModel::with_plan(eta, g, plan, WHITE_RUN_SEED, &|_| {});
+        assert_eq!(
+            both.run().exits,
+            white.run().exits,
+            "the white part is the same run"
+        );
+        assert!(both.run().short_exits.iter().all(|e| e.0 < SHORT_CAP));
+        let reference = MonteCarloModel::with_seed(eta, g, 1 << 16, 77, &|_| {});
+        for albedo in [0.05, 0.2, 0.5, 0.7, 0.9, 0.99, 1.0] {
+            let (m, se) = both.multiple_scattering(albedo);
+            let (mw, sew) = white.multiple_scattering(albedo);
+            let (mr, ser) = reference.multiple_scattering(albedo);
+            let z = (m - mr) / (se * se + ser * ser).sqrt();
+            eprintln!(
+                "α'={albedo}: {m:.6} ± {se:.1e} (white alone {mw:.6} ± {sew:.1e}), reference {mr:.6} ± {ser:.1e}, z = {z:+.2}"
+            );
+            assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
+            if albedo <= 0.7 {
+                assert!(se < 0.4 * sew, "α'={albedo}: {se} vs {sew}");
+            }
+            assert!(se <= 1.05 * sew, "α'={albedo}: {se} vs {sew}");
+        }
+        // Energy: a white row keeps it, the short walks' share included.
+        let rho = both.rho_eff(1.0);
+        let se = both.rho_eff_stderr(1.0);
+        assert!((rho - 1.0).abs() < 4.0 * se, "{rho} ± {se}");
+    }
+
+    #[test]
+    fn stratified_moments_without_short_walks_are_the_plain_estimate() {
+        // The strata must not move a white-only table by a bit.
+        let mut m = Moments::default();
+        for (i, w) in [0.3, 0.01, 0.7, 0.2].into_iter().enumerate() {
+            m.add(Part::WhiteHigh, w * (i + 1) as f64, w * w * (i + 1) as f64);
+        }
+        let s = Strata {
+            boundary: 0,
+            n_white: 1000.0,
+            n_short: 0.0,
+            c: 0.0,
+        };
+        let (mean, var) = m.mean_var(&s.mixed_for(&m));
+        let want = m.wh.0 / 1000.0;
+        assert_eq!(mean.to_bits(), want.to_bits());
+        let want_var = (m.wh.1 / 1000.0 - want * want).max(0.0) / 1000.0;
+        assert_eq!(var.to_bits(), want_var.to_bits());
     }
 
     #[test]

@@ -30,10 +30,24 @@ const MODELS: [ModelKind; 4] = [
 /// The files [`render_model_error`] returns, in order.
 pub const FILES: [&str; 3] = ["model_rho_eff.png", "model_profiles.png", "model_error.md"];
 
-/// Writes `model_error.md`, `model_rho_eff.png` and `model_profiles.png` into `dir`, for η and
-/// g = 0, with `photons` per Monte Carlo run. Returns the Markdown.
-pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, ReportError> {
-    let files = render_model_error(eta, photons)?;
+/// What the section compares at: η, g, and the Monte Carlo budget.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    /// Relative index of refraction.
+    pub eta: f64,
+    /// Henyey–Greenstein anisotropy: the diffusion models see it through the reduced
+    /// coefficients (and PBD's single scattering), Monte Carlo walks it.
+    pub g: f64,
+    /// Photons per Monte Carlo run (the white run and each profile run).
+    pub photons: u64,
+    /// log₂ of the white run's short walks per photon ([`ModelSpec::mc_short_log2`]).
+    pub short_log2: u8,
+}
+
+/// Writes `model_error.md`, `model_rho_eff.png` and `model_profiles.png` into `dir` for
+/// `setting`. Returns the Markdown.
+pub fn write_model_error(dir: &Path, setting: Setting) -> Result<String, ReportError> {
+    let files = render_model_error(setting)?;
     std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
         path: dir.to_path_buf(),
         source,
@@ -47,11 +61,8 @@ pub fn write_model_error(dir: &Path, eta: f64, photons: u64) -> Result<String, R
 
 /// The model-error section's [`FILES`] in memory, nothing written: the comparison computed once,
 /// then the Markdown and the two plots drawn from it.
-pub fn render_model_error(
-    eta: f64,
-    photons: u64,
-) -> Result<Vec<(&'static str, Vec<u8>)>, ReportError> {
-    let c = Comparison::compute(eta, photons);
+pub fn render_model_error(setting: Setting) -> Result<Vec<(&'static str, Vec<u8>)>, ReportError> {
+    let c = Comparison::compute(setting);
     let md = c.markdown();
     Ok(vec![
         (FILES[0], c.rho_plot()?),
@@ -67,8 +78,10 @@ type RhoRow = (f64, (f64, f64), Vec<f64>);
 /// Everything the section shows, computed once.
 struct Comparison {
     eta: f64,
+    g: f64,
     photons: u64,
-    /// The diffusion models at η, g = 0, in [`MODELS`] order.
+    short_log2: u8,
+    /// The diffusion models at η and g, in [`MODELS`] order.
     models: Vec<(ModelKind, Box<dyn Model>)>,
     /// The Monte Carlo model (`bake --model mc`'s estimator) behind the ρ_eff comparison.
     mc: MonteCarloModel,
@@ -85,26 +98,47 @@ struct Comparison {
 
 impl Comparison {
     /// The models, the Monte Carlo ρ_eff rows and the profile runs.
-    fn compute(eta: f64, photons: u64) -> Comparison {
+    fn compute(setting: Setting) -> Comparison {
+        let Setting {
+            eta,
+            g,
+            photons,
+            short_log2,
+        } = setting;
         let models: Vec<_> = MODELS
             .iter()
             .map(|&k| {
                 let mut s = ModelSpec::new(k);
                 s.eta = eta;
+                s.g = g;
                 (k, s.build())
             })
             .collect();
         // ρ_eff and its standard error from the one Monte Carlo estimator: the tabulated model
         // `bake --model mc` uses (white run of `photons`, exact single scattering), per unit
         // power entering (the models' convention).
-        let mc = MonteCarloModel::new(eta, 0.0, photons);
+        let spec = ModelSpec {
+            eta,
+            g,
+            mc_short_log2: short_log2,
+            ..ModelSpec::new(ModelKind::MonteCarlo)
+        };
+        let mc = MonteCarloModel::with_plan(
+            eta,
+            g,
+            spec.mc_plan_with(photons),
+            crate::models::WHITE_RUN_SEED,
+            &|_| {},
+        );
         let rows = rho_rows(&models, &mc);
         let worst = worst_rows(&rows);
         let bins = Bins::log_linear(48, 0.05, 60.0);
-        let profiles = profile_runs(eta, photons, &bins);
+        let profiles = profile_runs(eta, g, photons, &bins);
         Comparison {
             eta,
+            g,
             photons,
+            short_log2,
             models,
             mc,
             rows,
@@ -122,11 +156,20 @@ impl Comparison {
     /// `model_error.md`: the ρ_eff table, the largest differences, the profile table, the
     /// plots' links.
     fn markdown(&self) -> String {
-        let (eta, photons) = (self.eta, self.photons);
+        let (eta, g, photons) = (self.eta, self.g, self.photons);
+        let short = if self.short_log2 == 0 {
+            String::new()
+        } else {
+            format!(
+                " and {} short walks (≤ {} collisions) per white photon",
+                1u64 << self.short_log2,
+                crate::monte_carlo::SHORT_CAP
+            )
+        };
         let mut md = String::new();
         let _ = writeln!(
             md,
-            "# Diffusion models against Monte Carlo transport (η = {eta}, g = 0)\n\nMonte Carlo: {photons} photons per run (white run for ρ_eff; one run per albedo for the profiles), standard errors beside the values. Everything is per unit power entering the medium (the models' convention; the entry Fresnel factor 1 − F(1) is the renderer's).\n"
+            "# Diffusion models against Monte Carlo transport (η = {eta}, g = {g})\n\nMonte Carlo: {photons} photons per run (white run for ρ_eff{short}; one run per albedo for the profiles), standard errors beside the values. The diffusion models see g through the reduced coefficients (photon beam diffusion also in its single scattering); Monte Carlo walks the Henyey–Greenstein phase function. Everything is per unit power entering the medium (the models' convention; the entry Fresnel factor 1 − F(1) is the renderer's).\n"
         );
         self.rho_table(&mut md);
         self.worst_list(&mut md);
@@ -207,12 +250,12 @@ impl Comparison {
 
     /// `model_rho_eff.png`: model − MC over 1 − α', with the MC ±2σ band.
     fn rho_plot(&self) -> Result<Vec<u8>, ReportError> {
-        let (eta, rows) = (self.eta, &self.rows);
+        let (eta, g, rows) = (self.eta, self.g, &self.rows);
         let lim = self.worst.iter().map(|w| w.0).fold(0.01, f64::max) * 1.1;
         draw(960, 520, |root| {
             let mut ch = frame(
                 root,
-                format!("ρ_eff(model) − ρ_eff(Monte Carlo), η = {eta}, g = 0 (grey: MC ±2σ)"),
+                format!("ρ_eff(model) − ρ_eff(Monte Carlo), η = {eta}, g = {g} (grey: MC ±2σ)"),
                 18,
                 12,
                 (36, 64),
@@ -352,7 +395,7 @@ fn worst_rows(rows: &[RhoRow]) -> Vec<(f64, f64)> {
 
 /// One Monte Carlo run of `photons` per [`PROFILE_ALBEDOS`] entry, tallied on `bins`, per unit
 /// power entering.
-fn profile_runs(eta: f64, photons: u64, bins: &Bins) -> Vec<(f64, Tally)> {
+fn profile_runs(eta: f64, g: f64, photons: u64, bins: &Bins) -> Vec<(f64, Tally)> {
     PROFILE_ALBEDOS
         .iter()
         .map(|&a| {
@@ -360,7 +403,7 @@ fn profile_runs(eta: f64, photons: u64, bins: &Bins) -> Vec<(f64, Tally)> {
                 &Setup {
                     albedo: a,
                     eta,
-                    g: 0.0,
+                    g,
                     photons,
                     seed: 0xAB ^ a.to_bits(),
                     analog: false,
