@@ -33,11 +33,12 @@ const CHECKSUM_AT: usize = 20;
 /// Most shards a run may be split into.
 pub const MAX_SHARDS: u32 = 1 << 20;
 
-/// The largest payload a legal tally can have: every photon of the largest run (2³⁴) exiting,
-/// at most 10 bytes per exit (a varint u32 and an f32), plus room for the chunk records and the
-/// identity. Files declaring more are refused before anything is read past the prefix.
+/// The largest payload a legal tally can have: every walk of the largest run (2³⁴ white
+/// photons and at most 2³⁴ short walks) exiting, at most 10 bytes per exit (a varint u32 and
+/// an f32), plus room for the chunk records and the identity. Files declaring more are refused
+/// before anything is read past the prefix.
 pub const fn max_payload_bytes() -> u64 {
-    10 * (1u64 << 34) + 64 * ((1u64 << 34) / CHUNK) + (1 << 16)
+    2 * (10 * (1u64 << 34) + 64 * ((1u64 << 34) / CHUNK)) + (1 << 16)
 }
 
 /// What every shard of one bake shares, and must share for a merge.
@@ -184,6 +185,13 @@ impl RunId {
             return Err(format!(
                 "short walks 2^{} per photon (this build walks 2^0, 2^2, 2^4 or 2^6)",
                 self.spec.model.mc_short_log2
+            ));
+        }
+        let m = &self.spec.model;
+        if m.mc_short_log2 > 0 && u32::from(m.mc_photons_log2) + u32::from(m.mc_short_log2) > 34 {
+            return Err(format!(
+                "2^{} short walks per photon of 2^{}: more than 2^34 short walks",
+                m.mc_short_log2, m.mc_photons_log2
             ));
         }
         if !(12..=34).contains(&self.spec.model.mc_photons_log2) {

@@ -116,6 +116,66 @@ fn merged_shards_are_the_single_process_bake_byte_for_byte() {
 }
 
 #[test]
+fn short_walks_shard_and_merge_byte_for_byte() {
+    // With short walks the run has 4 white and 16 short chunks; 3 shards take both kinds, out
+    // of order, and the merge is the single-process bake. The header records the short walks,
+    // so the table describes its own model.
+    let d = scratch("short");
+    let extra = ["--g", "0.5", "--mc-short-log2", "2"];
+    let single = d.join("single.bssrdf");
+    let mut args = vec!["bake"];
+    args.extend(SMALL);
+    args.extend(extra);
+    args.extend(["--no-check", "-o", s(&single)]);
+    let (rc, _, err) = run(&args);
+    assert_eq!(rc, 0, "{err}");
+    let want = std::fs::read(&single).unwrap();
+    let parts = bake_shards(&d, 3, &[0, 1, 2], &extra, "");
+    let table = d.join("merged.bssrdf");
+    let (rc, _, err) = run(&[
+        "merge",
+        s(&parts[2]),
+        s(&parts[0]),
+        s(&parts[1]),
+        "-o",
+        s(&table),
+        "--no-check",
+        "--quiet",
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    assert!(std::fs::read(&table).unwrap() == want, "merged differs");
+    // Not the white-only bake: the short walks are in it.
+    let white = d.join("white.bssrdf");
+    let mut args = vec!["bake"];
+    args.extend(SMALL);
+    args.extend(["--g", "0.5", "--no-check", "-o", s(&white)]);
+    assert_eq!(run(&args).0, 0);
+    assert!(std::fs::read(&white).unwrap() != want);
+    // A shard of another short-walk count is a named mismatch.
+    let other = bake_shards(&d, 3, &[1], &["--g", "0.5", "--mc-short-log2", "4"], "s4-");
+    let bad = d.join("bad.bssrdf");
+    let (rc, _, err) = run(&[
+        "merge",
+        s(&parts[0]),
+        s(&other[0]),
+        s(&parts[2]),
+        "-o",
+        s(&bad),
+        "--quiet",
+    ]);
+    assert_eq!(rc, 2, "{err}");
+    assert!(err.contains("short walks 2^4"), "{err}");
+    // Values the header cannot hold are refused up front, naming the option.
+    let x = d.join("x.bssrdf");
+    let mut args = vec!["bake"];
+    args.extend(SMALL);
+    args.extend(["--mc-short-log2", "3", "-o", s(&x)]);
+    let (rc, _, err) = run(&args);
+    assert_eq!(rc, 2);
+    assert!(err.contains("--mc-short-log2"), "{err}");
+}
+
+#[test]
 fn bad_shard_options_are_named_before_any_work() {
     let d = scratch("options");
     let t = d.join("p.tally");

@@ -130,6 +130,18 @@ impl ModelArgs {
             mc_short_log2: self.mc_short_log2,
         };
         spec.check_range()?;
+        let total = u32::from(spec.mc_photons_log2) + u32::from(spec.mc_short_log2);
+        if spec.kind == ModelKind::MonteCarlo && spec.mc_short_log2 > 0 && total > 34 {
+            return Err(error::BadValue::new(
+                "--mc-short-log2",
+                spec.mc_short_log2.to_string(),
+                format!(
+                    "2^{} photons with 2^{} short walks each are 2^{total} walks, more than 2^34",
+                    spec.mc_photons_log2, spec.mc_short_log2
+                ),
+            )
+            .into());
+        }
         Ok(spec)
     }
 }
