@@ -242,7 +242,15 @@ fn monte_carlo_noise(spec: &crate::models::ModelSpec, m: &MonteCarloModel) -> St
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\n## Monte Carlo noise\n\nThe errors above compare the table with the function it tabulates: one white run of {photons} photons (seeded, so the model is rebuilt exactly), exact single scattering plus smoothed k ≥ 2 tallies. Against the true transport the table also carries the run's statistical error:\n\n- {:.1} collisions per photon; {} walks ({:.2e} of all) stopped at {} collisions — put back analytically (their first-return law and lateral spread), which matters for rows with 1 − α' ≲ 1e-4: at α' = 1 they carry that fraction of ρ_eff.\n",
+        "\n## Monte Carlo noise\n\nThe errors above compare the table with the function it tabulates: one white run of {photons} photons{} (seeded, so the model is rebuilt exactly), exact single scattering plus smoothed k ≥ 2 tallies. Against the true transport the table also carries the run's statistical error:\n\n- {:.1} collisions per white photon (short walks included); {} walks ({:.2e} of all) stopped at {} collisions — put back analytically (their first-return law and lateral spread), which matters for rows with 1 − α' ≲ 1e-4: at α' = 1 they carry that fraction of ρ_eff.\n",
+        if run.short_photons == 0 {
+            String::new()
+        } else {
+            format!(
+                " and {} short walks (at most {} collisions, combined with the white run's exits below that count at the variance-minimising weight)",
+                run.short_photons, run.short_cap
+            )
+        },
         run.collisions as f64 / photons as f64,
         run.truncated,
         run.truncated as f64 / photons as f64,
