@@ -2,8 +2,9 @@
 //! One `name value` pair per line:
 //!
 //! - `cores N`;
-//! - `bake_s.<table> S` for each of the 8 diffusion tables (names as in regenerate.sh);
-//! - `bake_s.all_diffusion S`, the 8 baked one after the other, each on all cores;
+//! - `bake_s.<table> S` for each of the 10 diffusion tables (names as in regenerate.sh, the
+//!   g = 0.8 PBD tables included);
+//! - `bake_s.all_diffusion S`, the 10 baked one after the other, each on all cores;
 //! - with `--one-thread`, the same on one thread (`bake_s_1_thread.<table>`,
 //!   `bake_s_1_thread.all_diffusion`) and `speedup.all_diffusion`;
 //! - with `--mc`, `bake_s.mc-eta1.33 S` (the Monte Carlo table, ≈ 60 s, white run included).
@@ -19,25 +20,38 @@ use bssrdf_generator::bake::{BakeSpec, GridSpec, bake};
 use bssrdf_generator::models::{ModelKind, ModelSpec};
 use std::time::Instant;
 
-/// The diffusion tables of `tables/regenerate.sh`, in its order.
-const TABLES: [(&str, ModelKind, f64); 8] = [
-    ("dipole-eta1.33", ModelKind::Dipole, 1.33),
-    ("better-dipole-eta1.33", ModelKind::BetterDipole, 1.33),
-    ("pbd-eta1.33", ModelKind::PhotonBeam, 1.33),
-    ("burley", ModelKind::Burley, 1.33),
-    ("dipole-eta1.3", ModelKind::Dipole, 1.3),
-    ("dipole-eta1.5", ModelKind::Dipole, 1.5),
-    ("pbd-eta1.3", ModelKind::PhotonBeam, 1.3),
-    ("pbd-eta1.5", ModelKind::PhotonBeam, 1.5),
+/// The diffusion tables of `tables/regenerate.sh`, in its order: name, model, η, g, radial
+/// nodes.
+const TABLES: [(&str, ModelKind, f64, f64, u16); 10] = [
+    ("dipole-eta1.33", ModelKind::Dipole, 1.33, 0.0, 80),
+    (
+        "better-dipole-eta1.33",
+        ModelKind::BetterDipole,
+        1.33,
+        0.0,
+        80,
+    ),
+    ("pbd-eta1.33", ModelKind::PhotonBeam, 1.33, 0.0, 80),
+    ("burley", ModelKind::Burley, 1.33, 0.0, 80),
+    ("dipole-eta1.3", ModelKind::Dipole, 1.3, 0.0, 80),
+    ("dipole-eta1.5", ModelKind::Dipole, 1.5, 0.0, 80),
+    ("pbd-eta1.3", ModelKind::PhotonBeam, 1.3, 0.0, 80),
+    ("pbd-eta1.5", ModelKind::PhotonBeam, 1.5, 0.0, 80),
+    ("pbd-eta1.33-g0.8", ModelKind::PhotonBeam, 1.33, 0.8, 88),
+    ("pbd-eta1.4-g0.8", ModelKind::PhotonBeam, 1.4, 0.8, 88),
 ];
 
-fn spec(kind: ModelKind, eta: f64) -> BakeSpec {
+fn spec(kind: ModelKind, eta: f64, g: f64, n_radius: u16) -> BakeSpec {
     BakeSpec {
         model: ModelSpec {
             eta,
+            g,
             ..ModelSpec::new(kind)
         },
-        grid: GridSpec::for_model(kind),
+        grid: GridSpec {
+            n_radius,
+            ..GridSpec::for_model(kind)
+        },
     }
 }
 
@@ -58,8 +72,11 @@ fn time(spec: &BakeSpec, threads: usize) -> f64 {
 /// `prefix.all_diffusion`; returns the total.
 fn all_diffusion(prefix: &str, threads: usize) -> f64 {
     let start = Instant::now();
-    for (name, kind, eta) in TABLES {
-        println!("{prefix}.{name} {:.4}", time(&spec(kind, eta), threads));
+    for (name, kind, eta, g, n) in TABLES {
+        println!(
+            "{prefix}.{name} {:.4}",
+            time(&spec(kind, eta, g, n), threads)
+        );
     }
     let total = start.elapsed().as_secs_f64();
     println!("{prefix}.all_diffusion {total:.3}");
@@ -77,7 +94,7 @@ fn main() {
         println!("speedup.all_diffusion {:.2}", one / all);
     }
     if flag("--mc") {
-        let mc = time(&spec(ModelKind::MonteCarlo, 1.33), cores);
+        let mc = time(&spec(ModelKind::MonteCarlo, 1.33, 0.0, 80), cores);
         println!("bake_s.mc-eta1.33 {mc:.3}");
     }
 }
