@@ -1,43 +1,68 @@
-//! A table decoded once into f32 cubics, for queries at a free albedo per call (textured
+//! A table decoded once into f32 polynomials, for queries at a free albedo per call (textured
 //! materials, volumetric paths, anything that cannot build a [`Material`](crate::Material)).
 //!
 //! [`Table`] reads its f16 bytes in place: every query computes Catmull-Rom weights along the
 //! albedo axis with branches for the end intervals, then, for each of four rows, a second set of
-//! weights along the row and four f16 decodes: ~750 instructions for one `sample`, most of
-//! them the same on every call. [`PreparedTable`] does that work once, into storage the caller
-//! owns (no allocation here):
+//! weights along the row and four f16 decodes, and between them an exp for r_end, a
+//! pseudo-logarithm and its derivative for the radial warp and a division: ~750 instructions
+//! for one `sample`, most of them the same on every call. [`PreparedTable`] does that work
+//! once, into storage the caller owns (no allocation here), and stores what the queries return:
 //!
-//! - every row's Catmull-Rom interpolation along the radius (or u) is stored as per-interval
-//!   polynomial coefficients [a, b, c, d] in f32, the table's quadratic end ghosts folded in, so
-//!   a row costs one 16-byte load and no weights;
-//! - one ghost row is stored at each end of the albedo axis (the quadratic extrapolation the
-//!   table folds into its end weights, p₋₁ = 3p₀ − 3p₁ + p₂, which is linear and so applies
-//!   to coefficients as well), so the albedo weights are plain Catmull-Rom, without branches;
-//! - a query blends the four rows' coefficient vectors with those weights (four 4-wide
-//!   multiply-adds) and evaluates one cubic;
-//! - the inverse of ρ_eff is stored the same way.
+//! - every grid is stored as **bicubic patches**, one per albedo interval × grid interval: the
+//!   table's Catmull-Rom interpolation across the four rows (the albedo weights are cubics in
+//!   the albedo fraction) of the rows' Catmull-Rom cubics along the radius (or u), multiplied
+//!   out into 4 × 4 power-basis coefficients (in f64, rounded once), the table's quadratic end
+//!   ghosts folded in. A lookup is one 64-byte read, a 4-wide Horner step in the albedo
+//!   fraction and one cubic: no weights, no blending of rows;
+//! - the row record is stored per albedo interval as a **polynomial in the albedo fraction**
+//!   of what the queries use: r_end itself and 1/r_end (degree-5 Chebyshev interpolants of the
+//!   exp of the table's interpolated ln r_end, within 1e-8 relative on the default tables),
+//!   1/w(r_end) and ρ_eff/α' (the table's cubics, exact), so no query takes an exp;
+//! - the radial warp λ(1 + r/r₀), its derivative times the origin factor, the origin factor
+//!   and 1/(2πr) are **tabulated on the bits of r** (16 cubic intervals per octave, fitted to
+//!   the exact f64 functions), so the pdf and the profile take no logarithm and no division;
+//! - grid positions in albedo and u come from the bits of 1 − α' (or α') and of u (or 1 − u)
+//!   (`bit_warp`), picked with min, not a branch;
+//! - the inverse of ρ_eff is stored as per-interval cubics.
 //!
-//! The arithmetic is the table's up to the order of rounding, so every query agrees with
-//! [`Table`]'s to a few f32 ulps of the values it blends (tested over random and edge inputs on
-//! every default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
+//! The arithmetic is the table's up to rounding and the fits (each far below the table's own
+//! error), so every query agrees with [`Table`]'s (tested over random and edge inputs on every
+//! default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
 //!
-//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, about 230 KiB for the default
+//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, about 830 KiB for the default
 //! 62 × 80 × 72 grid.
 
 use crate::Albedo;
-use crate::axis::UAxis;
+use crate::axis::{UAxis, plog2_derivative_f64, plog2_f64};
 use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
-use crate::interp::{catmull_rom_weights, end_ghost, interval_cubic};
+use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interval_cubic};
 use crate::material::LANES;
-use crate::math::{clamp_or, exp, exp_m1, floor_index, select, sqrt};
+use crate::math::{exp_m1, floor_index, select, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
-use core::f32::consts::PI;
 
-/// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or one row record.
+/// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or four lanes of one
+/// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
+
+/// Terms of the per-albedo-interval row polynomials (degree 5).
+const ROW_TERMS: usize = 6;
+/// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
+const RADIAL_SUB_BITS: u32 = 4;
+/// Biased exponent of the radial table's first octave: r = 2⁻⁶⁴ (smaller radii read it).
+const RADIAL_FIRST_OCTAVE: u32 = 127 - 64;
+/// Octaves of the radial table: 2⁻⁶⁴ up to 2³³ (beyond [`R_END_MAX`]).
+const RADIAL_OCTAVES: usize = 97;
+/// Entries of the radial table (four cubics each).
+const RADIAL_LEN: usize = RADIAL_OCTAVES << RADIAL_SUB_BITS;
+/// The smallest radius the radial table resolves, 2⁻⁶⁴.
+const R_LOW: f32 = 5.421_010_9e-20;
+/// r_end as the queries use it is clamped into [2⁻¹⁶, 2³²] (the format's rows hold
+/// ln r_end ∈ [−10, 20]; this only bounds what interpolation of a hostile table can reach).
+const R_END_MIN: f32 = 1.525_878_9e-5;
+const R_END_MAX: f32 = 4_294_967_296.0;
 
 /// The storage given to [`Table::prepare`] is shorter than the table needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,8 +85,8 @@ impl core::fmt::Display for StorageTooSmall {
 
 impl core::error::Error for StorageTooSmall {}
 
-/// A [`Table`] decoded into f32 per-interval cubics held in caller-owned storage: the same
-/// queries, several times faster, at any albedo per call (see the module docs).
+/// A [`Table`] decoded into f32 polynomials held in caller-owned storage: the same queries,
+/// several times faster, at any albedo per call (see the module docs).
 ///
 /// ```
 /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
@@ -79,27 +104,33 @@ impl core::error::Error for StorageTooSmall {}
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedTable<'s> {
     header: Header,
-    /// Padded rows: [ln r_end, ρ_eff/α', 1/w(r_end), 0], ghost rows at both ends.
+    /// Per albedo interval, [`ROW_TERMS`] power-basis coefficients (constant first) of the
+    /// lanes [r_end, 1/r_end, 1/w(r_end), ρ_eff/α'] in the albedo fraction.
     rows: &'s [Cubic],
-    /// (N_r − 1) intervals × padded rows, interval-major: the four rows one query blends are
-    /// adjacent (one bounds check, one or two cache lines).
+    /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
+    /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
     profile: &'s [Cubic],
-    forward: &'s [Cubic],
-    /// (N_u − 1) intervals × padded rows.
     inverse: &'s [Cubic],
+    /// The forward CDF (cdf only; off the hot paths): per-interval row cubics, (N_r − 1)
+    /// intervals × padded rows (ghost rows at both ends), blended with Catmull-Rom weights.
+    forward: &'s [Cubic],
     /// N_ρ − 1 intervals of √(1 − α') over σ = √(ρ/ρ_max).
     inverse_albedo: &'s [Cubic],
     /// Row position on the bits of 1 − α' (up to ½), then of α'.
     albedo_warp: &'s [Cubic],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
     u_warp: &'s [Cubic],
+    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀),
+    /// F(r) = g(r)·λ′(1 + r/r₀)/r₀, g(r), 1/(2πr)] with g(r) the origin factor
+    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m.
+    radial: &'s [Cubic],
     c: Consts,
 }
 
 /// Header values in the form the queries use them.
 #[derive(Clone, Copy, Debug)]
 struct Consts {
-    /// N_a + 2 (rows per interval in the grids).
+    /// N_a + 2 (rows per interval in the forward grid).
     padded: usize,
     albedo_last: f32,
     albedo_last_interval: usize,
@@ -112,29 +143,28 @@ struct Consts {
     rho_intervals: usize,
     inv_rho_max: f32,
     inv_tail_factor: f32,
-    inv_r0: f32,
-    r0: f32,
-    r1: f32,
     k: f32,
     order_one: bool,
+    /// Smallest radius with a nonzero pdf: 0 (m = 0), [`R_LOW`] (m = 1, where pdf ∝ r).
+    r_lo: f32,
 }
 
 /// Per-albedo values every query needs first.
 #[derive(Clone, Copy, Debug)]
 struct At {
-    /// First padded row and the four Catmull-Rom weights.
+    /// Albedo interval and the fraction in it.
     row: usize,
-    w: [f32; 4],
-    /// Blended [ln r_end, ρ_eff/α', 1/w(r_end)].
-    ln_r_end: f32,
-    rho: f32,
+    t: f32,
+    r_end: f32,
+    inv_r_end: f32,
     inv_w_end: f32,
+    rho: f32,
 }
 
 impl Table<'_> {
     /// Decodes this table into `storage` (at least [`PreparedTable::storage_len`] cubics; the
     /// rest is left as is) and returns the [`PreparedTable`] reading it. Cost: one pass over
-    /// the table (about 50 µs for a default table).
+    /// the table (about 1 ms for a default table).
     ///
     /// # Errors
     ///
@@ -148,11 +178,18 @@ impl Table<'_> {
 }
 
 impl<'s> PreparedTable<'s> {
-    /// Cubics a prepared `table` needs: (N_a + 2)(2N_r + N_u − 2) + N_ρ − 1 + 4 · 1024.
+    /// Cubics a prepared `table` needs: (N_a − 1)(6 + 4(N_r − 1) + 4(N_u − 1))
+    /// + (N_a + 2)(N_r − 1) + N_ρ − 1 + 4 · 1024 + 4 · 1552 (52 261 for the default
+    /// 62 × 80 × 72 × 128 grid: 836 176 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
-        let (rows, r, u, rho) = dims(h);
-        rows * (1 + 2 * (r - 1) + (u - 1)) + (rho - 1) + 4 * WARP_LEN
+        let (padded, r, u, rho) = dims(h);
+        let intervals = padded - 3;
+        intervals * (ROW_TERMS + 4 * (r - 1) + 4 * (u - 1))
+            + padded * (r - 1)
+            + (rho - 1)
+            + 4 * WARP_LEN
+            + 4 * RADIAL_LEN
     }
 
     fn new(table: &Table<'_>, storage: &'s mut [Cubic]) -> Result<Self, StorageTooSmall> {
@@ -166,13 +203,15 @@ impl<'s> PreparedTable<'s> {
         let h = *table.header();
         let (padded, nr, nu, nrho) = dims(&h);
         let na = padded - 2;
-        let (rows, rest) = storage.split_at_mut(padded);
-        let (profile, rest) = rest.split_at_mut(padded * (nr - 1));
+        let intervals = na - 1;
+        let (rows, rest) = storage.split_at_mut(intervals * ROW_TERMS);
+        let (profile, rest) = rest.split_at_mut(intervals * (nr - 1) * 4);
+        let (inverse, rest) = rest.split_at_mut(intervals * (nu - 1) * 4);
         let (forward, rest) = rest.split_at_mut(padded * (nr - 1));
-        let (inverse, rest) = rest.split_at_mut(padded * (nu - 1));
         let (inverse_albedo, rest) = rest.split_at_mut(nrho - 1);
         let (albedo_warp, rest) = rest.split_at_mut(2 * WARP_LEN);
-        let u_warp = &mut rest[..2 * WARP_LEN];
+        let (u_warp, rest) = rest.split_at_mut(2 * WARP_LEN);
+        let radial = &mut rest[..4 * RADIAL_LEN];
 
         // Padded row p is table row p − 1; rows −1 and N_a are the quadratic ghosts.
         let ghost = |f: &dyn Fn(usize) -> f32, p: usize| -> f32 {
@@ -183,23 +222,57 @@ impl<'s> PreparedTable<'s> {
             }
         };
         let record = |row: usize, field: usize| table.row_field(row * ROW_FIELDS + field);
-        for (p, out) in rows.iter_mut().enumerate() {
-            *out = [
-                ghost(&|i| record(i, 0), p),
-                ghost(&|i| record(i, 2), p),
-                ghost(&|i| record(i, 4), p),
-                0.0,
-            ];
-        }
-        for (grid, out, n) in [
-            (0, &mut *profile, nr),
-            (1, &mut *forward, nr),
-            (2, &mut *inverse, nu),
-        ] {
-            for p in 0..padded {
-                let node = |j: usize| ghost(&|i| table.grid_value(grid, i, j), p);
-                fill_intervals(&node, n, &mut |j, c| out[j * padded + p] = c);
+
+        // Row polynomials: albedo interval i spans table rows i, i + 1 (padded i + 1, i + 2).
+        for i in 0..intervals {
+            let lane = |field: usize| -> [f64; 4] {
+                let v = |p: usize| f64::from(ghost(&|r| record(r, field), p));
+                interval_cubic_f64(v(i), v(i + 1), v(i + 2), v(i + 3))
+            };
+            let ln_r_end = lane(0);
+            let cubic_at = |c: &[f64; 4], t: f64| c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+            let r_end = chebyshev_fit(|t| libm::exp(cubic_at(&ln_r_end, t)));
+            let inv_r_end = chebyshev_fit(|t| libm::exp(-cubic_at(&ln_r_end, t)));
+            let (w_end, rho) = (lane(4), lane(2));
+            for (q, out) in rows[i * ROW_TERMS..(i + 1) * ROW_TERMS]
+                .iter_mut()
+                .enumerate()
+            {
+                let cubic = |c: &[f64; 4]| c.get(q).copied().unwrap_or(0.0) as f32;
+                *out = [
+                    r_end[q] as f32,
+                    inv_r_end[q] as f32,
+                    cubic(&w_end),
+                    cubic(&rho),
+                ];
             }
+        }
+        // Bicubic patches of the profile and inverse grids.
+        for (grid, out, n) in [(0, &mut *profile, nr), (2, &mut *inverse, nu)] {
+            for i in 0..intervals {
+                // The four padded rows' interval cubics along the grid, in f64.
+                let row_cubic = |p: usize, j: usize| -> [f64; 4] {
+                    let node = |col: usize| ghost(&|r| table.grid_value(grid, r, col), p);
+                    let v = |col: isize| -> f64 { f64::from(row_node(&node, n, col)) };
+                    let j = j as isize;
+                    interval_cubic_f64(v(j - 1), v(j), v(j + 1), v(j + 2))
+                };
+                for j in 0..n - 1 {
+                    let c: [[f64; 4]; 4] = core::array::from_fn(|k| row_cubic(i + k, j));
+                    // Coefficient q of ta^e: the Catmull-Rom cubic across the rows, per q.
+                    let patch = &mut out[(i * (n - 1) + j) * 4..][..4];
+                    for q in 0..4 {
+                        let across = interval_cubic_f64(c[0][q], c[1][q], c[2][q], c[3][q]);
+                        for (e, p) in patch.iter_mut().enumerate() {
+                            p[q] = across[e] as f32;
+                        }
+                    }
+                }
+            }
+        }
+        for p in 0..padded {
+            let node = |j: usize| ghost(&|i| table.grid_value(1, i, j), p);
+            fill_intervals(&node, nr, &mut |j, c| forward[j * padded + p] = c);
         }
         fill_intervals(&|j| table.inverse_albedo_value(j), nrho, &mut |j, c| {
             inverse_albedo[j] = c;
@@ -227,6 +300,7 @@ impl<'s> PreparedTable<'s> {
             },
             high,
         );
+        fit_radial(&h, radial);
 
         let c = Consts {
             padded,
@@ -241,21 +315,20 @@ impl<'s> PreparedTable<'s> {
             rho_intervals: nrho - 1,
             inv_rho_max: 1.0 / h.rho_max,
             inv_tail_factor: 1.0 / h.tail_factor,
-            inv_r0: 1.0 / h.radius_warp.r0,
-            r0: h.radius_warp.r0,
-            r1: h.origin_scale,
             k: h.radius_warp.k,
             order_one: h.origin_order == 1,
+            r_lo: if h.origin_order == 1 { R_LOW } else { 0.0 },
         };
         Ok(PreparedTable {
             header: h,
             rows,
             profile,
-            forward,
             inverse,
+            forward,
             inverse_albedo,
             albedo_warp,
             u_warp,
+            radial,
             c,
         })
     }
@@ -265,36 +338,65 @@ impl<'s> PreparedTable<'s> {
         &self.header
     }
 
-    /// Row position, weights and row constants at `albedo` (the table's `row_params`).
+    /// Albedo interval, fraction and row values at `albedo` (the table's `row_params`).
     #[inline(always)]
     fn at(&self, albedo: Albedo) -> At {
-        // 1 − α' up to ½, α' above (both exact, in [0, 1]: Albedo sanitises).
-        let high = albedo.absorption() > 0.5;
-        let x = select(high, albedo.albedo(), albedo.absorption());
-        let warp = &self.albedo_warp[usize::from(high) * WARP_LEN..];
-        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.albedo_last);
+        // 1 − α' up to ½, α' above (both exact, in [0, 1]: Albedo sanitises): the smaller of
+        // the two, and the side from the same comparison, without a branch.
+        let (absorption, albedo) = (albedo.absorption(), albedo.albedo());
+        let high = absorption > albedo;
+        let x = min_or_b(absorption, albedo);
+        let s = bit_warp::eval_at(self.albedo_warp, usize::from(high) * WARP_LEN, x);
+        let s = min_or_b(max_or_b(s, 0.0), self.c.albedo_last);
         let i = floor_index(s).min(self.c.albedo_last_interval);
-        let w = catmull_rom_weights(s - i as f32);
-        // Table row i − 1 is padded row i.
-        let r = blend(self.rows, i, &w);
+        let t = s - i as f32;
+        let [r_end, inv_r_end, inv_w_end, rho] = match self.rows.get(i * ROW_TERMS..) {
+            Some(&[c0, c1, c2, c3, c4, c5, ..]) => horner6([c0, c1, c2, c3, c4, c5], t),
+            _ => [1.0; 4],
+        };
         At {
             row: i,
-            w,
-            ln_r_end: r[0],
-            rho: r[1],
-            inv_w_end: r[2],
+            t,
+            r_end: min_or_b(max_or_b(r_end, R_END_MIN), R_END_MAX),
+            inv_r_end: min_or_b(max_or_b(inv_r_end, 1.0 / R_END_MAX), 1.0 / R_END_MIN),
+            inv_w_end,
+            rho,
         }
     }
 
-    /// Value of `grid` (rows of `intervals` cubics) at position `s` along the row, blended
-    /// across the four rows of `a`.
+    /// Value of the patch grid `grid` (rows of `intervals` patches) at position `s` along the
+    /// row, at the albedo of `a`.
     #[inline(always)]
-    fn grid_at(&self, grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
+    fn patch_at(grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
         let s = min_or_b(max_or_b(s, 0.0), last);
         let j = floor_index(s).min(intervals - 1);
-        let t = s - j as f32;
-        let [p, q, r, u] = blend(grid, j * self.c.padded + a.row, &a.w);
-        (p + t * q) + (t * t) * (r + t * u)
+        cubic(patch_row(grid, a.row * intervals + j, a.t), s - j as f32)
+    }
+
+    /// [λ(1 + r/r₀), F(r), g(r), 1/(2πr)] at radius `r` (finite, ≥ 0; below 2⁻⁶⁴ reads 2⁻⁶⁴).
+    #[inline(always)]
+    fn radial_at(&self, r: f32) -> [f32; 4] {
+        let b = max_or_b(r, R_LOW).to_bits();
+        let k = ((b >> (23 - RADIAL_SUB_BITS)) as usize)
+            .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
+            .min(RADIAL_LEN - 1);
+        let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
+        match self.radial.get(4 * k..4 * k + 4) {
+            Some(&[a, b, c, d]) => core::array::from_fn(|q| a[q] + t * (b[q] + t * (c[q] + t * d[q]))),
+            _ => [0.0; 4],
+        }
+    }
+
+    /// Grid position along a radial row and the factor that turns the stored ŵ-density into
+    /// the density per unit radius (or, with `per_area`, per unit area over 2π), at a sanitised
+    /// radius.
+    #[inline(always)]
+    fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
+        let [l, f, g, h] = self.radial_at(r);
+        let k_end = self.c.k * a.inv_r_end;
+        let s = (l + k_end * r) * a.inv_w_end * self.c.radius_last;
+        let d = (f + g * k_end) * a.inv_w_end;
+        (s, if per_area { d * h } else { d })
     }
 
     /// Effective albedo ρ_eff(α'), as [`Table::rho_eff`].
@@ -307,69 +409,66 @@ impl<'s> PreparedTable<'s> {
     /// The last tabulated radius r_end(α'), as [`Table::r_end`].
     #[inline]
     pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
-        exp(self.at(albedo.into()).ln_r_end)
+        self.at(albedo.into()).r_end
     }
 
     /// Radial density at optical radius `r`, as [`Table::pdf`]: 0 for r < 0, r ≥ r_end, NaN.
     #[inline]
     pub fn pdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
-        self.pdf_at(&self.at(albedo.into()), r)
-    }
-
-    #[inline(always)]
-    fn pdf_at(&self, a: &At, r: f32) -> f32 {
-        let r_end = exp(a.ln_r_end);
-        // One division instead of a second exp (r_end ∈ [e^−10, e^20]: no overflow); within
-        // a few ulps of the table's exp(−ln r_end).
-        let inv_r_end = 1.0 / r_end;
-        let inside = (r >= 0.0) & (r < r_end);
+        let a = self.at(albedo.into());
+        let inside = (r >= self.c.r_lo) & (r < a.r_end);
         // Sanitised so the arithmetic stays finite; the answer is masked at the end.
         let r = select(inside, r, 0.0);
-        let (w, dw) = crate::table::radial(r, self.c.inv_r0, self.c.k, inv_r_end, a.inv_w_end);
-        let stored = self
-            .grid_at(
-                self.profile,
-                self.c.radius_intervals,
-                self.c.radius_last,
-                a,
-                w * self.c.radius_last,
-            )
-            .max(0.0);
-        let num = select(self.c.order_one, r, r + self.c.r0);
-        select(inside, (stored * num / (r + self.c.r1) * dw).max(0.0), 0.0)
+        let (s, d) = self.radial_terms(&a, r, false);
+        let stored = Self::patch_at(
+            self.profile,
+            self.c.radius_intervals,
+            self.c.radius_last,
+            &a,
+            s,
+        );
+        select(inside, max_or_b(max_or_b(stored, 0.0) * d, 0.0), 0.0)
     }
 
-    /// Diffuse reflectance R(r) per unit area, as [`Table::profile`].
+    /// Diffuse reflectance R(r) per unit area, as [`Table::profile`] (r below 1e-6 or NaN
+    /// reads 1e-6).
     #[inline]
     pub fn profile(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let albedo = albedo.into();
-        let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
+        // NaN → 1e-6 (max_or_b), +∞ stays (outside below).
+        let r = max_or_b(r, MIN_PROFILE_RADIUS);
         let a = self.at(albedo);
-        (albedo.albedo() * a.rho).max(0.0) * self.pdf_at(&a, r) / (2.0 * PI * r)
+        let rho = max_or_b(albedo.albedo() * a.rho, 0.0);
+        let inside = r < a.r_end;
+        let r = select(inside, r, MIN_PROFILE_RADIUS);
+        let (s, d) = self.radial_terms(&a, r, true);
+        let stored = Self::patch_at(
+            self.profile,
+            self.c.radius_intervals,
+            self.c.radius_last,
+            &a,
+            s,
+        );
+        select(inside, max_or_b(rho * (max_or_b(stored, 0.0) * d), 0.0), 0.0)
     }
 
     /// ∫₀^r pdf, as [`Table::cdf`].
     #[inline]
     pub fn cdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let a = self.at(albedo.into());
-        let r_end = exp(a.ln_r_end);
         if !(r > 0.0) {
             return 0.0;
         }
-        if r >= r_end {
+        if r >= a.r_end {
             return 1.0;
         }
-        let (w, _) = crate::table::radial(r, self.c.inv_r0, self.c.k, 1.0 / r_end, a.inv_w_end);
-        let t = self
-            .grid_at(
-                self.forward,
-                self.c.radius_intervals,
-                self.c.radius_last,
-                &a,
-                w * self.c.radius_last,
-            )
-            .max(0.0);
-        -exp_m1(-t)
+        let (s, _) = self.radial_terms(&a, r, false);
+        let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
+        let j = floor_index(s).min(self.c.radius_intervals - 1);
+        let w = catmull_rom_weights(a.t);
+        // Padded rows row … row + 3 are table rows row − 1 … row + 2.
+        let c = blend(self.forward, j * self.c.padded + a.row, &w);
+        -exp_m1(-max_or_b(cubic(c, s - j as f32), 0.0))
     }
 
     /// The radius with cdf = `u`, as [`Table::sample`] (u clamped into [0, 1], NaN → 0).
@@ -379,21 +478,21 @@ impl<'s> PreparedTable<'s> {
         let (s, nu2) = self.column(u);
         // The table's first interval is the power law G(1)·s² (see Table::sample); without a
         // branch, which random u would mispredict.
-        let g = self.grid_at(
+        let g = Self::patch_at(
             self.inverse,
             self.c.u_intervals,
             self.c.u_last,
             &a,
             s.max(1.0),
         );
-        self.radius(g, s, nu2, exp(a.ln_r_end))
+        self.radius(g, s, nu2, a.r_end)
     }
 
     /// Many radii at one albedo (a kernel, a batch of probe rays, a slice of a path tracer's
     /// wavefront): `out[i]` = [`sample`](Self::sample)`(albedo, u[i])`, bit for bit, for i
-    /// below the shorter length. The albedo's four rows are blended once into one row of
-    /// cubics (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer
-    /// rows answer through `sample`), so each u costs its position, one cubic and a square root.
+    /// below the shorter length. The albedo's patches are reduced once to one row of cubics
+    /// (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer rows answer
+    /// through `sample`), so each u costs its position, one cubic and a square root.
     pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
         let albedo = albedo.into();
         let n = self.c.u_intervals;
@@ -404,19 +503,16 @@ impl<'s> PreparedTable<'s> {
             return;
         }
         let a = self.at(albedo);
-        let r_end = exp(a.ln_r_end);
         let mut row = [[0.0f32; 4]; ROW_CAP];
         for (j, c) in row.iter_mut().enumerate().take(n) {
-            *c = blend(self.inverse, j * self.c.padded + a.row, &a.w);
+            *c = patch_row(self.inverse, a.row * n + j, a.t);
         }
-        // grid_at's arithmetic on the pre-blended row, from a column position and ν².
+        // patch_at's arithmetic on the reduced row, from a column position and ν².
         let at = |(s, nu2): (f32, f32)| {
             let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
             let j = floor_index(sc).min(n - 1);
-            let t = sc - j as f32;
-            let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
-            let g = (p + t * q) + (t * t) * (r + t * w);
-            self.radius(g, s, nu2, r_end)
+            let g = cubic(row[j.min(ROW_CAP - 1)], sc - j as f32);
+            self.radius(g, s, nu2, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
         // The positions first, across LANES numbers (SIMD where the target has it).
@@ -431,10 +527,11 @@ impl<'s> PreparedTable<'s> {
         // NaN → 0 (max_or_b), then into [0, 1].
         let u = min_or_b(max_or_b(u, 0.0), 1.0);
         let high = u > 0.5;
-        // u below ½, 1 − u above (exact in f32): each keeps its relative precision.
-        let x = select(high, 1.0 - u, u);
-        let warp = &self.u_warp[usize::from(high) * WARP_LEN..];
-        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.u_last);
+        // u below ½, 1 − u above (exact in f32): each keeps its relative precision. The
+        // smaller of the two is that choice without a select (LLVM made one a branch).
+        let x = min_or_b(u, 1.0 - u);
+        let s = bit_warp::eval_at(self.u_warp, usize::from(high) * WARP_LEN, x);
+        let s = min_or_b(max_or_b(s, 0.0), self.c.u_last);
         let nu = s * self.c.inv_u_last;
         (s, nu * nu)
     }
@@ -452,7 +549,7 @@ impl<'s> PreparedTable<'s> {
     pub fn r_max(&self, albedo: impl Into<Albedo>, q: f32) -> f32 {
         let albedo = albedo.into();
         if q == R_MAX_QUANTILE {
-            exp(self.at(albedo).ln_r_end) * self.c.inv_tail_factor
+            self.at(albedo).r_end * self.c.inv_tail_factor
         } else {
             self.sample(albedo, q)
         }
@@ -469,9 +566,8 @@ impl<'s> PreparedTable<'s> {
             return Albedo::ONE;
         }
         let j = floor_index(s).min(self.c.rho_intervals - 1);
-        let t = s - j as f32;
-        let [p, q, r, u] = self.inverse_albedo.get(j).copied().unwrap_or_default();
-        let y = ((p + t * q) + (t * t) * (r + t * u)).clamp(0.0, 1.0);
+        let c = self.inverse_albedo.get(j).copied().unwrap_or_default();
+        let y = cubic(c, s - j as f32).clamp(0.0, 1.0);
         Albedo::from_absorption(y * y)
     }
 
@@ -504,6 +600,33 @@ impl<'s> PreparedTable<'s> {
     }
 }
 
+/// a + t(b + t(c + t d)).
+#[inline(always)]
+fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
+    (a + t * b) + (t * t) * (c + t * d)
+}
+
+/// The cubic along the grid of patch `index` at albedo fraction `ta`: the patch's four
+/// coefficient vectors in Horner form (one 4-wide multiply-add each); a patch beyond the grid
+/// (never for a storage built by `new`) reads zeros.
+#[inline(always)]
+fn patch_row(grid: &[Cubic], index: usize, ta: f32) -> Cubic {
+    match grid.get(4 * index..4 * index + 4) {
+        Some(&[c0, c1, c2, c3]) => {
+            core::array::from_fn(|q| c0[q] + ta * (c1[q] + ta * (c2[q] + ta * c3[q])))
+        }
+        _ => [0.0; 4],
+    }
+}
+
+/// Σₑ cₑ tᵉ over four lanes, degree 5 (Horner).
+#[inline(always)]
+fn horner6(c: [Cubic; 6], t: f32) -> Cubic {
+    core::array::from_fn(|q| {
+        c[0][q] + t * (c[1][q] + t * (c[2][q] + t * (c[3][q] + t * (c[4][q] + t * c[5][q]))))
+    })
+}
+
 /// (N_a + 2, N_r, N_u, N_ρ).
 fn dims(h: &Header) -> (usize, usize, usize, usize) {
     (
@@ -514,21 +637,100 @@ fn dims(h: &Header) -> (usize, usize, usize, usize) {
     )
 }
 
+/// Node `j` of a row of `n` nodes, with the quadratic end ghosts at j = −1 and j = n.
+fn row_node(node: &dyn Fn(usize) -> f32, n: usize, j: isize) -> f32 {
+    if j < 0 {
+        end_ghost(node(0), node(1), node(2))
+    } else if j as usize >= n {
+        end_ghost(node(n - 1), node(n - 2), node(n - 3))
+    } else {
+        node(j as usize)
+    }
+}
+
 /// The n − 1 interval cubics of the Catmull-Rom interpolation through `node(0..n)` with the
 /// table's quadratic end ghosts, handed to `put(interval, cubic)`.
 fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, put: &mut dyn FnMut(usize, Cubic)) {
-    let v = |j: isize| -> f32 {
-        if j < 0 {
-            end_ghost(node(0), node(1), node(2))
-        } else if j as usize >= n {
-            end_ghost(node(n - 1), node(n - 2), node(n - 3))
-        } else {
-            node(j as usize)
-        }
-    };
+    let v = |j: isize| row_node(node, n, j);
     for j in 0..n - 1 {
         let i = j as isize;
         put(j, interval_cubic(v(i - 1), v(i), v(i + 1), v(i + 2)));
+    }
+}
+
+/// [`interval_cubic`] in f64.
+fn interval_cubic_f64(p0: f64, p1: f64, p2: f64, p3: f64) -> [f64; 4] {
+    [
+        p1,
+        0.5 * (p2 - p0),
+        0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3),
+        0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3),
+    ]
+}
+
+/// Power-basis coefficients (constant first) of the degree-5 interpolant of `f` at the six
+/// Chebyshev points of [0, 1].
+fn chebyshev_fit(f: impl Fn(f64) -> f64) -> [f64; ROW_TERMS] {
+    const N: usize = ROW_TERMS;
+    // The Vandermonde system at the Chebyshev points, by Gaussian elimination with partial
+    // pivoting (6 × 6, well conditioned on [0, 1]).
+    let mut m = [[0.0f64; N + 1]; N];
+    for (k, row) in m.iter_mut().enumerate() {
+        let x = 0.5 * (1.0 - libm::cos(core::f64::consts::PI * (2 * k + 1) as f64 / (2 * N) as f64));
+        let mut p = 1.0;
+        for v in row.iter_mut().take(N) {
+            *v = p;
+            p *= x;
+        }
+        row[N] = f(x);
+    }
+    for col in 0..N {
+        let pivot = (col..N)
+            .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
+            .unwrap_or(col);
+        m.swap(col, pivot);
+        for r in col + 1..N {
+            let q = m[r][col] / m[col][col];
+            for c in col..=N {
+                m[r][c] -= q * m[col][c];
+            }
+        }
+    }
+    let mut x = [0.0f64; N];
+    for r in (0..N).rev() {
+        let s: f64 = (r + 1..N).map(|c| m[r][c] * x[c]).sum();
+        x[r] = (m[r][N] - s) / m[r][r];
+    }
+    // A hostile table's r_end may overflow f64 → f32: keep the coefficients finite.
+    x.map(|v| if v.is_finite() { v.clamp(-1e30, 1e30) } else { 0.0 })
+}
+
+/// The radial table of a header: entry k covers r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16],
+/// o = 63 + k/16, j = k mod 16; each lane the cubic through the exact f64 function at t = 0,
+/// ⅓, ⅔, 1, stored coefficient-major.
+fn fit_radial(h: &Header, out: &mut [Cubic]) {
+    let (r0, r1) = (f64::from(h.radius_warp.r0), f64::from(h.origin_scale));
+    let order_one = h.origin_order == 1;
+    let per = 1usize << RADIAL_SUB_BITS;
+    let lanes = |r: f64| -> [f64; 4] {
+        let g = if order_one { r } else { r + r0 } / (r + r1);
+        [
+            plog2_f64(1.0 + r / r0),
+            g * plog2_derivative_f64(1.0 + r / r0) / r0,
+            g,
+            1.0 / (2.0 * core::f64::consts::PI * r),
+        ]
+    };
+    for k in 0..RADIAL_LEN {
+        let (o, j) = (RADIAL_FIRST_OCTAVE as usize + k / per, k % per);
+        let r_of =
+            |t: f64| libm::exp2(o as f64 - 127.0) * (1.0 + (j as f64 + t) / per as f64);
+        let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| lanes(r_of(t)));
+        let c: [Cubic; 4] =
+            core::array::from_fn(|q| cubic_through_thirds([v[0][q], v[1][q], v[2][q], v[3][q]]));
+        for (e, slot) in out[4 * k..4 * k + 4].iter_mut().enumerate() {
+            *slot = core::array::from_fn(|q| c[q][e]);
+        }
     }
 }
 
