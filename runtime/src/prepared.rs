@@ -42,6 +42,7 @@ use crate::material::LANES;
 use crate::math::{exp_m1, floor_index, select, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
+use glam::Vec4;
 
 /// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or four lanes of one
 /// coefficient of a vector polynomial.
@@ -105,12 +106,13 @@ impl core::error::Error for StorageTooSmall {}
 pub struct PreparedTable<'s> {
     header: Header,
     /// Per albedo interval, [`ROW_TERMS`] power-basis coefficients (constant first) of the
-    /// lanes [r_end, 1/r_end, 1/w(r_end), ρ_eff/α'] in the albedo fraction.
-    rows: &'s [Cubic],
+    /// lanes [r_end, A, B, ρ_eff/α'] in the albedo fraction, A = (N_r − 1)/w(r_end) and
+    /// B = A·k/r_end: the radial grid position is λ(1 + r/r₀)·A + r·B.
+    rows: &'s [[Cubic; ROW_TERMS]],
     /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
     /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
-    profile: &'s [Cubic],
-    inverse: &'s [Cubic],
+    profile: &'s [[Cubic; 4]],
+    inverse: &'s [[Cubic; 4]],
     /// The forward CDF (cdf only; off the hot paths): per-interval row cubics, (N_r − 1)
     /// intervals × padded rows (ghost rows at both ends), blended with Catmull-Rom weights.
     forward: &'s [Cubic],
@@ -121,9 +123,10 @@ pub struct PreparedTable<'s> {
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
     u_warp: &'s [Cubic],
     /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀),
-    /// F(r) = g(r)·λ′(1 + r/r₀)/r₀, g(r), 1/(2πr)] with g(r) the origin factor
-    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m.
-    radial: &'s [Cubic],
+    /// g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), g(r)/(N_r − 1), 1/(2πr)] with g(r) the origin factor
+    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the density per unit radius is the stored value
+    /// times lane 1 · A + lane 2 · B.
+    radial: &'s [[Cubic; 4]],
     c: Consts,
 }
 
@@ -143,7 +146,6 @@ struct Consts {
     rho_intervals: usize,
     inv_rho_max: f32,
     inv_tail_factor: f32,
-    k: f32,
     order_one: bool,
     /// Smallest radius with a nonzero pdf: 0 (m = 0), [`R_LOW`] (m = 1, where pdf ∝ r).
     r_lo: f32,
@@ -156,8 +158,9 @@ struct At {
     row: usize,
     t: f32,
     r_end: f32,
-    inv_r_end: f32,
-    inv_w_end: f32,
+    /// A = (N_r − 1)/w(r_end) and B = A·k/r_end.
+    a: f32,
+    b: f32,
     rho: f32,
 }
 
@@ -229,21 +232,23 @@ impl<'s> PreparedTable<'s> {
                 let v = |p: usize| f64::from(ghost(&|r| record(r, field), p));
                 interval_cubic_f64(v(i), v(i + 1), v(i + 2), v(i + 3))
             };
-            let ln_r_end = lane(0);
+            let (ln_r_end, inv_w_end, rho) = (lane(0), lane(4), lane(2));
             let cubic_at = |c: &[f64; 4], t: f64| c[0] + t * (c[1] + t * (c[2] + t * c[3]));
             let r_end = chebyshev_fit(|t| libm::exp(cubic_at(&ln_r_end, t)));
-            let inv_r_end = chebyshev_fit(|t| libm::exp(-cubic_at(&ln_r_end, t)));
-            let (w_end, rho) = (lane(4), lane(2));
+            let (last, k) = ((nr - 1) as f64, f64::from(h.radius_warp.k));
+            let b = chebyshev_fit(|t| {
+                last * k * cubic_at(&inv_w_end, t) * libm::exp(-cubic_at(&ln_r_end, t))
+            });
             for (q, out) in rows[i * ROW_TERMS..(i + 1) * ROW_TERMS]
                 .iter_mut()
                 .enumerate()
             {
-                let cubic = |c: &[f64; 4]| c.get(q).copied().unwrap_or(0.0) as f32;
+                let cubic = |c: &[f64; 4]| c.get(q).copied().unwrap_or(0.0);
                 *out = [
                     r_end[q] as f32,
-                    inv_r_end[q] as f32,
-                    cubic(&w_end),
-                    cubic(&rho),
+                    (last * cubic(&inv_w_end)) as f32,
+                    b[q] as f32,
+                    cubic(&rho) as f32,
                 ];
             }
         }
@@ -315,20 +320,19 @@ impl<'s> PreparedTable<'s> {
             rho_intervals: nrho - 1,
             inv_rho_max: 1.0 / h.rho_max,
             inv_tail_factor: 1.0 / h.tail_factor,
-            k: h.radius_warp.k,
             order_one: h.origin_order == 1,
             r_lo: if h.origin_order == 1 { R_LOW } else { 0.0 },
         };
         Ok(PreparedTable {
             header: h,
-            rows,
-            profile,
-            inverse,
+            rows: rows.as_chunks().0,
+            profile: profile.as_chunks().0,
+            inverse: inverse.as_chunks().0,
             forward,
             inverse_albedo,
             albedo_warp,
             u_warp,
-            radial,
+            radial: radial.as_chunks().0,
             c,
         })
     }
@@ -350,16 +354,16 @@ impl<'s> PreparedTable<'s> {
         let s = min_or_b(max_or_b(s, 0.0), self.c.albedo_last);
         let i = floor_index(s).min(self.c.albedo_last_interval);
         let t = s - i as f32;
-        let [r_end, inv_r_end, inv_w_end, rho] = match self.rows.get(i * ROW_TERMS..) {
-            Some(&[c0, c1, c2, c3, c4, c5, ..]) => horner6([c0, c1, c2, c3, c4, c5], t),
+        let [r_end, a, b, rho] = match self.rows.get(i) {
+            Some(c) => estrin6(c, t).to_array(),
             _ => [1.0; 4],
         };
         At {
             row: i,
             t,
             r_end: min_or_b(max_or_b(r_end, R_END_MIN), R_END_MAX),
-            inv_r_end: min_or_b(max_or_b(inv_r_end, 1.0 / R_END_MAX), 1.0 / R_END_MIN),
-            inv_w_end,
+            a,
+            b,
             rho,
         }
     }
@@ -367,13 +371,19 @@ impl<'s> PreparedTable<'s> {
     /// Value of the patch grid `grid` (rows of `intervals` patches) at position `s` along the
     /// row, at the albedo of `a`.
     #[inline(always)]
-    fn patch_at(grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
+    fn patch_at(grid: &[[Cubic; 4]], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
         let s = min_or_b(max_or_b(s, 0.0), last);
+        Self::patch_in(grid, intervals, a, s)
+    }
+
+    /// [`patch_at`](Self::patch_at) at a position already in [0, last].
+    #[inline(always)]
+    fn patch_in(grid: &[[Cubic; 4]], intervals: usize, a: &At, s: f32) -> f32 {
         let j = floor_index(s).min(intervals - 1);
         cubic(patch_row(grid, a.row * intervals + j, a.t), s - j as f32)
     }
 
-    /// [λ(1 + r/r₀), F(r), g(r), 1/(2πr)] at radius `r` (finite, ≥ 0; below 2⁻⁶⁴ reads 2⁻⁶⁴).
+    /// The radial lanes at radius `r` (finite, ≥ 0; below 2⁻⁶⁴ reads 2⁻⁶⁴).
     #[inline(always)]
     fn radial_at(&self, r: f32) -> [f32; 4] {
         let b = max_or_b(r, R_LOW).to_bits();
@@ -381,21 +391,22 @@ impl<'s> PreparedTable<'s> {
             .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
             .min(RADIAL_LEN - 1);
         let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
-        match self.radial.get(4 * k..4 * k + 4) {
-            Some(&[a, b, c, d]) => core::array::from_fn(|q| a[q] + t * (b[q] + t * (c[q] + t * d[q]))),
+        match self.radial.get(k) {
+            Some([a, b, c, d]) => {
+                (v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t).to_array()
+            }
             _ => [0.0; 4],
         }
     }
 
     /// Grid position along a radial row and the factor that turns the stored ŵ-density into
     /// the density per unit radius (or, with `per_area`, per unit area over 2π), at a sanitised
-    /// radius.
+    /// radius (finite, in [0, 2³²]).
     #[inline(always)]
     fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
         let [l, f, g, h] = self.radial_at(r);
-        let k_end = self.c.k * a.inv_r_end;
-        let s = (l + k_end * r) * a.inv_w_end * self.c.radius_last;
-        let d = (f + g * k_end) * a.inv_w_end;
+        let s = l * a.a + r * a.b;
+        let d = f * a.a + g * a.b;
         (s, if per_area { d * h } else { d })
     }
 
@@ -417,8 +428,9 @@ impl<'s> PreparedTable<'s> {
     pub fn pdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let a = self.at(albedo.into());
         let inside = (r >= self.c.r_lo) & (r < a.r_end);
-        // Sanitised so the arithmetic stays finite; the answer is masked at the end.
-        let r = select(inside, r, 0.0);
+        // Sanitised so the arithmetic stays finite (NaN → 0), without waiting for r_end: the
+        // radial lookup runs beside the albedo's; the answer is masked at the end.
+        let r = min_or_b(max_or_b(r, 0.0), R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, false);
         let stored = Self::patch_at(
             self.profile,
@@ -440,7 +452,7 @@ impl<'s> PreparedTable<'s> {
         let a = self.at(albedo);
         let rho = max_or_b(albedo.albedo() * a.rho, 0.0);
         let inside = r < a.r_end;
-        let r = select(inside, r, MIN_PROFILE_RADIUS);
+        let r = min_or_b(r, R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, true);
         let stored = Self::patch_at(
             self.profile,
@@ -449,7 +461,7 @@ impl<'s> PreparedTable<'s> {
             &a,
             s,
         );
-        select(inside, max_or_b(rho * (max_or_b(stored, 0.0) * d), 0.0), 0.0)
+        select(inside, max_or_b(max_or_b(stored, 0.0) * (rho * d), 0.0), 0.0)
     }
 
     /// ∫₀^r pdf, as [`Table::cdf`].
@@ -475,17 +487,9 @@ impl<'s> PreparedTable<'s> {
     #[inline]
     pub fn sample(&self, albedo: impl Into<Albedo>, u: f32) -> f32 {
         let a = self.at(albedo.into());
-        let (s, nu2) = self.column(u);
-        // The table's first interval is the power law G(1)·s² (see Table::sample); without a
-        // branch, which random u would mispredict.
-        let g = Self::patch_at(
-            self.inverse,
-            self.c.u_intervals,
-            self.c.u_last,
-            &a,
-            s.max(1.0),
-        );
-        self.radius(g, s, nu2, a.r_end)
+        let (s, scale) = self.column(u);
+        let g = Self::patch_in(self.inverse, self.c.u_intervals, &a, s);
+        radius(g, scale, a.r_end)
     }
 
     /// Many radii at one albedo (a kernel, a batch of probe rays, a slice of a path tracer's
@@ -507,12 +511,11 @@ impl<'s> PreparedTable<'s> {
         for (j, c) in row.iter_mut().enumerate().take(n) {
             *c = patch_row(self.inverse, a.row * n + j, a.t);
         }
-        // patch_at's arithmetic on the reduced row, from a column position and ν².
-        let at = |(s, nu2): (f32, f32)| {
-            let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
-            let j = floor_index(sc).min(n - 1);
-            let g = cubic(row[j.min(ROW_CAP - 1)], sc - j as f32);
-            self.radius(g, s, nu2, a.r_end)
+        // patch_in's arithmetic on the reduced row, from a column position and scale.
+        let at = |(s, scale): (f32, f32)| {
+            let j = floor_index(s).min(n - 1);
+            let g = cubic(row[j.min(ROW_CAP - 1)], s - j as f32);
+            radius(g, scale, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
         // The positions first, across LANES numbers (SIMD where the target has it).
@@ -520,28 +523,24 @@ impl<'s> PreparedTable<'s> {
         crate::material::many(u, out, lanes, one);
     }
 
-    /// Inverse-CDF column position s = ν (N_u − 1) and ν² of `u` (clamped into [0, 1], NaN →
-    /// 0), from the bits of u (u ≤ ½) or of 1 − u.
+    /// The inverse-CDF grid position max(s, 1), s = ν (N_u − 1), of `u` (clamped into [0, 1],
+    /// NaN → 0; from the bits of u for u ≤ ½, of 1 − u above), and the factor that turns the
+    /// grid's value there into (r/r_end)²: as `Table::sample`, the first interval is the power
+    /// law G(1)·s², the grid holds Y/ν² for origin order 0, and Y is scaled by 2¹⁵. The factor
+    /// depends on u alone, so it is ready before the grid value is.
     #[inline(always)]
     fn column(&self, u: f32) -> (f32, f32) {
-        // NaN → 0 (max_or_b), then into [0, 1].
-        let u = min_or_b(max_or_b(u, 0.0), 1.0);
-        let high = u > 0.5;
         // u below ½, 1 − u above (exact in f32): each keeps its relative precision. The
-        // smaller of the two is that choice without a select (LLVM made one a branch).
-        let x = min_or_b(u, 1.0 - u);
+        // smaller of the two is that choice without a select (LLVM made one a branch); u
+        // beyond [0, 1] gives a negative x and NaN a NaN one, both read as x = 0 (u = 0 or 1).
+        let high = u > 0.5;
+        let x = max_or_b(min_or_b(u, 1.0 - u), 0.0);
         let s = bit_warp::eval_at(self.u_warp, usize::from(high) * WARP_LEN, x);
         let s = min_or_b(max_or_b(s, 0.0), self.c.u_last);
         let nu = s * self.c.inv_u_last;
-        (s, nu * nu)
-    }
-
-    /// The radius from the inverse-CDF cubic's value `g` at max(s, 1), as `Table::sample`.
-    #[inline(always)]
-    fn radius(&self, g: f32, s: f32, nu2: f32, r_end: f32) -> f32 {
-        let stored = select(s >= 1.0, g, g * (s * s));
-        let y = select(self.c.order_one, stored, stored * nu2);
-        sqrt(y.clamp(0.0, INVERSE_SCALE) * (1.0 / INVERSE_SCALE)) * r_end
+        let power = select(s >= 1.0, 1.0, s * s);
+        let order = select(self.c.order_one, 1.0, nu * nu);
+        (s.max(1.0), (power * order) * (1.0 / INVERSE_SCALE))
     }
 
     /// The radius holding fraction `q` of the energy, as [`Table::r_max`].
@@ -600,6 +599,13 @@ impl<'s> PreparedTable<'s> {
     }
 }
 
+/// The radius from the inverse-CDF cubic's value `g` and the factor of
+/// [`column`](PreparedTable::column): r_end·√(clamp(g·scale, 0, 1)).
+#[inline(always)]
+fn radius(g: f32, scale: f32, r_end: f32) -> f32 {
+    sqrt(min_or_b(max_or_b(g * scale, 0.0), 1.0)) * r_end
+}
+
 /// a + t(b + t(c + t d)).
 #[inline(always)]
 fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
@@ -610,21 +616,31 @@ fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
 /// coefficient vectors in Horner form (one 4-wide multiply-add each); a patch beyond the grid
 /// (never for a storage built by `new`) reads zeros.
 #[inline(always)]
-fn patch_row(grid: &[Cubic], index: usize, ta: f32) -> Cubic {
-    match grid.get(4 * index..4 * index + 4) {
-        Some(&[c0, c1, c2, c3]) => {
-            core::array::from_fn(|q| c0[q] + ta * (c1[q] + ta * (c2[q] + ta * c3[q])))
-        }
+fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
+    match grid.get(index) {
+        Some([c0, c1, c2, c3]) => (v4(c0) + (v4(c1) + (v4(c2) + v4(c3) * ta) * ta) * ta).to_array(),
         _ => [0.0; 4],
     }
 }
 
-/// Σₑ cₑ tᵉ over four lanes, degree 5 (Horner).
+/// A stored cubic as one SIMD register (glam's Vec4: SSE2/NEON/simd128 where the target has
+/// it), so that four lanes run as one operation (LLVM split plain arrays into 1 + 2 lanes).
 #[inline(always)]
-fn horner6(c: [Cubic; 6], t: f32) -> Cubic {
-    core::array::from_fn(|q| {
-        c[0][q] + t * (c[1][q] + t * (c[2][q] + t * (c[3][q] + t * (c[4][q] + t * c[5][q]))))
-    })
+fn v4(c: &Cubic) -> Vec4 {
+    Vec4::from_array(*c)
+}
+
+/// Σₑ cₑ tᵉ over four lanes, degree 5 (Estrin's scheme: half the dependent steps of Horner).
+#[inline(always)]
+fn estrin6(c: &[Cubic; ROW_TERMS], t: f32) -> Vec4 {
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    let (p01, p23, p45) = (
+        v4(&c[0]) + v4(&c[1]) * t,
+        v4(&c[2]) + v4(&c[3]) * t,
+        v4(&c[4]) + v4(&c[5]) * t,
+    );
+    (p01 + p23 * t2) + p45 * t4
 }
 
 /// (N_a + 2, N_r, N_u, N_ρ).
@@ -710,14 +726,15 @@ fn chebyshev_fit(f: impl Fn(f64) -> f64) -> [f64; ROW_TERMS] {
 /// ⅓, ⅔, 1, stored coefficient-major.
 fn fit_radial(h: &Header, out: &mut [Cubic]) {
     let (r0, r1) = (f64::from(h.radius_warp.r0), f64::from(h.origin_scale));
+    let last = f64::from(h.n_radius) - 1.0;
     let order_one = h.origin_order == 1;
     let per = 1usize << RADIAL_SUB_BITS;
     let lanes = |r: f64| -> [f64; 4] {
         let g = if order_one { r } else { r + r0 } / (r + r1);
         [
             plog2_f64(1.0 + r / r0),
-            g * plog2_derivative_f64(1.0 + r / r0) / r0,
-            g,
+            g * plog2_derivative_f64(1.0 + r / r0) / (r0 * last),
+            g / last,
             1.0 / (2.0 * core::f64::consts::PI * r),
         ]
     };
