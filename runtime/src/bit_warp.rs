@@ -46,22 +46,29 @@ pub(crate) fn fit(f: impl Fn(f64) -> f64, out: &mut [Cubic]) {
 
 /// f(x) for x ∈ [0, 1] (not NaN: callers sanitise), from the fitted `lut`.
 #[cfg(test)]
-#[inline(always)]
 pub(crate) fn eval(lut: &[Cubic], x: f32) -> f32 {
-    eval_at(lut, 0, x)
+    let b = x.to_bits();
+    at_bits(lut[(b >> (23 - SUB_BITS)) as usize], b)
 }
 
 /// f(x) for x ∈ [0, 1] (not NaN: callers sanitise), from the fit that starts at cubic
 /// `first` of `lut` (an index offset rather than a sub-slice, so a two-sided lookup picks its
 /// side with integer arithmetic).
 #[inline(always)]
-pub(crate) fn eval_at(lut: &[Cubic], first: usize, x: f32) -> f32 {
+pub(crate) fn eval_at(lut: &[Cubic; 2 * WARP_LEN], first: usize, x: f32) -> f32 {
     let b = x.to_bits();
-    // Octave and sub-interval are the top bits: exponent (8) and SUB_BITS of mantissa.
-    let k = first + (b >> (23 - SUB_BITS)) as usize;
+    // Octave and sub-interval are the top bits: exponent (8) and SUB_BITS of mantissa; the
+    // mask keeps the index in the array (it changes nothing for x ∈ [0, 1] and first ≤
+    // WARP_LEN) without a bounds check.
+    let k = (first + (b >> (23 - SUB_BITS)) as usize) & (2 * WARP_LEN - 1);
+    at_bits(lut[k], b)
+}
+
+/// The interval cubic `c` at the fraction the low mantissa bits of `b` give.
+#[inline(always)]
+fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
     // The remaining mantissa bits as a fraction t ∈ [0, 1).
     let t = f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
-    let [p, q, r, u] = lut.get(k).copied().unwrap_or_default();
     (p + t * q) + (t * t) * (r + t * u)
 }
 

@@ -58,6 +58,18 @@ pub(crate) fn floor_index(s: f32) -> usize {
     (((s - 0.5 + 12_582_912.0).to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000)) as usize
 }
 
+/// The interval of position `s` ∈ [0, 2²¹) and the fraction in it: j = [`floor_index`]`(s)`
+/// clamped to `last` (the last interval, `last_f` as f32) and s − j, the fraction computed
+/// in floats beside the integer index, so no integer → float conversion sits on the chain.
+#[inline(always)]
+pub(crate) fn split_interval(s: f32, last: usize, last_f: f32) -> (usize, f32) {
+    const ROUND: f32 = 12_582_912.0;
+    let y = (s - 0.5) + ROUND;
+    let j = ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(last);
+    // y − ROUND is the integer floor_index gives, exactly.
+    (j, s - min_or_b(y - ROUND, last_f))
+}
+
 /// x clamped into [0, 1] with NaN → 0, branch-free: `f32::max(NaN, 0)` is 0 (minss/maxss),
 /// where `clamp` would return NaN and `clamp_or` tests for it.
 #[inline(always)]
@@ -100,6 +112,17 @@ mod tests {
         assert_eq!(floor_index(0.0), 0);
         assert_eq!(floor_index(0.49), 0);
         assert_eq!(floor_index(1.5), 1);
+    }
+
+    #[test]
+    fn split_interval_is_floor_index_clamped() {
+        for k in 0..200_000u32 {
+            let s = k as f32 * 0.000_731;
+            let (j, t) = split_interval(s, 100, 100.0);
+            let i = floor_index(s).min(100);
+            assert_eq!(j, i, "{s}");
+            assert_eq!(t.to_bits(), (s - i as f32).to_bits(), "{s}");
+        }
     }
 
     #[test]

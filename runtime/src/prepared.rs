@@ -39,7 +39,7 @@ use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
 use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interval_cubic};
 use crate::material::LANES;
-use crate::math::{exp_m1, floor_index, select, sqrt};
+use crate::math::{exp_m1, floor_index, select, split_interval, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use glam::Vec4;
@@ -119,14 +119,14 @@ pub struct PreparedTable<'s> {
     /// N_ρ − 1 intervals of √(1 − α') over σ = √(ρ/ρ_max).
     inverse_albedo: &'s [Cubic],
     /// Row position on the bits of 1 − α' (up to ½), then of α'.
-    albedo_warp: &'s [Cubic],
+    albedo_warp: &'s [Cubic; 2 * WARP_LEN],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
-    u_warp: &'s [Cubic],
+    u_warp: &'s [Cubic; 2 * WARP_LEN],
     /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀),
     /// g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), g(r)/(N_r − 1), 1/(2πr)] with g(r) the origin factor
     /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the density per unit radius is the stored value
     /// times lane 1 · A + lane 2 · B.
-    radial: &'s [[Cubic; 4]],
+    radial: &'s [[Cubic; 4]; RADIAL_LEN],
     c: Consts,
 }
 
@@ -137,10 +137,13 @@ struct Consts {
     padded: usize,
     albedo_last: f32,
     albedo_last_interval: usize,
+    albedo_last_interval_f: f32,
     radius_last: f32,
     radius_intervals: usize,
+    radius_last_interval_f: f32,
     u_last: f32,
     u_intervals: usize,
+    u_last_interval_f: f32,
     inv_u_last: f32,
     rho_last: f32,
     rho_intervals: usize,
@@ -197,6 +200,7 @@ impl<'s> PreparedTable<'s> {
 
     fn new(table: &Table<'_>, storage: &'s mut [Cubic]) -> Result<Self, StorageTooSmall> {
         let needed = Self::storage_len(table);
+        let storage_len = storage.len();
         if storage.len() < needed {
             return Err(StorageTooSmall {
                 needed,
@@ -212,9 +216,21 @@ impl<'s> PreparedTable<'s> {
         let (inverse, rest) = rest.split_at_mut(intervals * (nu - 1) * 4);
         let (forward, rest) = rest.split_at_mut(padded * (nr - 1));
         let (inverse_albedo, rest) = rest.split_at_mut(nrho - 1);
-        let (albedo_warp, rest) = rest.split_at_mut(2 * WARP_LEN);
-        let (u_warp, rest) = rest.split_at_mut(2 * WARP_LEN);
-        let radial = &mut rest[..4 * RADIAL_LEN];
+        // Fixed-size views (the length is checked above), so their lookups need no bounds
+        // checks.
+        let too_small = StorageTooSmall {
+            needed,
+            found: storage_len,
+        };
+        let Some((albedo_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
+            return Err(too_small);
+        };
+        let Some((u_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
+            return Err(too_small);
+        };
+        let Some((radial, _)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
+            return Err(too_small);
+        };
 
         // Padded row p is table row p − 1; rows −1 and N_a are the quadratic ghosts.
         let ghost = |f: &dyn Fn(usize) -> f32, p: usize| -> f32 {
@@ -306,15 +322,21 @@ impl<'s> PreparedTable<'s> {
             high,
         );
         fit_radial(&h, radial);
+        let Some(radial) = radial.as_chunks().0.first_chunk::<RADIAL_LEN>() else {
+            return Err(too_small);
+        };
 
         let c = Consts {
             padded,
             albedo_last: (na - 1) as f32,
             albedo_last_interval: na - 2,
+            albedo_last_interval_f: (na - 2) as f32,
             radius_last: (nr - 1) as f32,
             radius_intervals: nr - 1,
+            radius_last_interval_f: (nr - 2) as f32,
             u_last: (nu - 1) as f32,
             u_intervals: nu - 1,
+            u_last_interval_f: (nu - 2) as f32,
             inv_u_last: 1.0 / (nu - 1) as f32,
             rho_last: (nrho - 1) as f32,
             rho_intervals: nrho - 1,
@@ -332,7 +354,7 @@ impl<'s> PreparedTable<'s> {
             inverse_albedo,
             albedo_warp,
             u_warp,
-            radial: radial.as_chunks().0,
+            radial,
             c,
         })
     }
@@ -352,8 +374,11 @@ impl<'s> PreparedTable<'s> {
         let x = min_or_b(absorption, albedo);
         let s = bit_warp::eval_at(self.albedo_warp, usize::from(high) * WARP_LEN, x);
         let s = min_or_b(max_or_b(s, 0.0), self.c.albedo_last);
-        let i = floor_index(s).min(self.c.albedo_last_interval);
-        let t = s - i as f32;
+        let (i, t) = split_interval(
+            s,
+            self.c.albedo_last_interval,
+            self.c.albedo_last_interval_f,
+        );
         let [r_end, a, b, rho] = match self.rows.get(i) {
             Some(c) => estrin6(c, t).to_array(),
             _ => [1.0; 4],
@@ -368,19 +393,37 @@ impl<'s> PreparedTable<'s> {
         }
     }
 
-    /// Value of the patch grid `grid` (rows of `intervals` patches) at position `s` along the
-    /// row, at the albedo of `a`.
+    /// Value of the radial profile patches at position `s` along the row, at the albedo of
+    /// `a`: Σ cₑ_q taᵉ tbᵠ as four products of the patch's coefficient vectors with
+    /// taᵉ·[1, tb, tb², tb³] (ready before the patch is read) and one horizontal sum, a
+    /// shorter chain after the read than Horner in ta then a cubic in tb.
     #[inline(always)]
-    fn patch_at(grid: &[[Cubic; 4]], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
-        let s = min_or_b(max_or_b(s, 0.0), last);
-        Self::patch_in(grid, intervals, a, s)
+    fn profile_at(&self, a: &At, s: f32) -> f32 {
+        let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
+        let (j, tb) = split_interval(
+            s,
+            self.c.radius_intervals - 1,
+            self.c.radius_last_interval_f,
+        );
+        let tb2 = tb * tb;
+        let p = Vec4::new(1.0, tb, tb2, tb2 * tb);
+        let (ta, ta2) = (a.t, a.t * a.t);
+        let (p1, p2, p3) = (p * ta, p * ta2, p * (ta2 * ta));
+        match self.profile.get(a.row * self.c.radius_intervals + j) {
+            Some([c0, c1, c2, c3]) => {
+                ((v4(c0) * p + v4(c1) * p1) + (v4(c2) * p2 + v4(c3) * p3)).element_sum()
+            }
+            _ => 0.0,
+        }
     }
 
-    /// [`patch_at`](Self::patch_at) at a position already in [0, last].
+    /// Value of the inverse-CDF patches at position `s` ∈ [0, N_u − 1], at the albedo of `a`
+    /// (Horner in ta, then the cubic in tb: the same steps as `sample_many`'s reduced row).
     #[inline(always)]
-    fn patch_in(grid: &[[Cubic; 4]], intervals: usize, a: &At, s: f32) -> f32 {
-        let j = floor_index(s).min(intervals - 1);
-        cubic(patch_row(grid, a.row * intervals + j, a.t), s - j as f32)
+    fn inverse_at(&self, a: &At, s: f32) -> f32 {
+        let n = self.c.u_intervals;
+        let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+        cubic(patch_row(self.inverse, a.row * n + j, a.t), t)
     }
 
     /// The radial lanes at radius `r` (finite, ≥ 0; below 2⁻⁶⁴ reads 2⁻⁶⁴).
@@ -391,12 +434,8 @@ impl<'s> PreparedTable<'s> {
             .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
             .min(RADIAL_LEN - 1);
         let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
-        match self.radial.get(k) {
-            Some([a, b, c, d]) => {
-                (v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t).to_array()
-            }
-            _ => [0.0; 4],
-        }
+        let [a, b, c, d] = &self.radial[k];
+        (v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t).to_array()
     }
 
     /// Grid position along a radial row and the factor that turns the stored ŵ-density into
@@ -432,13 +471,7 @@ impl<'s> PreparedTable<'s> {
         // radial lookup runs beside the albedo's; the answer is masked at the end.
         let r = min_or_b(max_or_b(r, 0.0), R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, false);
-        let stored = Self::patch_at(
-            self.profile,
-            self.c.radius_intervals,
-            self.c.radius_last,
-            &a,
-            s,
-        );
+        let stored = self.profile_at(&a, s);
         select(inside, max_or_b(max_or_b(stored, 0.0) * d, 0.0), 0.0)
     }
 
@@ -454,14 +487,12 @@ impl<'s> PreparedTable<'s> {
         let inside = r < a.r_end;
         let r = min_or_b(r, R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, true);
-        let stored = Self::patch_at(
-            self.profile,
-            self.c.radius_intervals,
-            self.c.radius_last,
-            &a,
-            s,
-        );
-        select(inside, max_or_b(max_or_b(stored, 0.0) * (rho * d), 0.0), 0.0)
+        let stored = self.profile_at(&a, s);
+        select(
+            inside,
+            max_or_b(max_or_b(stored, 0.0) * (rho * d), 0.0),
+            0.0,
+        )
     }
 
     /// ∫₀^r pdf, as [`Table::cdf`].
@@ -476,11 +507,15 @@ impl<'s> PreparedTable<'s> {
         }
         let (s, _) = self.radial_terms(&a, r, false);
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
-        let j = floor_index(s).min(self.c.radius_intervals - 1);
+        let (j, t) = split_interval(
+            s,
+            self.c.radius_intervals - 1,
+            self.c.radius_last_interval_f,
+        );
         let w = catmull_rom_weights(a.t);
         // Padded rows row … row + 3 are table rows row − 1 … row + 2.
         let c = blend(self.forward, j * self.c.padded + a.row, &w);
-        -exp_m1(-max_or_b(cubic(c, s - j as f32), 0.0))
+        -exp_m1(-max_or_b(cubic(c, t), 0.0))
     }
 
     /// The radius with cdf = `u`, as [`Table::sample`] (u clamped into [0, 1], NaN → 0).
@@ -488,7 +523,7 @@ impl<'s> PreparedTable<'s> {
     pub fn sample(&self, albedo: impl Into<Albedo>, u: f32) -> f32 {
         let a = self.at(albedo.into());
         let (s, scale) = self.column(u);
-        let g = Self::patch_in(self.inverse, self.c.u_intervals, &a, s);
+        let g = self.inverse_at(&a, s);
         radius(g, scale, a.r_end)
     }
 
@@ -513,8 +548,8 @@ impl<'s> PreparedTable<'s> {
         }
         // patch_in's arithmetic on the reduced row, from a column position and scale.
         let at = |(s, scale): (f32, f32)| {
-            let j = floor_index(s).min(n - 1);
-            let g = cubic(row[j.min(ROW_CAP - 1)], s - j as f32);
+            let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+            let g = cubic(row[j.min(ROW_CAP - 1)], t);
             radius(g, scale, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
@@ -692,7 +727,8 @@ fn chebyshev_fit(f: impl Fn(f64) -> f64) -> [f64; ROW_TERMS] {
     // pivoting (6 × 6, well conditioned on [0, 1]).
     let mut m = [[0.0f64; N + 1]; N];
     for (k, row) in m.iter_mut().enumerate() {
-        let x = 0.5 * (1.0 - libm::cos(core::f64::consts::PI * (2 * k + 1) as f64 / (2 * N) as f64));
+        let x =
+            0.5 * (1.0 - libm::cos(core::f64::consts::PI * (2 * k + 1) as f64 / (2 * N) as f64));
         let mut p = 1.0;
         for v in row.iter_mut().take(N) {
             *v = p;
@@ -718,7 +754,13 @@ fn chebyshev_fit(f: impl Fn(f64) -> f64) -> [f64; ROW_TERMS] {
         x[r] = (m[r][N] - s) / m[r][r];
     }
     // A hostile table's r_end may overflow f64 → f32: keep the coefficients finite.
-    x.map(|v| if v.is_finite() { v.clamp(-1e30, 1e30) } else { 0.0 })
+    x.map(|v| {
+        if v.is_finite() {
+            v.clamp(-1e30, 1e30)
+        } else {
+            0.0
+        }
+    })
 }
 
 /// The radial table of a header: entry k covers r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16],
@@ -740,8 +782,7 @@ fn fit_radial(h: &Header, out: &mut [Cubic]) {
     };
     for k in 0..RADIAL_LEN {
         let (o, j) = (RADIAL_FIRST_OCTAVE as usize + k / per, k % per);
-        let r_of =
-            |t: f64| libm::exp2(o as f64 - 127.0) * (1.0 + (j as f64 + t) / per as f64);
+        let r_of = |t: f64| libm::exp2(o as f64 - 127.0) * (1.0 + (j as f64 + t) / per as f64);
         let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| lanes(r_of(t)));
         let c: [Cubic; 4] =
             core::array::from_fn(|q| cubic_through_thirds([v[0][q], v[1][q], v[2][q], v[3][q]]));
