@@ -57,16 +57,20 @@ pub(crate) fn eval(lut: &[Cubic], x: f32) -> f32 {
 #[inline(always)]
 pub(crate) fn eval_at(lut: &[Cubic; 2 * WARP_LEN], first: usize, x: f32) -> f32 {
     let b = x.to_bits();
-    // Octave and sub-interval are the top bits: exponent (8) and SUB_BITS of mantissa; the
-    // mask keeps the index in the array (it changes nothing for x ∈ [0, 1] and first ≤
-    // WARP_LEN) without a bounds check.
-    let k = (first + (b >> (23 - SUB_BITS)) as usize) & (2 * WARP_LEN - 1);
-    at_bits(lut[k], b)
+    at_bits(lut[index(first, b)], b)
+}
+
+/// The cubic of [`eval_at`] for the bits `b` of x: its octave and sub-interval are the top
+/// bits, exponent (8) and SUB_BITS of mantissa; the mask keeps the index in a two-sided
+/// table (it changes nothing for x ∈ [0, 1] and first ≤ WARP_LEN) without a bounds check.
+#[inline(always)]
+pub(crate) fn index(first: usize, b: u32) -> usize {
+    (first + (b >> (23 - SUB_BITS)) as usize) & (2 * WARP_LEN - 1)
 }
 
 /// The interval cubic `c` at the fraction the low mantissa bits of `b` give.
 #[inline(always)]
-fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
+pub(crate) fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
     // The remaining mantissa bits as a fraction t ∈ [0, 1).
     let t = f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
     (p + t * q) + (t * t) * (r + t * u)

@@ -553,8 +553,23 @@ impl<'s> PreparedTable<'s> {
             radius(g, scale, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
-        // The positions first, across LANES numbers (SIMD where the target has it).
-        let lanes = |u: &[f32; LANES]| u.map(|u| self.column(u)).map(at);
+        // The same steps, each across LANES numbers (structure of arrays: SIMD where the
+        // target has it), only the two table reads per number.
+        let lanes = |u: &[f32; LANES]| -> [f32; LANES] {
+            let (k, x): ([usize; LANES], [f32; LANES]) = {
+                let kx: [(usize, f32); LANES] = core::array::from_fn(|l| u_side(u[l]));
+                (kx.map(|(k, _)| k), kx.map(|(_, x)| x))
+            };
+            let b: [u32; LANES] = x.map(f32::to_bits);
+            let c: [Cubic; LANES] =
+                core::array::from_fn(|l| self.u_warp[bit_warp::index(k[l], b[l])]);
+            let s: [f32; LANES] = core::array::from_fn(|l| bit_warp::at_bits(c[l], b[l]));
+            let col: [(f32, f32); LANES] = s.map(|s| self.column_of(s));
+            let jt: [(usize, f32); LANES] =
+                col.map(|(s, _)| split_interval(s, n - 1, self.c.u_last_interval_f));
+            let c: [Cubic; LANES] = core::array::from_fn(|l| row[jt[l].0.min(ROW_CAP - 1)]);
+            core::array::from_fn(|l| radius(cubic(c[l], jt[l].1), col[l].1, a.r_end))
+        };
         crate::material::many(u, out, lanes, one);
     }
 
@@ -565,17 +580,18 @@ impl<'s> PreparedTable<'s> {
     /// depends on u alone, so it is ready before the grid value is.
     #[inline(always)]
     fn column(&self, u: f32) -> (f32, f32) {
-        // u below ½, 1 − u above (exact in f32): each keeps its relative precision. The
-        // smaller of the two is that choice without a select (LLVM made one a branch); u
-        // beyond [0, 1] gives a negative x and NaN a NaN one, both read as x = 0 (u = 0 or 1).
-        let high = u > 0.5;
-        let x = max_or_b(min_or_b(u, 1.0 - u), 0.0);
-        let s = bit_warp::eval_at(self.u_warp, usize::from(high) * WARP_LEN, x);
+        let (first, x) = u_side(u);
+        self.column_of(bit_warp::eval_at(self.u_warp, first, x))
+    }
+
+    /// [`column`](Self::column) from the fitted position s (before clamping).
+    #[inline(always)]
+    fn column_of(&self, s: f32) -> (f32, f32) {
         let s = min_or_b(max_or_b(s, 0.0), self.c.u_last);
         let nu = s * self.c.inv_u_last;
         let power = select(s >= 1.0, 1.0, s * s);
         let order = select(self.c.order_one, 1.0, nu * nu);
-        (s.max(1.0), (power * order) * (1.0 / INVERSE_SCALE))
+        (max_or_b(s, 1.0), (power * order) * (1.0 / INVERSE_SCALE))
     }
 
     /// The radius holding fraction `q` of the energy, as [`Table::r_max`].
@@ -632,6 +648,19 @@ impl<'s> PreparedTable<'s> {
             *o = self.profile(a, r);
         }
     }
+}
+
+/// The u warp's side (its first cubic) and x for random number `u`: u below ½, 1 − u above
+/// (exact in f32), so each keeps its relative precision. The smaller of the two is that
+/// choice without a select (LLVM made one a branch); u beyond [0, 1] gives a negative x and
+/// NaN a NaN one, both read as x = 0 (u = 0 or 1).
+#[inline(always)]
+fn u_side(u: f32) -> (usize, f32) {
+    let high = u > 0.5;
+    (
+        usize::from(high) * WARP_LEN,
+        max_or_b(min_or_b(u, 1.0 - u), 0.0),
+    )
 }
 
 /// The radius from the inverse-CDF cubic's value `g` and the factor of
