@@ -24,7 +24,7 @@ pub(crate) const SUB_BITS: u32 = 3;
 pub(crate) const WARP_LEN: usize = 128 << SUB_BITS;
 
 /// The x of octave `o` (biased exponent), interval `j`, fraction `t` (f64, for fitting).
-fn x_of(o: usize, j: usize, t: f64) -> f64 {
+pub(crate) fn x_of(o: usize, j: usize, t: f64) -> f64 {
     let m = (j as f64 + t) / f64::from(1u32 << SUB_BITS);
     if o == 0 {
         m * libm::exp2(-126.0)
@@ -71,9 +71,14 @@ pub(crate) fn index(first: usize, b: u32) -> usize {
 /// The interval cubic `c` at the fraction the low mantissa bits of `b` give.
 #[inline(always)]
 pub(crate) fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
-    // The remaining mantissa bits as a fraction t ∈ [0, 1).
-    let t = f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
+    let t = fraction(b);
     (p + t * q) + (t * t) * (r + t * u)
+}
+
+/// The mantissa bits of `b` below the sub-interval's, as a fraction t ∈ [0, 1).
+#[inline(always)]
+pub(crate) fn fraction(b: u32) -> f32 {
+    f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0
 }
 
 #[cfg(test)]

@@ -48,8 +48,9 @@ use glam::Vec4;
 /// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
 
-/// Terms of the per-albedo-interval row polynomials (degree 5).
-const ROW_TERMS: usize = 6;
+/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five
+/// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), then the knot.
+const ALBEDO_ENTRY: usize = 11;
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
 const RADIAL_SUB_BITS: u32 = 4;
 /// Biased exponent of the radial table's first octave: r = 2⁻⁶⁴ (smaller radii read it).
@@ -105,10 +106,17 @@ impl core::error::Error for StorageTooSmall {}
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedTable<'s> {
     header: Header,
-    /// Per albedo interval, [`ROW_TERMS`] power-basis coefficients (constant first) of the
-    /// lanes [r_end, A, B, ρ_eff/α'] in the albedo fraction, A = (N_r − 1)/w(r_end) and
-    /// B = A·k/r_end: the radial grid position is λ(1 + r/r₀)·A + r·B.
-    rows: &'s [[Cubic; ROW_TERMS]],
+    /// Everything a query needs of the albedo, on the bits of 1 − α' (up to ½), then of α'
+    /// (`bit_warp`'s octaves and sub-intervals): per bit interval, the albedo interval of the
+    /// patches and the lanes [ta, A, B, r_end] and ρ_eff/α' as cubics, ta the fraction in that
+    /// interval, A = (N_r − 1)/w(r_end) and B = A·k/r_end (the radial grid position is
+    /// λ(1 + r/r₀)·A + r·B). A bit interval may straddle one table row (a knot of the
+    /// Catmull-Rom interpolation, where it is only C¹): it is then two pieces, below and above
+    /// the knot's fraction t*, each a cubic in |t − t*|, fitted (Chebyshev points) to the exact
+    /// f64 interpolation at the exact albedo. Entry: piece 0 (t < t*), piece 1 (t ≥ t*; the
+    /// whole interval, t* = 0, when there is no knot), each four coefficient vectors and the ρ
+    /// cubic, then [t*, interval of piece 0, of piece 1 (as bits), 0].
+    albedo: &'s [[Cubic; ALBEDO_ENTRY]; 2 * WARP_LEN],
     /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
     /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
     profile: &'s [[Cubic; 4]],
@@ -118,8 +126,6 @@ pub struct PreparedTable<'s> {
     forward: &'s [Cubic],
     /// N_ρ − 1 intervals of √(1 − α') over σ = √(ρ/ρ_max).
     inverse_albedo: &'s [Cubic],
-    /// Row position on the bits of 1 − α' (up to ½), then of α'.
-    albedo_warp: &'s [Cubic; 2 * WARP_LEN],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
     u_warp: &'s [Cubic; 2 * WARP_LEN],
     /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀),
@@ -135,9 +141,6 @@ pub struct PreparedTable<'s> {
 struct Consts {
     /// N_a + 2 (rows per interval in the forward grid).
     padded: usize,
-    albedo_last: f32,
-    albedo_last_interval: usize,
-    albedo_last_interval_f: f32,
     radius_last: f32,
     radius_intervals: usize,
     radius_last_interval_f: f32,
@@ -184,17 +187,18 @@ impl Table<'_> {
 }
 
 impl<'s> PreparedTable<'s> {
-    /// Cubics a prepared `table` needs: (N_a − 1)(6 + 4(N_r − 1) + 4(N_u − 1))
-    /// + (N_a + 2)(N_r − 1) + N_ρ − 1 + 4 · 1024 + 4 · 1552 (52 261 for the default
-    /// 62 × 80 × 72 × 128 grid: 836 176 bytes).
+    /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1)
+    /// + N_ρ − 1 + 2 · 1024 + 11 · 2048 + 4 · 1552 (72 567 for the default 62 × 80 × 72 × 128
+    /// grid: 1 161 072 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
         let (padded, r, u, rho) = dims(h);
         let intervals = padded - 3;
-        intervals * (ROW_TERMS + 4 * (r - 1) + 4 * (u - 1))
+        4 * intervals * (r - 1 + u - 1)
             + padded * (r - 1)
             + (rho - 1)
-            + 4 * WARP_LEN
+            + 2 * WARP_LEN
+            + ALBEDO_ENTRY * 2 * WARP_LEN
             + 4 * RADIAL_LEN
     }
 
@@ -211,8 +215,7 @@ impl<'s> PreparedTable<'s> {
         let (padded, nr, nu, nrho) = dims(&h);
         let na = padded - 2;
         let intervals = na - 1;
-        let (rows, rest) = storage.split_at_mut(intervals * ROW_TERMS);
-        let (profile, rest) = rest.split_at_mut(intervals * (nr - 1) * 4);
+        let (profile, rest) = storage.split_at_mut(intervals * (nr - 1) * 4);
         let (inverse, rest) = rest.split_at_mut(intervals * (nu - 1) * 4);
         let (forward, rest) = rest.split_at_mut(padded * (nr - 1));
         let (inverse_albedo, rest) = rest.split_at_mut(nrho - 1);
@@ -222,7 +225,8 @@ impl<'s> PreparedTable<'s> {
             needed,
             found: storage_len,
         };
-        let Some((albedo_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
+        let Some((albedo, rest)) = rest.split_first_chunk_mut::<{ ALBEDO_ENTRY * 2 * WARP_LEN }>()
+        else {
             return Err(too_small);
         };
         let Some((u_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
@@ -242,32 +246,38 @@ impl<'s> PreparedTable<'s> {
         };
         let record = |row: usize, field: usize| table.row_field(row * ROW_FIELDS + field);
 
-        // Row polynomials: albedo interval i spans table rows i, i + 1 (padded i + 1, i + 2).
-        for i in 0..intervals {
-            let lane = |field: usize| -> [f64; 4] {
+        // The albedo entries, from the exact f64 row interpolation at the exact albedo.
+        let (last_r, k_r) = ((nr - 1) as f64, f64::from(h.radius_warp.k));
+        let row_f64 = |s: f64| -> [f64; 4] {
+            let s = s.clamp(0.0, (na - 1) as f64);
+            let i = (libm::floor(s) as usize).min(na - 2);
+            let t = s - i as f64;
+            let lane = |field: usize| -> f64 {
                 let v = |p: usize| f64::from(ghost(&|r| record(r, field), p));
-                interval_cubic_f64(v(i), v(i + 1), v(i + 2), v(i + 3))
+                let c = interval_cubic_f64(v(i), v(i + 1), v(i + 2), v(i + 3));
+                c[0] + t * (c[1] + t * (c[2] + t * c[3]))
             };
             let (ln_r_end, inv_w_end, rho) = (lane(0), lane(4), lane(2));
-            let cubic_at = |c: &[f64; 4], t: f64| c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-            let r_end = chebyshev_fit(|t| libm::exp(cubic_at(&ln_r_end, t)));
-            let (last, k) = ((nr - 1) as f64, f64::from(h.radius_warp.k));
-            let b = chebyshev_fit(|t| {
-                last * k * cubic_at(&inv_w_end, t) * libm::exp(-cubic_at(&ln_r_end, t))
-            });
-            for (q, out) in rows[i * ROW_TERMS..(i + 1) * ROW_TERMS]
-                .iter_mut()
-                .enumerate()
-            {
-                let cubic = |c: &[f64; 4]| c.get(q).copied().unwrap_or(0.0);
-                *out = [
-                    r_end[q] as f32,
-                    (last * cubic(&inv_w_end)) as f32,
-                    b[q] as f32,
-                    cubic(&rho) as f32,
-                ];
-            }
-        }
+            [
+                last_r * inv_w_end,
+                last_r * k_r * inv_w_end * libm::exp(-ln_r_end),
+                libm::exp(ln_r_end),
+                rho,
+            ]
+        };
+        let axis = h.albedo_axis;
+        let rows_last = (na - 1) as f64;
+        // Side 0: x = 1 − α' up to ½ (octaves of the absorption, where the log part in
+        // √(1 − α') is steep); side 1: x = α' (where the b term, logarithmic in α', is).
+        let position = |side: usize, x: f64| {
+            let a = if side == 0 {
+                x.min(0.75)
+            } else {
+                1.0 - x.min(0.75)
+            };
+            axis.coord_f64(a) * rows_last
+        };
+        fit_albedo(albedo, &position, &row_f64, na - 2);
         // Bicubic patches of the profile and inverse grids.
         for (grid, out, n) in [(0, &mut *profile, nr), (2, &mut *inverse, nu)] {
             for i in 0..intervals {
@@ -299,13 +309,6 @@ impl<'s> PreparedTable<'s> {
             inverse_albedo[j] = c;
         });
         // Positions in node units, fitted to the exact (f64) warps the baker placed nodes with.
-        let axis = h.albedo_axis;
-        let rows_last = (na - 1) as f64;
-        // Two-sided, as for u: octaves of 1 − α' up to ½, then of α' (where the b term,
-        // logarithmic in α', is steep).
-        let (low, high) = albedo_warp.split_at_mut(WARP_LEN);
-        bit_warp::fit(|a| axis.coord_f64(a.min(0.75)) * rows_last, low);
-        bit_warp::fit(|x| axis.coord_f64(1.0 - x.min(0.75)) * rows_last, high);
         // Column position ν (N_u − 1), ν = √(τ/τ_top), left unclamped at τ_top (the query
         // clamps the position), so the fit stays smooth through the last quantile.
         let (u_last, tau_top) = ((nu - 1) as f64, f64::from(h.tau_top));
@@ -322,15 +325,15 @@ impl<'s> PreparedTable<'s> {
             high,
         );
         fit_radial(&h, radial);
+        let Some(albedo) = albedo.as_chunks().0.first_chunk::<{ 2 * WARP_LEN }>() else {
+            return Err(too_small);
+        };
         let Some(radial) = radial.as_chunks().0.first_chunk::<RADIAL_LEN>() else {
             return Err(too_small);
         };
 
         let c = Consts {
             padded,
-            albedo_last: (na - 1) as f32,
-            albedo_last_interval: na - 2,
-            albedo_last_interval_f: (na - 2) as f32,
             radius_last: (nr - 1) as f32,
             radius_intervals: nr - 1,
             radius_last_interval_f: (nr - 2) as f32,
@@ -347,12 +350,11 @@ impl<'s> PreparedTable<'s> {
         };
         Ok(PreparedTable {
             header: h,
-            rows: rows.as_chunks().0,
             profile: profile.as_chunks().0,
             inverse: inverse.as_chunks().0,
             forward,
             inverse_albedo,
-            albedo_warp,
+            albedo,
             u_warp,
             radial,
             c,
@@ -364,7 +366,8 @@ impl<'s> PreparedTable<'s> {
         &self.header
     }
 
-    /// Albedo interval, fraction and row values at `albedo` (the table's `row_params`).
+    /// Albedo interval, fraction and row values at `albedo` (the table's `row_params`), from
+    /// one entry of `albedo` read on the bits of 1 − α' or α'.
     #[inline(always)]
     fn at(&self, albedo: Albedo) -> At {
         // 1 − α' up to ½, α' above (both exact, in [0, 1]: Albedo sanitises): the smaller of
@@ -372,24 +375,23 @@ impl<'s> PreparedTable<'s> {
         let (absorption, albedo) = (albedo.absorption(), albedo.albedo());
         let high = absorption > albedo;
         let x = min_or_b(absorption, albedo);
-        let s = bit_warp::eval_at(self.albedo_warp, usize::from(high) * WARP_LEN, x);
-        let s = min_or_b(max_or_b(s, 0.0), self.c.albedo_last);
-        let (i, t) = split_interval(
-            s,
-            self.c.albedo_last_interval,
-            self.c.albedo_last_interval_f,
-        );
-        let [r_end, a, b, rho] = match self.rows.get(i) {
-            Some(c) => estrin6(c, t).to_array(),
-            _ => [1.0; 4],
-        };
+        let b = x.to_bits();
+        let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
+        let t = bit_warp::fraction(b);
+        let [knot, i0, i1, _] = e[2 * 5];
+        // The piece (0 below the knot, 1 above) and its variable |t − t*|.
+        let piece = usize::from(t >= knot);
+        let v = (t - knot).abs();
+        let c = |q: usize| v4(&e[5 * piece + q]);
+        let [ta, a, b, r_end] = ((c(0) + c(1) * v) + (c(2) + c(3) * v) * (v * v)).to_array();
+        let row = select_bits(piece == 1, i1, i0) as usize;
         At {
-            row: i,
-            t,
+            row,
+            t: min_or_b(max_or_b(ta, 0.0), 1.0),
             r_end: min_or_b(max_or_b(r_end, R_END_MIN), R_END_MAX),
             a,
             b,
-            rho,
+            rho: cubic(e[5 * piece + 4], v),
         }
     }
 
@@ -400,21 +402,9 @@ impl<'s> PreparedTable<'s> {
     #[inline(always)]
     fn profile_at(&self, a: &At, s: f32) -> f32 {
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
-        let (j, tb) = split_interval(
-            s,
-            self.c.radius_intervals - 1,
-            self.c.radius_last_interval_f,
-        );
-        let tb2 = tb * tb;
-        let p = Vec4::new(1.0, tb, tb2, tb2 * tb);
-        let (ta, ta2) = (a.t, a.t * a.t);
-        let (p1, p2, p3) = (p * ta, p * ta2, p * (ta2 * ta));
-        match self.profile.get(a.row * self.c.radius_intervals + j) {
-            Some([c0, c1, c2, c3]) => {
-                ((v4(c0) * p + v4(c1) * p1) + (v4(c2) * p2 + v4(c3) * p3)).element_sum()
-            }
-            _ => 0.0,
-        }
+        let n = self.c.radius_intervals;
+        let (j, tb) = split_interval(s, n - 1, self.c.radius_last_interval_f);
+        cubic(patch_row(self.profile, a.row * n + j, a.t), tb)
     }
 
     /// Value of the inverse-CDF patches at position `s` ∈ [0, N_u − 1], at the albedo of `a`
@@ -694,17 +684,91 @@ fn v4(c: &Cubic) -> Vec4 {
     Vec4::from_array(*c)
 }
 
-/// Σₑ cₑ tᵉ over four lanes, degree 5 (Estrin's scheme: half the dependent steps of Horner).
+/// The bits of `a` if `c`, else of `b` (an interval index stored as float bits), as
+/// [`select`].
 #[inline(always)]
-fn estrin6(c: &[Cubic; ROW_TERMS], t: f32) -> Vec4 {
-    let t2 = t * t;
-    let t4 = t2 * t2;
-    let (p01, p23, p45) = (
-        v4(&c[0]) + v4(&c[1]) * t,
-        v4(&c[2]) + v4(&c[3]) * t,
-        v4(&c[4]) + v4(&c[5]) * t,
-    );
-    (p01 + p23 * t2) + p45 * t4
+fn select_bits(c: bool, a: f32, b: f32) -> u32 {
+    select(c, a, b).to_bits()
+}
+
+/// Fills the albedo entries (see `PreparedTable::albedo`): `position(side, x)` is the exact
+/// albedo position of bit argument x on side 0 (x = 1 − α') or 1 (x = α'), `row` the exact
+/// lanes [A, B, r_end, ρ_eff/α'] at a position, `last` the last albedo interval.
+fn fit_albedo(
+    out: &mut [Cubic],
+    position: &dyn Fn(usize, f64) -> f64,
+    row: &dyn Fn(f64) -> [f64; 4],
+    last: usize,
+) {
+    let per = 1usize << bit_warp::SUB_BITS;
+    for (k, e) in out
+        .chunks_exact_mut(ALBEDO_ENTRY)
+        .enumerate()
+        .take(2 * WARP_LEN)
+    {
+        let (side, o, j) = (k / WARP_LEN, (k % WARP_LEN) / per, k % per);
+        let s_of = |t: f64| position(side, bit_warp::x_of(o, j, t));
+        let (s0, s1) = (s_of(0.0), s_of(1.0));
+        let (lo, hi) = (s0.min(s1), s0.max(s1));
+        // The first row strictly inside the interval, by bisection on t (s is monotone); a
+        // knot within 1e-4 of an end moves the fit by far less than f32 rounds.
+        let n = libm::floor(lo) + 1.0;
+        let mut knot = 0.0;
+        if n < hi && s0.is_finite() && s1.is_finite() {
+            let (mut a, mut b) = (0.0f64, 1.0f64);
+            for _ in 0..64 {
+                let m = 0.5 * (a + b);
+                if (s_of(m) < n) == (s0 < n) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            knot = 0.5 * (a + b);
+        }
+        if !(1e-4..=1.0 - 1e-4).contains(&knot) {
+            knot = 0.0;
+        }
+        // Piece 0 covers t ∈ [0, t*] (v = t* − t), piece 1 [t*, 1] (v = t − t*).
+        let mut interval = [0usize; 2];
+        for (p, span) in [knot, 1.0 - knot].into_iter().enumerate() {
+            let t_of = |v: f64| if p == 0 { knot - v } else { knot + v };
+            if !(span > 0.0) {
+                e[5 * p..5 * p + 5].fill([0.0; 4]);
+                continue;
+            }
+            let i = (libm::floor(s_of(t_of(0.5 * span))).max(0.0) as usize).min(last);
+            interval[p] = i;
+            let lane = |v: f64, q: usize| -> f64 {
+                let s = s_of(t_of(v));
+                if q == 0 { s - i as f64 } else { row(s)[q - 1] }
+            };
+            let fits: [[f64; 4]; 5] = core::array::from_fn(|q| {
+                let c: [f64; 4] = chebyshev_fit(|tau| lane(span * tau, q));
+                // In units of v rather than of the piece.
+                let mut scale = 1.0;
+                c.map(|c| {
+                    let out = c * scale;
+                    scale /= span;
+                    if out.is_finite() {
+                        out.clamp(-1e30, 1e30)
+                    } else {
+                        0.0
+                    }
+                })
+            });
+            for q in 0..4 {
+                e[5 * p + q] = core::array::from_fn(|l| fits[l][q] as f32);
+            }
+            e[5 * p + 4] = fits[4].map(|c| c as f32);
+        }
+        e[10] = [
+            knot as f32,
+            f32::from_bits(interval[0] as u32),
+            f32::from_bits(interval[1] as u32),
+            0.0,
+        ];
+    }
 }
 
 /// (N_a + 2, N_r, N_u, N_ρ).
@@ -748,48 +812,43 @@ fn interval_cubic_f64(p0: f64, p1: f64, p2: f64, p3: f64) -> [f64; 4] {
     ]
 }
 
-/// Power-basis coefficients (constant first) of the degree-5 interpolant of `f` at the six
-/// Chebyshev points of [0, 1].
-fn chebyshev_fit(f: impl Fn(f64) -> f64) -> [f64; ROW_TERMS] {
-    const N: usize = ROW_TERMS;
+/// Power-basis coefficients (constant first) of the degree-(N − 1) interpolant of `f` at the
+/// N Chebyshev points of [0, 1].
+fn chebyshev_fit<const N: usize>(f: impl Fn(f64) -> f64) -> [f64; N] {
     // The Vandermonde system at the Chebyshev points, by Gaussian elimination with partial
-    // pivoting (6 × 6, well conditioned on [0, 1]).
-    let mut m = [[0.0f64; N + 1]; N];
+    // pivoting (small and well conditioned on [0, 1]).
+    let mut m = [[0.0f64; N]; N];
+    let mut rhs = [0.0f64; N];
     for (k, row) in m.iter_mut().enumerate() {
         let x =
             0.5 * (1.0 - libm::cos(core::f64::consts::PI * (2 * k + 1) as f64 / (2 * N) as f64));
         let mut p = 1.0;
-        for v in row.iter_mut().take(N) {
+        for v in row.iter_mut() {
             *v = p;
             p *= x;
         }
-        row[N] = f(x);
+        rhs[k] = f(x);
     }
     for col in 0..N {
         let pivot = (col..N)
             .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
             .unwrap_or(col);
         m.swap(col, pivot);
+        rhs.swap(col, pivot);
         for r in col + 1..N {
             let q = m[r][col] / m[col][col];
-            for c in col..=N {
+            for c in col..N {
                 m[r][c] -= q * m[col][c];
             }
+            rhs[r] -= q * rhs[col];
         }
     }
     let mut x = [0.0f64; N];
     for r in (0..N).rev() {
         let s: f64 = (r + 1..N).map(|c| m[r][c] * x[c]).sum();
-        x[r] = (m[r][N] - s) / m[r][r];
+        x[r] = (rhs[r] - s) / m[r][r];
     }
-    // A hostile table's r_end may overflow f64 → f32: keep the coefficients finite.
-    x.map(|v| {
-        if v.is_finite() {
-            v.clamp(-1e30, 1e30)
-        } else {
-            0.0
-        }
-    })
+    x
 }
 
 /// The radial table of a header: entry k covers r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16],
