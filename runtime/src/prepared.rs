@@ -53,17 +53,18 @@ pub type Cubic = [f32; 4];
 const ALBEDO_ENTRY: usize = 11;
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
 const RADIAL_SUB_BITS: u32 = 4;
-/// Biased exponent of the radial table's first octave: r = 2⁻⁶⁴ (smaller radii read it).
-const RADIAL_FIRST_OCTAVE: u32 = 127 - 64;
-/// Octaves of the radial table: 2⁻⁶⁴ up to 2³³ (beyond [`R_END_MAX`]).
-const RADIAL_OCTAVES: usize = 97;
+/// Biased exponent of the radial table's first octave: r = 2⁻⁶³ (queries clamp smaller radii to it).
+const RADIAL_FIRST_OCTAVE: u32 = 127 - 63;
+/// Octaves of the radial table: 2⁻⁶³ up to 2⁶⁵ (a power of two of entries, beyond [`R_END_MAX`]).
+const RADIAL_OCTAVES: usize = 128;
 /// Entries of the radial table (four cubics each).
 const RADIAL_LEN: usize = RADIAL_OCTAVES << RADIAL_SUB_BITS;
-/// The smallest radius the radial table resolves, 2⁻⁶⁴.
-const R_LOW: f32 = 5.421_010_9e-20;
-/// r_end as the queries use it is clamped into [2⁻¹⁶, 2³²] (the format's rows hold
-/// ln r_end ∈ [−10, 20]; this only bounds what interpolation of a hostile table can reach).
+/// The smallest radius the radial table resolves, 2⁻⁶³.
+const R_LOW: f32 = 1.084_202_2e-19;
+/// r_end as the queries use it is at least 2⁻¹⁶ (the format's rows hold ln r_end ∈ [−10, 20];
+/// this only bounds what interpolation of a hostile table can reach).
 const R_END_MIN: f32 = 1.525_878_9e-5;
+/// Radii beyond 2³² (far beyond any table's r_end, e²⁰) are looked up at 2³².
 const R_END_MAX: f32 = 4_294_967_296.0;
 
 /// The storage given to [`Table::prepare`] is shorter than the table needs.
@@ -388,7 +389,7 @@ impl<'s> PreparedTable<'s> {
         At {
             row,
             t: min_or_b(max_or_b(ta, 0.0), 1.0),
-            r_end: min_or_b(max_or_b(r_end, R_END_MIN), R_END_MAX),
+            r_end: max_or_b(r_end, R_END_MIN),
             a,
             b,
             rho: cubic(e[5 * piece + 4], v),
@@ -416,13 +417,14 @@ impl<'s> PreparedTable<'s> {
         cubic(patch_row(self.inverse, a.row * n + j, a.t), t)
     }
 
-    /// The radial lanes at radius `r` (finite, ≥ 0; below 2⁻⁶⁴ reads 2⁻⁶⁴).
+    /// The radial lanes at radius `r` ∈ [2⁻⁶³, 2³²] (callers clamp; the mask only keeps any
+    /// other value in the table).
     #[inline(always)]
     fn radial_at(&self, r: f32) -> [f32; 4] {
-        let b = max_or_b(r, R_LOW).to_bits();
+        let b = r.to_bits();
         let k = ((b >> (23 - RADIAL_SUB_BITS)) as usize)
             .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
-            .min(RADIAL_LEN - 1);
+            & (RADIAL_LEN - 1);
         let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
         let [a, b, c, d] = &self.radial[k];
         (v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t).to_array()
@@ -430,7 +432,7 @@ impl<'s> PreparedTable<'s> {
 
     /// Grid position along a radial row and the factor that turns the stored ŵ-density into
     /// the density per unit radius (or, with `per_area`, per unit area over 2π), at a sanitised
-    /// radius (finite, in [0, 2³²]).
+    /// radius (in [2⁻⁶³, 2³²]).
     #[inline(always)]
     fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
         let [l, f, g, h] = self.radial_at(r);
@@ -457,9 +459,9 @@ impl<'s> PreparedTable<'s> {
     pub fn pdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let a = self.at(albedo.into());
         let inside = (r >= self.c.r_lo) & (r < a.r_end);
-        // Sanitised so the arithmetic stays finite (NaN → 0), without waiting for r_end: the
-        // radial lookup runs beside the albedo's; the answer is masked at the end.
-        let r = min_or_b(max_or_b(r, 0.0), R_END_MAX);
+        // Sanitised into the radial table (NaN → 2⁻⁶³) without waiting for r_end: the radial
+        // lookup runs beside the albedo's; the answer is masked at the end.
+        let r = min_or_b(max_or_b(r, R_LOW), R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, false);
         let stored = self.profile_at(&a, s);
         select(inside, max_or_b(max_or_b(stored, 0.0) * d, 0.0), 0.0)
@@ -495,7 +497,7 @@ impl<'s> PreparedTable<'s> {
         if r >= a.r_end {
             return 1.0;
         }
-        let (s, _) = self.radial_terms(&a, r, false);
+        let (s, _) = self.radial_terms(&a, max_or_b(r, R_LOW), false);
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
         let (j, t) = split_interval(
             s,
