@@ -2,16 +2,17 @@
 //! generated structurally — random legal header fields, random row records, grids random
 //! within their bounds (monotone where the format requires it), not smooth, not physical —
 //! written with the runtime's own `write_table`, then queried at random and special f32
-//! inputs. Every answer must be finite and in its documented range.
+//! inputs (the table, every eighth table also prepared as a `PreparedTable`). Every answer
+//! must be finite and in its documented range.
 //!
 //! `ACCEPTED_TABLES=N cargo test --release -p bssrdf-tests --test accepted_tables -- --nocapture`
-//! runs N accepted tables (default 2000 in CI, ≈ 2 s; 4000 gave 20.3M answers, 0 out of range)
+//! runs N accepted tables (default 2000 in CI, ≈ 5 s with the prepared ones; 4000 gave 20.3M answers, 0 out of range)
 //! and prints the counts. This is the repository's fuzz target for the loader and the queries.
 
 use bssrdf_runtime::axis::{AlbedoAxis, RadiusWarp};
 use bssrdf_runtime::format::{Header, ModelKind, ROW_FIELDS, Sections, write_table};
 use bssrdf_runtime::glam::{Vec2, Vec3};
-use bssrdf_runtime::{Albedo, Frame, KernelTap, Material, Precision, Table};
+use bssrdf_runtime::{Albedo, Frame, KernelTap, Material, Precision, PreparedTable, Table};
 use bssrdf_tests::rng::Rng;
 
 fn random_table(rng: &mut Rng) -> Vec<u8> {
@@ -141,7 +142,12 @@ fn random_f32(rng: &mut Rng) -> f32 {
     }
 }
 
-fn check(t: &Table<'_>, rng: &mut Rng, queries: usize) -> Result<usize, String> {
+fn check(
+    t: &Table<'_>,
+    rng: &mut Rng,
+    queries: usize,
+    prepare: Option<u64>,
+) -> Result<usize, String> {
     let mut n = 0;
     let bad = |what: &str, a: Albedo, x: f32, v: f32| format!("{what}({a:?}, {x:e}) = {v}");
     for _ in 0..queries {
@@ -181,6 +187,55 @@ fn check(t: &Table<'_>, rng: &mut Rng, queries: usize) -> Result<usize, String> 
                 n += 1;
             }
         }
+    }
+    // The prepared table (for every eighth table: preparing costs ~10 ms; and when its storage
+    // is modest), the same queries and ranges, and its slice sampler.
+    if let Some(seed) = prepare.filter(|_| PreparedTable::storage_len(t) <= 1 << 21) {
+        // Its own stream, so the table checks above see the same inputs as without it.
+        let rng = &mut Rng(seed);
+        let mut storage = vec![[0.0f32; 4]; PreparedTable::storage_len(t)];
+        let p = t.prepare(&mut storage).map_err(|e| e.to_string())?;
+        for _ in 0..queries {
+            let a = if rng.next().is_multiple_of(3) {
+                Albedo::from_absorption(random_f32(rng))
+            } else {
+                Albedo::new(random_f32(rng))
+            };
+            let (r, u) = (random_f32(rng), random_f32(rng));
+            let r_end = p.r_end(a);
+            let checks = [
+                ("prepared pdf", p.pdf(a, r), r, 0.0, f32::MAX),
+                ("prepared profile", p.profile(a, r), r, 0.0, f32::MAX),
+                ("prepared cdf", p.cdf(a, r), r, 0.0, 1.0),
+                ("prepared sample", p.sample(a, u), u, 0.0, r_end),
+                ("prepared rho_eff", p.rho_eff(a), 0.0, 0.0, f32::MAX),
+                ("prepared r_max", p.r_max(a, 0.999), 0.999, 0.0, f32::MAX),
+                ("prepared r_max(q)", p.r_max(a, u), u, 0.0, r_end),
+                ("prepared r_end", r_end, 0.0, f32::MIN_POSITIVE, f32::MAX),
+                (
+                    "prepared albedo_from_rho_eff",
+                    p.albedo_from_rho_eff(r),
+                    r,
+                    0.0,
+                    1.0,
+                ),
+            ];
+            for (what, v, x, lo, hi) in checks {
+                if !(v >= lo && v <= hi) {
+                    return Err(bad(what, a, x, v));
+                }
+                n += 1;
+            }
+        }
+        let us: Vec<f32> = (0..37).map(|_| random_f32(rng)).collect();
+        let mut out = vec![0.0f32; us.len()];
+        let a = Albedo::new(random_f32(rng));
+        p.sample_many(a, &us, &mut out);
+        let r_end = p.r_end(a);
+        if let Some(v) = out.iter().find(|v| !(**v >= 0.0 && **v <= r_end)) {
+            return Err(format!("prepared sample_many({a:?}) = {v} (r_end {r_end})"));
+        }
+        n += out.len();
     }
     // One material per table: its build and its queries.
     let m = Material::from_albedos(
@@ -255,7 +310,8 @@ fn every_accepted_table_answers_finite_values_in_range() {
             continue;
         };
         accepted += 1;
-        match check(&t, &mut rng, 400) {
+        let prepare = (accepted % 8 == 0).then_some(0x9E37_79B9_7F4A_7C15 ^ generated as u64);
+        match check(&t, &mut rng, 400, prepare) {
             Ok(n) => queries += n,
             Err(e) => failures.push(format!("table {generated}: {e}")),
         }
