@@ -38,7 +38,6 @@ use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
 use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interval_cubic};
-use crate::material::LANES;
 use crate::math::{exp_m1, floor_index, select, split_interval, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
@@ -541,28 +540,60 @@ impl<'s> PreparedTable<'s> {
         // patch_in's arithmetic on the reduced row, from a column position and scale.
         let at = |(s, scale): (f32, f32)| {
             let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
-            let g = cubic(row[j.min(ROW_CAP - 1)], t);
+            let g = cubic(row[j & (ROW_CAP - 1)], t);
             radius(g, scale, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
-        // The same steps, each across LANES numbers (structure of arrays: SIMD where the
-        // target has it), only the two table reads per number.
-        let lanes = |u: &[f32; LANES]| -> [f32; LANES] {
-            let (k, x): ([usize; LANES], [f32; LANES]) = {
-                let kx: [(usize, f32); LANES] = core::array::from_fn(|l| u_side(u[l]));
-                (kx.map(|(k, _)| k), kx.map(|(_, x)| x))
-            };
-            let b: [u32; LANES] = x.map(f32::to_bits);
-            let c: [Cubic; LANES] =
-                core::array::from_fn(|l| self.u_warp[bit_warp::index(k[l], b[l])]);
-            let s: [f32; LANES] = core::array::from_fn(|l| bit_warp::at_bits(c[l], b[l]));
-            let col: [(f32, f32); LANES] = s.map(|s| self.column_of(s));
-            let jt: [(usize, f32); LANES] =
-                col.map(|(s, _)| split_interval(s, n - 1, self.c.u_last_interval_f));
-            let c: [Cubic; LANES] = core::array::from_fn(|l| row[jt[l].0.min(ROW_CAP - 1)]);
-            core::array::from_fn(|l| radius(cubic(c[l], jt[l].1), col[l].1, a.r_end))
-        };
-        crate::material::many(u, out, lanes, one);
+        // The same steps four numbers at a time in SIMD registers (glam's Vec4), only the two
+        // table reads per number; the cubics read are transposed so that each coefficient is
+        // one register.
+        let len = u.len().min(out.len());
+        let (us, u_rest) = u[..len].as_chunks::<4>();
+        let (os, o_rest) = out[..len].as_chunks_mut::<4>();
+        for (o, u) in os.iter_mut().zip(us) {
+            *o = self
+                .sample4(&row, n, a.r_end, Vec4::from_array(*u))
+                .to_array();
+        }
+        for (o, &u) in o_rest.iter_mut().zip(u_rest) {
+            *o = one(u);
+        }
+    }
+
+    /// [`sample`](Self::sample) of four numbers on a reduced row of `n` intervals (see
+    /// `sample_many`): lane for lane the operations of `column`, `split_interval`, `cubic` and
+    /// `radius`, so the same bits.
+    #[inline(always)]
+    fn sample4(&self, row: &[Cubic; ROW_CAP], n: usize, r_end: f32, u: Vec4) -> Vec4 {
+        // u_side: min and max as minps/maxps are min_or_b/max_or_b lane for lane.
+        let high = u.cmpgt(Vec4::splat(0.5)).bitmask();
+        let x = u.min(Vec4::ONE - u).max(Vec4::ZERO);
+        let b = x.to_array().map(f32::to_bits);
+        let first = |l: usize| usize::from(high & (1 << l) != 0) * WARP_LEN;
+        let c: [Cubic; 4] = core::array::from_fn(|l| self.u_warp[bit_warp::index(first(l), b[l])]);
+        let t = Vec4::from_array(b.map(bit_warp::fraction));
+        let [p, q, rr, w] = transpose(c);
+        let s = (p + t * q) + (t * t) * (rr + t * w);
+        // column_of.
+        let s = s.max(Vec4::ZERO).min(Vec4::splat(self.c.u_last));
+        let nu = s * self.c.inv_u_last;
+        let power = Vec4::select(s.cmpge(Vec4::ONE), Vec4::ONE, s * s);
+        let order = if self.c.order_one { Vec4::ONE } else { nu * nu };
+        let scale = (power * order) * (1.0 / INVERSE_SCALE);
+        let s = s.max(Vec4::ONE);
+        // split_interval.
+        const ROUND: f32 = 12_582_912.0;
+        let y = (s - Vec4::splat(0.5)) + Vec4::splat(ROUND);
+        // (n ≤ ROW_CAP, a power of two: the mask changes nothing but drops a bounds check.)
+        let j = y.to_array().map(|y| {
+            ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(n - 1)
+                & (ROW_CAP - 1)
+        });
+        let t = s - (y - Vec4::splat(ROUND)).min(Vec4::splat(self.c.u_last_interval_f));
+        let [p, q, rr, w] = transpose(j.map(|j| row[j]));
+        let g = (p + t * q) + (t * t) * (rr + t * w);
+        let z = (g * scale).max(Vec4::ZERO).min(Vec4::ONE);
+        Vec4::from_array(z.to_array().map(sqrt)) * r_end
     }
 
     /// The inverse-CDF grid position max(s, 1), s = ν (N_u − 1), of `u` (clamped into [0, 1],
@@ -677,6 +708,13 @@ fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
         Some([c0, c1, c2, c3]) => (v4(c0) + (v4(c1) + (v4(c2) + v4(c3) * ta) * ta) * ta).to_array(),
         _ => [0.0; 4],
     }
+}
+
+/// Four cubics as their four coefficient vectors.
+#[inline(always)]
+fn transpose(c: [Cubic; 4]) -> [Vec4; 4] {
+    let m = glam::Mat4::from_cols_array_2d(&c).transpose();
+    [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
 }
 
 /// A stored cubic as one SIMD register (glam's Vec4: SSE2/NEON/simd128 where the target has
