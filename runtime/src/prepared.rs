@@ -128,11 +128,14 @@ pub struct PreparedTable<'s> {
     inverse_albedo: &'s [Cubic],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
     u_warp: &'s [Cubic; 2 * WARP_LEN],
-    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀),
-    /// g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), g(r)/(N_r − 1), 1/(2πr)] with g(r) the origin factor
-    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the density per unit radius is the stored value
-    /// times lane 1 · A + lane 2 · B.
+    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀), r,
+    /// F, G], F = g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), G = g(r)/(N_r − 1), g(r) the origin factor
+    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the grid position is λ·A + r·B and the density
+    /// per unit radius the stored value times F·A + G·B, one 4-wide product with [A, B, A, B]
+    /// and two sums. (The r lane is linear in the bits' fraction, so its cubic is exact.)
     radial: &'s [[Cubic; 4]; RADIAL_LEN],
+    /// The same with F and G over 2πr, for the profile (R per unit area).
+    radial_area: &'s [[Cubic; 4]; RADIAL_LEN],
     c: Consts,
 }
 
@@ -199,7 +202,7 @@ impl<'s> PreparedTable<'s> {
             + (rho - 1)
             + 2 * WARP_LEN
             + ALBEDO_ENTRY * 2 * WARP_LEN
-            + 4 * RADIAL_LEN
+            + 8 * RADIAL_LEN
     }
 
     fn new(table: &Table<'_>, storage: &'s mut [Cubic]) -> Result<Self, StorageTooSmall> {
@@ -232,7 +235,10 @@ impl<'s> PreparedTable<'s> {
         let Some((u_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
             return Err(too_small);
         };
-        let Some((radial, _)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
+        let Some((radial, rest)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
+            return Err(too_small);
+        };
+        let Some((radial_area, _)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
             return Err(too_small);
         };
 
@@ -324,11 +330,15 @@ impl<'s> PreparedTable<'s> {
             },
             high,
         );
-        fit_radial(&h, radial);
+        fit_radial(&h, radial, false);
+        fit_radial(&h, radial_area, true);
         let Some(albedo) = albedo.as_chunks().0.first_chunk::<{ 2 * WARP_LEN }>() else {
             return Err(too_small);
         };
-        let Some(radial) = radial.as_chunks().0.first_chunk::<RADIAL_LEN>() else {
+        let (Some(radial), Some(radial_area)) = (
+            radial.as_chunks().0.first_chunk::<RADIAL_LEN>(),
+            radial_area.as_chunks().0.first_chunk::<RADIAL_LEN>(),
+        ) else {
             return Err(too_small);
         };
 
@@ -357,6 +367,7 @@ impl<'s> PreparedTable<'s> {
             albedo,
             u_warp,
             radial,
+            radial_area,
             c,
         })
     }
@@ -419,14 +430,14 @@ impl<'s> PreparedTable<'s> {
     /// The radial lanes at radius `r` ∈ [2⁻⁶³, 2³²] (callers clamp; the mask only keeps any
     /// other value in the table).
     #[inline(always)]
-    fn radial_at(&self, r: f32) -> [f32; 4] {
+    fn radial_at(lut: &[[Cubic; 4]; RADIAL_LEN], r: f32) -> Vec4 {
         let b = r.to_bits();
         let k = ((b >> (23 - RADIAL_SUB_BITS)) as usize)
             .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
             & (RADIAL_LEN - 1);
         let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
-        let [a, b, c, d] = &self.radial[k];
-        (v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t).to_array()
+        let [a, b, c, d] = &lut[k];
+        v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t
     }
 
     /// Grid position along a radial row and the factor that turns the stored ŵ-density into
@@ -434,10 +445,13 @@ impl<'s> PreparedTable<'s> {
     /// radius (in [2⁻⁶³, 2³²]).
     #[inline(always)]
     fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
-        let [l, f, g, h] = self.radial_at(r);
-        let s = l * a.a + r * a.b;
-        let d = f * a.a + g * a.b;
-        (s, if per_area { d * h } else { d })
+        let lut = if per_area {
+            self.radial_area
+        } else {
+            self.radial
+        };
+        let p = Self::radial_at(lut, r) * Vec4::new(a.a, a.b, a.a, a.b);
+        (p.x + p.y, p.z + p.w)
     }
 
     /// Effective albedo ρ_eff(α'), as [`Table::rho_eff`].
@@ -891,21 +905,26 @@ fn chebyshev_fit<const N: usize>(f: impl Fn(f64) -> f64) -> [f64; N] {
     x
 }
 
-/// The radial table of a header: entry k covers r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16],
-/// o = 63 + k/16, j = k mod 16; each lane the cubic through the exact f64 function at t = 0,
-/// ⅓, ⅔, 1, stored coefficient-major.
-fn fit_radial(h: &Header, out: &mut [Cubic]) {
+/// A radial table of a header (`per_area`: F and G over 2πr): entry k covers
+/// r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16], o = 64 + k/16, j = k mod 16; each lane the
+/// cubic through the exact f64 function at t = 0, ⅓, ⅔, 1, stored coefficient-major.
+fn fit_radial(h: &Header, out: &mut [Cubic], per_area: bool) {
     let (r0, r1) = (f64::from(h.radius_warp.r0), f64::from(h.origin_scale));
     let last = f64::from(h.n_radius) - 1.0;
     let order_one = h.origin_order == 1;
     let per = 1usize << RADIAL_SUB_BITS;
     let lanes = |r: f64| -> [f64; 4] {
         let g = if order_one { r } else { r + r0 } / (r + r1);
+        let h = if per_area {
+            1.0 / (2.0 * core::f64::consts::PI * r)
+        } else {
+            1.0
+        };
         [
             plog2_f64(1.0 + r / r0),
-            g * plog2_derivative_f64(1.0 + r / r0) / (r0 * last),
-            g / last,
-            1.0 / (2.0 * core::f64::consts::PI * r),
+            r,
+            g * plog2_derivative_f64(1.0 + r / r0) / (r0 * last) * h,
+            g / last * h,
         ]
     };
     for k in 0..RADIAL_LEN {
