@@ -6,31 +6,36 @@
 //! weights along the row and four f16 decodes, and between them an exp for r_end, a
 //! pseudo-logarithm and its derivative for the radial warp and a division: ~750 instructions
 //! for one `sample`, most of them the same on every call. [`PreparedTable`] does that work
-//! once, into storage the caller owns (no allocation here), and stores what the queries return:
+//! once, into storage the caller owns (no allocation here), and stores what the queries use,
+//! so that no query takes an exp, a logarithm or a division (other than
+//! `albedo_for_rho_eff`'s square root and `cdf`'s final expm1):
 //!
-//! - every grid is stored as **bicubic patches**, one per albedo interval × grid interval: the
-//!   table's Catmull-Rom interpolation across the four rows (the albedo weights are cubics in
-//!   the albedo fraction) of the rows' Catmull-Rom cubics along the radius (or u), multiplied
-//!   out into 4 × 4 power-basis coefficients (in f64, rounded once), the table's quadratic end
-//!   ghosts folded in. A lookup is one 64-byte read, a 4-wide Horner step in the albedo
-//!   fraction and one cubic: no weights, no blending of rows;
-//! - the row record is stored per albedo interval as a **polynomial in the albedo fraction**
-//!   of what the queries use: r_end itself and 1/r_end (degree-5 Chebyshev interpolants of the
-//!   exp of the table's interpolated ln r_end, within 1e-8 relative on the default tables),
-//!   1/w(r_end) and ρ_eff/α' (the table's cubics, exact), so no query takes an exp;
-//! - the radial warp λ(1 + r/r₀), its derivative times the origin factor, the origin factor
-//!   and 1/(2πr) are **tabulated on the bits of r** (16 cubic intervals per octave, fitted to
-//!   the exact f64 functions), so the pdf and the profile take no logarithm and no division;
-//! - grid positions in albedo and u come from the bits of 1 − α' (or α') and of u (or 1 − u)
-//!   (`bit_warp`), picked with min, not a branch;
-//! - the inverse of ρ_eff is stored as per-interval cubics.
+//! - **the albedo**, on the bits of 1 − α' (up to ½) or of α' (`bit_warp`'s octaves, 8
+//!   sub-intervals each): per bit interval the grid row interval, the fraction ta in it,
+//!   A = (N_r − 1)/w(r_end), B = A·k/r_end, r_end itself and ρ_eff/α', each a cubic in the
+//!   bits' fraction, fitted to the table's exact (f64) interpolation at the exact albedo, and
+//!   split in two pieces where the bit interval straddles a table row (where the Catmull-Rom
+//!   interpolation is only C¹). One 16-byte read, a comparison and one 4-wide cubic replace
+//!   the albedo warp, the row weights and the exp;
+//! - **every grid as bicubic patches**, one per albedo interval × grid interval: the table's
+//!   Catmull-Rom interpolation across the four rows (the albedo weights are cubics in ta) of
+//!   the rows' Catmull-Rom cubics along the radius (or u), multiplied out into 4 × 4
+//!   power-basis coefficients (in f64, rounded once), the quadratic end ghosts folded in. A
+//!   lookup is one 64-byte read, a 4-wide Horner step in ta and one cubic: no weights, no
+//!   blending of rows;
+//! - **the radial warp on the bits of r** (16 cubic intervals per octave, fitted to the exact
+//!   f64 functions): λ(1 + r/r₀), r, and the warp's derivative times the origin factor split
+//!   as F·A + G·B (over 2πr in a second table for the profile), so the grid position
+//!   λ·A + r·B and the density factor are one 4-wide product with [A, B, A, B];
+//! - the inverse-CDF column position from the bits of u (or 1 − u), the side picked with min,
+//!   not a branch; the inverse of ρ_eff as per-interval cubics.
 //!
 //! The arithmetic is the table's up to rounding and the fits (each far below the table's own
 //! error), so every query agrees with [`Table`]'s (tested over random and edge inputs on every
 //! default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
 //!
-//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, about 830 KiB for the default
-//! 62 × 80 × 72 grid.
+//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, 1.32 MB for the default
+//! 62 × 80 × 72 grid (0.77 MB of it the patches); about 3 ms to build.
 
 use crate::Albedo;
 use crate::axis::{UAxis, plog2_derivative_f64, plog2_f64};
@@ -176,7 +181,7 @@ struct At {
 impl Table<'_> {
     /// Decodes this table into `storage` (at least [`PreparedTable::storage_len`] cubics; the
     /// rest is left as is) and returns the [`PreparedTable`] reading it. Cost: one pass over
-    /// the table (about 1 ms for a default table).
+    /// the table and the fits (about 3 ms for a default table).
     ///
     /// # Errors
     ///
@@ -191,8 +196,8 @@ impl Table<'_> {
 
 impl<'s> PreparedTable<'s> {
     /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1)
-    /// + N_ρ − 1 + 2 · 1024 + 11 · 2048 + 4 · 1552 (72 567 for the default 62 × 80 × 72 × 128
-    /// grid: 1 161 072 bytes).
+    /// + N_ρ − 1 + 2 · 1024 + 11 · 2048 + 8 · 2048 (82 743 for the default 62 × 80 × 72 × 128
+    /// grid: 1 323 888 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
         let (padded, r, u, rho) = dims(h);
@@ -286,14 +291,37 @@ impl<'s> PreparedTable<'s> {
         fit_albedo(albedo, &position, &row_f64, na - 2);
         // Bicubic patches of the profile and inverse grids.
         for (grid, out, n) in [(0, &mut *profile, nr), (2, &mut *inverse, nu)] {
+            // A padded row's interval cubic along the grid, in f64.
+            let direct = |p: usize, j: usize| -> [f64; 4] {
+                let node = |col: usize| ghost(&|r| table.grid_value(grid, r, col), p);
+                let v = |col: isize| -> f64 { f64::from(row_node(&node, n, col)) };
+                let j = j as isize;
+                interval_cubic_f64(v(j - 1), v(j), v(j + 1), v(j + 2))
+            };
+            // Each is needed by four albedo intervals: computed once and kept (as f32 pairs
+            // hi + lo, f64 to 1e-14) in the radial tables' storage, filled after, when they
+            // fit there (every default table), else recomputed.
+            let cached = padded * (n - 1) <= RADIAL_LEN * 4;
+            if cached {
+                for p in 0..padded {
+                    for j in 0..n - 1 {
+                        let c = direct(p, j);
+                        let hi = c.map(|c| c as f32);
+                        radial[p * (n - 1) + j] = hi;
+                        radial_area[p * (n - 1) + j] =
+                            core::array::from_fn(|q| (c[q] - f64::from(hi[q])) as f32);
+                    }
+                }
+            }
+            let row_cubic = |p: usize, j: usize| -> [f64; 4] {
+                if cached {
+                    let (hi, lo) = (radial[p * (n - 1) + j], radial_area[p * (n - 1) + j]);
+                    core::array::from_fn(|q| f64::from(hi[q]) + f64::from(lo[q]))
+                } else {
+                    direct(p, j)
+                }
+            };
             for i in 0..intervals {
-                // The four padded rows' interval cubics along the grid, in f64.
-                let row_cubic = |p: usize, j: usize| -> [f64; 4] {
-                    let node = |col: usize| ghost(&|r| table.grid_value(grid, r, col), p);
-                    let v = |col: isize| -> f64 { f64::from(row_node(&node, n, col)) };
-                    let j = j as isize;
-                    interval_cubic_f64(v(j - 1), v(j), v(j + 1), v(j + 2))
-                };
                 for j in 0..n - 1 {
                     let c: [[f64; 4]; 4] = core::array::from_fn(|k| row_cubic(i + k, j));
                     // Coefficient q of ta^e: the Catmull-Rom cubic across the rows, per q.
@@ -407,9 +435,7 @@ impl<'s> PreparedTable<'s> {
     }
 
     /// Value of the radial profile patches at position `s` along the row, at the albedo of
-    /// `a`: Σ cₑ_q taᵉ tbᵠ as four products of the patch's coefficient vectors with
-    /// taᵉ·[1, tb, tb², tb³] (ready before the patch is read) and one horizontal sum, a
-    /// shorter chain after the read than Horner in ta then a cubic in tb.
+    /// `a`.
     #[inline(always)]
     fn profile_at(&self, a: &At, s: f32) -> f32 {
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
@@ -770,7 +796,7 @@ fn fit_albedo(
         let mut knot = 0.0;
         if n < hi && s0.is_finite() && s1.is_finite() {
             let (mut a, mut b) = (0.0f64, 1.0f64);
-            for _ in 0..64 {
+            for _ in 0..48 {
                 let m = 0.5 * (a + b);
                 if (s_of(m) < n) == (s0 < n) {
                     a = m;
@@ -793,12 +819,14 @@ fn fit_albedo(
             }
             let i = (libm::floor(s_of(t_of(0.5 * span))).max(0.0) as usize).min(last);
             interval[p] = i;
-            let lane = |v: f64, q: usize| -> f64 {
-                let s = s_of(t_of(v));
-                if q == 0 { s - i as f64 } else { row(s)[q - 1] }
-            };
+            // The five lanes at the Chebyshev points of the piece, each evaluated once.
+            let at: [[f64; 5]; 4] = CHEBYSHEV_4.map(|tau| {
+                let s = s_of(t_of(span * tau));
+                let [a, b, r_end, rho] = row(s);
+                [s - i as f64, a, b, r_end, rho]
+            });
             let fits: [[f64; 4]; 5] = core::array::from_fn(|q| {
-                let c: [f64; 4] = chebyshev_fit(|tau| lane(span * tau, q));
+                let c = chebyshev_coefficients(at.map(|v| v[q]));
                 // In units of v rather than of the piece.
                 let mut scale = 1.0;
                 c.map(|c| {
@@ -866,22 +894,27 @@ fn interval_cubic_f64(p0: f64, p1: f64, p2: f64, p3: f64) -> [f64; 4] {
     ]
 }
 
-/// Power-basis coefficients (constant first) of the degree-(N − 1) interpolant of `f` at the
-/// N Chebyshev points of [0, 1].
-fn chebyshev_fit<const N: usize>(f: impl Fn(f64) -> f64) -> [f64; N] {
-    // The Vandermonde system at the Chebyshev points, by Gaussian elimination with partial
-    // pivoting (small and well conditioned on [0, 1]).
+/// The four Chebyshev points of [0, 1], ½(1 − cos((2k + 1)π/8)).
+const CHEBYSHEV_4: [f64; 4] = [
+    0.038_060_233_744_356_62,
+    0.308_658_283_817_455_1,
+    0.691_341_716_182_544_9,
+    0.961_939_766_255_643_4,
+];
+
+/// Power-basis coefficients (constant first) of the cubic through `values` at
+/// [`CHEBYSHEV_4`]: the Vandermonde system by Gaussian elimination with partial pivoting
+/// (4 × 4, well conditioned on [0, 1]).
+fn chebyshev_coefficients(values: [f64; 4]) -> [f64; 4] {
+    const N: usize = 4;
     let mut m = [[0.0f64; N]; N];
-    let mut rhs = [0.0f64; N];
-    for (k, row) in m.iter_mut().enumerate() {
-        let x =
-            0.5 * (1.0 - libm::cos(core::f64::consts::PI * (2 * k + 1) as f64 / (2 * N) as f64));
+    let mut rhs = values;
+    for (row, &x) in m.iter_mut().zip(&CHEBYSHEV_4) {
         let mut p = 1.0;
         for v in row.iter_mut() {
             *v = p;
             p *= x;
         }
-        rhs[k] = f(x);
     }
     for col in 0..N {
         let pivot = (col..N)
