@@ -195,9 +195,9 @@ impl Table<'_> {
 }
 
 impl<'s> PreparedTable<'s> {
-    /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1)
-    /// + N_ρ − 1 + 2 · 1024 + 11 · 2048 + 8 · 2048 (82 743 for the default 62 × 80 × 72 × 128
-    /// grid: 1 323 888 bytes).
+    /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1) +
+    /// N_ρ − 1 + 2 · 1024 + 11 · 2048 + 8 · 2048, which is 82 743 for the default
+    /// 62 × 80 × 72 × 128 grid (1 323 888 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
         let (padded, r, u, rho) = dims(h);
@@ -922,12 +922,13 @@ fn chebyshev_coefficients(values: [f64; 4]) -> [f64; 4] {
             .unwrap_or(col);
         m.swap(col, pivot);
         rhs.swap(col, pivot);
-        for r in col + 1..N {
-            let q = m[r][col] / m[col][col];
-            for c in col..N {
-                m[r][c] -= q * m[col][c];
+        let (pivot_row, pivot_rhs) = (m[col], rhs[col]);
+        for (row, rhs) in m.iter_mut().zip(rhs.iter_mut()).skip(col + 1) {
+            let q = row[col] / pivot_row[col];
+            for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                *v -= q * p;
             }
-            rhs[r] -= q * rhs[col];
+            *rhs -= q * pivot_rhs;
         }
     }
     let mut x = [0.0f64; N];
