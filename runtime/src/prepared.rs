@@ -562,7 +562,8 @@ impl<'s> PreparedTable<'s> {
     /// wavefront): `out[i]` = [`sample`](Self::sample)`(albedo, u[i])`, bit for bit, for i
     /// below the shorter length. The albedo's patches are reduced once to one row of cubics
     /// (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer rows answer
-    /// through `sample`), so each u costs its position, one cubic and a square root.
+    /// through `sample`), so each u costs its position, one cubic and a square root, four
+    /// numbers at a time in SIMD registers.
     pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
         let albedo = albedo.into();
         let n = self.c.u_intervals;
