@@ -181,7 +181,7 @@ struct At {
 impl Table<'_> {
     /// Decodes this table into `storage` (at least [`PreparedTable::storage_len`] cubics; the
     /// rest is left as is) and returns the [`PreparedTable`] reading it. Cost: one pass over
-    /// the table and the fits (about 3 ms for a default table).
+    /// the table and the fits (3–5 ms for a default table).
     ///
     /// # Errors
     ///

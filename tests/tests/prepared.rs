@@ -1,14 +1,15 @@
 //! `PreparedTable` answers as its `Table` does, on every default table.
 //!
-//! The prepared form stores each row's Catmull-Rom interpolation as polynomial coefficients and
-//! looks grid positions up on the bits of 1 − α' and u (fits of the exact warps), so it rounds
+//! The prepared form stores the grids' Catmull-Rom interpolation as bicubic patches, the
+//! albedo's row values and the radial warp as cubic fits on the bits of 1 − α' (or α') and of
+//! r, and the u position on the bits of u (fits of the exact f64 functions), so it rounds
 //! differently and places positions within the fits' error (≤ 1e-6 of a node). The bounds
 //! below are a small fraction of the tables' accuracy targets (tests/src/lib.rs: 2e-3 relative
 //! on the profile and pdf, 3e-4 on the sample's u, 2e-4 on ρ_eff and the albedo round trip),
 //! so every accuracy line measured on the `Table` holds for the `PreparedTable` too. Measured
 //! worst over the nine tables (`cargo test --release -p bssrdf-tests --test prepared --
-//! --nocapture`): pdf and profile 1.9e-5 relative (in the far tail, where values are sums of
-//! cancelling terms), cdf 1.2e-6, ρ_eff 4.8e-7, r_max 3.0e-6, the albedo inversion 7.2e-7 (its
+//! --nocapture`): pdf 1.6e-5 and profile 1.7e-5 relative (in the far tail, where values are
+//! sums of cancelling terms), cdf 7.8e-7, ρ_eff 3.6e-7, r_max 2.5e-6, the albedo inversion 7.2e-7 (its
 //! absorption fraction 3.4e-5 relative next to ρ_eff(1), where √(1 − α') is a small difference
 //! of interpolated values), and every sampled radius within 4e-6 of the table's.
 
