@@ -24,7 +24,7 @@ pub(crate) const SUB_BITS: u32 = 3;
 pub(crate) const WARP_LEN: usize = 128 << SUB_BITS;
 
 /// The x of octave `o` (biased exponent), interval `j`, fraction `t` (f64, for fitting).
-fn x_of(o: usize, j: usize, t: f64) -> f64 {
+pub(crate) fn x_of(o: usize, j: usize, t: f64) -> f64 {
     let m = (j as f64 + t) / f64::from(1u32 << SUB_BITS);
     if o == 0 {
         m * libm::exp2(-126.0)
@@ -45,15 +45,40 @@ pub(crate) fn fit(f: impl Fn(f64) -> f64, out: &mut [Cubic]) {
 }
 
 /// f(x) for x ∈ [0, 1] (not NaN: callers sanitise), from the fitted `lut`.
-#[inline(always)]
+#[cfg(test)]
 pub(crate) fn eval(lut: &[Cubic], x: f32) -> f32 {
     let b = x.to_bits();
-    // Octave and sub-interval are the top bits: exponent (8) and SUB_BITS of mantissa.
-    let k = (b >> (23 - SUB_BITS)) as usize;
-    // The remaining mantissa bits as a fraction t ∈ [0, 1).
-    let t = f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
-    let [p, q, r, u] = lut.get(k).copied().unwrap_or_default();
+    at_bits(lut[(b >> (23 - SUB_BITS)) as usize], b)
+}
+
+/// f(x) for x ∈ [0, 1] (not NaN: callers sanitise), from the fit that starts at cubic
+/// `first` of `lut` (an index offset rather than a sub-slice, so a two-sided lookup picks its
+/// side with integer arithmetic).
+#[inline(always)]
+pub(crate) fn eval_at(lut: &[Cubic; 2 * WARP_LEN], first: usize, x: f32) -> f32 {
+    let b = x.to_bits();
+    at_bits(lut[index(first, b)], b)
+}
+
+/// The cubic of [`eval_at`] for the bits `b` of x: its octave and sub-interval are the top
+/// bits, exponent (8) and SUB_BITS of mantissa; the mask keeps the index in a two-sided
+/// table (it changes nothing for x ∈ [0, 1] and first ≤ WARP_LEN) without a bounds check.
+#[inline(always)]
+pub(crate) fn index(first: usize, b: u32) -> usize {
+    (first + (b >> (23 - SUB_BITS)) as usize) & (2 * WARP_LEN - 1)
+}
+
+/// The interval cubic `c` at the fraction the low mantissa bits of `b` give.
+#[inline(always)]
+pub(crate) fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
+    let t = fraction(b);
     (p + t * q) + (t * t) * (r + t * u)
+}
+
+/// The mantissa bits of `b` below the sub-interval's, as a fraction t ∈ [0, 1).
+#[inline(always)]
+pub(crate) fn fraction(b: u32) -> f32 {
+    f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0
 }
 
 #[cfg(test)]

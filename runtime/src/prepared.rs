@@ -1,43 +1,75 @@
-//! A table decoded once into f32 cubics, for queries at a free albedo per call (textured
+//! A table decoded once into f32 polynomials, for queries at a free albedo per call (textured
 //! materials, volumetric paths, anything that cannot build a [`Material`](crate::Material)).
 //!
 //! [`Table`] reads its f16 bytes in place: every query computes Catmull-Rom weights along the
 //! albedo axis with branches for the end intervals, then, for each of four rows, a second set of
-//! weights along the row and four f16 decodes: ~750 instructions for one `sample`, most of
-//! them the same on every call. [`PreparedTable`] does that work once, into storage the caller
-//! owns (no allocation here):
+//! weights along the row and four f16 decodes, and between them an exp for r_end, a
+//! pseudo-logarithm and its derivative for the radial warp and a division: ~750 instructions
+//! for one `sample`, most of them the same on every call. [`PreparedTable`] does that work
+//! once, into storage the caller owns (no allocation here), and stores what the queries use,
+//! so that no query takes an exp, a logarithm or a division (other than
+//! `albedo_for_rho_eff`'s square root and `cdf`'s final expm1):
 //!
-//! - every row's Catmull-Rom interpolation along the radius (or u) is stored as per-interval
-//!   polynomial coefficients [a, b, c, d] in f32, the table's quadratic end ghosts folded in, so
-//!   a row costs one 16-byte load and no weights;
-//! - one ghost row is stored at each end of the albedo axis (the quadratic extrapolation the
-//!   table folds into its end weights, p₋₁ = 3p₀ − 3p₁ + p₂, which is linear and so applies
-//!   to coefficients as well), so the albedo weights are plain Catmull-Rom, without branches;
-//! - a query blends the four rows' coefficient vectors with those weights (four 4-wide
-//!   multiply-adds) and evaluates one cubic;
-//! - the inverse of ρ_eff is stored the same way.
+//! - **the albedo**, on the bits of 1 − α' (up to ½) or of α' (`bit_warp`'s octaves, 8
+//!   sub-intervals each): per bit interval the grid row interval, the fraction ta in it,
+//!   A = (N_r − 1)/w(r_end), B = A·k/r_end, r_end itself and ρ_eff/α', each a cubic in the
+//!   bits' fraction, fitted to the table's exact (f64) interpolation at the exact albedo, and
+//!   split in two pieces where the bit interval straddles a table row (where the Catmull-Rom
+//!   interpolation is only C¹). One 16-byte read, a comparison and one 4-wide cubic replace
+//!   the albedo warp, the row weights and the exp;
+//! - **every grid as bicubic patches**, one per albedo interval × grid interval: the table's
+//!   Catmull-Rom interpolation across the four rows (the albedo weights are cubics in ta) of
+//!   the rows' Catmull-Rom cubics along the radius (or u), multiplied out into 4 × 4
+//!   power-basis coefficients (in f64, rounded once), the quadratic end ghosts folded in. A
+//!   lookup is one 64-byte read, a 4-wide Horner step in ta and one cubic: no weights, no
+//!   blending of rows;
+//! - **the radial warp on the bits of r** (16 cubic intervals per octave, fitted to the exact
+//!   f64 functions): λ(1 + r/r₀), r, and the warp's derivative times the origin factor split
+//!   as F·A + G·B (over 2πr in a second table for the profile), so the grid position
+//!   λ·A + r·B and the density factor are one 4-wide product with [A, B, A, B];
+//! - the inverse-CDF column position from the bits of u (or 1 − u), the side picked with min,
+//!   not a branch; the inverse of ρ_eff as per-interval cubics.
 //!
-//! The arithmetic is the table's up to the order of rounding, so every query agrees with
-//! [`Table`]'s to a few f32 ulps of the values it blends (tested over random and edge inputs on
-//! every default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
+//! The arithmetic is the table's up to rounding and the fits (each far below the table's own
+//! error), so every query agrees with [`Table`]'s (tested over random and edge inputs on every
+//! default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
 //!
-//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, about 230 KiB for the default
-//! 62 × 80 × 72 grid.
+//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, 1.32 MB for the default
+//! 62 × 80 × 72 grid (0.77 MB of it the patches); about 3 ms to build.
 
 use crate::Albedo;
-use crate::axis::UAxis;
+use crate::axis::{UAxis, plog2_derivative_f64, plog2_f64};
 use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
-use crate::interp::{catmull_rom_weights, end_ghost, interval_cubic};
-use crate::material::LANES;
-use crate::math::{clamp_or, exp, exp_m1, floor_index, select, sqrt};
+use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interval_cubic};
+use crate::math::{exp_m1, floor_index, select, split_interval, sqrt};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
-use core::f32::consts::PI;
+use glam::Vec4;
 
-/// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or one row record.
+/// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or four lanes of one
+/// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
+
+/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five
+/// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), then the knot.
+const ALBEDO_ENTRY: usize = 11;
+/// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
+const RADIAL_SUB_BITS: u32 = 4;
+/// Biased exponent of the radial table's first octave: r = 2⁻⁶³ (queries clamp smaller radii to it).
+const RADIAL_FIRST_OCTAVE: u32 = 127 - 63;
+/// Octaves of the radial table: 2⁻⁶³ up to 2⁶⁵ (a power of two of entries, beyond [`R_END_MAX`]).
+const RADIAL_OCTAVES: usize = 128;
+/// Entries of the radial table (four cubics each).
+const RADIAL_LEN: usize = RADIAL_OCTAVES << RADIAL_SUB_BITS;
+/// The smallest radius the radial table resolves, 2⁻⁶³.
+const R_LOW: f32 = 1.084_202_2e-19;
+/// r_end as the queries use it is at least 2⁻¹⁶ (the format's rows hold ln r_end ∈ [−10, 20];
+/// this only bounds what interpolation of a hostile table can reach).
+const R_END_MIN: f32 = 1.525_878_9e-5;
+/// Radii beyond 2³² (far beyond any table's r_end, e²⁰) are looked up at 2³².
+const R_END_MAX: f32 = 4_294_967_296.0;
 
 /// The storage given to [`Table::prepare`] is shorter than the table needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,8 +92,8 @@ impl core::fmt::Display for StorageTooSmall {
 
 impl core::error::Error for StorageTooSmall {}
 
-/// A [`Table`] decoded into f32 per-interval cubics held in caller-owned storage: the same
-/// queries, several times faster, at any albedo per call (see the module docs).
+/// A [`Table`] decoded into f32 polynomials held in caller-owned storage: the same queries,
+/// several times faster, at any albedo per call (see the module docs).
 ///
 /// ```
 /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
@@ -79,62 +111,77 @@ impl core::error::Error for StorageTooSmall {}
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedTable<'s> {
     header: Header,
-    /// Padded rows: [ln r_end, ρ_eff/α', 1/w(r_end), 0], ghost rows at both ends.
-    rows: &'s [Cubic],
-    /// (N_r − 1) intervals × padded rows, interval-major: the four rows one query blends are
-    /// adjacent (one bounds check, one or two cache lines).
-    profile: &'s [Cubic],
+    /// Everything a query needs of the albedo, on the bits of 1 − α' (up to ½), then of α'
+    /// (`bit_warp`'s octaves and sub-intervals): per bit interval, the albedo interval of the
+    /// patches and the lanes [ta, A, B, r_end] and ρ_eff/α' as cubics, ta the fraction in that
+    /// interval, A = (N_r − 1)/w(r_end) and B = A·k/r_end (the radial grid position is
+    /// λ(1 + r/r₀)·A + r·B). A bit interval may straddle one table row (a knot of the
+    /// Catmull-Rom interpolation, where it is only C¹): it is then two pieces, below and above
+    /// the knot's fraction t*, each a cubic in |t − t*|, fitted (Chebyshev points) to the exact
+    /// f64 interpolation at the exact albedo. Entry: piece 0 (t < t*), piece 1 (t ≥ t*; the
+    /// whole interval, t* = 0, when there is no knot), each four coefficient vectors and the ρ
+    /// cubic, then [t*, interval of piece 0, of piece 1 (as bits), 0].
+    albedo: &'s [[Cubic; ALBEDO_ENTRY]; 2 * WARP_LEN],
+    /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
+    /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
+    profile: &'s [[Cubic; 4]],
+    inverse: &'s [[Cubic; 4]],
+    /// The forward CDF (cdf only; off the hot paths): per-interval row cubics, (N_r − 1)
+    /// intervals × padded rows (ghost rows at both ends), blended with Catmull-Rom weights.
     forward: &'s [Cubic],
-    /// (N_u − 1) intervals × padded rows.
-    inverse: &'s [Cubic],
     /// N_ρ − 1 intervals of √(1 − α') over σ = √(ρ/ρ_max).
     inverse_albedo: &'s [Cubic],
-    /// Row position on the bits of 1 − α' (up to ½), then of α'.
-    albedo_warp: &'s [Cubic],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
-    u_warp: &'s [Cubic],
+    u_warp: &'s [Cubic; 2 * WARP_LEN],
+    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀), r,
+    /// F, G], F = g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), G = g(r)/(N_r − 1), g(r) the origin factor
+    /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the grid position is λ·A + r·B and the density
+    /// per unit radius the stored value times F·A + G·B, one 4-wide product with [A, B, A, B]
+    /// and two sums. (The r lane is linear in the bits' fraction, so its cubic is exact.)
+    radial: &'s [[Cubic; 4]; RADIAL_LEN],
+    /// The same with F and G over 2πr, for the profile (R per unit area).
+    radial_area: &'s [[Cubic; 4]; RADIAL_LEN],
     c: Consts,
 }
 
 /// Header values in the form the queries use them.
 #[derive(Clone, Copy, Debug)]
 struct Consts {
-    /// N_a + 2 (rows per interval in the grids).
+    /// N_a + 2 (rows per interval in the forward grid).
     padded: usize,
-    albedo_last: f32,
-    albedo_last_interval: usize,
     radius_last: f32,
     radius_intervals: usize,
+    radius_last_interval_f: f32,
     u_last: f32,
     u_intervals: usize,
+    u_last_interval_f: f32,
     inv_u_last: f32,
     rho_last: f32,
     rho_intervals: usize,
     inv_rho_max: f32,
     inv_tail_factor: f32,
-    inv_r0: f32,
-    r0: f32,
-    r1: f32,
-    k: f32,
     order_one: bool,
+    /// Smallest radius with a nonzero pdf: 0 (m = 0), [`R_LOW`] (m = 1, where pdf ∝ r).
+    r_lo: f32,
 }
 
 /// Per-albedo values every query needs first.
 #[derive(Clone, Copy, Debug)]
 struct At {
-    /// First padded row and the four Catmull-Rom weights.
+    /// Albedo interval and the fraction in it.
     row: usize,
-    w: [f32; 4],
-    /// Blended [ln r_end, ρ_eff/α', 1/w(r_end)].
-    ln_r_end: f32,
+    t: f32,
+    r_end: f32,
+    /// A = (N_r − 1)/w(r_end) and B = A·k/r_end.
+    a: f32,
+    b: f32,
     rho: f32,
-    inv_w_end: f32,
 }
 
 impl Table<'_> {
     /// Decodes this table into `storage` (at least [`PreparedTable::storage_len`] cubics; the
     /// rest is left as is) and returns the [`PreparedTable`] reading it. Cost: one pass over
-    /// the table (about 50 µs for a default table).
+    /// the table and the fits (3–5 ms for a default table).
     ///
     /// # Errors
     ///
@@ -148,15 +195,24 @@ impl Table<'_> {
 }
 
 impl<'s> PreparedTable<'s> {
-    /// Cubics a prepared `table` needs: (N_a + 2)(2N_r + N_u − 2) + N_ρ − 1 + 4 · 1024.
+    /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1) +
+    /// N_ρ − 1 + 2 · 1024 + 11 · 2048 + 8 · 2048, which is 82 743 for the default
+    /// 62 × 80 × 72 × 128 grid (1 323 888 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
-        let (rows, r, u, rho) = dims(h);
-        rows * (1 + 2 * (r - 1) + (u - 1)) + (rho - 1) + 4 * WARP_LEN
+        let (padded, r, u, rho) = dims(h);
+        let intervals = padded - 3;
+        4 * intervals * (r - 1 + u - 1)
+            + padded * (r - 1)
+            + (rho - 1)
+            + 2 * WARP_LEN
+            + ALBEDO_ENTRY * 2 * WARP_LEN
+            + 8 * RADIAL_LEN
     }
 
     fn new(table: &Table<'_>, storage: &'s mut [Cubic]) -> Result<Self, StorageTooSmall> {
         let needed = Self::storage_len(table);
+        let storage_len = storage.len();
         if storage.len() < needed {
             return Err(StorageTooSmall {
                 needed,
@@ -166,13 +222,30 @@ impl<'s> PreparedTable<'s> {
         let h = *table.header();
         let (padded, nr, nu, nrho) = dims(&h);
         let na = padded - 2;
-        let (rows, rest) = storage.split_at_mut(padded);
-        let (profile, rest) = rest.split_at_mut(padded * (nr - 1));
+        let intervals = na - 1;
+        let (profile, rest) = storage.split_at_mut(intervals * (nr - 1) * 4);
+        let (inverse, rest) = rest.split_at_mut(intervals * (nu - 1) * 4);
         let (forward, rest) = rest.split_at_mut(padded * (nr - 1));
-        let (inverse, rest) = rest.split_at_mut(padded * (nu - 1));
         let (inverse_albedo, rest) = rest.split_at_mut(nrho - 1);
-        let (albedo_warp, rest) = rest.split_at_mut(2 * WARP_LEN);
-        let u_warp = &mut rest[..2 * WARP_LEN];
+        // Fixed-size views (the length is checked above), so their lookups need no bounds
+        // checks.
+        let too_small = StorageTooSmall {
+            needed,
+            found: storage_len,
+        };
+        let Some((albedo, rest)) = rest.split_first_chunk_mut::<{ ALBEDO_ENTRY * 2 * WARP_LEN }>()
+        else {
+            return Err(too_small);
+        };
+        let Some((u_warp, rest)) = rest.split_first_chunk_mut::<{ 2 * WARP_LEN }>() else {
+            return Err(too_small);
+        };
+        let Some((radial, rest)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
+            return Err(too_small);
+        };
+        let Some((radial_area, _)) = rest.split_first_chunk_mut::<{ 4 * RADIAL_LEN }>() else {
+            return Err(too_small);
+        };
 
         // Padded row p is table row p − 1; rows −1 and N_a are the quadratic ghosts.
         let ghost = |f: &dyn Fn(usize) -> f32, p: usize| -> f32 {
@@ -183,35 +256,93 @@ impl<'s> PreparedTable<'s> {
             }
         };
         let record = |row: usize, field: usize| table.row_field(row * ROW_FIELDS + field);
-        for (p, out) in rows.iter_mut().enumerate() {
-            *out = [
-                ghost(&|i| record(i, 0), p),
-                ghost(&|i| record(i, 2), p),
-                ghost(&|i| record(i, 4), p),
-                0.0,
-            ];
-        }
-        for (grid, out, n) in [
-            (0, &mut *profile, nr),
-            (1, &mut *forward, nr),
-            (2, &mut *inverse, nu),
-        ] {
-            for p in 0..padded {
-                let node = |j: usize| ghost(&|i| table.grid_value(grid, i, j), p);
-                fill_intervals(&node, n, &mut |j, c| out[j * padded + p] = c);
+
+        // The albedo entries, from the exact f64 row interpolation at the exact albedo.
+        let (last_r, k_r) = ((nr - 1) as f64, f64::from(h.radius_warp.k));
+        let row_f64 = |s: f64| -> [f64; 4] {
+            let s = s.clamp(0.0, (na - 1) as f64);
+            let i = (libm::floor(s) as usize).min(na - 2);
+            let t = s - i as f64;
+            let lane = |field: usize| -> f64 {
+                let v = |p: usize| f64::from(ghost(&|r| record(r, field), p));
+                let c = interval_cubic_f64(v(i), v(i + 1), v(i + 2), v(i + 3));
+                c[0] + t * (c[1] + t * (c[2] + t * c[3]))
+            };
+            let (ln_r_end, inv_w_end, rho) = (lane(0), lane(4), lane(2));
+            [
+                last_r * inv_w_end,
+                last_r * k_r * inv_w_end * libm::exp(-ln_r_end),
+                libm::exp(ln_r_end),
+                rho,
+            ]
+        };
+        let axis = h.albedo_axis;
+        let rows_last = (na - 1) as f64;
+        // Side 0: x = 1 − α' up to ½ (octaves of the absorption, where the log part in
+        // √(1 − α') is steep); side 1: x = α' (where the b term, logarithmic in α', is).
+        let position = |side: usize, x: f64| {
+            let a = if side == 0 {
+                x.min(0.75)
+            } else {
+                1.0 - x.min(0.75)
+            };
+            axis.coord_f64(a) * rows_last
+        };
+        fit_albedo(albedo, &position, &row_f64, na - 2);
+        // Bicubic patches of the profile and inverse grids.
+        for (grid, out, n) in [(0, &mut *profile, nr), (2, &mut *inverse, nu)] {
+            // A padded row's interval cubic along the grid, in f64.
+            let direct = |p: usize, j: usize| -> [f64; 4] {
+                let node = |col: usize| ghost(&|r| table.grid_value(grid, r, col), p);
+                let v = |col: isize| -> f64 { f64::from(row_node(&node, n, col)) };
+                let j = j as isize;
+                interval_cubic_f64(v(j - 1), v(j), v(j + 1), v(j + 2))
+            };
+            // Each is needed by four albedo intervals: computed once and kept (as f32 pairs
+            // hi + lo, f64 to 1e-14) in the radial tables' storage, filled after, when they
+            // fit there (every default table), else recomputed.
+            let cached = padded * (n - 1) <= RADIAL_LEN * 4;
+            if cached {
+                for p in 0..padded {
+                    for j in 0..n - 1 {
+                        let c = direct(p, j);
+                        let hi = c.map(|c| c as f32);
+                        radial[p * (n - 1) + j] = hi;
+                        radial_area[p * (n - 1) + j] =
+                            core::array::from_fn(|q| (c[q] - f64::from(hi[q])) as f32);
+                    }
+                }
             }
+            let row_cubic = |p: usize, j: usize| -> [f64; 4] {
+                if cached {
+                    let (hi, lo) = (radial[p * (n - 1) + j], radial_area[p * (n - 1) + j]);
+                    core::array::from_fn(|q| f64::from(hi[q]) + f64::from(lo[q]))
+                } else {
+                    direct(p, j)
+                }
+            };
+            for i in 0..intervals {
+                for j in 0..n - 1 {
+                    let c: [[f64; 4]; 4] = core::array::from_fn(|k| row_cubic(i + k, j));
+                    // Coefficient q of ta^e: the Catmull-Rom cubic across the rows, per q.
+                    let patch = &mut out[(i * (n - 1) + j) * 4..][..4];
+                    for q in 0..4 {
+                        let across = interval_cubic_f64(c[0][q], c[1][q], c[2][q], c[3][q]);
+                        for (e, p) in patch.iter_mut().enumerate() {
+                            p[q] = across[e] as f32;
+                        }
+                    }
+                }
+            }
+        }
+        for p in 0..padded {
+            let node = |j: usize| ghost(&|i| table.grid_value(1, i, j), p);
+            fill_intervals(&node, nr, &mut |j, c| forward[j * padded + p] = c);
         }
         fill_intervals(&|j| table.inverse_albedo_value(j), nrho, &mut |j, c| {
             inverse_albedo[j] = c;
         });
         // Positions in node units, fitted to the exact (f64) warps the baker placed nodes with.
-        let axis = h.albedo_axis;
-        let rows_last = (na - 1) as f64;
-        // Two-sided, as for u: octaves of 1 − α' up to ½, then of α' (where the b term,
-        // logarithmic in α', is steep).
-        let (low, high) = albedo_warp.split_at_mut(WARP_LEN);
-        bit_warp::fit(|a| axis.coord_f64(a.min(0.75)) * rows_last, low);
-        bit_warp::fit(|x| axis.coord_f64(1.0 - x.min(0.75)) * rows_last, high);
         // Column position ν (N_u − 1), ν = √(τ/τ_top), left unclamped at τ_top (the query
         // clamps the position), so the fit stays smooth through the last quantile.
         let (u_last, tau_top) = ((nu - 1) as f64, f64::from(h.tau_top));
@@ -227,35 +358,44 @@ impl<'s> PreparedTable<'s> {
             },
             high,
         );
+        fit_radial(&h, radial, false);
+        fit_radial(&h, radial_area, true);
+        let Some(albedo) = albedo.as_chunks().0.first_chunk::<{ 2 * WARP_LEN }>() else {
+            return Err(too_small);
+        };
+        let (Some(radial), Some(radial_area)) = (
+            radial.as_chunks().0.first_chunk::<RADIAL_LEN>(),
+            radial_area.as_chunks().0.first_chunk::<RADIAL_LEN>(),
+        ) else {
+            return Err(too_small);
+        };
 
         let c = Consts {
             padded,
-            albedo_last: (na - 1) as f32,
-            albedo_last_interval: na - 2,
             radius_last: (nr - 1) as f32,
             radius_intervals: nr - 1,
+            radius_last_interval_f: (nr - 2) as f32,
             u_last: (nu - 1) as f32,
             u_intervals: nu - 1,
+            u_last_interval_f: (nu - 2) as f32,
             inv_u_last: 1.0 / (nu - 1) as f32,
             rho_last: (nrho - 1) as f32,
             rho_intervals: nrho - 1,
             inv_rho_max: 1.0 / h.rho_max,
             inv_tail_factor: 1.0 / h.tail_factor,
-            inv_r0: 1.0 / h.radius_warp.r0,
-            r0: h.radius_warp.r0,
-            r1: h.origin_scale,
-            k: h.radius_warp.k,
             order_one: h.origin_order == 1,
+            r_lo: if h.origin_order == 1 { R_LOW } else { 0.0 },
         };
         Ok(PreparedTable {
             header: h,
-            rows,
-            profile,
+            profile: profile.as_chunks().0,
+            inverse: inverse.as_chunks().0,
             forward,
-            inverse,
             inverse_albedo,
-            albedo_warp,
+            albedo,
             u_warp,
+            radial,
+            radial_area,
             c,
         })
     }
@@ -265,36 +405,79 @@ impl<'s> PreparedTable<'s> {
         &self.header
     }
 
-    /// Row position, weights and row constants at `albedo` (the table's `row_params`).
+    /// Albedo interval, fraction and row values at `albedo` (the table's `row_params`), from
+    /// one entry of `albedo` read on the bits of 1 − α' or α'.
     #[inline(always)]
     fn at(&self, albedo: Albedo) -> At {
-        // 1 − α' up to ½, α' above (both exact, in [0, 1]: Albedo sanitises).
-        let high = albedo.absorption() > 0.5;
-        let x = select(high, albedo.albedo(), albedo.absorption());
-        let warp = &self.albedo_warp[usize::from(high) * WARP_LEN..];
-        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.albedo_last);
-        let i = floor_index(s).min(self.c.albedo_last_interval);
-        let w = catmull_rom_weights(s - i as f32);
-        // Table row i − 1 is padded row i.
-        let r = blend(self.rows, i, &w);
+        // 1 − α' up to ½, α' above (both exact, in [0, 1]: Albedo sanitises): the smaller of
+        // the two, and the side from the same comparison, without a branch.
+        let (absorption, albedo) = (albedo.absorption(), albedo.albedo());
+        let high = absorption > albedo;
+        let x = min_or_b(absorption, albedo);
+        let b = x.to_bits();
+        let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
+        let t = bit_warp::fraction(b);
+        let [knot, i0, i1, _] = e[2 * 5];
+        // The piece (0 below the knot, 1 above) and its variable |t − t*|.
+        let piece = usize::from(t >= knot);
+        let v = (t - knot).abs();
+        let c = |q: usize| v4(&e[5 * piece + q]);
+        let [ta, a, b, r_end] = ((c(0) + c(1) * v) + (c(2) + c(3) * v) * (v * v)).to_array();
+        let row = select_bits(piece == 1, i1, i0) as usize;
         At {
-            row: i,
-            w,
-            ln_r_end: r[0],
-            rho: r[1],
-            inv_w_end: r[2],
+            row,
+            t: min_or_b(max_or_b(ta, 0.0), 1.0),
+            r_end: max_or_b(r_end, R_END_MIN),
+            a,
+            b,
+            rho: cubic(e[5 * piece + 4], v),
         }
     }
 
-    /// Value of `grid` (rows of `intervals` cubics) at position `s` along the row, blended
-    /// across the four rows of `a`.
+    /// Value of the radial profile patches at position `s` along the row, at the albedo of
+    /// `a`.
     #[inline(always)]
-    fn grid_at(&self, grid: &[Cubic], intervals: usize, last: f32, a: &At, s: f32) -> f32 {
-        let s = min_or_b(max_or_b(s, 0.0), last);
-        let j = floor_index(s).min(intervals - 1);
-        let t = s - j as f32;
-        let [p, q, r, u] = blend(grid, j * self.c.padded + a.row, &a.w);
-        (p + t * q) + (t * t) * (r + t * u)
+    fn profile_at(&self, a: &At, s: f32) -> f32 {
+        let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
+        let n = self.c.radius_intervals;
+        let (j, tb) = split_interval(s, n - 1, self.c.radius_last_interval_f);
+        cubic(patch_row(self.profile, a.row * n + j, a.t), tb)
+    }
+
+    /// Value of the inverse-CDF patches at position `s` ∈ [0, N_u − 1], at the albedo of `a`
+    /// (Horner in ta, then the cubic in tb: the same steps as `sample_many`'s reduced row).
+    #[inline(always)]
+    fn inverse_at(&self, a: &At, s: f32) -> f32 {
+        let n = self.c.u_intervals;
+        let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+        cubic(patch_row(self.inverse, a.row * n + j, a.t), t)
+    }
+
+    /// The radial lanes at radius `r` ∈ [2⁻⁶³, 2³²] (callers clamp; the mask only keeps any
+    /// other value in the table).
+    #[inline(always)]
+    fn radial_at(lut: &[[Cubic; 4]; RADIAL_LEN], r: f32) -> Vec4 {
+        let b = r.to_bits();
+        let k = ((b >> (23 - RADIAL_SUB_BITS)) as usize)
+            .wrapping_sub((RADIAL_FIRST_OCTAVE as usize) << RADIAL_SUB_BITS)
+            & (RADIAL_LEN - 1);
+        let t = f32::from_bits(((b << RADIAL_SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0;
+        let [a, b, c, d] = &lut[k];
+        v4(a) + (v4(b) + (v4(c) + v4(d) * t) * t) * t
+    }
+
+    /// Grid position along a radial row and the factor that turns the stored ŵ-density into
+    /// the density per unit radius (or, with `per_area`, per unit area over 2π), at a sanitised
+    /// radius (in [2⁻⁶³, 2³²]).
+    #[inline(always)]
+    fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
+        let lut = if per_area {
+            self.radial_area
+        } else {
+            self.radial
+        };
+        let p = Self::radial_at(lut, r) * Vec4::new(a.a, a.b, a.a, a.b);
+        (p.x + p.y, p.z + p.w)
     }
 
     /// Effective albedo ρ_eff(α'), as [`Table::rho_eff`].
@@ -307,93 +490,80 @@ impl<'s> PreparedTable<'s> {
     /// The last tabulated radius r_end(α'), as [`Table::r_end`].
     #[inline]
     pub fn r_end(&self, albedo: impl Into<Albedo>) -> f32 {
-        exp(self.at(albedo.into()).ln_r_end)
+        self.at(albedo.into()).r_end
     }
 
     /// Radial density at optical radius `r`, as [`Table::pdf`]: 0 for r < 0, r ≥ r_end, NaN.
     #[inline]
     pub fn pdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
-        self.pdf_at(&self.at(albedo.into()), r)
+        let a = self.at(albedo.into());
+        let inside = (r >= self.c.r_lo) & (r < a.r_end);
+        // Sanitised into the radial table (NaN → 2⁻⁶³) without waiting for r_end: the radial
+        // lookup runs beside the albedo's; the answer is masked at the end.
+        let r = min_or_b(max_or_b(r, R_LOW), R_END_MAX);
+        let (s, d) = self.radial_terms(&a, r, false);
+        let stored = self.profile_at(&a, s);
+        select(inside, max_or_b(max_or_b(stored, 0.0) * d, 0.0), 0.0)
     }
 
-    #[inline(always)]
-    fn pdf_at(&self, a: &At, r: f32) -> f32 {
-        let r_end = exp(a.ln_r_end);
-        // One division instead of a second exp (r_end ∈ [e^−10, e^20]: no overflow); within
-        // a few ulps of the table's exp(−ln r_end).
-        let inv_r_end = 1.0 / r_end;
-        let inside = (r >= 0.0) & (r < r_end);
-        // Sanitised so the arithmetic stays finite; the answer is masked at the end.
-        let r = select(inside, r, 0.0);
-        let (w, dw) = crate::table::radial(r, self.c.inv_r0, self.c.k, inv_r_end, a.inv_w_end);
-        let stored = self
-            .grid_at(
-                self.profile,
-                self.c.radius_intervals,
-                self.c.radius_last,
-                a,
-                w * self.c.radius_last,
-            )
-            .max(0.0);
-        let num = select(self.c.order_one, r, r + self.c.r0);
-        select(inside, (stored * num / (r + self.c.r1) * dw).max(0.0), 0.0)
-    }
-
-    /// Diffuse reflectance R(r) per unit area, as [`Table::profile`].
+    /// Diffuse reflectance R(r) per unit area, as [`Table::profile`] (r below 1e-6 or NaN
+    /// reads 1e-6).
     #[inline]
     pub fn profile(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let albedo = albedo.into();
-        let r = clamp_or(r, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS);
+        // NaN → 1e-6 (max_or_b), +∞ stays (outside below).
+        let r = max_or_b(r, MIN_PROFILE_RADIUS);
         let a = self.at(albedo);
-        (albedo.albedo() * a.rho).max(0.0) * self.pdf_at(&a, r) / (2.0 * PI * r)
+        let rho = max_or_b(albedo.albedo() * a.rho, 0.0);
+        let inside = r < a.r_end;
+        let r = min_or_b(r, R_END_MAX);
+        let (s, d) = self.radial_terms(&a, r, true);
+        let stored = self.profile_at(&a, s);
+        select(
+            inside,
+            max_or_b(max_or_b(stored, 0.0) * (rho * d), 0.0),
+            0.0,
+        )
     }
 
     /// ∫₀^r pdf, as [`Table::cdf`].
     #[inline]
     pub fn cdf(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let a = self.at(albedo.into());
-        let r_end = exp(a.ln_r_end);
         if !(r > 0.0) {
             return 0.0;
         }
-        if r >= r_end {
+        if r >= a.r_end {
             return 1.0;
         }
-        let (w, _) = crate::table::radial(r, self.c.inv_r0, self.c.k, 1.0 / r_end, a.inv_w_end);
-        let t = self
-            .grid_at(
-                self.forward,
-                self.c.radius_intervals,
-                self.c.radius_last,
-                &a,
-                w * self.c.radius_last,
-            )
-            .max(0.0);
-        -exp_m1(-t)
+        let (s, _) = self.radial_terms(&a, max_or_b(r, R_LOW), false);
+        let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
+        let (j, t) = split_interval(
+            s,
+            self.c.radius_intervals - 1,
+            self.c.radius_last_interval_f,
+        );
+        let w = catmull_rom_weights(a.t);
+        // Padded rows row … row + 3 are table rows row − 1 … row + 2.
+        let c = blend(self.forward, j * self.c.padded + a.row, &w);
+        -exp_m1(-max_or_b(cubic(c, t), 0.0))
     }
 
     /// The radius with cdf = `u`, as [`Table::sample`] (u clamped into [0, 1], NaN → 0).
     #[inline]
     pub fn sample(&self, albedo: impl Into<Albedo>, u: f32) -> f32 {
         let a = self.at(albedo.into());
-        let (s, nu2) = self.column(u);
-        // The table's first interval is the power law G(1)·s² (see Table::sample); without a
-        // branch, which random u would mispredict.
-        let g = self.grid_at(
-            self.inverse,
-            self.c.u_intervals,
-            self.c.u_last,
-            &a,
-            s.max(1.0),
-        );
-        self.radius(g, s, nu2, exp(a.ln_r_end))
+        let (s, scale) = self.column(u);
+        let g = self.inverse_at(&a, s);
+        radius(g, scale, a.r_end)
     }
 
     /// Many radii at one albedo (a kernel, a batch of probe rays, a slice of a path tracer's
     /// wavefront): `out[i]` = [`sample`](Self::sample)`(albedo, u[i])`, bit for bit, for i
-    /// below the shorter length. The albedo's four rows are blended once into one row of
-    /// cubics (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer
-    /// rows answer through `sample`), so each u costs its position, one cubic and a square root.
+    /// below the shorter length. The albedo's patches are reduced once to one row of cubics
+    /// (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer rows answer
+    /// through `sample`), so each u costs its position, one cubic and a square root, four
+    /// numbers at a time in SIMD registers.
     pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
         let albedo = albedo.into();
         let n = self.c.u_intervals;
@@ -404,47 +574,88 @@ impl<'s> PreparedTable<'s> {
             return;
         }
         let a = self.at(albedo);
-        let r_end = exp(a.ln_r_end);
         let mut row = [[0.0f32; 4]; ROW_CAP];
         for (j, c) in row.iter_mut().enumerate().take(n) {
-            *c = blend(self.inverse, j * self.c.padded + a.row, &a.w);
+            *c = patch_row(self.inverse, a.row * n + j, a.t);
         }
-        // grid_at's arithmetic on the pre-blended row, from a column position and ν².
-        let at = |(s, nu2): (f32, f32)| {
-            let sc = min_or_b(max_or_b(s.max(1.0), 0.0), self.c.u_last);
-            let j = floor_index(sc).min(n - 1);
-            let t = sc - j as f32;
-            let [p, q, r, w] = row[j.min(ROW_CAP - 1)];
-            let g = (p + t * q) + (t * t) * (r + t * w);
-            self.radius(g, s, nu2, r_end)
+        // patch_in's arithmetic on the reduced row, from a column position and scale.
+        let at = |(s, scale): (f32, f32)| {
+            let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+            let g = cubic(row[j & (ROW_CAP - 1)], t);
+            radius(g, scale, a.r_end)
         };
         let one = |u: f32| at(self.column(u));
-        // The positions first, across LANES numbers (SIMD where the target has it).
-        let lanes = |u: &[f32; LANES]| u.map(|u| self.column(u)).map(at);
-        crate::material::many(u, out, lanes, one);
+        // The same steps four numbers at a time in SIMD registers (glam's Vec4), only the two
+        // table reads per number; the cubics read are transposed so that each coefficient is
+        // one register.
+        let len = u.len().min(out.len());
+        let (us, u_rest) = u[..len].as_chunks::<4>();
+        let (os, o_rest) = out[..len].as_chunks_mut::<4>();
+        for (o, u) in os.iter_mut().zip(us) {
+            *o = self
+                .sample4(&row, n, a.r_end, Vec4::from_array(*u))
+                .to_array();
+        }
+        for (o, &u) in o_rest.iter_mut().zip(u_rest) {
+            *o = one(u);
+        }
     }
 
-    /// Inverse-CDF column position s = ν (N_u − 1) and ν² of `u` (clamped into [0, 1], NaN →
-    /// 0), from the bits of u (u ≤ ½) or of 1 − u.
+    /// [`sample`](Self::sample) of four numbers on a reduced row of `n` intervals (see
+    /// `sample_many`): lane for lane the operations of `column`, `split_interval`, `cubic` and
+    /// `radius`, so the same bits.
+    #[inline(always)]
+    fn sample4(&self, row: &[Cubic; ROW_CAP], n: usize, r_end: f32, u: Vec4) -> Vec4 {
+        // u_side: min and max as minps/maxps are min_or_b/max_or_b lane for lane.
+        let high = u.cmpgt(Vec4::splat(0.5)).bitmask();
+        let x = u.min(Vec4::ONE - u).max(Vec4::ZERO);
+        let b = x.to_array().map(f32::to_bits);
+        let first = |l: usize| usize::from(high & (1 << l) != 0) * WARP_LEN;
+        let c: [Cubic; 4] = core::array::from_fn(|l| self.u_warp[bit_warp::index(first(l), b[l])]);
+        let t = Vec4::from_array(b.map(bit_warp::fraction));
+        let [p, q, rr, w] = transpose(c);
+        let s = (p + t * q) + (t * t) * (rr + t * w);
+        // column_of.
+        let s = s.max(Vec4::ZERO).min(Vec4::splat(self.c.u_last));
+        let nu = s * self.c.inv_u_last;
+        let power = Vec4::select(s.cmpge(Vec4::ONE), Vec4::ONE, s * s);
+        let order = if self.c.order_one { Vec4::ONE } else { nu * nu };
+        let scale = (power * order) * (1.0 / INVERSE_SCALE);
+        let s = s.max(Vec4::ONE);
+        // split_interval.
+        const ROUND: f32 = 12_582_912.0;
+        let y = (s - Vec4::splat(0.5)) + Vec4::splat(ROUND);
+        // (n ≤ ROW_CAP, a power of two: the mask changes nothing but drops a bounds check.)
+        let j = y.to_array().map(|y| {
+            ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(n - 1)
+                & (ROW_CAP - 1)
+        });
+        let t = s - (y - Vec4::splat(ROUND)).min(Vec4::splat(self.c.u_last_interval_f));
+        let [p, q, rr, w] = transpose(j.map(|j| row[j]));
+        let g = (p + t * q) + (t * t) * (rr + t * w);
+        let z = (g * scale).max(Vec4::ZERO).min(Vec4::ONE);
+        Vec4::from_array(z.to_array().map(sqrt)) * r_end
+    }
+
+    /// The inverse-CDF grid position max(s, 1), s = ν (N_u − 1), of `u` (clamped into [0, 1],
+    /// NaN → 0; from the bits of u for u ≤ ½, of 1 − u above), and the factor that turns the
+    /// grid's value there into (r/r_end)²: as `Table::sample`, the first interval is the power
+    /// law G(1)·s², the grid holds Y/ν² for origin order 0, and Y is scaled by 2¹⁵. The factor
+    /// depends on u alone, so it is ready before the grid value is.
     #[inline(always)]
     fn column(&self, u: f32) -> (f32, f32) {
-        // NaN → 0 (max_or_b), then into [0, 1].
-        let u = min_or_b(max_or_b(u, 0.0), 1.0);
-        let high = u > 0.5;
-        // u below ½, 1 − u above (exact in f32): each keeps its relative precision.
-        let x = select(high, 1.0 - u, u);
-        let warp = &self.u_warp[usize::from(high) * WARP_LEN..];
-        let s = min_or_b(max_or_b(bit_warp::eval(warp, x), 0.0), self.c.u_last);
-        let nu = s * self.c.inv_u_last;
-        (s, nu * nu)
+        let (first, x) = u_side(u);
+        self.column_of(bit_warp::eval_at(self.u_warp, first, x))
     }
 
-    /// The radius from the inverse-CDF cubic's value `g` at max(s, 1), as `Table::sample`.
+    /// [`column`](Self::column) from the fitted position s (before clamping).
     #[inline(always)]
-    fn radius(&self, g: f32, s: f32, nu2: f32, r_end: f32) -> f32 {
-        let stored = select(s >= 1.0, g, g * (s * s));
-        let y = select(self.c.order_one, stored, stored * nu2);
-        sqrt(y.clamp(0.0, INVERSE_SCALE) * (1.0 / INVERSE_SCALE)) * r_end
+    fn column_of(&self, s: f32) -> (f32, f32) {
+        let s = min_or_b(max_or_b(s, 0.0), self.c.u_last);
+        let nu = s * self.c.inv_u_last;
+        let power = select(s >= 1.0, 1.0, s * s);
+        let order = select(self.c.order_one, 1.0, nu * nu);
+        (max_or_b(s, 1.0), (power * order) * (1.0 / INVERSE_SCALE))
     }
 
     /// The radius holding fraction `q` of the energy, as [`Table::r_max`].
@@ -452,7 +663,7 @@ impl<'s> PreparedTable<'s> {
     pub fn r_max(&self, albedo: impl Into<Albedo>, q: f32) -> f32 {
         let albedo = albedo.into();
         if q == R_MAX_QUANTILE {
-            exp(self.at(albedo).ln_r_end) * self.c.inv_tail_factor
+            self.at(albedo).r_end * self.c.inv_tail_factor
         } else {
             self.sample(albedo, q)
         }
@@ -469,9 +680,8 @@ impl<'s> PreparedTable<'s> {
             return Albedo::ONE;
         }
         let j = floor_index(s).min(self.c.rho_intervals - 1);
-        let t = s - j as f32;
-        let [p, q, r, u] = self.inverse_albedo.get(j).copied().unwrap_or_default();
-        let y = ((p + t * q) + (t * t) * (r + t * u)).clamp(0.0, 1.0);
+        let c = self.inverse_albedo.get(j).copied().unwrap_or_default();
+        let y = cubic(c, s - j as f32).clamp(0.0, 1.0);
         Albedo::from_absorption(y * y)
     }
 
@@ -504,6 +714,146 @@ impl<'s> PreparedTable<'s> {
     }
 }
 
+/// The u warp's side (its first cubic) and x for random number `u`: u below ½, 1 − u above
+/// (exact in f32), so each keeps its relative precision. The smaller of the two is that
+/// choice without a select (LLVM made one a branch); u beyond [0, 1] gives a negative x and
+/// NaN a NaN one, both read as x = 0 (u = 0 or 1).
+#[inline(always)]
+fn u_side(u: f32) -> (usize, f32) {
+    let high = u > 0.5;
+    (
+        usize::from(high) * WARP_LEN,
+        max_or_b(min_or_b(u, 1.0 - u), 0.0),
+    )
+}
+
+/// The radius from the inverse-CDF cubic's value `g` and the factor of
+/// [`column`](PreparedTable::column): r_end·√(clamp(g·scale, 0, 1)).
+#[inline(always)]
+fn radius(g: f32, scale: f32, r_end: f32) -> f32 {
+    sqrt(min_or_b(max_or_b(g * scale, 0.0), 1.0)) * r_end
+}
+
+/// a + t(b + t(c + t d)).
+#[inline(always)]
+fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
+    (a + t * b) + (t * t) * (c + t * d)
+}
+
+/// The cubic along the grid of patch `index` at albedo fraction `ta`: the patch's four
+/// coefficient vectors in Horner form (one 4-wide multiply-add each); a patch beyond the grid
+/// (never for a storage built by `new`) reads zeros.
+#[inline(always)]
+fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
+    match grid.get(index) {
+        Some([c0, c1, c2, c3]) => (v4(c0) + (v4(c1) + (v4(c2) + v4(c3) * ta) * ta) * ta).to_array(),
+        _ => [0.0; 4],
+    }
+}
+
+/// Four cubics as their four coefficient vectors.
+#[inline(always)]
+fn transpose(c: [Cubic; 4]) -> [Vec4; 4] {
+    let m = glam::Mat4::from_cols_array_2d(&c).transpose();
+    [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
+}
+
+/// A stored cubic as one SIMD register (glam's Vec4: SSE2/NEON/simd128 where the target has
+/// it), so that four lanes run as one operation (LLVM split plain arrays into 1 + 2 lanes).
+#[inline(always)]
+fn v4(c: &Cubic) -> Vec4 {
+    Vec4::from_array(*c)
+}
+
+/// The bits of `a` if `c`, else of `b` (an interval index stored as float bits), as
+/// [`select`].
+#[inline(always)]
+fn select_bits(c: bool, a: f32, b: f32) -> u32 {
+    select(c, a, b).to_bits()
+}
+
+/// Fills the albedo entries (see `PreparedTable::albedo`): `position(side, x)` is the exact
+/// albedo position of bit argument x on side 0 (x = 1 − α') or 1 (x = α'), `row` the exact
+/// lanes [A, B, r_end, ρ_eff/α'] at a position, `last` the last albedo interval.
+fn fit_albedo(
+    out: &mut [Cubic],
+    position: &dyn Fn(usize, f64) -> f64,
+    row: &dyn Fn(f64) -> [f64; 4],
+    last: usize,
+) {
+    let per = 1usize << bit_warp::SUB_BITS;
+    for (k, e) in out
+        .chunks_exact_mut(ALBEDO_ENTRY)
+        .enumerate()
+        .take(2 * WARP_LEN)
+    {
+        let (side, o, j) = (k / WARP_LEN, (k % WARP_LEN) / per, k % per);
+        let s_of = |t: f64| position(side, bit_warp::x_of(o, j, t));
+        let (s0, s1) = (s_of(0.0), s_of(1.0));
+        let (lo, hi) = (s0.min(s1), s0.max(s1));
+        // The first row strictly inside the interval, by bisection on t (s is monotone); a
+        // knot within 1e-4 of an end moves the fit by far less than f32 rounds.
+        let n = libm::floor(lo) + 1.0;
+        let mut knot = 0.0;
+        if n < hi && s0.is_finite() && s1.is_finite() {
+            let (mut a, mut b) = (0.0f64, 1.0f64);
+            for _ in 0..48 {
+                let m = 0.5 * (a + b);
+                if (s_of(m) < n) == (s0 < n) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            knot = 0.5 * (a + b);
+        }
+        if !(1e-4..=1.0 - 1e-4).contains(&knot) {
+            knot = 0.0;
+        }
+        // Piece 0 covers t ∈ [0, t*] (v = t* − t), piece 1 [t*, 1] (v = t − t*).
+        let mut interval = [0usize; 2];
+        for (p, span) in [knot, 1.0 - knot].into_iter().enumerate() {
+            let t_of = |v: f64| if p == 0 { knot - v } else { knot + v };
+            if !(span > 0.0) {
+                e[5 * p..5 * p + 5].fill([0.0; 4]);
+                continue;
+            }
+            let i = (libm::floor(s_of(t_of(0.5 * span))).max(0.0) as usize).min(last);
+            interval[p] = i;
+            // The five lanes at the Chebyshev points of the piece, each evaluated once.
+            let at: [[f64; 5]; 4] = CHEBYSHEV_4.map(|tau| {
+                let s = s_of(t_of(span * tau));
+                let [a, b, r_end, rho] = row(s);
+                [s - i as f64, a, b, r_end, rho]
+            });
+            let fits: [[f64; 4]; 5] = core::array::from_fn(|q| {
+                let c = chebyshev_coefficients(at.map(|v| v[q]));
+                // In units of v rather than of the piece.
+                let mut scale = 1.0;
+                c.map(|c| {
+                    let out = c * scale;
+                    scale /= span;
+                    if out.is_finite() {
+                        out.clamp(-1e30, 1e30)
+                    } else {
+                        0.0
+                    }
+                })
+            });
+            for q in 0..4 {
+                e[5 * p + q] = core::array::from_fn(|l| fits[l][q] as f32);
+            }
+            e[5 * p + 4] = fits[4].map(|c| c as f32);
+        }
+        e[10] = [
+            knot as f32,
+            f32::from_bits(interval[0] as u32),
+            f32::from_bits(interval[1] as u32),
+            0.0,
+        ];
+    }
+}
+
 /// (N_a + 2, N_r, N_u, N_ρ).
 fn dims(h: &Header) -> (usize, usize, usize, usize) {
     (
@@ -514,21 +864,113 @@ fn dims(h: &Header) -> (usize, usize, usize, usize) {
     )
 }
 
+/// Node `j` of a row of `n` nodes, with the quadratic end ghosts at j = −1 and j = n.
+fn row_node(node: &dyn Fn(usize) -> f32, n: usize, j: isize) -> f32 {
+    if j < 0 {
+        end_ghost(node(0), node(1), node(2))
+    } else if j as usize >= n {
+        end_ghost(node(n - 1), node(n - 2), node(n - 3))
+    } else {
+        node(j as usize)
+    }
+}
+
 /// The n − 1 interval cubics of the Catmull-Rom interpolation through `node(0..n)` with the
 /// table's quadratic end ghosts, handed to `put(interval, cubic)`.
 fn fill_intervals(node: &dyn Fn(usize) -> f32, n: usize, put: &mut dyn FnMut(usize, Cubic)) {
-    let v = |j: isize| -> f32 {
-        if j < 0 {
-            end_ghost(node(0), node(1), node(2))
-        } else if j as usize >= n {
-            end_ghost(node(n - 1), node(n - 2), node(n - 3))
-        } else {
-            node(j as usize)
-        }
-    };
+    let v = |j: isize| row_node(node, n, j);
     for j in 0..n - 1 {
         let i = j as isize;
         put(j, interval_cubic(v(i - 1), v(i), v(i + 1), v(i + 2)));
+    }
+}
+
+/// [`interval_cubic`] in f64.
+fn interval_cubic_f64(p0: f64, p1: f64, p2: f64, p3: f64) -> [f64; 4] {
+    [
+        p1,
+        0.5 * (p2 - p0),
+        0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3),
+        0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3),
+    ]
+}
+
+/// The four Chebyshev points of [0, 1], ½(1 − cos((2k + 1)π/8)).
+const CHEBYSHEV_4: [f64; 4] = [
+    0.038_060_233_744_356_62,
+    0.308_658_283_817_455_1,
+    0.691_341_716_182_544_9,
+    0.961_939_766_255_643_4,
+];
+
+/// Power-basis coefficients (constant first) of the cubic through `values` at
+/// [`CHEBYSHEV_4`]: the Vandermonde system by Gaussian elimination with partial pivoting
+/// (4 × 4, well conditioned on [0, 1]).
+fn chebyshev_coefficients(values: [f64; 4]) -> [f64; 4] {
+    const N: usize = 4;
+    let mut m = [[0.0f64; N]; N];
+    let mut rhs = values;
+    for (row, &x) in m.iter_mut().zip(&CHEBYSHEV_4) {
+        let mut p = 1.0;
+        for v in row.iter_mut() {
+            *v = p;
+            p *= x;
+        }
+    }
+    for col in 0..N {
+        let pivot = (col..N)
+            .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
+            .unwrap_or(col);
+        m.swap(col, pivot);
+        rhs.swap(col, pivot);
+        let (pivot_row, pivot_rhs) = (m[col], rhs[col]);
+        for (row, rhs) in m.iter_mut().zip(rhs.iter_mut()).skip(col + 1) {
+            let q = row[col] / pivot_row[col];
+            for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                *v -= q * p;
+            }
+            *rhs -= q * pivot_rhs;
+        }
+    }
+    let mut x = [0.0f64; N];
+    for r in (0..N).rev() {
+        let s: f64 = (r + 1..N).map(|c| m[r][c] * x[c]).sum();
+        x[r] = (rhs[r] - s) / m[r][r];
+    }
+    x
+}
+
+/// A radial table of a header (`per_area`: F and G over 2πr): entry k covers
+/// r ∈ 2^(o − 127) · [1 + j/16, 1 + (j + 1)/16], o = 64 + k/16, j = k mod 16; each lane the
+/// cubic through the exact f64 function at t = 0, ⅓, ⅔, 1, stored coefficient-major.
+fn fit_radial(h: &Header, out: &mut [Cubic], per_area: bool) {
+    let (r0, r1) = (f64::from(h.radius_warp.r0), f64::from(h.origin_scale));
+    let last = f64::from(h.n_radius) - 1.0;
+    let order_one = h.origin_order == 1;
+    let per = 1usize << RADIAL_SUB_BITS;
+    let lanes = |r: f64| -> [f64; 4] {
+        let g = if order_one { r } else { r + r0 } / (r + r1);
+        let h = if per_area {
+            1.0 / (2.0 * core::f64::consts::PI * r)
+        } else {
+            1.0
+        };
+        [
+            plog2_f64(1.0 + r / r0),
+            r,
+            g * plog2_derivative_f64(1.0 + r / r0) / (r0 * last) * h,
+            g / last * h,
+        ]
+    };
+    for k in 0..RADIAL_LEN {
+        let (o, j) = (RADIAL_FIRST_OCTAVE as usize + k / per, k % per);
+        let r_of = |t: f64| libm::exp2(o as f64 - 127.0) * (1.0 + (j as f64 + t) / per as f64);
+        let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| lanes(r_of(t)));
+        let c: [Cubic; 4] =
+            core::array::from_fn(|q| cubic_through_thirds([v[0][q], v[1][q], v[2][q], v[3][q]]));
+        for (e, slot) in out[4 * k..4 * k + 4].iter_mut().enumerate() {
+            *slot = core::array::from_fn(|q| c[q][e]);
+        }
     }
 }
 
