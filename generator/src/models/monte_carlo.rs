@@ -1396,11 +1396,11 @@ mod tests {
             .collect();
         let peak = (0..tr.bins()).map(|i| tr.mean_var(i).0).fold(0.0, f64::max);
         let (mut raw, mut smooth, mut ref_var, mut bins) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..tr.bins() {
+        for (i, &smoothed) in sm.iter().enumerate() {
             let (r, var) = tr.mean_var(i);
             if r >= 1e-2 * peak {
                 raw += (t.mean_var(i).0 / r - 1.0).powi(2);
-                smooth += (sm[i] / r - 1.0).powi(2);
+                smooth += (smoothed / r - 1.0).powi(2);
                 ref_var += var / (r * r);
                 bins += 1.0;
             }
