@@ -580,7 +580,7 @@ mod tests {
         let t = simulate_shard(&id(4), 2, &|_| {});
         let bytes = t.encode().unwrap();
         assert_eq!(&bytes[..8], b"BSSRDFmc");
-        assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 1);
+        assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 2);
         let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap());
         assert_eq!(len as usize, bytes.len() - 28);
         let mut zeroed = bytes.clone();
