@@ -88,14 +88,27 @@ fn check_g_0_8(name: &str) {
         ("profile (≥1e-3 peak)", 4.4e-3),
         ("pdf (≥1e-3 peak)", 4.4e-3),
     ];
-    let bounds: Vec<(&str, f64, f64)> = bssrdf_tests::targets(&e)
+    assert_guarded(&format!("{name} (dense)"), &e, &guards);
+}
+
+/// Asserts the targets of `e`, except on the lines `guards` names (each must name one), where
+/// it asserts the guard instead: a regression bound on a line whose target is missed.
+fn assert_guarded(name: &str, e: &bssrdf_generator::accuracy::Errors, guards: &[(&str, f64)]) {
+    let bounds: Vec<(&str, f64, f64)> = bssrdf_tests::targets(e)
         .into_iter()
         .map(|(line, v, target)| {
             let guard = guards.iter().find(|g| g.0 == line).map(|g| g.1);
             (line, v, guard.unwrap_or(target))
         })
         .collect();
-    bssrdf_tests::assert_bounds(&format!("{name} (dense)"), &e, &bounds);
+    for g in guards {
+        assert!(
+            bounds.iter().any(|b| b.0 == g.0),
+            "guard {:?} names no line",
+            g.0
+        );
+    }
+    bssrdf_tests::assert_bounds(name, e, &bounds);
 }
 #[test]
 fn pbd_eta_1_33_g_0_8() {
@@ -134,22 +147,7 @@ fn monte_carlo_g_0_8() {
         let t = Table::from_bytes(&bytes).expect("valid table");
         let model = spec_from_header(t.header()).build();
         let e = measure(model.as_ref(), &t, &Plan::QUICK);
-        let bounds: Vec<(&str, f64, f64)> = bssrdf_tests::targets(&e)
-            .into_iter()
-            .map(|(line, v, target)| {
-                let guard = guards.iter().find(|g| g.0 == line).map(|g| g.1);
-                (line, v, guard.unwrap_or(target))
-            })
-            .collect();
-        assert_eq!(
-            bounds
-                .iter()
-                .filter(|b| guards.iter().any(|g| g.0 == b.0))
-                .count(),
-            guards.len(),
-            "every guard names a line"
-        );
-        bssrdf_tests::assert_bounds(name, &e, &bounds);
+        assert_guarded(name, &e, &guards);
     }
 }
 
