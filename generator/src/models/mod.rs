@@ -14,6 +14,7 @@ mod pbd;
 mod pbd_fast;
 mod single_scattering;
 mod total;
+mod transport_decay;
 mod valid_range;
 
 pub use better_dipole::BetterDipole;

@@ -41,6 +41,7 @@ use std::sync::Arc;
 
 use super::kernels::Source;
 use super::single_scattering::SingleScattering;
+use super::transport_decay;
 use super::{Model, Profile};
 use crate::coefficients::unreduced;
 use crate::fresnel::fdr_polynomial;
@@ -445,35 +446,23 @@ struct Reference {
     virt: Source,
 }
 
-/// The asymptotic decay constant ν₀ of transport in an infinite isotropically scattering
-/// medium of albedo α' (σ't = 1): the root in [0, 1) of α' artanh(ν) = ν (Case & Zweifel),
-/// ≈ √(3(1 − α')) near α' = 1 and → 1 as α' → 0. Used for every g through the similarity
-/// relation (the reduced albedo and σ't), which is all a reference needs.
-fn decay_constant(albedo: f64) -> f64 {
-    if albedo >= 1.0 {
-        return 0.0;
-    }
-    // f(ν) = α' artanh ν − ν is > 0 near 1 and < 0 just above 0 (for α' < 1): bisect.
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid == lo || mid == hi {
-            break;
-        }
-        if albedo * mid.atanh() > mid {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 impl Reference {
-    fn new(albedo: f64, eta: f64) -> Reference {
+    fn new(albedo: f64, eta: f64, g: f64) -> Reference {
         let fdr = fdr_polynomial(eta);
         let gap = 4.0 * (1.0 + fdr) / (1.0 - fdr) / 3.0;
-        let sigma = decay_constant(albedo);
+        // Per reduced mean free path (σ't = 1): at g = 0 Case's relation in α' itself; else
+        // HG's κ per unreduced mfp times σt (the similarity relation's ν₀(α') decays too
+        // slowly at g = 0.8 and low α', and the ratio's falling tail was extrapolated).
+        let sigma = if g == 0.0 {
+            transport_decay::isotropic(albedo)
+        } else {
+            let (ss, st) = unreduced(albedo, g);
+            if st > 0.0 {
+                transport_decay::henyey_greenstein(ss / st, g) * st
+            } else {
+                transport_decay::isotropic(albedo)
+            }
+        };
         Reference {
             real: Source { z: 1.0, sigma },
             virt: Source {
@@ -516,16 +505,19 @@ const FIT_FULL_EXITS: f64 = 16.0;
 /// … nothing below this, and in between the weight blends smoothly (so the model stays a
 /// continuous function of α').
 const FIT_RAW_EXITS: f64 = 2.0;
-/// The tail ends where bins fall below this many effective exits (blending in from
-/// [`TAIL_RAW_EXITS`]): far out a bin's exits are a few long walks whose weights a^k span
-/// decades, and its mean sits far below the truth (the short walks that dominate it are
-/// rarely drawn). Near the origin the same counts are short walks of like weight, unbiased.
+/// The tail ends where bins fall below this many effective exits (blending over a factor 4
+/// either side): far out a bin's exits are a few long walks whose weights a^k span decades,
+/// and its mean sits far below the truth (the short walks that dominate it are rarely drawn).
+/// Near the origin the same counts are short walks of like weight, unbiased.
 const TAIL_FULL_EXITS: f64 = 256.0;
-/// See [`TAIL_FULL_EXITS`].
-const TAIL_RAW_EXITS: f64 = 16.0;
 
 /// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
 const EASE: f64 = 8.0;
+
+/// Bins over which the ratio's slope at the last reliable bin eases to 0: the ratio moves by
+/// slope × TAIL_EASE/2 past it, and that slope is the noisiest number of the fit (with 8 bins
+/// it moved the far tail by ±5 % between albedos 2e-3 apart at g = 0.8).
+const TAIL_EASE: f64 = 2.0;
 
 /// A smoothstep in ln exits from 0 at `raw` to 1 at `full`.
 fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
@@ -540,9 +532,9 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
 /// reference's, one value per bin, and the bin coordinates (on the centres' axis) of the first
 /// and last bins of the fit, outside which the ratio eases to a constant.
 ///
-/// - The tail's end: the last centre whose bin holds [`TAIL_FULL_EXITS`] effective exits
-///   (a bin with fewer pulled inwards by 2 × [`BINS`] × its shortfall, so the end moves
-///   continuously with α'); bins past it weigh nothing, easing out over [`EASE`] bins.
+/// - The tail's end: where the bins' effective exits cross [`TAIL_FULL_EXITS`], as the busiest
+///   bin plus the smoothsteps of the bins past it (so it moves continuously and gently with
+///   α'); bins past it weigh nothing, easing out over [`EASE`] bins.
 /// - The fit: Whittaker–Henderson (third differences) with weights the effective exits
 ///   (the inverse variance of the log) times their ramp from [`FIT_RAW_EXITS`] to
 ///   [`FIT_FULL_EXITS`] and the tail's, bias-corrected by 1/(2 exits) (delta method), λ by
@@ -562,11 +554,17 @@ fn smoothed_ln_ratio(t: &RowTally, reference: Reference) -> SmoothedRatio {
             }
         })
         .collect();
-    let end = (0..nb)
-        .map(|i| {
-            i as f64 - 2.0 * nb as f64 * (1.0 - ramp(exits[i], TAIL_RAW_EXITS, TAIL_FULL_EXITS))
-        })
-        .fold(0.0, f64::max)
+    // The end moves continuously and gently with α': the bins out to the busiest one, plus
+    // each later bin by its ramp (a bin counts fully from TAIL_FULL_EXITS · 4, not at all
+    // below TAIL_FULL_EXITS / 4, so the sum sits where the exits cross TAIL_FULL_EXITS).
+    // Counting "the last bin with TAIL_FULL_EXITS", the end jumped by whole bins within a
+    // few 1e-3 of α' as bins crossed the threshold, and the far tail with it (rows a table
+    // cannot interpolate: 5.8e-2 of tail error at α' = 0.16, g = 0.8).
+    let busiest = (0..nb).fold(0, |b, i| if exits[i] > exits[b] { i } else { b });
+    let end = ((busiest + 1..nb)
+        .map(|i| ramp(exits[i], TAIL_FULL_EXITS / 4.0, TAIL_FULL_EXITS * 4.0))
+        .sum::<f64>()
+        + busiest as f64)
         .min(nb as f64 - 1.5 - EASE);
     // Bins past the end ease out of the fit (continuous in the end, hence in α').
     let share: Vec<f64> = (0..nb)
@@ -774,7 +772,7 @@ impl MonteCarloModel {
     fn profile_at(&self, albedo: f64) -> McProfile {
         let ss = SingleScattering::new(albedo, self.eta, self.g);
         let t = self.tally(albedo);
-        let ratio = smoothed_ln_ratio(&t, Reference::new(albedo, self.eta));
+        let ratio = smoothed_ln_ratio(&t, Reference::new(albedo, self.eta, self.g));
         let tallied = t.total();
         let beyond = t.beyond.mean_var(&t.strata).0;
         McProfile::new(
@@ -845,6 +843,11 @@ pub struct McProfile {
 /// The bin coordinate x(r) = BINS·ln(1 + r/R0)/ln(1 + R_TOP/R0) (bin i is [i, i+1)).
 fn bin_coordinate(r: f64) -> f64 {
     (r / R0).ln_1p() / (R_TOP / R0).ln_1p() * BINS as f64
+}
+
+/// The radius of the first bin centre (bin coordinate ½).
+fn first_centre() -> f64 {
+    R0 * ((R_TOP / R0).ln_1p() * 0.5 / BINS as f64).exp_m1()
 }
 
 impl McProfile {
@@ -996,18 +999,37 @@ impl McProfile {
     /// between the first and the last reliable bin, and outside them eased to a constant over
     /// [`EASE`] bins with a quadratic that keeps it C¹ (a hard stop put a kink in the tail
     /// that no table follows; the penalty's own extrapolation is a quadratic that runs off).
+    /// Inside the first bin centre it continues linearly in r with the slope there: a constant
+    /// put a kink at r ≈ 1e-3 that the tables' radial nodes near the origin (linear in r)
+    /// could not follow (5.7e-3 of profile error at every row α' > 0.4 at g = 0.8, where
+    /// single scattering's 1/r peak is too weak to hide it).
     fn ln_ratio_at(&self, r: f64) -> f64 {
-        let x = (bin_coordinate(r) - 0.5).max(0.0);
+        let x = bin_coordinate(r) - 0.5;
+        if x < 0.0 {
+            let (c, slope) = self.in_bins(0.0);
+            let rc = first_centre();
+            let dx_dr = BINS as f64 / ((R_TOP / R0).ln_1p() * (R0 + rc));
+            return c + slope * dx_dr * (r - rc);
+        }
+        self.in_bins(x).0
+    }
+
+    /// The smoothed ln ratio at bin coordinate x ≥ 0 (on the centres' axis) and its slope.
+    fn in_bins(&self, x: f64) -> (f64, f64) {
         let (edge, outside) = if x > self.end {
             (self.end, x - self.end)
         } else if x < self.start {
             (self.start, x - self.start)
         } else {
-            return self.catmull_rom(x).0;
+            return self.catmull_rom(x);
         };
         let (c, slope) = self.catmull_rom(edge);
-        let u = (outside.abs() / EASE).min(1.0);
-        c + slope * outside.signum() * EASE * (u - 0.5 * u * u)
+        let ease = if outside > 0.0 { TAIL_EASE } else { EASE };
+        let u = (outside.abs() / ease).min(1.0);
+        (
+            c + slope * outside.signum() * ease * (u - 0.5 * u * u),
+            slope * (1.0 - u),
+        )
     }
 
     /// The Catmull–Rom interpolant of the smoothed ln ratio at bin coordinate x, and its slope.
@@ -1248,20 +1270,6 @@ mod tests {
             );
             assert!(b.profile_noise(albedo, 1e-3) > 0.0);
         }
-    }
-
-    #[test]
-    fn decay_constant_is_the_published_one() {
-        // Case & Zweifel's ν₀ (also Bell & Glasstone, table 2.1), and the diffusion limit.
-        for (albedo, nu) in [(0.5, 0.9575), (0.9, 0.5254), (0.99, 0.1725)] {
-            let got = decay_constant(albedo);
-            assert!((got - nu).abs() < 1e-4, "α'={albedo}: {got}");
-            assert!((albedo * got.atanh() - got).abs() < 1e-12);
-        }
-        let near = decay_constant(0.9999);
-        assert!((near / (3.0f64 * 1e-4).sqrt() - 1.0).abs() < 1e-3, "{near}");
-        assert_eq!(decay_constant(1.0), 0.0);
-        assert!(decay_constant(1e-3) > 0.999_999);
     }
 
     #[test]
