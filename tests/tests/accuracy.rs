@@ -120,10 +120,11 @@ fn pbd_eta_1_4_g_0_8() {
 }
 
 /// The Monte Carlo tables at g = 0.8 against their models. They miss the profile and pdf
-/// targets (and, at η = 1.4, the sampling one by 1.5 %) on the bake's `Plan::QUICK`: the model's
-/// smoothed k ≥ 2 part eases to constants near the origin and past the last reliable bin, which
-/// at g = 0.8 the table's nodes cannot follow (README, "Forward scattering"; issue 18). So this
-/// asserts the targets on every other line and, on those, a regression guard at 1.5× the
+/// targets on the bake's `Plan::QUICK` (README, "Forward scattering"; issue 18): near the origin
+/// (r ≈ 5e-4 – 2e-3) single scattering's r·ln r structure sits inside the first radial node of
+/// the warp's r₀ = 0.01, and in the tail the smoothing's λ (discrepancy principle, per row)
+/// jumps between neighbouring albedos, which the table's rows cannot interpolate. So this
+/// asserts the targets on every other line and, on those four, a regression guard at 1.5× the
 /// measured worst — not the targets. Not in CI: rebuilding each model is its run, 2²¹ white
 /// photons and 2²⁵ short walks (≈ 5 min a table on 2 quiet cores); CI re-bakes both tables
 /// byte for byte instead (`tables/regenerate.sh`), so the bytes measured here are the bytes
@@ -132,14 +133,13 @@ fn pbd_eta_1_4_g_0_8() {
 #[test]
 #[ignore = "≈ 10 min: both models' runs"]
 fn monte_carlo_g_0_8() {
-    // Measured worst of the two tables (QUICK): profile 6.2e-3 / 5.8e-2, pdf 6.1e-3 / 5.8e-2,
-    // sample 3.05e-4.
+    // Measured worst of the two tables (QUICK, the bake's check): profile 4.55e-3 / 2.80e-2,
+    // pdf 4.39e-3 / 2.81e-2 (η = 1.4 / 1.33 / 1.4 / 1.33).
     let guards = [
-        ("profile (≥1e-3 peak)", 9.3e-3),
-        ("profile (≥1e-6 peak)", 8.7e-2),
-        ("pdf (≥1e-3 peak)", 9.2e-3),
-        ("pdf (≥1e-6 peak)", 8.7e-2),
-        ("sample |cdf(sample(u))−u|", 4.6e-4),
+        ("profile (≥1e-3 peak)", 6.8e-3),
+        ("profile (≥1e-6 peak)", 4.2e-2),
+        ("pdf (≥1e-3 peak)", 6.6e-3),
+        ("pdf (≥1e-6 peak)", 4.2e-2),
     ];
     for name in ["mc-eta1.33-g0.8.bssrdf", "mc-eta1.4-g0.8.bssrdf"] {
         let bytes = read_table(name);

@@ -19,10 +19,12 @@
 //!   discrepancy principle (the smoothest ratio the tallies cannot reject). The ratio is nearly
 //!   flat where ln R falls by decades, so the fit follows the profile without its noise, and the
 //!   model is smooth enough for a table's radial nodes to follow (the table-vs-model lines meet
-//!   the diffusion tables' targets). Bins whose exits are a few long walks (fewer than 16
-//!   effective exits, blending in by 256) do not weigh in: their means sit far below the truth.
-//!   Past the last reliable bin the ratio is held constant, so the tail continues at transport's
-//!   decay rate and the reference's closed-form tail integral carries it to r = ∞. The raw
+//!   the diffusion tables' targets at g = 0; at g = 0.8 not yet, README "Forward scattering").
+//!   Bins whose exits are a few long walks (past where the bins fall below 256 effective exits)
+//!   do not weigh in: their means sit far below the truth. Past the last reliable bin the ratio
+//!   eases to a constant, so the tail continues at transport's decay rate (Henyey–Greenstein's
+//!   own, `transport_decay`) and the reference's closed-form tail integral carries it to
+//!   r = ∞; inside the first bin centre it continues linearly in r. The raw
 //!   tallies' noise is ~1/√(exits per bin); [`MonteCarloModel::bin_noise`] reports it.
 //! - Walks are capped at [`COLLISION_CAP`] collisions; the capped ones are put back
 //!   analytically (`CapTail`: the first-return law P(K > k) ∝ k^{−1/2} for how many, a
@@ -513,11 +515,6 @@ const TAIL_FULL_EXITS: f64 = 256.0;
 
 /// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
 const EASE: f64 = 8.0;
-
-/// Bins over which the ratio's slope at the last reliable bin eases to 0: the ratio moves by
-/// slope × TAIL_EASE/2 past it, and that slope is the noisiest number of the fit (with 8 bins
-/// it moved the far tail by ±5 % between albedos 2e-3 apart at g = 0.8).
-const TAIL_EASE: f64 = 2.0;
 
 /// A smoothstep in ln exits from 0 at `raw` to 1 at `full`.
 fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
@@ -1024,10 +1021,9 @@ impl McProfile {
             return self.catmull_rom(x);
         };
         let (c, slope) = self.catmull_rom(edge);
-        let ease = if outside > 0.0 { TAIL_EASE } else { EASE };
-        let u = (outside.abs() / ease).min(1.0);
+        let u = (outside.abs() / EASE).min(1.0);
         (
-            c + slope * outside.signum() * ease * (u - 0.5 * u * u),
+            c + slope * outside.signum() * EASE * (u - 0.5 * u * u),
             slope * (1.0 - u),
         )
     }
@@ -1484,6 +1480,40 @@ mod tests {
             bins += 1.0;
         }
         (((sq - var) / bins).max(0.0).sqrt(), (var / bins).sqrt())
+    }
+
+    /// The g = 0.8 table's run (η = 1.33: 2²¹ white photons + 2²⁵ short walks,
+    /// `tables/regenerate.sh`) against an independent run of the same plan (seed 77), the
+    /// reference's own variance subtracted (≈ 13 min on 2 cores: both runs):
+    /// `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_at_g_0_8`.
+    /// Issue 18 §1's lines against the true transport at g = 0.8: ρ_eff's relative standard
+    /// error ≤ 1e-3 and within 4σ of the independent run, the total profile's rms bin error
+    /// where ≥ 1e-3 of the peak ≤ 5e-3.
+    #[test]
+    #[ignore = "≈ 13 min"]
+    fn table_run_at_g_0_8_against_an_independent_run() {
+        let plan = RunPlan {
+            photons: 1 << 21,
+            short: 1 << 25,
+        };
+        let m = MonteCarloModel::with_plan(1.33, 0.8, plan, WHITE_RUN_SEED, &|_| {});
+        let reference = MonteCarloModel::with_plan(1.33, 0.8, plan, 77, &|_| {});
+        for albedo in [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 1.0] {
+            let (raw, smooth) = bin_errors(&m, &reference, albedo);
+            let (total, noise) = total_profile_error(&m, &reference, albedo);
+            let (rho, se) = m.multiple_scattering(albedo);
+            let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
+            let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
+            let rel = se / m.rho_eff(albedo);
+            eprintln!(
+                "g=0.8 α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; \
+                 total profile {total:.2e} (reference's own noise {noise:.1e}); ρ_eff rel. \
+                 stderr {rel:.1e}, z = {z:+.2}"
+            );
+            assert!(total <= 5e-3, "α'={albedo}: {total}");
+            assert!(rel <= 1e-3, "α'={albedo}: {rel}");
+            assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
+        }
     }
 
     /// The default table's run (2²¹, `tables/regenerate.sh`) against an independent 2²² run
