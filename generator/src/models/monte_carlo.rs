@@ -1488,9 +1488,12 @@ mod tests {
     /// `cargo test --release -p bssrdf-generator --lib -- --ignored table_run_at_g_0_8`.
     /// Issue 18 §1's lines against the true transport at g = 0.8: ρ_eff's relative standard
     /// error ≤ 1e-3 and within 4σ of the independent run, the total profile's rms bin error
-    /// where ≥ 1e-3 of the peak ≤ 5e-3.
+    /// where ≥ 1e-3 of the peak ≤ 5e-3. Measured at α' = 0.3 … 1: total profile 1.2e-3 –
+    /// 3.6e-3 (the reference's own noise 3.8e-3 – 4.5e-3), ρ_eff relative standard error
+    /// ≤ 5.8e-4, |z| ≤ 0.55; the k ≥ 2 bins' rms error smoothed 0–1.1 %, raw 0–1.6 % (not
+    /// asserted: at α' = 0.7 the smoothed one is the larger, 0.49 % against 0).
     #[test]
-    #[ignore = "≈ 13 min"]
+    #[ignore = "≈ 15 min"]
     fn table_run_at_g_0_8_against_an_independent_run() {
         let plan = RunPlan {
             photons: 1 << 21,
