@@ -455,15 +455,12 @@ impl Reference {
         // Per reduced mean free path (σ't = 1): at g = 0 Case's relation in α' itself; else
         // HG's κ per unreduced mfp times σt (the similarity relation's ν₀(α') decays too
         // slowly at g = 0.8 and low α', and the ratio's falling tail was extrapolated).
+        // (σt = (1 − α') + α'/(1 − g) > 0 for every α' ∈ [0, 1].)
         let sigma = if g == 0.0 {
             transport_decay::isotropic(albedo)
         } else {
             let (ss, st) = unreduced(albedo, g);
-            if st > 0.0 {
-                transport_decay::henyey_greenstein(ss / st, g) * st
-            } else {
-                transport_decay::isotropic(albedo)
-            }
+            transport_decay::henyey_greenstein(ss / st, g) * st
         };
         Reference {
             real: Source { z: 1.0, sigma },
@@ -1501,22 +1498,8 @@ mod tests {
         };
         let m = MonteCarloModel::with_plan(1.33, 0.8, plan, WHITE_RUN_SEED, &|_| {});
         let reference = MonteCarloModel::with_plan(1.33, 0.8, plan, 77, &|_| {});
-        for albedo in [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 1.0] {
-            let (raw, smooth) = bin_errors(&m, &reference, albedo);
-            let (total, noise) = total_profile_error(&m, &reference, albedo);
-            let (rho, se) = m.multiple_scattering(albedo);
-            let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
-            let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
-            let rel = se / m.rho_eff(albedo);
-            eprintln!(
-                "g=0.8 α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; \
-                 total profile {total:.2e} (reference's own noise {noise:.1e}); ρ_eff rel. \
-                 stderr {rel:.1e}, z = {z:+.2}"
-            );
-            assert!(total <= 5e-3, "α'={albedo}: {total}");
-            assert!(rel <= 1e-3, "α'={albedo}: {rel}");
-            assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
-        }
+        let albedos = [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 1.0];
+        against_an_independent_run("g=0.8", &m, &reference, &albedos, false);
     }
 
     /// The default table's run (2²¹, `tables/regenerate.sh`) against an independent 2²² run
@@ -1529,21 +1512,40 @@ mod tests {
     fn table_run_against_an_independent_larger_run() {
         let m = MonteCarloModel::new(1.33, 0.0, 1 << 21);
         let reference = independent(1 << 22);
-        for albedo in [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 0.9999, 1.0] {
-            let (raw, smooth) = bin_errors(&m, &reference, albedo);
-            let (total, noise) = total_profile_error(&m, &reference, albedo);
+        let albedos = [0.3, 0.5, 0.7, 0.9, 0.97, 0.99, 0.999, 0.9999, 1.0];
+        against_an_independent_run("g=0", &m, &reference, &albedos, true);
+    }
+
+    /// Issue 18 §1's lines of `m` against the true transport, measured by an independent
+    /// `reference` run at each albedo: the total profile's rms bin error (≥ 1e-3 of the peak,
+    /// the reference's variance subtracted) ≤ 5e-3, ρ_eff's relative standard error ≤ 1e-3 and
+    /// within 4σ of the reference's; with `smoothing_helps`, also the smoothed k ≥ 2 bins no
+    /// further from the reference than the raw ones.
+    fn against_an_independent_run(
+        what: &str,
+        m: &MonteCarloModel,
+        reference: &MonteCarloModel,
+        albedos: &[f64],
+        smoothing_helps: bool,
+    ) {
+        for &albedo in albedos {
+            let (raw, smooth) = bin_errors(m, reference, albedo);
+            let (total, noise) = total_profile_error(m, reference, albedo);
             let (rho, se) = m.multiple_scattering(albedo);
             let (rho_ref, se_ref) = reference.multiple_scattering(albedo);
             let z = (rho - rho_ref) / (se * se + se_ref * se_ref).sqrt();
             let rel = se / m.rho_eff(albedo);
             eprintln!(
-                "α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; total \
-                 profile {total:.2e} (reference's own noise {noise:.1e}); ρ_eff rel. stderr {rel:.1e}, z = {z:+.2}"
+                "{what} α'={albedo}: k ≥ 2 bins rms error raw {raw:.4}, smoothed {smooth:.4}; \
+                 total profile {total:.2e} (reference's own noise {noise:.1e}); ρ_eff rel. \
+                 stderr {rel:.1e}, z = {z:+.2}"
             );
-            assert!(smooth <= raw, "α'={albedo}");
-            assert!(total <= 5e-3, "α'={albedo}: {total}");
-            assert!(rel <= 1e-3, "α'={albedo}: {rel}");
-            assert!(z.abs() < 4.0, "α'={albedo}: z = {z}");
+            if smoothing_helps {
+                assert!(smooth <= raw, "{what} α'={albedo}");
+            }
+            assert!(total <= 5e-3, "{what} α'={albedo}: {total}");
+            assert!(rel <= 1e-3, "{what} α'={albedo}: {rel}");
+            assert!(z.abs() < 4.0, "{what} α'={albedo}: z = {z}");
         }
     }
 }
