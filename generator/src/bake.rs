@@ -76,7 +76,45 @@ impl GridSpec {
             _ => GridSpec::default(),
         }
     }
+
+    /// The default grid for a model spec: [`for_model`](Self::for_model), except that photon
+    /// beam diffusion and Monte Carlo in forward-scattering media (g ≠ 0) get
+    /// r₀ = r₁ = [`R0_FORWARD`] and k = [`K_FORWARD`].
+    ///
+    /// Why: at g = 0.8 single scattering's pdf dips by ≈ 0.7 % between r ≈ 1e-4 and 2e-3 (an
+    /// r·ln r term that forward scattering makes visible), and with r₀ = 0.01 all of it lay
+    /// inside the first radial node (r ≈ 2.2e-3): the PBD tables missed the dense scan's core
+    /// line by 2.45e-3 / 2.89e-3 (η = 1.33 / 1.4) at r ≈ 4e-4, at their own rows. A smaller
+    /// r₀ moves nodes from the far core to the origin, and a larger k gives some back; on the
+    /// 88-node PBD g = 0.8 tables (suite plan / dense scan, core profile line):
+    ///
+    /// | r₀, k | η = 1.33 | η = 1.4 |
+    /// |---|---:|---:|
+    /// | 0.01, 5.77 (g = 0's) | 1.98e-3 / 2.45e-3 | 1.71e-3 / 2.89e-3 |
+    /// | 3e-3, 5.77 | 2.12e-3 / 1.95e-3 | |
+    /// | 3e-3, 8.5 | 1.76e-3 / 1.90e-3 | 1.85e-3 / 1.95e-3 |
+    /// | 5e-3, 6 | 1.81e-3 / 1.87e-3 | |
+    /// | **5e-3, 7** | 1.85e-3 / 1.79e-3 | 1.72e-3 / 1.64e-3 |
+    /// | 7e-3, 7 | 1.75e-3 / 1.79e-3 | |
+    pub fn for_spec(model: &ModelSpec) -> GridSpec {
+        let grid = GridSpec::for_model(model.kind);
+        match model.kind {
+            ModelKind::PhotonBeam | ModelKind::MonteCarlo if model.g != 0.0 => GridSpec {
+                r0: R0_FORWARD,
+                r1: R0_FORWARD,
+                k: K_FORWARD,
+                ..grid
+            },
+            _ => grid,
+        }
+    }
 }
+
+/// The radial warp's r₀ (and the origin factor's r₁) of forward-scattering photon beam
+/// diffusion and Monte Carlo tables ([`GridSpec::for_spec`]).
+pub const R0_FORWARD: f32 = 5e-3;
+/// The radial warp's k of those tables ([`GridSpec::for_spec`]).
+pub const K_FORWARD: f32 = 7.0;
 
 impl Default for GridSpec {
     fn default() -> Self {

@@ -77,9 +77,23 @@ pub(crate) fn smooth(y: &[f64], w: &[f64]) -> Vec<f64> {
 /// [`smooth`] with the χ² the fit may reach given explicitly (Σ over points of the expected
 /// χ² contribution: 1 for a fully weighted point, less for down-weighted ones).
 pub(crate) fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
+    match discrepancy_ln_lambda(y, w, target) {
+        Some(ln_lambda) => smooth_with(y, w, ln_lambda),
+        None => y.to_vec(),
+    }
+}
+
+/// Bounds of ln λ (relative to the mean weight) where the normal equations stay well
+/// conditioned (κ ≲ 1e9).
+const LN_LAMBDA_RANGE: (f64, f64) = (-10.0, 16.0);
+
+/// The discrepancy principle's ln λ (relative to the mean weight) for [`smooth_to`]: the
+/// largest in [`LN_LAMBDA_RANGE`] whose fit keeps χ² ≤ `target`. None when there are fewer
+/// than five weighted points (nothing to smooth).
+pub(crate) fn discrepancy_ln_lambda(y: &[f64], w: &[f64], target: f64) -> Option<f64> {
     let m = w.iter().filter(|&&x| x > 0.0).count();
     if m < 5 || y.len() != w.len() {
-        return y.to_vec();
+        return None;
     }
     let chi2 = |z: &[f64]| -> f64 {
         y.iter()
@@ -88,31 +102,42 @@ pub(crate) fn smooth_to(y: &[f64], w: &[f64], target: f64) -> Vec<f64> {
             .map(|((a, b), w)| w * (a - b) * (a - b))
             .sum()
     };
-    // λ relative to the mean weight; χ²(λ) increases with λ, so bisect ln λ over a range
-    // where the normal equations stay well conditioned (κ ≲ 1e9).
-    let mean_w = w.iter().sum::<f64>() / m as f64;
-    let fit_at = |lambda: f64| fit(y, w, lambda * mean_w);
-    let (mut lo, mut hi) = (-10.0f64, 16.0f64);
-    if let Some(z) = fit_at(hi.exp())
-        && chi2(&z) <= target
-    {
-        return z;
+    // χ²(λ) increases with λ: bisect ln λ.
+    let within = |ln_lambda: f64| {
+        fit_relative(y, w, ln_lambda).is_some_and(|z| chi2(&z) <= target)
+    };
+    let (mut lo, mut hi) = LN_LAMBDA_RANGE;
+    if within(hi) {
+        return Some(hi);
     }
-    let mut best = y.to_vec();
     for _ in 0..50 {
         let mid = 0.5 * (lo + hi);
-        match fit_at(mid.exp()) {
-            Some(z) if chi2(&z) <= target => {
-                lo = mid;
-                best = z;
-            }
-            _ => hi = mid,
+        if within(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
         }
     }
-    if lo == -10.0 {
-        return fit_at(lo.exp()).unwrap_or(best);
+    Some(lo)
+}
+
+/// The Whittaker–Henderson fit at a given ln λ (relative to the mean weight, clamped to
+/// [`LN_LAMBDA_RANGE`]); the data unchanged when there are fewer than five weighted points
+/// or the system is singular.
+pub(crate) fn smooth_with(y: &[f64], w: &[f64], ln_lambda: f64) -> Vec<f64> {
+    let m = w.iter().filter(|&&x| x > 0.0).count();
+    if m < 5 || y.len() != w.len() {
+        return y.to_vec();
     }
-    best
+    let ln_lambda = ln_lambda.clamp(LN_LAMBDA_RANGE.0, LN_LAMBDA_RANGE.1);
+    fit_relative(y, w, ln_lambda).unwrap_or_else(|| y.to_vec())
+}
+
+/// [`fit`] with λ = e^ln_lambda times the mean positive weight.
+fn fit_relative(y: &[f64], w: &[f64], ln_lambda: f64) -> Option<Vec<f64>> {
+    let m = w.iter().filter(|&&x| x > 0.0).count();
+    let mean_w = w.iter().sum::<f64>() / m as f64;
+    fit(y, w, ln_lambda.exp() * mean_w)
 }
 
 #[cfg(test)]

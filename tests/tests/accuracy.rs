@@ -72,11 +72,10 @@ fn pbd_eta_1_5() {
     check("pbd-eta1.5.bssrdf");
 }
 
-/// The g = 0.8 PBD tables: every target on the suite plan; on the dense scan every target but
-/// the core profile and pdf lines, which they **miss** near α' = 1 at r ≈ 4e-4 (measured
-/// 2.45e-3 at η = 1.33 and 2.89e-3 at η = 1.4 against 2e-3, 1 − α' ≈ 1e-7; the 88 radial
-/// nodes are all 32 KiB allows): there a regression guard at 1.5× the worse of the two, not
-/// the target (README, "Forward scattering"; issue 18).
+/// The g = 0.8 PBD tables: every target on the suite plan and on the dense scan. Their grid
+/// is the forward-scattering one (`GridSpec::for_spec`: r₀ = 5e-3, k = 7); with g = 0's
+/// r₀ = 0.01 they missed the dense core line near α' = 1 at r ≈ 4e-4 (2.45e-3 at η = 1.33,
+/// 2.89e-3 at η = 1.4), where single scattering's r·ln r dip sat inside the first node.
 fn check_g_0_8(name: &str) {
     let bytes = read_table(name);
     assert!(bytes.len() <= 32 * 1024);
@@ -84,11 +83,7 @@ fn check_g_0_8(name: &str) {
     let spec = spec_from_header(t.header());
     assert_targets(name, &measure(spec.build().as_ref(), &t, &Plan::SUITE));
     let e = measure_dense(spec.build_for_bake().as_ref(), &t, &DensePlan::SUITE);
-    let guards = [
-        ("profile (≥1e-3 peak)", 4.4e-3),
-        ("pdf (≥1e-3 peak)", 4.4e-3),
-    ];
-    assert_guarded(&format!("{name} (dense)"), &e, &guards);
+    assert_targets(&format!("{name} (dense)"), &e);
 }
 
 /// Asserts the targets of `e`, except on the lines `guards` names (each must name one), where

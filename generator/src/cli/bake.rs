@@ -202,14 +202,15 @@ pub(crate) fn progress(total: u64, quiet: bool) -> indicatif::ProgressBar {
 
 /// Runs `bake`.
 pub fn run_bake(a: &BakeArgs) -> Result<(), CliError> {
+    let model = a.model.spec()?;
     let mut spec = BakeSpec {
-        model: a.model.spec()?,
+        model,
         grid: GridSpec {
             n_albedo: a.albedo_rows,
             n_radius: a.radius_nodes,
             n_u: a.u_nodes,
             n_rho: a.rho_nodes,
-            ..GridSpec::for_model(a.model.model)
+            ..GridSpec::for_spec(&model)
         },
     };
     if let Some(target) = a.mc_target_rel_stderr {

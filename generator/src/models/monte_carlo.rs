@@ -39,7 +39,10 @@
 //! A caller that needs the same run twice (a bake, its accuracy check and its noise summary)
 //! builds the model once and passes it, or clones it (the run is shared, not copied).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+use bssrdf_runtime::axis::AlbedoAxis;
+use rayon::prelude::*;
 
 use super::kernels::Source;
 use super::single_scattering::SingleScattering;
@@ -74,6 +77,8 @@ pub struct MonteCarloModel {
     counts: Vec<(u32, u64)>,
     /// (k, exits) for k ≥ 2 of the short walks.
     short_counts: Vec<(u32, u64)>,
+    /// The smoothing strength over α' (built on first use, shared by clones).
+    smoothing: Arc<OnceLock<SmoothingCurve>>,
 }
 
 impl MonteCarloModel {
@@ -140,6 +145,7 @@ impl MonteCarloModel {
             run: Arc::new(run),
             counts,
             short_counts,
+            smoothing: Arc::new(OnceLock::new()),
         }
     }
 
@@ -300,6 +306,7 @@ impl MonteCarloModel {
         let strata = self.strata(albedo);
         let edges = Bins::log_linear(BINS, R0, R_TOP).edges;
         let mut bins = vec![Moments::default(); BINS];
+        let mut spread = vec![Moments::default(); BINS];
         let mut beyond = Moments::default();
         let white = self.run.exits.iter().map(|&(k, r)| (k, r, strata.part(k)));
         let short = self
@@ -323,10 +330,17 @@ impl MonteCarloModel {
             }
             // Mean free paths → σ't units at this albedo.
             let r = f64::from(r) / sigma_t;
-            let mut b = bin_coordinate(r) as usize;
+            let x = bin_coordinate(r);
+            let mut b = x as usize;
             if b >= BINS {
                 beyond.add(low, w, w * w);
                 continue;
+            }
+            let (j, f) = tent_split(x);
+            let (w0, w1) = (w * (1.0 - f), w * f);
+            spread[j].add(low, w0, w0 * w0);
+            if f > 0.0 {
+                spread[j + 1].add(low, w1, w1 * w1);
             }
             // The closed form can be one off at an edge; the edges decide.
             if r < edges[b] && b > 0 {
@@ -343,6 +357,7 @@ impl MonteCarloModel {
         RowTally {
             edges,
             bins,
+            spread,
             beyond,
             strata,
         }
@@ -483,19 +498,25 @@ impl Reference {
         hi + (lo - hi).exp().ln_1p()
     }
 
-    /// ln of the reference's mean area density over the annulus [a, b].
-    fn ln_mean_density(&self, a: f64, b: f64) -> f64 {
-        let mid = 0.5 * (a + b);
-        let at = self.ln_density(mid);
-        let area = PI * (b * b - a * a);
-        let scaled = integrate(
-            |r| 2.0 * PI * r * (self.ln_density(r) - at).exp(),
-            a,
-            b,
-            1e-12,
-            0.0,
-        );
-        at + (scaled / area).ln()
+    /// ln of the reference's mass under spread bin i's kernel, ∫ tent(i, x(r)) R_ref dA
+    /// (what that bin's tally would hold if the ratio were 1).
+    fn ln_tent_mass(&self, i: usize) -> f64 {
+        let r_at = |x: f64| R0 * ((R_TOP / R0).ln_1p() * x / BINS as f64).exp_m1();
+        let c = i as f64 + 0.5;
+        let lo = if i == 0 { 0.0 } else { c - 1.0 };
+        let hi = if i + 1 == BINS { BINS as f64 } else { c + 1.0 };
+        let at = self.ln_density(r_at(c));
+        let part = |a: f64, b: f64| {
+            integrate(
+                |r| 2.0 * PI * r * tent(i, bin_coordinate(r)) * (self.ln_density(r) - at).exp(),
+                r_at(a),
+                r_at(b),
+                1e-12,
+                0.0,
+            )
+        };
+        // Split at the centre, where the kernel has its kink.
+        at + (part(lo, c) + part(c, hi)).ln()
     }
 }
 
@@ -511,7 +532,9 @@ const FIT_RAW_EXITS: f64 = 2.0;
 const TAIL_FULL_EXITS: f64 = 256.0;
 
 /// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
-const EASE: f64 = 8.0;
+const EASE_DEFAULT: f64 = 8.0;
+#[allow(non_snake_case)]
+fn EASE_() -> f64 { static C: OnceLock<f64> = OnceLock::new(); *C.get_or_init(|| std::env::var("LAB_EASE").ok().map(|v| v.parse::<f64>().unwrap()).unwrap_or(EASE_DEFAULT)) }
 
 /// A smoothstep in ln exits from 0 at `raw` to 1 at `full`.
 fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
@@ -535,40 +558,9 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
 ///   Morozov's discrepancy principle with τ = 1 + 2√(2/m): the smoothest ratio the tallies
 ///   reject at < 2σ. One reweighting by the fit's expected counts: weights from observed
 ///   counts favour bins that fluctuated up. Bins that weigh nothing are filled by the penalty.
-fn smoothed_ln_ratio(t: &RowTally, reference: Reference) -> SmoothedRatio {
+fn smoothed_ln_ratio(t: &RowTally, reference: Reference, ln_lambda: &LnLambda) -> SmoothedRatio {
     let nb = t.bins();
-    let area = |i: usize| PI * (t.edges[i + 1] * t.edges[i + 1] - t.edges[i] * t.edges[i]);
-    let exits: Vec<f64> = (0..nb)
-        .map(|i| {
-            let (mean, var) = t.mean_var(i);
-            if mean > 0.0 && var > 0.0 {
-                mean * mean / var
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    // The end moves continuously and gently with α': the bins out to the busiest one, plus
-    // each later bin by its ramp (a bin counts fully from TAIL_FULL_EXITS · 4, not at all
-    // below TAIL_FULL_EXITS / 4, so the sum sits where the exits cross TAIL_FULL_EXITS).
-    // Counting "the last bin with TAIL_FULL_EXITS", the end jumped by whole bins within a
-    // few 1e-3 of α' as bins crossed the threshold, and the far tail with it (rows a table
-    // cannot interpolate: 5.8e-2 of tail error at α' = 0.16, g = 0.8).
-    let busiest = (0..nb).fold(0, |b, i| if exits[i] > exits[b] { i } else { b });
-    let end = ((busiest + 1..nb)
-        .map(|i| ramp(exits[i], TAIL_FULL_EXITS / 4.0, TAIL_FULL_EXITS * 4.0))
-        .sum::<f64>()
-        + busiest as f64)
-        .min(nb as f64 - 1.5 - EASE);
-    // Bins past the end ease out of the fit (continuous in the end, hence in α').
-    let share: Vec<f64> = (0..nb)
-        .map(|i| {
-            let past = ((i as f64 - end) / EASE).clamp(0.0, 1.0);
-            let keep = 1.0 - past * past * (3.0 - 2.0 * past);
-            keep * ramp(exits[i], FIT_RAW_EXITS, FIT_FULL_EXITS)
-        })
-        .collect();
-    let Some(last) = share.iter().rposition(|&s| s > 0.0) else {
+    let Some(fit) = FitInput::new(t, &reference) else {
         return SmoothedRatio {
             ln_ratio: vec![0.0; nb],
             start: 0.0,
@@ -576,37 +568,129 @@ fn smoothed_ln_ratio(t: &RowTally, reference: Reference) -> SmoothedRatio {
             reference,
         };
     };
-    let start = (0..=last)
-        .map(|i| i as f64 + 2.0 * nb as f64 * (1.0 - share[i]))
-        .fold(f64::INFINITY, f64::min)
-        .clamp(0.0, end);
-    let y: Vec<f64> = (0..=last)
-        .map(|i| {
-            if share[i] > 0.0 {
-                (t.mean_var(i).0 / area(i)).ln() + 0.5 / exits[i]
-                    - reference.ln_mean_density(t.edges[i], t.edges[i + 1])
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let mut w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
-    let m: f64 = share.iter().sum();
-    let target = m + 2.0 * (2.0 * m).sqrt();
-    let mut z = crate::smoothing::smooth_to(&y, &w, target);
-    for i in 0..=last {
-        if w[i] > 0.0 {
-            w[i] *= (z[i] - y[i]).exp().clamp(0.25, 4.0);
-        }
-    }
-    z = crate::smoothing::smooth_to(&y, &w, target);
-    let tail = z[last];
+    let mut z = match ln_lambda {
+        LnLambda::Discrepancy => fit.discrepancy_fit(),
+        LnLambda::Given(l) => fit.fit_at(*l),
+    };
+    let tail = z[z.len() - 1];
     z.resize(nb, tail);
     SmoothedRatio {
         ln_ratio: z,
-        start,
-        end,
+        start: fit.start,
+        end: fit.end,
         reference,
+    }
+}
+
+/// How a row's smoothing strength is chosen.
+enum LnLambda {
+    /// The row's own discrepancy principle.
+    Discrepancy,
+    /// A given ln λ (relative to the mean weight).
+    Given(f64),
+}
+
+/// One row's smoothing problem ([`smoothed_ln_ratio`]): the ln ratios and weights of the
+/// bins out to the last one that weighs, the χ² target, and the reliable range.
+struct FitInput {
+    y: Vec<f64>,
+    w: Vec<f64>,
+    target: f64,
+    start: f64,
+    end: f64,
+}
+
+impl FitInput {
+    /// None when no bin weighs.
+    fn new(t: &RowTally, reference: &Reference) -> Option<FitInput> {
+        let nb = t.bins();
+        let exits: Vec<f64> = (0..nb)
+            .map(|i| {
+                let (mean, var) = t.spread_mean_var(i);
+                if mean > 0.0 && var > 0.0 {
+                    mean * mean / var
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        // The end moves continuously and gently with α': the bins out to the busiest one,
+        // plus each later bin by its ramp (a bin counts fully from TAIL_FULL_EXITS · 4, not at
+        // all below TAIL_FULL_EXITS / 4, so the sum sits where the exits cross
+        // TAIL_FULL_EXITS). Counting "the last bin with TAIL_FULL_EXITS", the end jumped by
+        // whole bins within a few 1e-3 of α' as bins crossed the threshold, and the far tail
+        // with it (rows a table cannot interpolate: 5.8e-2 of tail error at α' = 0.16,
+        // g = 0.8).
+        let busiest = (0..nb).fold(0, |b, i| if exits[i] > exits[b] { i } else { b });
+        let end = ((busiest + 1..nb)
+            .map(|i| { let tf = std::env::var("LAB_TAIL").ok().map(|v| v.parse::<f64>().unwrap()).unwrap_or(TAIL_FULL_EXITS); ramp(exits[i], tf / 4.0, tf * 4.0) })
+            .sum::<f64>()
+            + busiest as f64)
+            .min(nb as f64 - 1.5 - EASE_());
+        // Bins past the end ease out of the fit (continuous in the end, hence in α').
+        let share: Vec<f64> = (0..nb)
+            .map(|i| {
+                let past = ((i as f64 - end) / EASE_()).clamp(0.0, 1.0);
+                let keep = 1.0 - past * past * (3.0 - 2.0 * past);
+                keep * ramp(exits[i], FIT_RAW_EXITS, FIT_FULL_EXITS)
+            })
+            .collect();
+        let last = share.iter().rposition(|&s| s > 0.0)?;
+        let start = (0..=last)
+            .map(|i| i as f64 + 2.0 * nb as f64 * (1.0 - share[i]))
+            .fold(f64::INFINITY, f64::min)
+            .clamp(0.0, end);
+        let y: Vec<f64> = (0..=last)
+            .map(|i| {
+                if share[i] > 0.0 {
+                    t.spread_mean_var(i).0.ln() + 0.5 / exits[i] - reference.ln_tent_mass(i)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let w: Vec<f64> = (0..=last).map(|i| share[i] * exits[i]).collect();
+        let m: f64 = share.iter().sum();
+        Some(FitInput {
+            y,
+            w,
+            target: m + 2.0 * (2.0 * m).sqrt(),
+            start,
+            end,
+        })
+    }
+
+    /// The weights reweighted by a first fit's expected counts.
+    fn reweighted(&self, z: &[f64]) -> Vec<f64> {
+        self.w
+            .iter()
+            .zip(z.iter().zip(&self.y))
+            .map(|(&w, (z, y))| {
+                if w > 0.0 {
+                    w * (z - y).exp().clamp(0.25, 4.0)
+                } else {
+                    w
+                }
+            })
+            .collect()
+    }
+
+    /// The second pass's discrepancy ln λ (None: too few points to smooth).
+    fn discrepancy_ln_lambda(&self) -> Option<f64> {
+        let z = crate::smoothing::smooth_to(&self.y, &self.w, self.target);
+        crate::smoothing::discrepancy_ln_lambda(&self.y, &self.reweighted(&z), self.target)
+    }
+
+    /// Both passes by the row's own discrepancy principle.
+    fn discrepancy_fit(&self) -> Vec<f64> {
+        let z = crate::smoothing::smooth_to(&self.y, &self.w, self.target);
+        crate::smoothing::smooth_to(&self.y, &self.reweighted(&z), self.target)
+    }
+
+    /// Both passes at a given ln λ.
+    fn fit_at(&self, ln_lambda: f64) -> Vec<f64> {
+        let z = crate::smoothing::smooth_with(&self.y, &self.w, ln_lambda);
+        crate::smoothing::smooth_with(&self.y, &self.reweighted(&z), ln_lambda)
     }
 }
 
@@ -624,6 +708,11 @@ struct SmoothedRatio {
 struct RowTally {
     edges: Vec<f64>,
     bins: Vec<Moments>,
+    /// The same exits shared between the two nearest bin centres ([`tent`]): what the
+    /// smoothing fits. A hard bin edge made the model jump with α' (as σt scales the exits'
+    /// radii, each crosses edges; one heavy exit moved the g = 0.8 tail at r ≈ 10 by 1.8 %
+    /// within 2.5e-4 of α'); shared linearly, each exit moves between centres continuously.
+    spread: Vec<Moments>,
     beyond: Moments,
     strata: Strata,
 }
@@ -640,6 +729,12 @@ impl RowTally {
     /// to it.
     fn mean_var(&self, i: usize) -> (f64, f64) {
         let b = &self.bins[i];
+        b.mean_var(&self.strata.mixed_for(b))
+    }
+
+    /// [`mean_var`](Self::mean_var) of the spread bin i ([`tent`]).
+    fn spread_mean_var(&self, i: usize) -> (f64, f64) {
+        let b = &self.spread[i];
         b.mean_var(&self.strata.mixed_for(b))
     }
 
@@ -766,7 +861,8 @@ impl MonteCarloModel {
     fn profile_at(&self, albedo: f64) -> McProfile {
         let ss = SingleScattering::new(albedo, self.eta, self.g);
         let t = self.tally(albedo);
-        let ratio = smoothed_ln_ratio(&t, Reference::new(albedo, self.eta, self.g));
+        let ln_lambda = self.smoothing_curve().at(albedo);
+        let ratio = smoothed_ln_ratio(&t, Reference::new(albedo, self.eta, self.g), &ln_lambda);
         let tallied = t.total();
         let beyond = t.beyond.mean_var(&t.strata).0;
         McProfile::new(
@@ -778,6 +874,110 @@ impl MonteCarloModel {
             tallied,
             beyond,
         )
+    }
+}
+
+impl MonteCarloModel {
+    /// The smoothing strength over α' ([`SmoothingCurve`]), computed on first use: each
+    /// node's row by its own discrepancy principle, in parallel (the same bits for any
+    /// thread count: nodes are independent and collected in order).
+    fn smoothing_curve(&self) -> &SmoothingCurve {
+        self.smoothing.get_or_init(|| {
+            let raw: Vec<Option<f64>> = (0..SMOOTHING_NODES)
+                .into_par_iter()
+                .map(|j| {
+                    let albedo = SmoothingCurve::node_albedo(j);
+                    let t = self.tally(albedo);
+                    let reference = Reference::new(albedo, self.eta, self.g);
+                    FitInput::new(&t, &reference)?.discrepancy_ln_lambda()
+                })
+                .collect();
+            let c = SmoothingCurve::from_nodes(&raw);
+            if std::env::var("LAB_LAMBDA").is_ok() {
+                for j in 0..raw.len() {
+                    eprintln!("LAB node {j} albedo {:.6} raw {:?} avg {:?}", SmoothingCurve::node_albedo(j), raw[j], c.ln_lambda.get(j));
+                }
+            }
+            if std::env::var("LAB_DISC").is_ok() { return SmoothingCurve { ln_lambda: Vec::new() }; }
+            c
+        })
+    }
+}
+
+/// Nodes of the smoothing-strength curve, uniform in [`SMOOTHING_AXIS`].
+const SMOOTHING_NODES: usize = 64;
+/// Their albedo axis: the Monte Carlo tables' own (rows crowd where the profile's shape
+/// changes fastest).
+const SMOOTHING_AXIS: AlbedoAxis = AlbedoAxis {
+    d: 3e4,
+    k: 2.0,
+    b: 300.0,
+};
+/// Half-width (in nodes) of the triangular window that averages the nodes' ln λ.
+const SMOOTHING_WINDOW: usize = 4;
+
+/// ln λ of the multiple-scattering smoothing as a function of α': the discrepancy
+/// principle's per-row choice, averaged over neighbouring albedos and interpolated.
+///
+/// Why not each row's own λ: the discrepancy principle answers one χ² level, and within a
+/// few 1e-3 of α' its λ jumps by e¹ (ln λ = 5.0, 3.9, 4.6, 6.0 at α' = 0.125 … 0.146,
+/// g = 0.8) as noise crosses it; the fit's last reliable bins moved by several per cent with
+/// it, between rows a table cannot interpolate.
+#[derive(Debug)]
+struct SmoothingCurve {
+    /// ln λ per node (empty: no node had enough points, each row then chooses its own).
+    ln_lambda: Vec<f64>,
+}
+
+impl SmoothingCurve {
+    fn node_albedo(j: usize) -> f64 {
+        1.0 - SMOOTHING_AXIS.absorption_f64(j as f64 / (SMOOTHING_NODES - 1) as f64)
+    }
+
+    /// The window average of each node's ln λ over the nodes that have one; nodes without
+    /// any in their window take the nearest node's average.
+    fn from_nodes(raw: &[Option<f64>]) -> SmoothingCurve {
+        let n = raw.len();
+        let avg: Vec<Option<f64>> = (0..n)
+            .map(|j| {
+                let (lo, hi) = (j.saturating_sub(SMOOTHING_WINDOW), (j + SMOOTHING_WINDOW).min(n - 1));
+                let (mut sum, mut weight) = (0.0, 0.0);
+                for (i, v) in raw.iter().enumerate().take(hi + 1).skip(lo) {
+                    if let Some(v) = v {
+                        let c = (SMOOTHING_WINDOW + 1 - i.abs_diff(j)) as f64;
+                        sum += c * v;
+                        weight += c;
+                    }
+                }
+                (weight > 0.0).then(|| sum / weight)
+            })
+            .collect();
+        let Some(first) = avg.iter().position(Option::is_some) else {
+            return SmoothingCurve { ln_lambda: Vec::new() };
+        };
+        let mut held = avg[first].unwrap_or(0.0);
+        let ln_lambda = avg
+            .iter()
+            .map(|v| {
+                if let Some(v) = v {
+                    held = *v;
+                }
+                held
+            })
+            .collect();
+        SmoothingCurve { ln_lambda }
+    }
+
+    /// ln λ at α', linear between nodes.
+    fn at(&self, albedo: f64) -> LnLambda {
+        let n = self.ln_lambda.len();
+        if n == 0 {
+            return LnLambda::Discrepancy;
+        }
+        let x = SMOOTHING_AXIS.coord_f64(1.0 - albedo) * (n - 1) as f64;
+        let i = (x.floor().max(0.0) as usize).min(n - 2);
+        let f = (x - i as f64).clamp(0.0, 1.0);
+        LnLambda::Given(self.ln_lambda[i] + f * (self.ln_lambda[i + 1] - self.ln_lambda[i]))
     }
 }
 
@@ -842,6 +1042,31 @@ fn bin_coordinate(r: f64) -> f64 {
 /// The radius of the first bin centre (bin coordinate ½).
 fn first_centre() -> f64 {
     R0 * ((R_TOP / R0).ln_1p() * 0.5 / BINS as f64).exp_m1()
+}
+
+/// The spread bins' kernel: bin i's share of an exit at bin coordinate x, a tent of one bin
+/// either side of the bin centre i + ½, flat out to the axis ends (x < ½ all to bin 0,
+/// x ≥ BINS − ½ all to the last), so the shares of every x < BINS sum to 1.
+fn tent(i: usize, x: f64) -> f64 {
+    let c = i as f64 + 0.5;
+    if (i == 0 && x < c) || (i + 1 == BINS && x >= c && x < BINS as f64) {
+        return 1.0;
+    }
+    (1.0 - (x - c).abs()).max(0.0)
+}
+
+/// The two bins an exit at bin coordinate x ∈ [0, BINS) is shared between: (j, f), f going
+/// to bin j + 1 and 1 − f to bin j ([`tent`]; f = 0 at the axis ends).
+fn tent_split(x: f64) -> (usize, f64) {
+    let y = x - 0.5;
+    if y < 0.0 {
+        return (0, 0.0);
+    }
+    let j = y as usize;
+    if j + 1 >= BINS {
+        return (BINS - 1, 0.0);
+    }
+    (j, y - j as f64)
 }
 
 impl McProfile {
@@ -1018,9 +1243,10 @@ impl McProfile {
             return self.catmull_rom(x);
         };
         let (c, slope) = self.catmull_rom(edge);
-        let u = (outside.abs() / EASE).min(1.0);
+        let ease = EASE_();
+        let u = (outside.abs() / ease).min(1.0);
         (
-            c + slope * outside.signum() * EASE * (u - 0.5 * u * u),
+            c + slope * outside.signum() * ease * (u - 0.5 * u * u),
             slope * (1.0 - u),
         )
     }
@@ -1382,6 +1608,96 @@ mod tests {
         }
         let b = MonteCarloModel::new(1.33, 0.3, 1 << 13);
         assert_eq!(a.rho_eff(0.77).to_bits(), b.rho_eff(0.77).to_bits());
+    }
+
+    #[test]
+    fn tent_shares_sum_to_one_and_split_names_them() {
+        for step in 0..=4 * BINS * 7 {
+            let x = step as f64 / 28.0 * 0.999_999;
+            if x >= BINS as f64 {
+                break;
+            }
+            let sum: f64 = (0..BINS).map(|i| tent(i, x)).sum();
+            assert!((sum - 1.0).abs() < 1e-12, "x = {x}: {sum}");
+            let (j, f) = tent_split(x);
+            assert!((tent(j, x) - (1.0 - f)).abs() < 1e-12, "x = {x}");
+            if f > 0.0 {
+                assert!((tent(j + 1, x) - f).abs() < 1e-12, "x = {x}");
+            }
+            // Continuous in x: a small step moves every share by at most the step.
+            let dx = 1e-7;
+            for i in 0..BINS {
+                assert!((tent(i, x + dx) - tent(i, x)).abs() <= 1.01 * dx || x + dx >= BINS as f64);
+            }
+        }
+    }
+
+    #[test]
+    fn the_tent_masses_add_up_to_the_references_closed_form() {
+        // The kernels sum to 1 on [0, R_TOP), so the masses sum to the reference's flux
+        // inside R_TOP, which its closed-form tail integral gives independently.
+        for (albedo, g) in [(0.3, 0.0), (0.9, 0.0), (0.16, 0.8), (0.99, 0.8)] {
+            let reference = Reference::new(albedo, 1.33, g);
+            let sum: f64 = (0..BINS).map(|i| reference.ln_tent_mass(i).exp()).sum();
+            let flux = |s: &Source| s.flux_tail(0.0) - s.flux_tail(R_TOP);
+            let want = flux(&reference.real) + flux(&reference.virt);
+            assert!((sum / want - 1.0).abs() < 1e-8, "α' = {albedo}, g = {g}: {sum} vs {want}");
+        }
+    }
+
+    #[test]
+    fn the_smoothing_curve_averages_neighbours_and_fills_gaps() {
+        let n = SMOOTHING_NODES;
+        let raw: Vec<Option<f64>> = (0..n)
+            .map(|j| match j {
+                0..=2 => None,
+                _ => Some(5.0 + if j % 2 == 0 { 1.0 } else { -1.0 }),
+            })
+            .collect();
+        let c = SmoothingCurve::from_nodes(&raw);
+        assert_eq!(c.ln_lambda.len(), n);
+        // Alternating ±1 averages to within a small fraction of the mean away from the ends.
+        for j in 2 * SMOOTHING_WINDOW..n - SMOOTHING_WINDOW {
+            assert!((c.ln_lambda[j] - 5.0).abs() < 0.25, "{j}: {}", c.ln_lambda[j]);
+        }
+        // Nodes without a value in their window take the nearest average.
+        let none = SmoothingCurve::from_nodes(&[None, None, Some(2.0), Some(2.0), Some(2.0)]);
+        assert!(none.ln_lambda.iter().all(|&v| v == 2.0));
+        // Linear between nodes: at a node its value, between two nodes between them.
+        for j in [3, 17, 40] {
+            let a = SmoothingCurve::node_albedo(j);
+            let LnLambda::Given(v) = c.at(a) else { panic!() };
+            assert!((v - c.ln_lambda[j]).abs() < 1e-6, "{j}");
+            let mid = 0.5 * (a + SmoothingCurve::node_albedo(j + 1));
+            let LnLambda::Given(v) = c.at(mid) else { panic!() };
+            let (lo, hi) = (c.ln_lambda[j].min(c.ln_lambda[j + 1]), c.ln_lambda[j].max(c.ln_lambda[j + 1]));
+            assert!(v >= lo - 1e-9 && v <= hi + 1e-9);
+        }
+        assert!(matches!(SmoothingCurve::from_nodes(&[None; 4]).at(0.5), LnLambda::Discrepancy));
+    }
+
+    /// The model is a smooth function of α' in the tail, which is what a table's rows
+    /// interpolate: second differences of ln pdf over steps of 5e-4 in α' stay at the size
+    /// of the trend's curvature. Hard bin edges (before the tent) jumped by 1.8e-2 in one
+    /// step at 2²¹ photons, g = 0.8, r = 10.4.
+    #[test]
+    fn the_tail_is_smooth_in_albedo() {
+        let m = MonteCarloModel::new(1.33, 0.8, 1 << 15);
+        let radii = [1.0, 4.0, 8.0, 10.0];
+        let steps = 24;
+        let rows: Vec<Vec<f64>> = (0..=steps)
+            .map(|i| {
+                let p = m.at(0.15 + 5e-4 * i as f64);
+                radii.iter().map(|&r| p.pdf(r).ln()).collect()
+            })
+            .collect();
+        for (c, r) in radii.iter().enumerate() {
+            let worst = (1..steps)
+                .map(|i| (rows[i + 1][c] - 2.0 * rows[i][c] + rows[i - 1][c]).abs())
+                .fold(0.0, f64::max);
+            println!("r = {r}: max |Δ² ln pdf| = {worst:.2e}");
+            assert!(worst < 1e-3, "r = {r}: {worst}");
+        }
     }
 
     /// rms relative bin error of the raw and of the smoothed tallies of `m` against the truth,
