@@ -409,3 +409,46 @@ impl Master {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forward_scattering_gets_its_own_radial_warp_and_nothing_else_changes() {
+        for kind in [
+            ModelKind::Dipole,
+            ModelKind::BetterDipole,
+            ModelKind::PhotonBeam,
+            ModelKind::Burley,
+            ModelKind::MonteCarlo,
+        ] {
+            let isotropic = ModelSpec::new(kind);
+            assert_eq!(GridSpec::for_spec(&isotropic), GridSpec::for_model(kind));
+            let forward = ModelSpec {
+                g: 0.8,
+                ..isotropic
+            };
+            let grid = GridSpec::for_spec(&forward);
+            let base = GridSpec::for_model(kind);
+            if matches!(kind, ModelKind::PhotonBeam | ModelKind::MonteCarlo) {
+                assert_eq!(
+                    (grid.r0, grid.r1, grid.k),
+                    (R0_FORWARD, R0_FORWARD, K_FORWARD)
+                );
+                assert_eq!(
+                    GridSpec {
+                        r0: base.r0,
+                        r1: base.r1,
+                        k: base.k,
+                        ..grid
+                    },
+                    base,
+                    "{kind:?}: only the radial warp differs"
+                );
+            } else {
+                assert_eq!(grid, base, "{kind:?}");
+            }
+        }
+    }
+}

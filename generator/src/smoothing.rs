@@ -103,9 +103,7 @@ pub(crate) fn discrepancy_ln_lambda(y: &[f64], w: &[f64], target: f64) -> Option
             .sum()
     };
     // χ²(λ) increases with λ: bisect ln λ.
-    let within = |ln_lambda: f64| {
-        fit_relative(y, w, ln_lambda).is_some_and(|z| chi2(&z) <= target)
-    };
+    let within = |ln_lambda: f64| fit_relative(y, w, ln_lambda).is_some_and(|z| chi2(&z) <= target);
     let (mut lo, mut hi) = LN_LAMBDA_RANGE;
     if within(hi) {
         return Some(hi);

@@ -86,25 +86,6 @@ fn check_g_0_8(name: &str) {
     assert_targets(&format!("{name} (dense)"), &e);
 }
 
-/// Asserts the targets of `e`, except on the lines `guards` names (each must name one), where
-/// it asserts the guard instead: a regression bound on a line whose target is missed.
-fn assert_guarded(name: &str, e: &bssrdf_generator::accuracy::Errors, guards: &[(&str, f64)]) {
-    let bounds: Vec<(&str, f64, f64)> = bssrdf_tests::targets(e)
-        .into_iter()
-        .map(|(line, v, target)| {
-            let guard = guards.iter().find(|g| g.0 == line).map(|g| g.1);
-            (line, v, guard.unwrap_or(target))
-        })
-        .collect();
-    for g in guards {
-        assert!(
-            bounds.iter().any(|b| b.0 == g.0),
-            "guard {:?} names no line",
-            g.0
-        );
-    }
-    bssrdf_tests::assert_bounds(name, e, &bounds);
-}
 #[test]
 fn pbd_eta_1_33_g_0_8() {
     check_g_0_8("pbd-eta1.33-g0.8.bssrdf");
@@ -114,35 +95,24 @@ fn pbd_eta_1_4_g_0_8() {
     check_g_0_8("pbd-eta1.4-g0.8.bssrdf");
 }
 
-/// The Monte Carlo tables at g = 0.8 against their models. They miss the profile and pdf
-/// targets on the bake's `Plan::QUICK` (README, "Forward scattering"; issue 18): near the origin
-/// (r ≈ 5e-4 – 2e-3) single scattering's r·ln r structure sits inside the first radial node of
-/// the warp's r₀ = 0.01, and in the tail the smoothing's λ (discrepancy principle, per row)
-/// jumps between neighbouring albedos, which the table's rows cannot interpolate. So this
-/// asserts the targets on every other line and, on those four, a regression guard at 1.5× the
-/// measured worst — not the targets. Not in CI: rebuilding each model is its run, 2²¹ white
-/// photons and 2²⁵ short walks (≈ 5 min a table on 2 quiet cores); CI re-bakes both tables
-/// byte for byte instead (`tables/regenerate.sh`), so the bytes measured here are the bytes
-/// shipped. `cargo test --release -p bssrdf-tests --test accuracy -- --ignored
-/// monte_carlo_g_0_8`.
+/// The Monte Carlo tables at g = 0.8 against their models, at the diffusion tables' targets on
+/// the bake's `Plan::QUICK`. They missed the profile lines before issue 18's fourth pass (3.5e-3
+/// / 4.5e-3 core, 2.8e-2 / 2.0e-2 tail): the forward-scattering grid (r₀ = 5e-3, k = 7) took
+/// single scattering's dip near the origin into the radial nodes, and the model became smooth
+/// in α' (tent-shared bins, λ averaged over albedos, a wider ease past the tail's end). Not in
+/// CI: rebuilding each model is its run, 2²¹ white photons and 2²⁵ short walks (≈ 5 min a
+/// table on 2 quiet cores); CI re-bakes both tables byte for byte instead
+/// (`tables/regenerate.sh`), so the bytes measured here are the bytes shipped. `cargo test
+/// --release -p bssrdf-tests --test accuracy -- --ignored monte_carlo_g_0_8`.
 #[test]
 #[ignore = "≈ 10 min: both models' runs"]
 fn monte_carlo_g_0_8() {
-    // Measured worst of the two tables (QUICK, the bake's check): profile 4.55e-3 / 2.80e-2,
-    // pdf 4.39e-3 / 2.81e-2 (η = 1.4 / 1.33 / 1.4 / 1.33).
-    let guards = [
-        ("profile (≥1e-3 peak)", 6.8e-3),
-        ("profile (≥1e-6 peak)", 4.2e-2),
-        ("pdf (≥1e-3 peak)", 6.6e-3),
-        ("pdf (≥1e-6 peak)", 4.2e-2),
-    ];
     for name in ["mc-eta1.33-g0.8.bssrdf", "mc-eta1.4-g0.8.bssrdf"] {
         let bytes = read_table(name);
         assert!(bytes.len() <= 32 * 1024);
         let t = Table::from_bytes(&bytes).expect("valid table");
         let model = spec_from_header(t.header()).build();
-        let e = measure(model.as_ref(), &t, &Plan::QUICK);
-        assert_guarded(name, &e, &guards);
+        assert_targets(name, &measure(model.as_ref(), &t, &Plan::QUICK));
     }
 }
 

@@ -16,10 +16,12 @@
 //! - The multiple-scattering part is tallied on [`BINS`] radial bins (uniform in ln(1 + r/r₀))
 //!   and smoothed as a ratio to a smooth reference (`Reference`: the dipole's shape with
 //!   transport's asymptotic decay constant): Whittaker–Henderson on ln(R_ms/R_ref), λ by the
-//!   discrepancy principle (the smoothest ratio the tallies cannot reject). The ratio is nearly
-//!   flat where ln R falls by decades, so the fit follows the profile without its noise, and the
-//!   model is smooth enough for a table's radial nodes to follow (the table-vs-model lines meet
-//!   the diffusion tables' targets at g = 0; at g = 0.8 not yet, README "Forward scattering").
+//!   discrepancy principle (the smoothest ratio the tallies cannot reject), averaged over
+//!   neighbouring albedos (`SmoothingCurve`). The ratio is nearly flat where ln R falls by
+//!   decades, so the fit follows the profile without its noise. What is fitted are the exits
+//!   shared linearly between the two nearest bin centres (`tent`), not hard bins: as σt scales
+//!   the radii with α', an exit then moves between bins continuously, and the model is smooth
+//!   in α' as well as in r — what a table's rows and radial nodes interpolate.
 //!   Bins whose exits are a few long walks (past where the bins fall below 256 effective exits)
 //!   do not weigh in: their means sit far below the truth. Past the last reliable bin the ratio
 //!   eases to a constant, so the tail continues at transport's decay rate (Henyey–Greenstein's
@@ -531,10 +533,12 @@ const FIT_RAW_EXITS: f64 = 2.0;
 /// Near the origin the same counts are short walks of like weight, unbiased.
 const TAIL_FULL_EXITS: f64 = 256.0;
 
-/// Bins over which the smoothed ratio eases from the last reliable bin to a constant.
-const EASE_DEFAULT: f64 = 8.0;
-#[allow(non_snake_case)]
-fn EASE_() -> f64 { static C: OnceLock<f64> = OnceLock::new(); *C.get_or_init(|| std::env::var("LAB_EASE").ok().map(|v| v.parse::<f64>().unwrap()).unwrap_or(EASE_DEFAULT)) }
+/// Bins over which the smoothed ratio eases from the last reliable bin to a constant. The end
+/// moves with α' (the weights a^k thin the far bins as α' falls), and at a fixed r the model
+/// turns from the fit to the eased extrapolation as it passes: over 8 bins that turn was
+/// narrower in α' than the table's rows (Δα' ≈ 0.04 at α' = 0.16) and the g = 0.8 tail missed
+/// by 2.9e-2 between rows; over 16, 1.3e-2 (24: 1.26e-2).
+const EASE: f64 = 16.0;
 
 /// A smoothstep in ln exits from 0 at `raw` to 1 at `full`.
 fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
@@ -545,19 +549,22 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// Smoothing of one row's k ≥ 2 tallies: ln of each bin's mean area density over the
-/// reference's, one value per bin, and the bin coordinates (on the centres' axis) of the first
-/// and last bins of the fit, outside which the ratio eases to a constant.
+/// Smoothing of one row's k ≥ 2 tallies: ln of each spread bin's mass over the reference's
+/// under the same kernel ([`tent`], [`Reference::ln_tent_mass`]), one value per bin centre,
+/// and the bin coordinates (on the centres' axis) of the first and last bins of the fit,
+/// outside which the ratio eases to a constant.
 ///
 /// - The tail's end: where the bins' effective exits cross [`TAIL_FULL_EXITS`], as the busiest
 ///   bin plus the smoothsteps of the bins past it (so it moves continuously and gently with
 ///   α'); bins past it weigh nothing, easing out over [`EASE`] bins.
 /// - The fit: Whittaker–Henderson (third differences) with weights the effective exits
 ///   (the inverse variance of the log) times their ramp from [`FIT_RAW_EXITS`] to
-///   [`FIT_FULL_EXITS`] and the tail's, bias-corrected by 1/(2 exits) (delta method), λ by
-///   Morozov's discrepancy principle with τ = 1 + 2√(2/m): the smoothest ratio the tallies
-///   reject at < 2σ. One reweighting by the fit's expected counts: weights from observed
-///   counts favour bins that fluctuated up. Bins that weigh nothing are filled by the penalty.
+///   [`FIT_FULL_EXITS`] and the tail's, bias-corrected by 1/(2 exits) (delta method). λ is
+///   `ln_lambda`: the model's [`SmoothingCurve`] (each node's λ by Morozov's discrepancy
+///   principle with τ = 1 + 2√(2/m), the smoothest ratio the tallies reject at < 2σ,
+///   averaged over neighbouring albedos), or this row's own. One reweighting by the fit's
+///   expected counts: weights from observed counts favour bins that fluctuated up. Bins that
+///   weigh nothing are filled by the penalty.
 fn smoothed_ln_ratio(t: &RowTally, reference: Reference, ln_lambda: &LnLambda) -> SmoothedRatio {
     let nb = t.bins();
     let Some(fit) = FitInput::new(t, &reference) else {
@@ -614,32 +621,54 @@ impl FitInput {
                 }
             })
             .collect();
-        // The end moves continuously and gently with α': the bins out to the busiest one,
-        // plus each later bin by its ramp (a bin counts fully from TAIL_FULL_EXITS · 4, not at
-        // all below TAIL_FULL_EXITS / 4, so the sum sits where the exits cross
-        // TAIL_FULL_EXITS). Counting "the last bin with TAIL_FULL_EXITS", the end jumped by
-        // whole bins within a few 1e-3 of α' as bins crossed the threshold, and the far tail
-        // with it (rows a table cannot interpolate: 5.8e-2 of tail error at α' = 0.16,
-        // g = 0.8).
-        let busiest = (0..nb).fold(0, |b, i| if exits[i] > exits[b] { i } else { b });
-        let end = ((busiest + 1..nb)
-            .map(|i| { let tf = std::env::var("LAB_TAIL").ok().map(|v| v.parse::<f64>().unwrap()).unwrap_or(TAIL_FULL_EXITS); ramp(exits[i], tf / 4.0, tf * 4.0) })
+        // The end moves continuously and gently with α': each bin counts by its ramp (fully
+        // from TAIL_FULL_EXITS · 4, not at all below TAIL_FULL_EXITS / 4, so the sum sits
+        // where the exits cross TAIL_FULL_EXITS), except that bins inside the row's bulk
+        // count fully whatever their exits (the few bins at the origin have small areas and
+        // few exits). "Inside" is a smoothstep of the share of the row's k ≥ 2 energy inside
+        // the bin, from 1/2 to 9/10. Counting "the last bin with TAIL_FULL_EXITS", the end
+        // jumped by whole bins within a few 1e-3 of α' as bins crossed the threshold (5.8e-2
+        // of tail error at α' = 0.16, g = 0.8); counting from the busiest bin, it jumped
+        // when the busiest bin changed in a small run.
+        let masses: Vec<f64> = (0..nb).map(|i| t.spread_mean_var(i).0.max(0.0)).collect();
+        let all: f64 = masses.iter().sum();
+        let mut inside = 0.0;
+        let end = ((0..nb)
+            .map(|i| {
+                inside += masses[i];
+                let past = if all > 0.0 {
+                    let u = ((inside / all - 0.5) / 0.4).clamp(0.0, 1.0);
+                    u * u * (3.0 - 2.0 * u)
+                } else {
+                    1.0
+                };
+                let c = ramp(exits[i], TAIL_FULL_EXITS / 4.0, TAIL_FULL_EXITS * 4.0);
+                1.0 - past * (1.0 - c)
+            })
             .sum::<f64>()
-            + busiest as f64)
-            .min(nb as f64 - 1.5 - EASE_());
+            - 1.0)
+            .clamp(0.0, nb as f64 - 1.5 - EASE);
         // Bins past the end ease out of the fit (continuous in the end, hence in α').
         let share: Vec<f64> = (0..nb)
             .map(|i| {
-                let past = ((i as f64 - end) / EASE_()).clamp(0.0, 1.0);
+                let past = ((i as f64 - end) / EASE).clamp(0.0, 1.0);
                 let keep = 1.0 - past * past * (3.0 - 2.0 * past);
                 keep * ramp(exits[i], FIT_RAW_EXITS, FIT_FULL_EXITS)
             })
             .collect();
         let last = share.iter().rposition(|&s| s > 0.0)?;
-        let start = (0..=last)
-            .map(|i| i as f64 + 2.0 * nb as f64 * (1.0 - share[i]))
-            .fold(f64::INFINITY, f64::min)
-            .clamp(0.0, end);
+        // The first bin that weighs nearly fully, as a soft minimum (one bin wide): a hard
+        // minimum turns with α' wherever another bin takes over, and that kink in where the
+        // fit starts moved the whole row's scale (3e-3 in ln pdf within 5e-4 of α' in a 2¹⁵
+        // run).
+        let cost = |i: usize| i as f64 + 2.0 * nb as f64 * (1.0 - share[i]);
+        let least = (0..=last).map(cost).fold(f64::INFINITY, f64::min);
+        let start = (least
+            - (0..=last)
+                .map(|i| (least - cost(i)).exp())
+                .sum::<f64>()
+                .ln())
+        .clamp(0.0, end);
         let y: Vec<f64> = (0..=last)
             .map(|i| {
                 if share[i] > 0.0 {
@@ -892,14 +921,7 @@ impl MonteCarloModel {
                     FitInput::new(&t, &reference)?.discrepancy_ln_lambda()
                 })
                 .collect();
-            let c = SmoothingCurve::from_nodes(&raw);
-            if std::env::var("LAB_LAMBDA").is_ok() {
-                for j in 0..raw.len() {
-                    eprintln!("LAB node {j} albedo {:.6} raw {:?} avg {:?}", SmoothingCurve::node_albedo(j), raw[j], c.ln_lambda.get(j));
-                }
-            }
-            if std::env::var("LAB_DISC").is_ok() { return SmoothingCurve { ln_lambda: Vec::new() }; }
-            c
+            SmoothingCurve::from_nodes(&raw)
         })
     }
 }
@@ -940,7 +962,10 @@ impl SmoothingCurve {
         let n = raw.len();
         let avg: Vec<Option<f64>> = (0..n)
             .map(|j| {
-                let (lo, hi) = (j.saturating_sub(SMOOTHING_WINDOW), (j + SMOOTHING_WINDOW).min(n - 1));
+                let (lo, hi) = (
+                    j.saturating_sub(SMOOTHING_WINDOW),
+                    (j + SMOOTHING_WINDOW).min(n - 1),
+                );
                 let (mut sum, mut weight) = (0.0, 0.0);
                 for (i, v) in raw.iter().enumerate().take(hi + 1).skip(lo) {
                     if let Some(v) = v {
@@ -953,7 +978,9 @@ impl SmoothingCurve {
             })
             .collect();
         let Some(first) = avg.iter().position(Option::is_some) else {
-            return SmoothingCurve { ln_lambda: Vec::new() };
+            return SmoothingCurve {
+                ln_lambda: Vec::new(),
+            };
         };
         let mut held = avg[first].unwrap_or(0.0);
         let ln_lambda = avg
@@ -1243,10 +1270,9 @@ impl McProfile {
             return self.catmull_rom(x);
         };
         let (c, slope) = self.catmull_rom(edge);
-        let ease = EASE_();
-        let u = (outside.abs() / ease).min(1.0);
+        let u = (outside.abs() / EASE).min(1.0);
         (
-            c + slope * outside.signum() * ease * (u - 0.5 * u * u),
+            c + slope * outside.signum() * EASE * (u - 0.5 * u * u),
             slope * (1.0 - u),
         )
     }
@@ -1641,7 +1667,10 @@ mod tests {
             let sum: f64 = (0..BINS).map(|i| reference.ln_tent_mass(i).exp()).sum();
             let flux = |s: &Source| s.flux_tail(0.0) - s.flux_tail(R_TOP);
             let want = flux(&reference.real) + flux(&reference.virt);
-            assert!((sum / want - 1.0).abs() < 1e-8, "α' = {albedo}, g = {g}: {sum} vs {want}");
+            assert!(
+                (sum / want - 1.0).abs() < 1e-8,
+                "α' = {albedo}, g = {g}: {sum} vs {want}"
+            );
         }
     }
 
@@ -1658,7 +1687,11 @@ mod tests {
         assert_eq!(c.ln_lambda.len(), n);
         // Alternating ±1 averages to within a small fraction of the mean away from the ends.
         for j in 2 * SMOOTHING_WINDOW..n - SMOOTHING_WINDOW {
-            assert!((c.ln_lambda[j] - 5.0).abs() < 0.25, "{j}: {}", c.ln_lambda[j]);
+            assert!(
+                (c.ln_lambda[j] - 5.0).abs() < 0.25,
+                "{j}: {}",
+                c.ln_lambda[j]
+            );
         }
         // Nodes without a value in their window take the nearest average.
         let none = SmoothingCurve::from_nodes(&[None, None, Some(2.0), Some(2.0), Some(2.0)]);
@@ -1666,20 +1699,30 @@ mod tests {
         // Linear between nodes: at a node its value, between two nodes between them.
         for j in [3, 17, 40] {
             let a = SmoothingCurve::node_albedo(j);
-            let LnLambda::Given(v) = c.at(a) else { panic!() };
+            let LnLambda::Given(v) = c.at(a) else {
+                panic!()
+            };
             assert!((v - c.ln_lambda[j]).abs() < 1e-6, "{j}");
             let mid = 0.5 * (a + SmoothingCurve::node_albedo(j + 1));
-            let LnLambda::Given(v) = c.at(mid) else { panic!() };
-            let (lo, hi) = (c.ln_lambda[j].min(c.ln_lambda[j + 1]), c.ln_lambda[j].max(c.ln_lambda[j + 1]));
+            let LnLambda::Given(v) = c.at(mid) else {
+                panic!()
+            };
+            let (lo, hi) = (
+                c.ln_lambda[j].min(c.ln_lambda[j + 1]),
+                c.ln_lambda[j].max(c.ln_lambda[j + 1]),
+            );
             assert!(v >= lo - 1e-9 && v <= hi + 1e-9);
         }
-        assert!(matches!(SmoothingCurve::from_nodes(&[None; 4]).at(0.5), LnLambda::Discrepancy));
+        assert!(matches!(
+            SmoothingCurve::from_nodes(&[None; 4]).at(0.5),
+            LnLambda::Discrepancy
+        ));
     }
 
-    /// The model is a smooth function of α' in the tail, which is what a table's rows
-    /// interpolate: second differences of ln pdf over steps of 5e-4 in α' stay at the size
-    /// of the trend's curvature. Hard bin edges (before the tent) jumped by 1.8e-2 in one
-    /// step at 2²¹ photons, g = 0.8, r = 10.4.
+    /// The model is a smooth function of α', which is what a table's rows interpolate:
+    /// second differences of ln pdf over steps of 5e-4 in α' stay below 1e-3 (measured
+    /// 3.4e-4). Hard bin edges (before the tent) jumped by 1.8e-2 in one step at 2²¹ photons,
+    /// g = 0.8, r = 10.4; a hard minimum for where the fit starts, by 3.4e-3 here.
     #[test]
     fn the_tail_is_smooth_in_albedo() {
         let m = MonteCarloModel::new(1.33, 0.8, 1 << 15);
