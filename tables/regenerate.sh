@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Re-bakes every default table (and its .exr) into DIR (default: this folder).
-# CI runs this into a temporary folder and requires byte-identical output.
+# CI runs this into a temporary folder and requires byte-identical output (with
+# SKIP=mc-eta1.4-g0.8, which it checks by one shard of its walks: tables/shards/README.md).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 out="${1:-$here}"
@@ -8,8 +9,11 @@ mkdir -p "$out"
 cd "$here/.."
 cargo build --release -q -p bssrdf-generator --bin bssrdf-bake
 bake=target/release/bssrdf-bake
+# SKIP: space-separated table names not to bake (CI checks those by one shard, tables/shards/).
+skip=" ${SKIP:-} "
 run() { # name, then bake arguments
   local name=$1; shift
+  if [[ "$skip" == *" $name "* ]]; then echo "skipped $name (SKIP)"; return; fi
   "$bake" bake "$@" --quiet --no-check -o "$out/$name.bssrdf" --exr "$out/$name.exr" >/dev/null
   echo "baked $name"
 }

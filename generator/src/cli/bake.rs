@@ -2,6 +2,7 @@
 //! atomically, then report its size and measured errors.
 
 use clap::Args;
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -146,6 +147,9 @@ fn run_white(spec: &crate::models::ModelSpec, quiet: bool) -> MonteCarloModel {
     m
 }
 
+/// One row's noise: ρ_eff's relative standard error, the profile's at floors 1e-3 and 1e-6.
+type RowNoise = (f64, [f64; 2]);
+
 /// The Monte Carlo run's own noise over the table's rows with α' > 0, one line for stderr:
 /// the worst relative standard error of ρ_eff, and of the raw profile bins holding ≥ 1e-3 and
 /// ≥ 1e-6 of the row's densest bin ([`MonteCarloModel::profile_noise`]), with where.
@@ -154,14 +158,26 @@ pub(crate) fn mc_noise(m: &MonteCarloModel, grid: &GridSpec) -> String {
         .map(|i| grid.row_albedo(i))
         .filter(|&a| a > 0.0)
         .collect();
-    let worst = |f: &dyn Fn(f64) -> f64| {
-        rows.iter()
-            .map(|&a| (f(a), a))
+    // One pass over the run per row (both floors share its tally), rows in parallel: at the
+    // g = 0.8 tables' budget each row's tally reads ≈ 2.7e7 exits. Collected in row order, so
+    // the worst (the first strict maximum) is the same for any thread count.
+    let per_row: Vec<RowNoise> = rows
+        .par_iter()
+        .map(|&a| {
+            let rho = m.rho_eff_stderr(a) / m.rho_eff(a).max(f64::MIN_POSITIVE);
+            (rho, m.profile_noises(a, [1e-3, 1e-6]))
+        })
+        .collect();
+    let worst = |f: &dyn Fn(&RowNoise) -> f64| {
+        per_row
+            .iter()
+            .zip(&rows)
+            .map(|(v, &a)| (f(v), a))
             .fold((0.0, 0.0), |w, x| if x.0 > w.0 { x } else { w })
     };
-    let rho = worst(&|a| m.rho_eff_stderr(a) / m.rho_eff(a).max(f64::MIN_POSITIVE));
-    let core = worst(&|a| m.profile_noise(a, 1e-3));
-    let tail = worst(&|a| m.profile_noise(a, 1e-6));
+    let rho = worst(&|v| v.0);
+    let core = worst(&|v| v.1[0]);
+    let tail = worst(&|v| v.1[1]);
     format!(
         "mc noise of the run itself (worst over {} rows): rho_eff rel. stderr {:.2e} (α'={:.6}); \
          profile bins >= 1e-3 of peak {:.2e} (α'={:.6}), >= 1e-6 of peak {:.2e} (α'={:.6})",

@@ -272,6 +272,12 @@ impl MonteCarloModel {
     /// tallies are noisy) among the bins whose area density is at least `floor` × the row's
     /// densest bin. The smoothed model is usually closer to the truth than the raw bins.
     pub fn profile_noise(&self, albedo: f64, floor: f64) -> f64 {
+        self.profile_noises(albedo, [floor])[0]
+    }
+
+    /// [`profile_noise`](Self::profile_noise) at several floors from one pass over the run
+    /// (the tally and the single-scattering bin integrals are shared; the same values).
+    pub fn profile_noises<const N: usize>(&self, albedo: f64, floors: [f64; N]) -> [f64; N] {
         let albedo = albedo.clamp(0.0, 1.0);
         let t = self.tally(albedo);
         let ss = SingleScattering::new(albedo, self.eta, self.g);
@@ -296,10 +302,12 @@ impl MonteCarloModel {
         let peak = (0..bins.len())
             .map(|i| bins[i].0 / area(i))
             .fold(0.0, f64::max);
-        (0..bins.len())
-            .filter(|&i| bins[i].0 > 0.0 && bins[i].0 / area(i) >= floor * peak)
-            .map(|i| bins[i].1 / bins[i].0)
-            .fold(0.0, f64::max)
+        floors.map(|floor| {
+            (0..bins.len())
+                .filter(|&i| bins[i].0 > 0.0 && bins[i].0 / area(i) >= floor * peak)
+                .map(|i| bins[i].1 / bins[i].0)
+                .fold(0.0, f64::max)
+        })
     }
 
     /// The k ≥ 2 exits at α' binned on the row's radial bins (weights per entering photon).
