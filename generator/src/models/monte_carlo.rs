@@ -562,9 +562,10 @@ fn ramp(exits: f64, raw: f64, full: f64) -> f64 {
 /// and the bin coordinates (on the centres' axis) of the first and last bins of the fit,
 /// outside which the ratio eases to a constant.
 ///
-/// - The tail's end: where the bins' effective exits cross [`TAIL_FULL_EXITS`], as the busiest
-///   bin plus the smoothsteps of the bins past it (so it moves continuously and gently with
-///   α'); bins past it weigh nothing, easing out over [`EASE`] bins.
+/// - The tail's end: where the bins' effective exits cross [`TAIL_FULL_EXITS`], as the sum of
+///   each bin's smoothstep, bins inside the row's bulk counting fully (so it moves
+///   continuously and gently with α'); bins past it weigh nothing, easing out over [`EASE`]
+///   bins.
 /// - The fit: Whittaker–Henderson (third differences) with weights the effective exits
 ///   (the inverse variance of the log) times their ramp from [`FIT_RAW_EXITS`] to
 ///   [`FIT_FULL_EXITS`] and the tail's, bias-corrected by 1/(2 exits) (delta method). λ is
