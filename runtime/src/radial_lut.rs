@@ -25,7 +25,7 @@
 //! its peak).
 
 use crate::axis::UAxis;
-use crate::math::{floor_index, max_or_b, min_or_b, select};
+use crate::math::{max_or_b, min_or_b, select};
 use glam::Vec4;
 
 /// Intervals a [`SampleLut`] holds (the last is the zero interval).
@@ -34,9 +34,8 @@ pub const LUT_INTERVALS: usize = 448;
 /// of magnitude share them, so each octave gets the finest of the three channels' needs.
 pub const RGB_LUT_INTERVALS: usize = 1024;
 /// Octaves covered.
-const OCTAVES: usize = 48;
-/// Fewest and most sub-intervals per octave, as powers of two.
-const K_MIN: u32 = 2;
+const OCTAVES: usize = 64;
+/// Most sub-intervals per octave, as a power of two.
 const K_MAX: u32 = 8;
 /// Most change of ln pdf one interval may span (e-folds): keeps the cubic's relative error
 /// near 1e-5 on an exponential tail.
@@ -46,18 +45,42 @@ const PER_SOURCE_INTERVAL: f32 = 3.0;
 
 /// Cubics on bit-indexed sub-intervals of octaves (see the module docs), `L` functions (lanes)
 /// on the same intervals: interval i holds coefficient k of lane l at `coef[i][k][l]`, so a
-/// lookup of all lanes is four L-wide loads and three L-wide multiply-adds.
+/// lookup of all lanes is four L-wide loads and three L-wide multiply-adds. Octave e is cut
+/// into 2^Kₑ equal parts of its mantissa, so the interval and the fraction in it are the
+/// mantissa's top Kₑ bits and the bits below them: integer operations on one packed
+/// per-octave word, no float scale or offset and no float → integer conversion on the chain.
 #[derive(Clone, Copy, Debug)]
 struct Intervals<const L: usize, const N: usize> {
     coef: [[[f32; L]; 4]; N],
-    /// First interval of octave e (unused octaves: the zero interval).
-    start: [u16; OCTAVES + 1],
-    /// 2^Kₑ / (m_hi − m_lo) as f32.
-    scale: [f32; OCTAVES + 1],
-    /// m_lo: where octave e's domain starts.
-    offset: [f32; OCTAVES + 1],
-    /// 2^Kₑ − 1.
-    last: [u16; OCTAVES + 1],
+    /// Octave e's first interval (low 16 bits) and Kₑ (the bits above); unused octaves (and
+    /// the clamp octave `OCTAVES`) hold the zero interval with Kₑ = 0.
+    octave: [u32; OCTAVES + 1],
+}
+
+/// Power-basis cubic in t (f64, lowest order first) through `v` at t = t₀ + τ·{0, ⅓, ⅔, 1}.
+fn cubic_through(v: [f64; 4], t0: f64, tau: f64) -> [f64; 4] {
+    let [f0, f1, f2, f3] = v;
+    // In s = (t − t₀)/τ: the cubic through s = 0, ⅓, ⅔, 1.
+    let p = [
+        f0,
+        0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3),
+        4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3),
+        4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3),
+    ];
+    // Horner over polynomials in t: q ← q·(t − t₀)/τ + p_k.
+    let mut q = [0.0f64; 4];
+    for &pk in p.iter().rev() {
+        let mut next = [0.0f64; 4];
+        for i in 0..4 {
+            next[i] -= q[i] * t0 / tau;
+            if i + 1 < 4 {
+                next[i + 1] += q[i] / tau;
+            }
+        }
+        next[0] += pk;
+        q = next;
+    }
+    q
 }
 
 impl<const L: usize, const N: usize> Intervals<L, N> {
@@ -66,8 +89,10 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
 
     /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) with 2^Kₑ intervals per
     /// octave, Kₑ = ⌈log₂ need(e)⌉ clamped into [floor(e), K_MAX] and lowered (finest first)
-    /// until the total fits; `None` when it cannot. Octave e's intervals partition
-    /// m ∈ `range(e)` (its part of the domain; [0, 1] for a whole octave).
+    /// until the total fits; `None` when it cannot. Only m ∈ `range(e)` of octave e is ever
+    /// read, and `need(e)` counts the intervals that part wants: an interval that part cuts
+    /// is fitted on its used piece alone (a cubic there, a line or a constant on a sliver), so
+    /// no cubic spans the end of the domain.
     fn fit(
         octaves: usize,
         range: impl Fn(usize) -> (f64, f64),
@@ -80,7 +105,15 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         }
         let mut k = [0u32; OCTAVES];
         for (e, ke) in k.iter_mut().enumerate().take(octaves) {
-            let n = need(e).max(1.0);
+            let (lo, hi) = range(e);
+            // The used part's need, spread over the whole octave the bits index (a part that
+            // needs one interval at most is one used piece of one interval).
+            let used = need(e);
+            let n = if used <= 1.0 {
+                1.0
+            } else {
+                used / ((hi - lo) as f32).max(1e-6)
+            };
             *ke = (libm::ceilf(libm::log2f(n)) as u32).clamp(floor(e).min(K_MAX), K_MAX);
         }
         let total =
@@ -94,27 +127,43 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         }
         let mut out = Intervals {
             coef: [[[0.0; L]; 4]; N],
-            start: [Self::ZERO as u16; OCTAVES + 1],
-            scale: [1.0; OCTAVES + 1],
-            offset: [0.0; OCTAVES + 1],
-            last: [0; OCTAVES + 1],
+            octave: [Self::ZERO as u32; OCTAVES + 1],
         };
         let mut next = 0usize;
         for (e, &ke) in k.iter().enumerate().take(octaves) {
             let n = 1usize << ke;
             let (lo, hi) = range(e);
-            let span = (hi - lo).max(1e-9);
-            out.start[e] = next as u16;
-            out.scale[e] = (n as f64 / span) as f32;
-            out.offset[e] = lo as f32;
-            out.last[e] = (n - 1) as u16;
+            out.octave[e] = next as u32 | (ke << 16);
             for j in 0..n {
-                let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]
-                    .map(|t| f(e, lo + (j as f64 + t) / n as f64 * span));
-                for l in 0..L {
-                    let c = crate::interp::cubic_through_thirds(v.map(|x| x[l]));
-                    for (k, ck) in c.into_iter().enumerate() {
-                        out.coef[next + j][k][l] = ck;
+                // The interval's used piece, in its own fraction t ∈ [0, 1].
+                let m0 = j as f64 / n as f64;
+                let t0 = ((lo - m0) * n as f64).clamp(0.0, 1.0);
+                let t1 = ((hi - m0) * n as f64).clamp(0.0, 1.0);
+                let tau = t1 - t0;
+                let at = |t: f64| f(e, (m0 + t / n as f64).clamp(lo, hi));
+                // A cubic on the used piece; on a sliver that starts inside the interval
+                // (t₀ > 0) a line, since the cubic's shift to t = 0 would cancel away its
+                // digits; a constant on a single point.
+                let c: [[f64; L]; 4] = if tau >= 0.125 || (t0 == 0.0 && tau >= 1e-6) {
+                    let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|s| at(t0 + s * tau));
+                    let per_lane: [[f64; 4]; L] =
+                        core::array::from_fn(|l| cubic_through(v.map(|x| x[l]), t0, tau));
+                    core::array::from_fn(|k| core::array::from_fn(|l| per_lane[l][k]))
+                } else if tau >= 1e-6 {
+                    let (a, b) = (at(t0), at(t1));
+                    let slope: [f64; L] = core::array::from_fn(|l| (b[l] - a[l]) / tau);
+                    [
+                        core::array::from_fn(|l| a[l] - slope[l] * t0),
+                        slope,
+                        [0.0; L],
+                        [0.0; L],
+                    ]
+                } else {
+                    [at(t0), [0.0; L], [0.0; L], [0.0; L]]
+                };
+                for (kk, ck) in c.iter().enumerate() {
+                    for l in 0..L {
+                        out.coef[next + j][kk][l] = ck[l] as f32;
                     }
                 }
             }
@@ -133,28 +182,31 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         Some(out)
     }
 
-    /// Interval and fraction of octave `e` (clamped) at fraction `m` ∈ [0, 1].
+    /// Interval and fraction of octave `e` (clamped) at mantissa bits `m` (< 2²³).
     #[inline(always)]
-    fn locate(&self, e: usize, m: f32) -> (usize, f32) {
-        let e = e.min(OCTAVES);
-        let u = max_or_b((m - self.offset[e]) * self.scale[e], 0.0);
-        let j = floor_index(u).min(usize::from(self.last[e]));
-        let t = u - j as f32;
-        ((usize::from(self.start[e]) + j).min(Self::ZERO), t)
+    fn locate(&self, e: usize, m: u32) -> (usize, f32) {
+        let word = self.octave[e.min(OCTAVES)];
+        // Kₑ ≤ K_MAX by construction; the mask keeps every shift in range regardless.
+        let k = (word >> 16) & 15;
+        let m = m & MANTISSA;
+        let j = m >> (23 - k);
+        // The bits below the top Kₑ, as a fraction in [0, 1): exact.
+        let t = f32::from_bits(((m << k) & MANTISSA) | ONE_BITS) - 1.0;
+        (((word & 0xffff) + j).min(Self::ZERO as u32) as usize, t)
     }
 
     /// Lane `l` (clamped) alone: four scalar loads, no work on the other lanes.
     #[inline(always)]
-    fn at_lane(&self, e: usize, m: f32, l: usize) -> f32 {
+    fn at_lane(&self, e: usize, m: u32, l: usize) -> f32 {
         let (i, t) = self.locate(e, m);
         let l = l.min(L - 1);
         let [a, b, c, d] = &self.coef[i];
         (a[l] + t * b[l]) + (t * t) * (c[l] + t * d[l])
     }
 
-    /// The lanes' cubics of octave `e` (clamped) at fraction `m` ∈ [0, 1].
+    /// The lanes' cubics of octave `e` (clamped) at mantissa bits `m`.
     #[inline(always)]
-    fn at(&self, e: usize, m: f32) -> [f32; L] {
+    fn at(&self, e: usize, m: u32) -> [f32; L] {
         let (i, t) = self.locate(e, m);
         let [a, b, c, d] = &self.coef[i];
         let t2 = t * t;
@@ -162,6 +214,11 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         core::array::from_fn(|l| (a[l] + t * b[l]) + t2 * (c[l] + t * d[l]))
     }
 }
+
+/// The mantissa bits of an f32.
+const MANTISSA: u32 = 0x007f_ffff;
+/// The bits of 1.0.
+const ONE_BITS: u32 = 0x3f80_0000;
 
 /// [`Intervals::at_lane`] of lane `l` at `W` independent points, point k read from
 /// `lut(k)`, step by step across the points (structure of arrays), so the compiler can run
@@ -171,20 +228,18 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
 fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     lut: impl Fn(usize) -> &'l Intervals<L, N>,
     e: [usize; W],
-    m: [f32; W],
+    m: [u32; W],
     l: usize,
 ) -> [f32; W] {
     let l = l.min(L - 1);
-    let e: [usize; W] = core::array::from_fn(|k| e[k].min(OCTAVES));
-    let u: [f32; W] = core::array::from_fn(|k| {
-        let t = lut(k);
-        max_or_b((m[k] - t.offset[e[k]]) * t.scale[e[k]], 0.0)
-    });
-    let j: [usize; W] =
-        core::array::from_fn(|k| floor_index(u[k]).min(usize::from(lut(k).last[e[k]])));
-    let t: [f32; W] = core::array::from_fn(|k| u[k] - j[k] as f32);
+    let word: [u32; W] = core::array::from_fn(|k| lut(k).octave[e[k].min(OCTAVES)]);
+    let kk: [u32; W] = core::array::from_fn(|k| (word[k] >> 16) & 15);
+    let mm: [u32; W] = core::array::from_fn(|k| m[k] & MANTISSA);
+    let j: [u32; W] = core::array::from_fn(|k| mm[k] >> (23 - kk[k]));
+    let t: [f32; W] =
+        core::array::from_fn(|k| f32::from_bits(((mm[k] << kk[k]) & MANTISSA) | ONE_BITS) - 1.0);
     let i: [usize; W] = core::array::from_fn(|k| {
-        (usize::from(lut(k).start[e[k]]) + j[k]).min(Intervals::<L, N>::ZERO)
+        ((word[k] & 0xffff) + j[k]).min(Intervals::<L, N>::ZERO as u32) as usize
     });
     let c: [[f32; 4]; W] = core::array::from_fn(|k| {
         let [a, b, c, d] = &lut(k).coef[i[k]];
@@ -196,14 +251,11 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     })
 }
 
-/// Exponent bits and mantissa fraction of a float.
+/// Biased exponent and mantissa bits of a float.
 #[inline(always)]
-fn split(x: f32) -> (u32, f32) {
+fn split(x: f32) -> (u32, u32) {
     let b = x.to_bits();
-    (
-        b >> 23,
-        f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000) - 1.0,
-    )
+    (b >> 23, b & MANTISSA)
 }
 
 /// Ln-change of a positive function over probes (zeros and non-finite values skipped).
@@ -250,40 +302,40 @@ impl RadialLut {
             return None;
         }
         let r_max = r_end.iter().fold(0.0f32, |a, &b| a.max(b));
-        let x_end = 1.0 + f64::from(r_max) / f64::from(r0);
-        let octaves = libm::floor(libm::log2(x_end)) as usize + 1;
+        // x = r/r₀ + 2^−X_LOW; octave e holds x ∈ [2^(e − X_LOW), 2^(e + 1 − X_LOW)).
+        let x_low = libm::exp2(-f64::from(X_LOW));
+        let x_end = f64::from(r_max) / f64::from(r0) + x_low;
+        let octaves = (libm::floor(libm::log2(x_end)) + f64::from(X_LOW)) as usize + 1;
         // Each channel is fitted up to just inside its r_end and held constant beyond (the
         // lookup masks it to 0 there), so its cubics stay smooth.
         let end = r_end.map(|r| f64::from(r) * (1.0 - 1e-6));
-        let r_of = |e: usize, m: f64| f64::from(r0) * (libm::exp2(e as f64) * (1.0 + m) - 1.0);
+        let r_of = |e: usize, m: f64| {
+            f64::from(r0) * (libm::exp2(e as f64 - f64::from(X_LOW)) * (1.0 + m) - x_low)
+        };
         let at = |c: usize, e: usize, m: f64| r_of(e, m).min(end[c]).max(0.0) as f32;
-        let need = |e: usize| {
-            (0..3)
-                .map(|c| {
-                    let tail = efolds((0..=16).map(|j| pdf(c, at(c, e, f64::from(j) / 16.0))));
-                    let source = (nodes(c, at(c, e, 1.0)) - nodes(c, at(c, e, 0.0))).abs();
-                    (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
-                })
-                .fold(0.0f32, f32::max)
-        };
-        // The first octaves of each channel, r < 3r₀,c, hold the origin's structure (the
-        // factor r/(r + r₀) of origin order 1, the 1/r models' r ln r): a cubic's error there
-        // is ∝ h³ relative, measured 1e-4 with 16 intervals in the first octave. A channel
-        // whose r₀ is 2^k times the shared one has its origin k octaves up, where the
-        // octaves are proportionally finer.
-        let floor = |e: usize| match e {
-            0 => 6,
-            1 => 5,
-            _ => K_MIN,
-        };
-        let m_end = x_end / libm::exp2((octaves - 1) as f64) - 1.0;
+        let m_end = x_end / libm::exp2(((octaves - 1) as f64) - f64::from(X_LOW)) - 1.0;
         let range = |e: usize| {
             if e + 1 == octaves {
-                (0.0, m_end.min(1.0))
+                (0.0, m_end.clamp(0.0, 1.0))
             } else {
                 (0.0, 1.0)
             }
         };
+        let need = |e: usize| {
+            let (lo, hi) = range(e);
+            (0..3)
+                .map(|c| {
+                    let m = |j: u32| lo + (hi - lo) * f64::from(j) / 16.0;
+                    let tail = efolds((0..=16).map(|j| pdf(c, at(c, e, m(j)))));
+                    let source = (nodes(c, at(c, e, hi)) - nodes(c, at(c, e, lo))).abs();
+                    (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
+                })
+                .fold(0.0f32, f32::max)
+        };
+        // The origin's structure (the factor r/(r + r₀) of origin order 1, the 1/r models'
+        // r ln r) is smooth in ln r, which the octaves follow: eight intervals per octave
+        // everywhere keep a cubic's error there far below the source's.
+        let floor = |_| ORIGIN_K;
         let lut = Intervals::fit(octaves, range, need, floor, |e, m| {
             let v = |c: usize| f64::from(pdf(c, at(c, e, m)));
             [v(0), v(1), v(2), 0.0]
@@ -323,23 +375,23 @@ impl RadialLut {
         select((r >= 0.0) & (r < self.r_end[c]), max_or_b(v, 0.0), 0.0)
     }
 
-    /// Octave and fraction of physical radius `r`.
+    /// Octave and mantissa bits of physical radius `r`.
     #[inline(always)]
-    fn position(&self, r: f32) -> (usize, f32) {
-        let y = r * self.x_per_r;
-        let (biased, m) = split(1.0 + y);
-        let first = y < 1.0;
-        // In the first octave the mantissa is y itself: taking it from the bits of 1 + y would
-        // round away its relative precision (the dipoles' pdf ∝ r there). x < 1 (r < 0), NaN
-        // and ∞ give octaves past the end, which hold the zero interval.
-        let e = if first {
-            0
-        } else {
-            biased.wrapping_sub(127) as usize
-        };
-        (e, select(first, y, m))
+    fn position(&self, r: f32) -> (usize, u32) {
+        // x = r/r₀ + 2^−X_LOW keeps the relative precision of tiny radii down to 2^−X_LOW r₀
+        // and needs no case for the first octave. r < 0, NaN and ∞ give octaves past the end
+        // (a negative x's sign bit lands in the exponent), which hold the zero interval.
+        let (biased, m) = split(r * self.x_per_r + X_LOW_VALUE);
+        (biased.wrapping_sub(127 - X_LOW) as usize, m)
     }
 }
+
+/// The radial octaves start at x = 2^−X_LOW (r = 0).
+const X_LOW: u32 = 16;
+/// 2^−X_LOW.
+const X_LOW_VALUE: f32 = 1.0 / 65_536.0;
+/// Fewest sub-intervals per radial octave (power of two).
+const ORIGIN_K: u32 = 3;
 
 /// One channel's physical inverse CDF on bit-indexed intervals of u (module docs): octaves of
 /// u below ½ (2⁻²⁴ … ½) and of 1 − u above (the table's last quantile … ½), so a lookup needs
@@ -395,7 +447,7 @@ impl SampleLut {
             let (e, high) = side(o);
             if o + 1 == LOW_OCTAVES {
                 // u ∈ [½, 1) on the low side is only ever u = ½ exactly (m = 0).
-                (0.0, 1e-6)
+                (0.0, 0.0)
             } else if high && e == e_top {
                 (f64::from(w_top) / libm::exp2(f64::from(e)) - 1.0, 1.0)
             } else {
@@ -412,7 +464,7 @@ impl SampleLut {
             octaves,
             range,
             need,
-            |_| 3,
+            |o| if o + 1 == LOW_OCTAVES { 0 } else { 3 },
             |o, m| [f64::from(radius(nu_of(o, m)))],
         )?;
         Some(SampleLut { lut, w_top })
@@ -468,8 +520,7 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
     });
     let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
     let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
-    let m: [f32; W] =
-        core::array::from_fn(|k| f32::from_bits((bits[k] & 0x007f_ffff) | 0x3f80_0000) - 1.0);
+    let m: [u32; W] = core::array::from_fn(|k| bits[k] & MANTISSA);
     let o: [usize; W] = core::array::from_fn(|k| {
         let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased[k]) as usize;
         let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
