@@ -161,11 +161,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
                 } else {
                     [at(t0), [0.0; L], [0.0; L], [0.0; L]]
                 };
-                for (kk, ck) in c.iter().enumerate() {
-                    for l in 0..L {
-                        out.coef[next + j][kk][l] = ck[l] as f32;
-                    }
-                }
+                out.coef[next + j] = c.map(|ck| ck.map(|x| x as f32));
             }
             next += n;
         }
