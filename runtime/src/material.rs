@@ -33,7 +33,7 @@
 use crate::Albedo;
 use crate::channel::Channel;
 use crate::fresnel::Directional;
-use crate::math::clamp_or;
+use crate::math::{clamp_or, max_or_b};
 use crate::presets::Preset;
 use crate::radial_lut::{RadialLut, SampleLut, sample_lanes_of};
 use crate::table::{MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
@@ -140,6 +140,11 @@ pub struct Material<'a> {
     lobe: Directional,
     /// 1/σ't per channel (sampling multiplies instead of dividing).
     inv_sigma_t: Vec3,
+    /// [`MIN_PROFILE_RADIUS`]/σ't per channel: where `profile` and `pdf_area` stop following
+    /// r toward 0.
+    r_min: Vec3,
+    /// ρ_eff/(2π) per channel: R = pdf · this / r.
+    profile_scale: Vec3,
     /// Each channel's rows blended out of the table at its albedo ([`Channel`]), so a query is
     /// a 1-D lookup; `None` for tables with rows longer than [`ROW_CAP`](crate::ROW_CAP), which
     /// answer through the table.
@@ -204,6 +209,8 @@ impl<'a> Material<'a> {
             kept: Vec3::from_array(kept),
             lobe: Directional::new(eta),
             inv_sigma_t: Vec3::ONE / sigma_t,
+            r_min: Vec3::splat(MIN_PROFILE_RADIUS) / sigma_t,
+            profile_scale: Vec3::from_array(rho_eff) / (2.0 * PI),
             lut: channels.and_then(|ch| {
                 // The smallest physical warp scale of the three serves them all.
                 let s = |c: usize| component(sigma_t, c);
@@ -511,20 +518,17 @@ impl<'a> Material<'a> {
     /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
-        (component(self.rho_eff, channel) * self.pdf_area_channel(channel, r)).min(f32::MAX)
-    }
-
-    /// R/ρ_eff = pdf/(2πr) of one channel, r raised to [`MIN_PROFILE_RADIUS`]/σ't (NaN reads
-    /// there): what [`profile_channel`](Self::profile_channel) and
-    /// [`pdf_area`](Self::pdf_area) share.
-    #[inline(always)]
-    fn pdf_area_channel(&self, channel: usize, r: f32) -> f32 {
-        let s = component(self.sigma_t, channel);
-        let r = clamp_or(r * s, MIN_PROFILE_RADIUS, f32::INFINITY, MIN_PROFILE_RADIUS)
-            * component(self.inv_sigma_t, channel);
+        let r = self.profile_radius(channel, r);
         // Saturates rather than overflowing: only a table with extreme (legal) values at an
         // extreme σ't gets near f32::MAX here.
-        (self.pdf_channel(channel, r) / (2.0 * PI * r)).min(f32::MAX)
+        (self.pdf_channel(channel, r) * component(self.profile_scale, channel) / r).min(f32::MAX)
+    }
+
+    /// `r` raised to [`MIN_PROFILE_RADIUS`]/σ't of `channel` (NaN reads there): the radius
+    /// `profile` and `pdf_area` evaluate (the 1/r models diverge at the origin).
+    #[inline(always)]
+    fn profile_radius(&self, channel: usize, r: f32) -> f32 {
+        max_or_b(r, component(self.r_min, channel))
     }
 
     /// Radial density of [`sample`](Self::sample) per channel (per unit length):
@@ -546,9 +550,17 @@ impl<'a> Material<'a> {
     /// [`pdf`](Self::pdf) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn pdf_channel(&self, channel: usize, r: f32) -> f32 {
-        if let Some(l) = &self.lut {
-            return l.pdf(channel, r);
+        match &self.lut {
+            Some(l) => l.pdf(channel, r),
+            None => self.pdf_channel_exact(channel, r),
         }
+    }
+
+    /// [`pdf_channel`](Self::pdf_channel) of a material without interval tables: through its
+    /// channels or the table (out of line, so the interval path stays small enough to inline).
+    #[cold]
+    #[inline(never)]
+    fn pdf_channel_exact(&self, channel: usize, r: f32) -> f32 {
         let s = component(self.sigma_t, channel);
         let r = r * s;
         s * match &self.channels {
@@ -560,7 +572,10 @@ impl<'a> Material<'a> {
     /// Area density per channel: [`pdf`](Self::pdf) / (2π r) = R(r)/ρ_eff, with r raised to
     /// [`MIN_PROFILE_RADIUS`]/σ't (the 1/r models diverge at the origin).
     pub fn pdf_area(&self, r: f32) -> Vec3 {
-        Vec3::from_array(core::array::from_fn(|c| self.pdf_area_channel(c, r)))
+        Vec3::from_array(core::array::from_fn(|c| {
+            let r = self.profile_radius(c, r);
+            (self.pdf_channel(c, r) / (2.0 * PI * r)).min(f32::MAX)
+        }))
     }
 
     /// CDF per channel at physical radius `r`: cdf(α', r σ't).
@@ -614,9 +629,17 @@ impl<'a> Material<'a> {
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
     #[inline(always)]
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
-        if let Some(l) = &self.sample_luts {
-            return l[channel.min(2)].sample(u);
+        match &self.sample_luts {
+            Some(l) => l[channel.min(2)].sample(u),
+            None => self.sample_exact(channel, u),
         }
+    }
+
+    /// [`sample`](Self::sample) of a material without interval tables (out of line, as
+    /// [`pdf_channel_exact`](Self::pdf_channel_exact)).
+    #[cold]
+    #[inline(never)]
+    fn sample_exact(&self, channel: usize, u: f32) -> f32 {
         let opt = match &self.channels {
             Some(ch) => ch[channel.min(2)].sample(u),
             None => self.table.sample(self.albedos[channel.min(2)], u),
