@@ -217,11 +217,16 @@ impl<'a> Material<'a> {
                 let r0 = (0..3)
                     .map(|c| ch[c].r0() / s(c))
                     .fold(f32::INFINITY, f32::min);
+                // R = ρ_eff · pdf/(2πr): the definition `profile_channel` answers without
+                // an interval table.
+                let pdf = |c: usize, r: f32| s(c) * ch[c].pdf(r * s(c));
                 RadialLut::fit(
-                    |c, r| s(c) * ch[c].pdf(r * s(c)),
+                    pdf,
+                    |c, r| rho_eff[c] * pdf(c, r) / (2.0 * PI * r),
                     |c, r| ch[c].radial_nodes(r * s(c)),
                     r0,
                     core::array::from_fn(|c| ch[c].r_end() / s(c)),
+                    core::array::from_fn(|c| MIN_PROFILE_RADIUS / s(c)),
                 )
             }),
             sample_luts: channels.and_then(|ch| {
@@ -518,6 +523,17 @@ impl<'a> Material<'a> {
     /// [`profile`](Self::profile) of one `channel` (0, 1, 2; larger reads 2).
     #[inline]
     pub fn profile_channel(&self, channel: usize, r: f32) -> f32 {
+        match &self.lut {
+            Some(l) => l.profile(channel, r),
+            None => self.profile_channel_exact(channel, r),
+        }
+    }
+
+    /// [`profile_channel`](Self::profile_channel) of a material without interval tables (out
+    /// of line, as [`pdf_channel_exact`](Self::pdf_channel_exact)).
+    #[cold]
+    #[inline(never)]
+    fn profile_channel_exact(&self, channel: usize, r: f32) -> f32 {
         let r = self.profile_radius(channel, r);
         // Saturates rather than overflowing: only a table with extreme (legal) values at an
         // extreme σ't gets near f32::MAX here.

@@ -87,12 +87,8 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     /// The all-zero interval (the last).
     const ZERO: usize = N - 1;
 
-    /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) with 2^Kₑ intervals per
-    /// octave, Kₑ = ⌈log₂ need(e)⌉ clamped into [floor(e), K_MAX] and lowered (finest first)
-    /// until the total fits; `None` when it cannot. Only m ∈ `range(e)` of octave e is ever
-    /// read, and `need(e)` counts the intervals that part wants: an interval that part cuts
-    /// is fitted on its used piece alone (a cubic there, a line or a constant on a sliver), so
-    /// no cubic spans the end of the domain.
+    /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) on the intervals of
+    /// [`layout`](Self::layout): [`fill`](Self::fill) of that layout.
     fn fit(
         octaves: usize,
         range: impl Fn(usize) -> (f64, f64),
@@ -100,6 +96,20 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         floor: impl Fn(usize) -> u32,
         f: impl Fn(usize, f64) -> [f64; L],
     ) -> Option<Intervals<L, N>> {
+        let octave = Self::layout(octaves, &range, need, floor)?;
+        Self::fill(octave, octaves, range, f)
+    }
+
+    /// The per-octave words for 2^Kₑ intervals per octave, Kₑ = ⌈log₂ need(e)⌉ clamped into
+    /// [floor(e), K_MAX] and lowered (finest first) until the total fits; `None` when it
+    /// cannot. Only m ∈ `range(e)` of octave e is ever read, and `need(e)` counts the
+    /// intervals that part wants.
+    fn layout(
+        octaves: usize,
+        range: &impl Fn(usize) -> (f64, f64),
+        need: impl Fn(usize) -> f32,
+        floor: impl Fn(usize) -> u32,
+    ) -> Option<[u32; OCTAVES + 1]> {
         if octaves > OCTAVES {
             return None;
         }
@@ -125,15 +135,33 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
             }
             k[i] -= 1;
         }
+        let mut octave = [Self::ZERO as u32; OCTAVES + 1];
+        let mut next = 0u32;
+        for (e, &ke) in k.iter().enumerate().take(octaves) {
+            octave[e] = next | (ke << 16);
+            next += 1 << ke;
+        }
+        Some(octave)
+    }
+
+    /// Fits `f(e, m)` on the intervals of `octave` (from [`layout`](Self::layout) with the
+    /// same `octaves` and `range`): an interval that `range` cuts is fitted on its used piece
+    /// alone (a cubic there, a line or a constant on a sliver), so no cubic spans the end of
+    /// the domain. `None` when a coefficient is not finite in f32.
+    fn fill(
+        octave: [u32; OCTAVES + 1],
+        octaves: usize,
+        range: impl Fn(usize) -> (f64, f64),
+        f: impl Fn(usize, f64) -> [f64; L],
+    ) -> Option<Intervals<L, N>> {
         let mut out = Intervals {
             coef: [[[0.0; L]; 4]; N],
-            octave: [Self::ZERO as u32; OCTAVES + 1],
+            octave,
         };
         let mut next = 0usize;
-        for (e, &ke) in k.iter().enumerate().take(octaves) {
-            let n = 1usize << ke;
+        for (e, &word) in octave.iter().enumerate().take(octaves.min(OCTAVES)) {
+            let n = 1usize << ((word >> 16) & 15);
             let (lo, hi) = range(e);
-            out.octave[e] = next as u32 | (ke << 16);
             for j in 0..n {
                 // The interval's used piece, in its own fraction t ∈ [0, 1].
                 let m0 = j as f64 / n as f64;
@@ -276,10 +304,15 @@ fn efolds(values: impl Iterator<Item = f32>) -> f32 {
 #[derive(Clone, Copy, Debug)]
 pub struct RadialLut {
     lut: Intervals<4, RGB_LUT_INTERVALS>,
-    /// 1/r₀: physical radius → x − 1.
+    /// The channels' profiles R(r) on the same intervals (read at r ≥ the channel's r_min,
+    /// where they are smooth: the 1/r models' R diverges only at 0).
+    profile: [[[f32; 4]; 4]; RGB_LUT_INTERVALS],
+    /// 1/r₀: physical radius → x − 2^−X_LOW.
     x_per_r: f32,
     /// Each channel's physical r_end (its pdf is 0 from there on); lane 3 unused (−1).
     r_end: [f32; 4],
+    /// Each channel's smallest profile radius (smaller r reads there); lane 3 unused.
+    r_min: [f32; 4],
 }
 
 impl RadialLut {
@@ -287,14 +320,20 @@ impl RadialLut {
     /// scale `r0` (physical, at most every channel's own). `nodes(c, r)` is r's position on
     /// channel c's source grid in node units. `None` when the radii need more octaves or
     /// intervals than the type holds (the caller keeps the exact path).
+    ///
+    /// `profile(c, r)` is channel c's profile R at physical r > 0, read by
+    /// [`profile`](Self::profile) at r ≥ `r_min[c]` only (fitted down to half of it, held
+    /// below).
     pub(crate) fn fit(
         pdf: impl Fn(usize, f32) -> f32,
+        profile: impl Fn(usize, f32) -> f32,
         nodes: impl Fn(usize, f32) -> f32,
         r0: f32,
         r_end: [f32; 3],
+        r_min: [f32; 3],
     ) -> Option<RadialLut> {
         let ok = |x: f32| x > 0.0 && x.is_finite();
-        if !(ok(r0) && r_end.iter().all(|&r| ok(r))) {
+        if !(ok(r0) && r_end.iter().all(|&r| ok(r)) && r_min.iter().all(|&r| ok(r))) {
             return None;
         }
         let r_max = r_end.iter().fold(0.0f32, |a, &b| a.max(b));
@@ -332,14 +371,23 @@ impl RadialLut {
         // r ln r) is smooth in ln r, which the octaves follow: eight intervals per octave
         // everywhere keep a cubic's error there far below the source's.
         let floor = |_| ORIGIN_K;
-        let lut = Intervals::fit(octaves, range, need, floor, |e, m| {
+        let octave = Intervals::<4, RGB_LUT_INTERVALS>::layout(octaves, &range, need, floor)?;
+        let lut = Intervals::fill(octave, octaves, range, |e, m| {
             let v = |c: usize| f64::from(pdf(c, at(c, e, m)));
             [v(0), v(1), v(2), 0.0]
         })?;
+        let held = r_min.map(|r| 0.5 * r);
+        let profile = Intervals::<4, RGB_LUT_INTERVALS>::fill(octave, octaves, range, |e, m| {
+            let v = |c: usize| f64::from(profile(c, at(c, e, m).max(held[c])));
+            [v(0), v(1), v(2), 0.0]
+        })?
+        .coef;
         Some(RadialLut {
             lut,
+            profile,
             x_per_r: 1.0 / r0,
             r_end: [r_end[0], r_end[1], r_end[2], -1.0],
+            r_min: [r_min[0], r_min[1], r_min[2], 0.0],
         })
     }
 
@@ -371,6 +419,20 @@ impl RadialLut {
         select((r >= 0.0) & (r < self.r_end[c]), max_or_b(v, 0.0), 0.0)
     }
 
+    /// Channel `c`'s (clamped into 0..=2) profile R at physical radius `r` raised to the
+    /// channel's r_min (NaN reads there): 0 from its r_end on.
+    #[inline(always)]
+    pub(crate) fn profile(&self, c: usize, r: f32) -> f32 {
+        let c = c.min(2);
+        let r = max_or_b(r, self.r_min[c]);
+        let (e, m) = self.position(r);
+        let (i, t) = self.lut.locate(e, m);
+        let [a, b, cc, d] = &self.profile[i];
+        let v = (a[c] + t * b[c]) + (t * t) * (cc[c] + t * d[c]);
+        // min: saturates rather than overflowing for a hostile table's extreme values.
+        select(r < self.r_end[c], min_or_b(max_or_b(v, 0.0), f32::MAX), 0.0)
+    }
+
     /// Octave and mantissa bits of physical radius `r`.
     #[inline(always)]
     fn position(&self, r: f32) -> (usize, u32) {
@@ -383,9 +445,9 @@ impl RadialLut {
 }
 
 /// The radial octaves start at x = 2^−X_LOW (r = 0).
-const X_LOW: u32 = 16;
+const X_LOW: u32 = 24;
 /// 2^−X_LOW.
-const X_LOW_VALUE: f32 = 1.0 / 65_536.0;
+const X_LOW_VALUE: f32 = 1.0 / 16_777_216.0;
 /// Fewest sub-intervals per radial octave (power of two).
 const ORIGIN_K: u32 = 3;
 

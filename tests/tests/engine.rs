@@ -67,6 +67,7 @@ fn material_pdf_is_the_channel_resampled() {
     let mut rng = Rng::new(23);
     for (name, t) in tables() {
         let (mut worst_core, mut worst_tail, mut worst_sample) = (0.0f32, 0.0f32, 0.0f32);
+        let mut worst_profile = 0.0f32;
         for k in 0..120 {
             let albedo = |rng: &mut Rng| {
                 let a = if k < 60 {
@@ -107,7 +108,31 @@ fn material_pdf_is_the_channel_resampled() {
                         (got - w).abs() <= RESAMPLED * w.max(1e-3 * peak) || w < 1e-6 * peak,
                         "{name} channel {c} α'={a3:?} σ't={s3:?} r={r}: {got} vs {w}"
                     );
+                    // The profile (its own interval lanes): σ't² R(α', r σ't), where the pdf
+                    // is ≥ 1e-3 of its peak (R itself peaks at the origin).
+                    let want_r = s * s * ch.profile(1e-6 * 10f32.powf(i as f32 / 64.0));
+                    let got_r = m.profile_channel(c, r);
+                    assert!(got_r.is_finite() && got_r >= 0.0);
+                    if w >= 1e-3 * peak {
+                        let rel = (got_r - want_r).abs() / want_r.max(1e-30);
+                        worst_profile = worst_profile.max(rel);
+                        assert!(
+                            rel <= RESAMPLED,
+                            "{name} channel {c} α'={a3:?} σ't={s3:?} r={r}: profile {got_r} vs {want_r}"
+                        );
+                    }
                 }
+                // Below the smallest profile radius (1e-6/σ't), NaN included: R there.
+                let at_min = m.profile_channel(c, 1e-6 / s);
+                for r in [0.0, 1e-9 / s, -1.0, f32::NAN] {
+                    let p = m.profile_channel(c, r);
+                    assert!(
+                        (p - at_min).abs() <= 1e-6 * at_min,
+                        "{name} channel {c} r={r}: {p} vs {at_min}"
+                    );
+                }
+                assert_eq!(m.profile_channel(c, ch.r_end() / s * 1.0001), 0.0);
+                assert_eq!(m.profile_channel(c, f32::INFINITY), 0.0);
                 // Outside [0, r_end): 0, also for NaN and ∞.
                 for r in [-1.0, ch.r_end() / s * 1.0001, f32::NAN, f32::INFINITY, -0.0] {
                     let p = m.pdf_channel(c, r);
@@ -135,7 +160,8 @@ fn material_pdf_is_the_channel_resampled() {
         }
         println!(
             "{name}: material vs channel: pdf ≥1e-3 peak {worst_core:e}, ≥1e-6 peak \
-             {worst_tail:e}; sample (u ≥ 1e-7) {worst_sample:e}"
+             {worst_tail:e}; profile (pdf ≥1e-3 peak) {worst_profile:e}; sample (u ≥ 1e-7) \
+             {worst_sample:e}"
         );
     }
 }
