@@ -5,24 +5,28 @@
 //! warp's derivative, the origin factor) before its lookup, and
 //! [`Channel::sample`](crate::Channel::sample) maps u to ν = √(τ(u)/τ_top): each about a hundred
 //! instructions on one dependency chain. Here the index comes straight from a float's bits:
-//! its exponent picks an octave, its mantissa m ∈ [0, 1) a position in it; octave e is cut
-//! into 2^Kₑ equal sub-intervals (Kₑ chosen per octave at construction: enough for the source's
-//! own node spacing and for a decaying tail), and each interval holds the cubic through four
-//! equally spaced values of the physical quantity. A lookup is integer bit operations, one
-//! small table read, four coefficients and three multiply-adds.
+//! its exponent picks an octave, its mantissa a position in it; octave e is cut into 2^Kₑ
+//! equal sub-intervals (Kₑ chosen per octave at construction: enough for the source's own node
+//! spacing and for a decaying tail), so the interval is the mantissa's top Kₑ bits and the
+//! fraction in it the bits below; each interval holds the cubic through four equally spaced
+//! values of the physical quantity. A lookup is a few integer bit operations on one packed
+//! per-octave word (first interval, Kₑ), one table read, four coefficients and three
+//! multiply-adds: no float scale, offset or float → integer conversion on the chain.
 //!
-//! - [`RadialLut`]: the three channels' physical pdfs over x = 1 + r/r₀ on shared intervals
-//!   (r₀ the smallest channel's physical warp scale; octaves of x ≥ 1; in the first octave
-//!   the mantissa is taken as r/r₀ itself, which keeps the relative precision of tiny radii),
-//!   four lanes per interval. Negative radii, NaN and radii beyond r_end land in an all-zero
-//!   interval; each lane is also masked beyond its own channel's r_end.
+//! - [`RadialLut`]: the three channels' physical pdfs, and on the same intervals their
+//!   profiles R, over octaves of x = r/r₀ + 2⁻²⁴ (r₀ the smallest channel's physical warp
+//!   scale; the offset keeps the relative precision of radii down to 2⁻²⁴ r₀ with no special
+//!   first octave), four lanes per interval. Negative radii, NaN and radii beyond r_end land
+//!   in an all-zero interval; each lane is also masked beyond its own channel's r_end. The
+//!   profile is read at r ≥ the channel's [`MIN_PROFILE_RADIUS`](crate::MIN_PROFILE_RADIUS)/σ't,
+//!   where R is smooth even for the 1/r models, so it needs no division by r.
 //! - [`SampleLut`]: the physical radius over octaves of u below ½ (2⁻²⁴ … ½) and of 1 − u
 //!   above (½ … the table's last quantile), both exact in f32, so the lookup needs no τ
 //!   polynomial; u below 2⁻²⁴ reads the first node, u beyond the last quantile the last.
 //!
 //! Both are fits of the channel's own functions, so they agree with them to the resampling
-//! error, measured in the runtime's engine tests (≤ 5e-5 relative where the pdf is ≥ 1e-3 of
-//! its peak).
+//! error, measured in the engine tests (`tests/tests/engine.rs`: pdf and profile ≤ 5e-5
+//! relative where the pdf is ≥ 1e-3 of its peak, sample ≤ 2e-5).
 
 use crate::axis::UAxis;
 use crate::math::{max_or_b, min_or_b, select};
@@ -298,9 +302,10 @@ fn efolds(values: impl Iterator<Item = f32>) -> f32 {
     sum
 }
 
-/// The three channels' physical pdfs on shared bit-indexed intervals of x = 1 + r/r₀ (module
-/// docs), r₀ the smallest of the channels' physical warp scales: one index computation and
-/// one 4-wide cubic answer all three (the RGB step's three-channel pdf in one lookup).
+/// The three channels' physical pdfs and profiles on shared bit-indexed intervals of
+/// x = r/r₀ + 2⁻²⁴ (module docs), r₀ the smallest of the channels' physical warp scales: one
+/// index computation and one 4-wide cubic answer all three pdfs (the RGB step's three-channel
+/// pdf in one lookup).
 #[derive(Clone, Copy, Debug)]
 pub struct RadialLut {
     lut: Intervals<4, RGB_LUT_INTERVALS>,
