@@ -217,12 +217,11 @@ impl<'a> Material<'a> {
                 let r0 = (0..3)
                     .map(|c| ch[c].r0() / s(c))
                     .fold(f32::INFINITY, f32::min);
-                // R = ρ_eff · pdf/(2πr): the definition `profile_channel` answers without
-                // an interval table.
-                let pdf = |c: usize, r: f32| s(c) * ch[c].pdf(r * s(c));
+                // R = ρ_eff/(2π) · pdf/r: the definition `profile_channel` answers without an
+                // interval table.
                 RadialLut::fit(
-                    pdf,
-                    |c, r| rho_eff[c] * pdf(c, r) / (2.0 * PI * r),
+                    |c, r| s(c) * ch[c].pdf(r * s(c)),
+                    core::array::from_fn(|c| rho_eff[c] / (2.0 * PI)),
                     |c, r| ch[c].radial_nodes(r * s(c)),
                     r0,
                     core::array::from_fn(|c| ch[c].r_end() / s(c)),

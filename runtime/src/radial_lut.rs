@@ -149,9 +149,8 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     }
 
     /// Fits `f(e, m)` on the intervals of `octave` (from [`layout`](Self::layout) with the
-    /// same `octaves` and `range`): an interval that `range` cuts is fitted on its used piece
-    /// alone (a cubic there, a line or a constant on a sliver), so no cubic spans the end of
-    /// the domain. `None` when a coefficient is not finite in f32.
+    /// same `octaves` and `range`), as [`fill_pieces`]; `None` when a coefficient is not
+    /// finite in f32.
     fn fill(
         octave: [u32; OCTAVES + 1],
         octaves: usize,
@@ -162,52 +161,12 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
             coef: [[[0.0; L]; 4]; N],
             octave,
         };
-        let mut next = 0usize;
-        for (e, &word) in octave.iter().enumerate().take(octaves.min(OCTAVES)) {
-            let n = 1usize << ((word >> 16) & 15);
-            let (lo, hi) = range(e);
-            for j in 0..n {
-                // The interval's used piece, in its own fraction t ∈ [0, 1].
-                let m0 = j as f64 / n as f64;
-                let t0 = ((lo - m0) * n as f64).clamp(0.0, 1.0);
-                let t1 = ((hi - m0) * n as f64).clamp(0.0, 1.0);
-                let tau = t1 - t0;
-                let at = |t: f64| f(e, (m0 + t / n as f64).clamp(lo, hi));
-                // A cubic on the used piece; on a sliver that starts inside the interval
-                // (t₀ > 0) a line, since the cubic's shift to t = 0 would cancel away its
-                // digits; a constant on a single point.
-                let c: [[f64; L]; 4] = if tau >= 0.125 || (t0 == 0.0 && tau >= 1e-6) {
-                    let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|s| at(t0 + s * tau));
-                    let per_lane: [[f64; 4]; L] =
-                        core::array::from_fn(|l| cubic_through(v.map(|x| x[l]), t0, tau));
-                    core::array::from_fn(|k| core::array::from_fn(|l| per_lane[l][k]))
-                } else if tau >= 1e-6 {
-                    let (a, b) = (at(t0), at(t1));
-                    let slope: [f64; L] = core::array::from_fn(|l| (b[l] - a[l]) / tau);
-                    [
-                        core::array::from_fn(|l| a[l] - slope[l] * t0),
-                        slope,
-                        [0.0; L],
-                        [0.0; L],
-                    ]
-                } else {
-                    [at(t0), [0.0; L], [0.0; L], [0.0; L]]
-                };
-                out.coef[next + j] = c.map(|ck| ck.map(|x| x as f32));
+        fill_pieces(octave, octaves, range, f, |i, c| {
+            if let Some(slot) = out.coef.get_mut(i) {
+                *slot = c.map(|ck| ck.map(|x| x as f32));
             }
-            next += n;
-        }
-        // A source with extreme values (a hostile but legal table at an extreme σ't) can give
-        // coefficients beyond f32: no LUT then, the caller keeps the exact path.
-        if out.coef[..next]
-            .iter()
-            .flatten()
-            .flatten()
-            .any(|c| !c.is_finite())
-        {
-            return None;
-        }
-        Some(out)
+        });
+        all_finite(&out.coef).then_some(out)
     }
 
     /// Interval and fraction of octave `e` (clamped) at mantissa bits `m` (< 2²³).
@@ -241,6 +200,60 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         // Estrin's scheme, lane by lane (one SIMD register for L = 4).
         core::array::from_fn(|l| (a[l] + t * b[l]) + t2 * (c[l] + t * d[l]))
     }
+}
+
+/// Calls `store(i, c)` with the coefficients `c` (per power of t, per lane) of every interval
+/// i of `octave`'s first `octaves` octaves, fitted to `f(e, m)`: an interval that `range(e)`
+/// cuts is fitted on its used piece alone (a cubic there, a line or a constant on a sliver), so
+/// no cubic spans the end of the domain.
+fn fill_pieces<const F: usize>(
+    octave: [u32; OCTAVES + 1],
+    octaves: usize,
+    range: impl Fn(usize) -> (f64, f64),
+    f: impl Fn(usize, f64) -> [f64; F],
+    mut store: impl FnMut(usize, [[f64; F]; 4]),
+) {
+    for (e, &word) in octave.iter().enumerate().take(octaves.min(OCTAVES)) {
+        let n = 1usize << ((word >> 16) & 15);
+        let first = (word & 0xffff) as usize;
+        let (lo, hi) = range(e);
+        for j in 0..n {
+            // The interval's used piece, in its own fraction t ∈ [0, 1].
+            let m0 = j as f64 / n as f64;
+            let t0 = ((lo - m0) * n as f64).clamp(0.0, 1.0);
+            let t1 = ((hi - m0) * n as f64).clamp(0.0, 1.0);
+            let tau = t1 - t0;
+            let at = |t: f64| f(e, (m0 + t / n as f64).clamp(lo, hi));
+            // A cubic on the used piece; on a sliver that starts inside the interval (t₀ > 0)
+            // a line, since the cubic's shift to t = 0 would cancel away its digits; a
+            // constant on a single point.
+            let c: [[f64; F]; 4] = if tau >= 0.125 || (t0 == 0.0 && tau >= 1e-6) {
+                let v = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|s| at(t0 + s * tau));
+                let per_lane: [[f64; 4]; F] =
+                    core::array::from_fn(|l| cubic_through(v.map(|x| x[l]), t0, tau));
+                core::array::from_fn(|k| core::array::from_fn(|l| per_lane[l][k]))
+            } else if tau >= 1e-6 {
+                let (a, b) = (at(t0), at(t1));
+                let slope: [f64; F] = core::array::from_fn(|l| (b[l] - a[l]) / tau);
+                [
+                    core::array::from_fn(|l| a[l] - slope[l] * t0),
+                    slope,
+                    [0.0; F],
+                    [0.0; F],
+                ]
+            } else {
+                [at(t0), [0.0; F], [0.0; F], [0.0; F]]
+            };
+            store(first + j, c);
+        }
+    }
+}
+
+/// Whether every coefficient is finite (a source with extreme values — a hostile but legal
+/// table at an extreme σ't — can give coefficients beyond f32: no LUT then, the caller keeps
+/// the exact path).
+fn all_finite<const L: usize>(coef: &[[[f32; L]; 4]]) -> bool {
+    coef.iter().flatten().flatten().all(|c| c.is_finite())
 }
 
 /// The mantissa bits of an f32.
@@ -326,12 +339,12 @@ impl RadialLut {
     /// channel c's source grid in node units. `None` when the radii need more octaves or
     /// intervals than the type holds (the caller keeps the exact path).
     ///
-    /// `profile(c, r)` is channel c's profile R at physical r > 0, read by
-    /// [`profile`](Self::profile) at r ≥ `r_min[c]` only (fitted down to half of it, held
-    /// below).
+    /// Channel c's profile is R = `profile_scale[c]` · pdf(c, r)/r (ρ_eff/(2π) for a material),
+    /// read by [`profile`](Self::profile) at r ≥ `r_min[c]` only (fitted down to half of it,
+    /// held below).
     pub(crate) fn fit(
         pdf: impl Fn(usize, f32) -> f32,
-        profile: impl Fn(usize, f32) -> f32,
+        profile_scale: [f32; 3],
         nodes: impl Fn(usize, f32) -> f32,
         r0: f32,
         r_end: [f32; 3],
@@ -377,23 +390,43 @@ impl RadialLut {
         // everywhere keep a cubic's error there far below the source's.
         let floor = |_| ORIGIN_K;
         let octave = Intervals::<4, RGB_LUT_INTERVALS>::layout(octaves, &range, need, floor)?;
-        let lut = Intervals::fill(octave, octaves, range, |e, m| {
-            let v = |c: usize| f64::from(pdf(c, at(c, e, m)));
-            [v(0), v(1), v(2), 0.0]
-        })?;
         let held = r_min.map(|r| 0.5 * r);
-        let profile = Intervals::<4, RGB_LUT_INTERVALS>::fill(octave, octaves, range, |e, m| {
-            let v = |c: usize| f64::from(profile(c, at(c, e, m).max(held[c])));
-            [v(0), v(1), v(2), 0.0]
-        })?
-        .coef;
-        Some(RadialLut {
-            lut,
-            profile,
+        let mut out = RadialLut {
+            lut: Intervals {
+                coef: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
+                octave,
+            },
+            profile: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
             x_per_r: 1.0 / r0,
             r_end: [r_end[0], r_end[1], r_end[2], -1.0],
             r_min: [r_min[0], r_min[1], r_min[2], 0.0],
-        })
+        };
+        // Both lane sets in one pass: lanes 0–3 the pdfs, 4–7 the profiles.
+        let lanes = |e: usize, m: f64| -> [f64; 8] {
+            let mut v = [0.0; 8];
+            for c in 0..3 {
+                let r = at(c, e, m);
+                let p = pdf(c, r);
+                v[c] = f64::from(p);
+                // R = scale · pdf/r, in f32 as the material's own definition; the pdf is
+                // evaluated again only below the held radius.
+                let (rr, pp) = if r >= held[c] {
+                    (r, p)
+                } else {
+                    (held[c], pdf(c, held[c]))
+                };
+                v[4 + c] = f64::from(profile_scale[c] * pp / rr);
+            }
+            v
+        };
+        fill_pieces(octave, octaves, range, lanes, |i, c| {
+            let half = |lo: usize| c.map(|ck| core::array::from_fn(|l| ck[lo + l] as f32));
+            if let (Some(p), Some(q)) = (out.lut.coef.get_mut(i), out.profile.get_mut(i)) {
+                *p = half(0);
+                *q = half(4);
+            }
+        });
+        (all_finite(&out.lut.coef) && all_finite(&out.profile)).then_some(out)
     }
 
     /// The three physical pdfs (lanes 0–2; lane 3 is 0) at physical radius `r`: 0 for r < 0,
