@@ -56,9 +56,11 @@ const PER_SOURCE_INTERVAL: f32 = 3.0;
 #[derive(Clone, Copy, Debug)]
 struct Intervals<const L: usize, const N: usize> {
     coef: [[[f32; L]; 4]; N],
-    /// Octave e's first interval (low 16 bits) and Kₑ (the bits above); unused octaves (and
-    /// the clamp octave `OCTAVES`) hold the zero interval with Kₑ = 0.
-    octave: [u32; OCTAVES + 1],
+    /// Per value of a float's top nine bits (sign and biased exponent, [`SLOTS`]): its
+    /// octave's word — first interval (bits 0–15), Kₑ (16–19), 23 − Kₑ (24–28). Slots that
+    /// hold no octave hold the zero interval with Kₑ = 0. Indexed by the bits themselves, so
+    /// a lookup needs no subtraction and no clamp of the exponent.
+    octave: [u32; SLOTS],
 }
 
 /// Power-basis cubic in t (f64, lowest order first) through `v` at t = t₀ + τ·{0, ⅓, ⅔, 1}.
@@ -99,9 +101,10 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         need: impl Fn(usize) -> f32,
         floor: impl Fn(usize) -> u32,
         f: impl Fn(usize, f64) -> [f64; L],
+        slot: impl Fn(usize) -> usize,
     ) -> Option<Intervals<L, N>> {
         let octave = Self::layout(octaves, &range, need, floor)?;
-        Self::fill(octave, octaves, range, f)
+        Self::fill(octave, octaves, range, f, slot)
     }
 
     /// The per-octave words for 2^Kₑ intervals per octave, Kₑ = ⌈log₂ need(e)⌉ clamped into
@@ -113,7 +116,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         range: &impl Fn(usize) -> (f64, f64),
         need: impl Fn(usize) -> f32,
         floor: impl Fn(usize) -> u32,
-    ) -> Option<[u32; OCTAVES + 1]> {
+    ) -> Option<[u32; OCTAVES]> {
         if octaves > OCTAVES {
             return None;
         }
@@ -139,10 +142,10 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
             }
             k[i] -= 1;
         }
-        let mut octave = [Self::ZERO as u32; OCTAVES + 1];
+        let mut octave = [word(Self::ZERO as u32, 0); OCTAVES];
         let mut next = 0u32;
         for (e, &ke) in k.iter().enumerate().take(octaves) {
-            octave[e] = next | (ke << 16);
+            octave[e] = word(next, ke);
             next += 1 << ke;
         }
         Some(octave)
@@ -152,14 +155,15 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     /// same `octaves` and `range`), as [`fill_pieces`]; `None` when a coefficient is not
     /// finite in f32.
     fn fill(
-        octave: [u32; OCTAVES + 1],
+        octave: [u32; OCTAVES],
         octaves: usize,
         range: impl Fn(usize) -> (f64, f64),
         f: impl Fn(usize, f64) -> [f64; L],
+        slot: impl Fn(usize) -> usize,
     ) -> Option<Intervals<L, N>> {
         let mut out = Intervals {
             coef: [[[0.0; L]; 4]; N],
-            octave,
+            octave: slots(&octave, octaves, Self::ZERO, slot),
         };
         fill_pieces(octave, octaves, range, f, |i, c| {
             if let Some(slot) = out.coef.get_mut(i) {
@@ -169,20 +173,22 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         all_finite(&out.coef).then_some(out)
     }
 
-    /// Interval and fraction of octave `e` (clamped) at mantissa bits `m` (< 2²³).
+    /// Interval and fraction at mantissa bits `m` (< 2²³) in the octave of slot `e` (a
+    /// float's top nine bits, or another index below [`SLOTS`]; wrapped).
     #[inline(always)]
     fn locate(&self, e: usize, m: u32) -> (usize, f32) {
-        let word = self.octave[e.min(OCTAVES)];
-        // Kₑ ≤ K_MAX by construction; the mask keeps every shift in range regardless.
+        let word = self.octave[e & (SLOTS - 1)];
+        // Kₑ ≤ K_MAX by construction; the masks keep every shift in range regardless.
         let k = (word >> 16) & 15;
         let m = m & MANTISSA;
-        let j = m >> (23 - k);
+        let j = m >> ((word >> 24) & 31);
         // The bits below the top Kₑ, as a fraction in [0, 1): exact.
         let t = f32::from_bits(((m << k) & MANTISSA) | ONE_BITS) - 1.0;
         (((word & 0xffff) + j).min(Self::ZERO as u32) as usize, t)
     }
 
-    /// Lane `l` (clamped) alone: four scalar loads, no work on the other lanes.
+    /// Lane `l` (clamped) alone, in the octave of slot `e`: four scalar loads, no work on the
+    /// other lanes.
     #[inline(always)]
     fn at_lane(&self, e: usize, m: u32, l: usize) -> f32 {
         let (i, t) = self.locate(e, m);
@@ -191,7 +197,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         (a[l] + t * b[l]) + (t * t) * (c[l] + t * d[l])
     }
 
-    /// The lanes' cubics of octave `e` (clamped) at mantissa bits `m`.
+    /// The lanes' cubics in the octave of slot `e` at mantissa bits `m`.
     #[inline(always)]
     fn at(&self, e: usize, m: u32) -> [f32; L] {
         let (i, t) = self.locate(e, m);
@@ -207,7 +213,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
 /// cuts is fitted on its used piece alone (a cubic there, a line or a constant on a sliver), so
 /// no cubic spans the end of the domain.
 fn fill_pieces<const F: usize>(
-    octave: [u32; OCTAVES + 1],
+    octave: [u32; OCTAVES],
     octaves: usize,
     range: impl Fn(usize) -> (f64, f64),
     f: impl Fn(usize, f64) -> [f64; F],
@@ -256,6 +262,31 @@ fn all_finite<const L: usize>(coef: &[[[f32; L]; 4]]) -> bool {
     coef.iter().flatten().flatten().all(|c| c.is_finite())
 }
 
+/// Slots of an octave table: every value of a float's sign and exponent bits.
+const SLOTS: usize = 512;
+
+/// An octave's word: its first interval, Kₑ and 23 − Kₑ (the shift to its interval bits).
+const fn word(first: u32, k: u32) -> u32 {
+    first | (k << 16) | ((23 - k) << 24)
+}
+
+/// The slot table of `octave`'s first `octaves` words, octave e at `slot(e)` (every other slot
+/// the zero interval; a slot out of range is dropped, which leaves its octave unread).
+fn slots(
+    octave: &[u32; OCTAVES],
+    octaves: usize,
+    zero: usize,
+    slot: impl Fn(usize) -> usize,
+) -> [u32; SLOTS] {
+    let mut out = [word(zero as u32, 0); SLOTS];
+    for (e, &w) in octave.iter().enumerate().take(octaves) {
+        if let Some(s) = out.get_mut(slot(e)) {
+            *s = w;
+        }
+    }
+    out
+}
+
 /// The mantissa bits of an f32.
 const MANTISSA: u32 = 0x007f_ffff;
 /// The bits of 1.0.
@@ -273,10 +304,10 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     l: usize,
 ) -> [f32; W] {
     let l = l.min(L - 1);
-    let word: [u32; W] = core::array::from_fn(|k| lut(k).octave[e[k].min(OCTAVES)]);
+    let word: [u32; W] = core::array::from_fn(|k| lut(k).octave[e[k] & (SLOTS - 1)]);
     let kk: [u32; W] = core::array::from_fn(|k| (word[k] >> 16) & 15);
     let mm: [u32; W] = core::array::from_fn(|k| m[k] & MANTISSA);
-    let j: [u32; W] = core::array::from_fn(|k| mm[k] >> (23 - kk[k]));
+    let j: [u32; W] = core::array::from_fn(|k| mm[k] >> ((word[k] >> 24) & 31));
     let t: [f32; W] =
         core::array::from_fn(|k| f32::from_bits(((mm[k] << kk[k]) & MANTISSA) | ONE_BITS) - 1.0);
     let i: [usize; W] = core::array::from_fn(|k| {
@@ -292,7 +323,7 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     })
 }
 
-/// Biased exponent and mantissa bits of a float.
+/// Sign and biased exponent (the top nine bits: a slot) and mantissa bits of a float.
 #[inline(always)]
 fn split(x: f32) -> (u32, u32) {
     let b = x.to_bits();
@@ -394,7 +425,9 @@ impl RadialLut {
         let mut out = RadialLut {
             lut: Intervals {
                 coef: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
-                octave,
+                octave: slots(&octave, octaves, RGB_LUT_INTERVALS - 1, |e| {
+                    RADIAL_FIRST_SLOT + e
+                }),
             },
             profile: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
             x_per_r: 1.0 / r0,
@@ -477,13 +510,15 @@ impl RadialLut {
         // x = r/r₀ + 2^−X_LOW keeps the relative precision of tiny radii down to 2^−X_LOW r₀
         // and needs no case for the first octave. r < 0, NaN and ∞ give octaves past the end
         // (a negative x's sign bit lands in the exponent), which hold the zero interval.
-        let (biased, m) = split(r * self.x_per_r + X_LOW_VALUE);
-        (biased.wrapping_sub(127 - X_LOW) as usize, m)
+        let (slot, m) = split(r * self.x_per_r + X_LOW_VALUE);
+        (slot as usize, m)
     }
 }
 
 /// The radial octaves start at x = 2^−X_LOW (r = 0).
 const X_LOW: u32 = 24;
+/// The slot of the first radial octave (the biased exponent of 2^−X_LOW).
+const RADIAL_FIRST_SLOT: usize = 127 - X_LOW as usize;
 /// 2^−X_LOW.
 const X_LOW_VALUE: f32 = 1.0 / 16_777_216.0;
 /// Fewest sub-intervals per radial octave (power of two).
@@ -562,6 +597,11 @@ impl SampleLut {
             need,
             |o| if o + 1 == LOW_OCTAVES { 0 } else { 3 },
             |o, m| [f64::from(radius(nu_of(o, m)))],
+            // Octave o's slot: w's biased exponent, plus 256 on the 1 − u side.
+            |o| {
+                let (e, high) = side(o);
+                (127 + e) as usize + if high { 256 } else { 0 }
+            },
         )?;
         Some(SampleLut { lut, w_top })
     }
@@ -577,15 +617,11 @@ impl SampleLut {
         // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz).
         let w = select(high, max_or_b(1.0 - u, self.w_top), max_or_b(u, LOW_END));
         let (biased, m) = split(w);
-        // Low side: octave e + 24 for e ∈ [−24, −1] (u = ½ is m = 0 of the last); high side:
-        // 24 + (−2 − e) for e ∈ [e_top, −2]. Both computed and one picked without a branch:
-        // `high` is a coin flip for random u, and a mispredicted branch cost more than this
+        // w's exponent is the slot, the side adds 256 (w > 0, so its sign bit is free): no
+        // branch on `high`, a coin flip for random u whose mispredicts cost more than this
         // whole lookup. (An earlier form zeroed m below 2⁻²⁴ with a select, which LLVM made a
         // branch on `high` again; raising u to 2⁻²⁴ gives the same answer with no select.)
-        let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased) as usize;
-        let o_low = biased.saturating_sub(127 - LOW_OCTAVES as u32) as usize;
-        let mask = usize::from(high).wrapping_neg();
-        let o = (o_high & mask) | (o_low & !mask);
+        let o = (biased | (u32::from(high) << 8)) as usize;
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
         max_or_b(self.lut.at(o, m)[0], 0.0)
     }
@@ -617,12 +653,7 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
     let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
     let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
     let m: [u32; W] = core::array::from_fn(|k| bits[k] & MANTISSA);
-    let o: [usize; W] = core::array::from_fn(|k| {
-        let o_high = LOW_OCTAVES + 125u32.saturating_sub(biased[k]) as usize;
-        let o_low = biased[k].saturating_sub(127 - LOW_OCTAVES as u32) as usize;
-        let mask = usize::from(high[k]).wrapping_neg();
-        (o_high & mask) | (o_low & !mask)
-    });
+    let o: [usize; W] = core::array::from_fn(|k| (biased[k] | (u32::from(high[k]) << 8)) as usize);
     let v = at_lanes(|k| &lut(k).lut, o, m, 0);
     core::array::from_fn(|k| max_or_b(v[k], 0.0))
 }
