@@ -118,13 +118,16 @@ fn extinction_of_mean_free_path(l: f32) -> f32 {
 /// **Prepared for the inner loop.** Construction blends each channel's table rows once
 /// ([`Table::channel`]) and resamples them onto bit-indexed cubic intervals ([`RadialLut`] for
 /// pdf and profile, [`SampleLut`] for sampling), so a per-channel query is a few integer
-/// operations, one table read and a cubic (about 7–10 ns here, 5.5–10× the pbrt-style table;
-/// README, "Performance"); the three channels' pdfs share one set of intervals, so
-/// [`pdf`](Self::pdf) and [`pdf_radius`](Self::pdf_radius) are one 4-wide lookup. The price:
-/// construction takes ≈ 0.36 ms and the value is ≈ 109 KB, so build one per scene material,
-/// not per shading point (textured parameters: a [`PreparedTable`](crate::PreparedTable)). The resampling agrees with the table to ≤ 5e-5 relative where the pdf
-/// is ≥ 1e-3 of its peak (tested); tables with rows longer than [`ROW_CAP`](crate::ROW_CAP)
-/// nodes, or ranges beyond the interval tables' octaves, answer through the table instead.
+/// operations on the argument's bits, one table read and a cubic (13–16× the pbrt-style table
+/// here; README, "Performance"); the three channels' pdfs share one set of intervals, so
+/// [`pdf`](Self::pdf) and [`pdf_radius`](Self::pdf_radius) are one 4-wide lookup, and their
+/// profiles sit on the same intervals, so [`profile`](Self::profile) needs no division. The
+/// price: construction takes ≈ 1.4 ms here and the value is ≈ 180 KB, so build one per scene
+/// material, not per shading point (textured parameters: a
+/// [`PreparedTable`](crate::PreparedTable)). The resampling agrees with the table to ≤ 5e-5
+/// relative where the pdf is ≥ 1e-3 of its peak (tested); tables with rows longer than
+/// [`ROW_CAP`](crate::ROW_CAP) nodes, or ranges beyond the interval tables' octaves, answer
+/// through the table instead.
 #[derive(Clone, Copy, Debug)]
 pub struct Material<'a> {
     table: Table<'a>,
