@@ -32,8 +32,12 @@ use crate::axis::UAxis;
 use crate::math::{max_or_b, min_or_b, select};
 use glam::Vec4;
 
-/// Intervals a [`SampleLut`] holds (the last is the zero interval).
-pub const LUT_INTERVALS: usize = 448;
+/// Intervals a [`SampleLut`] holds (the last is the zero interval): a power of two, so an
+/// index is kept in the table by a mask.
+pub const LUT_INTERVALS: usize = 512;
+/// Most intervals a [`SampleLut`] fits (its construction time is per interval; 447 is what
+/// a 448-interval table held, and measured ≤ 2e-5 from the channel).
+const SAMPLE_BUDGET: usize = 447;
 /// Intervals a [`RadialLut`] holds: three channels whose length scales may differ by orders
 /// of magnitude share them, so each octave gets the finest of the three channels' needs.
 pub const RGB_LUT_INTERVALS: usize = 1024;
@@ -96,6 +100,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     /// Fits `f(e, m)` (octave e < `octaves`, fraction m ∈ [0, 1]) on the intervals of
     /// [`layout`](Self::layout): [`fill`](Self::fill) of that layout.
     fn fit(
+        budget: usize,
         octaves: usize,
         range: impl Fn(usize) -> (f64, f64),
         need: impl Fn(usize) -> f32,
@@ -103,15 +108,16 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         f: impl Fn(usize, f64) -> [f64; L],
         slot: impl Fn(usize) -> usize,
     ) -> Option<Intervals<L, N>> {
-        let octave = Self::layout(octaves, &range, need, floor)?;
+        let octave = Self::layout(budget, octaves, &range, need, floor)?;
         Self::fill(octave, octaves, range, f, slot)
     }
 
     /// The per-octave words for 2^Kₑ intervals per octave, Kₑ = ⌈log₂ need(e)⌉ clamped into
-    /// [floor(e), K_MAX] and lowered (finest first) until the total fits; `None` when it
-    /// cannot. Only m ∈ `range(e)` of octave e is ever read, and `need(e)` counts the
-    /// intervals that part wants.
+    /// [floor(e), K_MAX] and lowered (finest first) until the total is at most `budget` (and
+    /// below N: the last interval is the zero one); `None` when it cannot. Only m ∈ `range(e)`
+    /// of octave e is ever read, and `need(e)` counts the intervals that part wants.
     fn layout(
+        budget: usize,
         octaves: usize,
         range: &impl Fn(usize) -> (f64, f64),
         need: impl Fn(usize) -> f32,
@@ -135,7 +141,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         }
         let total =
             |k: &[u32; OCTAVES]| -> usize { k[..octaves].iter().map(|&x| 1usize << x).sum() };
-        while total(&k) > Self::ZERO {
+        while total(&k) > budget.min(Self::ZERO) {
             let i = (0..octaves).max_by_key(|&i| k[i])?;
             if k[i] == 0 {
                 return None;
@@ -173,6 +179,17 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         all_finite(&out.coef).then_some(out)
     }
 
+    /// `i` kept inside the table (it always is, by construction): a mask when N is a power of
+    /// two, which the compiler sees is in bounds (one AND, no comparison), else a clamp.
+    #[inline(always)]
+    fn index(i: u32) -> usize {
+        if N.is_power_of_two() {
+            i as usize & (N - 1)
+        } else {
+            (i as usize).min(Self::ZERO)
+        }
+    }
+
     /// Interval and fraction at mantissa bits `m` (< 2²³) in the octave of slot `e` (a
     /// float's top nine bits, or another index below [`SLOTS`]; wrapped).
     #[inline(always)]
@@ -184,7 +201,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         let j = m >> ((word >> 24) & 31);
         // The bits below the top Kₑ, as a fraction in [0, 1): exact.
         let t = f32::from_bits(((m << k) & MANTISSA) | ONE_BITS) - 1.0;
-        (((word & 0xffff) + j).min(Self::ZERO as u32) as usize, t)
+        (Self::index((word & 0xffff) + j), t)
     }
 
     /// Lane `l` (clamped) alone, in the octave of slot `e`: four scalar loads, no work on the
@@ -310,9 +327,8 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     let j: [u32; W] = core::array::from_fn(|k| mm[k] >> ((word[k] >> 24) & 31));
     let t: [f32; W] =
         core::array::from_fn(|k| f32::from_bits(((mm[k] << kk[k]) & MANTISSA) | ONE_BITS) - 1.0);
-    let i: [usize; W] = core::array::from_fn(|k| {
-        ((word[k] & 0xffff) + j[k]).min(Intervals::<L, N>::ZERO as u32) as usize
-    });
+    let i: [usize; W] =
+        core::array::from_fn(|k| Intervals::<L, N>::index((word[k] & 0xffff) + j[k]));
     let c: [[f32; 4]; W] = core::array::from_fn(|k| {
         let [a, b, c, d] = &lut(k).coef[i[k]];
         [a[l], b[l], c[l], d[l]]
@@ -420,7 +436,13 @@ impl RadialLut {
         // r ln r) is smooth in ln r, which the octaves follow: eight intervals per octave
         // everywhere keep a cubic's error there far below the source's.
         let floor = |_| ORIGIN_K;
-        let octave = Intervals::<4, RGB_LUT_INTERVALS>::layout(octaves, &range, need, floor)?;
+        let octave = Intervals::<4, RGB_LUT_INTERVALS>::layout(
+            RGB_LUT_INTERVALS,
+            octaves,
+            &range,
+            need,
+            floor,
+        )?;
         let held = r_min.map(|r| 0.5 * r);
         let mut out = RadialLut {
             lut: Intervals {
@@ -592,6 +614,7 @@ impl SampleLut {
         // Eight intervals per octave at least: the source's first interval (a power law in
         // ν) meets its cubics with a kink in the second derivative at ν = 1/(N_u − 1).
         let lut = Intervals::fit(
+            SAMPLE_BUDGET,
             octaves,
             range,
             need,
