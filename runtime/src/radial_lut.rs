@@ -272,11 +272,17 @@ fn fill_pieces<const F: usize>(
     }
 }
 
-/// Whether every coefficient is finite (a source with extreme values — a hostile but legal
-/// table at an extreme σ't — can give coefficients beyond f32: no LUT then, the caller keeps
-/// the exact path).
+/// Whether every interval's cubic stays finite: per lane Σₖ |cₖ| ≤ f32::MAX / 2, which bounds
+/// the cubic and every partial sum of its evaluation for t ∈ [0, 1] (a source with extreme
+/// values — a hostile but legal table at an extreme σ't — can give coefficients beyond f32, or
+/// finite ones whose sum is not: no LUT then, the caller keeps the exact path).
 fn all_finite<const L: usize>(coef: &[[[f32; L]; 4]]) -> bool {
-    coef.iter().flatten().flatten().all(|c| c.is_finite())
+    coef.iter().all(|c| {
+        (0..L).all(|l| {
+            let sum: f64 = c.iter().map(|ck| f64::from(ck[l]).abs()).sum();
+            sum <= f64::from(f32::MAX) / 2.0
+        })
+    })
 }
 
 /// Slots of an octave table: every value of a float's sign and exponent bits.
@@ -522,7 +528,8 @@ impl RadialLut {
         let (i, t) = self.lut.locate(e, m);
         let [a, b, cc, d] = &self.profile[i];
         let v = (a[c] + t * b[c]) + (t * t) * (cc[c] + t * d[c]);
-        // min: saturates rather than overflowing for a hostile table's extreme values.
+        // Finite already (the fit bounds every interval's coefficient sum, `all_finite`); the
+        // min to f32::MAX measured faster than none (8.7 → 7.9 ns: LLVM schedules it better).
         select(r < self.r_end[c], min_or_b(max_or_b(v, 0.0), f32::MAX), 0.0)
     }
 
