@@ -687,3 +687,36 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
     let v = at_lanes(|k| &lut(k).lut, o, m, 0);
     core::array::from_fn(|k| max_or_b(v[k], 0.0))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A constant pdf `v` on [0, 10) for all three channels (r₀ = 1, r_min = 1e-6).
+    fn constant(v: f32) -> Option<RadialLut> {
+        RadialLut::fit(|_, _| v, [1.0; 3], |_, r| r, 1.0, [10.0; 3], [1e-6; 3])
+    }
+
+    #[test]
+    fn reads_back_what_it_fits() {
+        let l = constant(2.5).expect("a plain source fits");
+        for r in [0.0, 1e-7, 3e-3, 0.7, 1.0, 4.2, 9.99] {
+            assert_eq!(l.pdf3(r).to_array(), [2.5, 2.5, 2.5, 0.0], "r = {r}");
+            assert_eq!(l.pdf(1, r), 2.5);
+            // R = scale · pdf / r, read at r ≥ r_min.
+            let want = 2.5 / r.max(1e-6);
+            assert!((l.profile(2, r) / want - 1.0).abs() < 1e-5, "r = {r}");
+        }
+        for r in [-1e-30, -1.0, 10.0, 1e30, f32::INFINITY, f32::NAN] {
+            assert_eq!(l.pdf3(r).to_array(), [0.0; 4], "r = {r}");
+        }
+    }
+
+    #[test]
+    fn values_whose_cubic_could_overflow_keep_the_exact_path() {
+        // Every coefficient finite, but one interval's sum beyond f32::MAX / 2.
+        assert!(constant(1e30).is_some());
+        assert!(constant(3e38).is_none());
+        assert!(constant(f32::INFINITY).is_none());
+    }
+}
