@@ -712,8 +712,7 @@ impl<'a> Material<'a> {
     #[inline]
     pub fn pdf_radius(&self, r: f32) -> f32 {
         let p = self.pdf(r);
-        // × ⅓ rather than ÷ 3: the same mean to an ulp, off the RGB step's dependency chain.
-        (p.x + p.y + p.z) * (1.0 / 3.0)
+        (p.x + p.y + p.z) / 3.0
     }
 
     /// Table cdf at r_max per channel: the mass kept by the truncated distributions.
