@@ -99,12 +99,17 @@ pub(crate) fn interval_cubic(p0: f32, p1: f32, p2: f32, p3: f32) -> [f32; 4] {
 
 /// Coefficients [a, b, c, d] (f32) of the cubic a + t(b + t(c + t d)) through the values `f` at
 /// t = 0, ⅓, ⅔, 1 (values only: no finite differences, whose rounding would dominate).
-pub(crate) fn cubic_through_thirds([f0, f1, f2, f3]: [f64; 4]) -> [f32; 4] {
+pub(crate) fn cubic_through_thirds(f: [f64; 4]) -> [f32; 4] {
+    cubic_through_thirds_f64(f).map(|c| c as f32)
+}
+
+/// [`cubic_through_thirds`] in f64.
+pub(crate) fn cubic_through_thirds_f64([f0, f1, f2, f3]: [f64; 4]) -> [f64; 4] {
     [
-        f0 as f32,
-        (0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3)) as f32,
-        (4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3)) as f32,
-        (4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3)) as f32,
+        f0,
+        0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3),
+        4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3),
+        4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3),
     ]
 }
 

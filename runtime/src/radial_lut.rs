@@ -69,14 +69,8 @@ struct Intervals<const L: usize, const N: usize> {
 
 /// Power-basis cubic in t (f64, lowest order first) through `v` at t = t₀ + τ·{0, ⅓, ⅔, 1}.
 fn cubic_through(v: [f64; 4], t0: f64, tau: f64) -> [f64; 4] {
-    let [f0, f1, f2, f3] = v;
     // In s = (t − t₀)/τ: the cubic through s = 0, ⅓, ⅔, 1.
-    let p = [
-        f0,
-        0.5 * (-11.0 * f0 + 18.0 * f1 - 9.0 * f2 + 2.0 * f3),
-        4.5 * (2.0 * f0 - 5.0 * f1 + 4.0 * f2 - f3),
-        4.5 * (-f0 + 3.0 * f1 - 3.0 * f2 + f3),
-    ];
+    let p = crate::interp::cubic_through_thirds_f64(v);
     // Horner over polynomials in t: q ← q·(t − t₀)/τ + p_k.
     let mut q = [0.0f64; 4];
     for &pk in p.iter().rev() {
@@ -158,8 +152,8 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     }
 
     /// Fits `f(e, m)` on the intervals of `octave` (from [`layout`](Self::layout) with the
-    /// same `octaves` and `range`), as [`fill_pieces`]; `None` when a coefficient is not
-    /// finite in f32.
+    /// same `octaves` and `range`), as [`fill_pieces`]; `None` when an interval's cubic could
+    /// leave f32 ([`all_finite`]).
     fn fill(
         octave: [u32; OCTAVES],
         octaves: usize,
