@@ -32,6 +32,17 @@ pub(crate) fn exp(x: f32) -> f32 {
     p * scale
 }
 
+/// √x, correctly rounded on every target (IEEE 754 requires it, so both forms give the same
+/// bits). With `std` it is the compiler's intrinsic, which LLVM can run four lanes at a time
+/// (`sqrtps` in the slice calls); libm's is an opaque instruction it cannot vectorise.
+#[cfg(feature = "std")]
+#[inline(always)]
+pub(crate) fn sqrt(x: f32) -> f32 {
+    x.sqrt()
+}
+
+/// √x, correctly rounded (libm's, one instruction where the target has it).
+#[cfg(not(feature = "std"))]
 #[inline(always)]
 pub(crate) fn sqrt(x: f32) -> f32 {
     libm::sqrtf(x)

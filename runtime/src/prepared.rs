@@ -592,20 +592,18 @@ impl<'s> PreparedTable<'s> {
         let (us, u_rest) = u[..len].as_chunks::<4>();
         let (os, o_rest) = out[..len].as_chunks_mut::<4>();
         for (o, u) in os.iter_mut().zip(us) {
-            *o = self
-                .sample4(&row, n, a.r_end, Vec4::from_array(*u))
-                .to_array();
+            *o = self.sample4(&row, a.r_end, Vec4::from_array(*u)).to_array();
         }
         for (o, &u) in o_rest.iter_mut().zip(u_rest) {
             *o = one(u);
         }
     }
 
-    /// [`sample`](Self::sample) of four numbers on a reduced row of `n` intervals (see
+    /// [`sample`](Self::sample) of four numbers on a reduced row (see
     /// `sample_many`): lane for lane the operations of `column`, `split_interval`, `cubic` and
     /// `radius`, so the same bits.
     #[inline(always)]
-    fn sample4(&self, row: &[Cubic; ROW_CAP], n: usize, r_end: f32, u: Vec4) -> Vec4 {
+    fn sample4(&self, row: &[Cubic; ROW_CAP], r_end: f32, u: Vec4) -> Vec4 {
         // u_side: min and max as minps/maxps are min_or_b/max_or_b lane for lane.
         let high = u.cmpgt(Vec4::splat(0.5)).bitmask();
         let x = u.min(Vec4::ONE - u).max(Vec4::ZERO);
@@ -624,13 +622,16 @@ impl<'s> PreparedTable<'s> {
         let s = s.max(Vec4::ONE);
         // split_interval.
         const ROUND: f32 = 12_582_912.0;
-        let y = (s - Vec4::splat(0.5)) + Vec4::splat(ROUND);
+        // s ≤ N_u − 1, so s − ½ beyond the last interval's start rounds to that start or one
+        // past it: clamping before the rounding gives split_interval's index and fraction
+        // (the same bits) without its integer min.
+        let last = Vec4::splat(self.c.u_last_interval_f);
+        let y = (s - Vec4::splat(0.5)).min(last) + Vec4::splat(ROUND);
         // (n ≤ ROW_CAP, a power of two: the mask changes nothing but drops a bounds check.)
         let j = y.to_array().map(|y| {
-            ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(n - 1)
-                & (ROW_CAP - 1)
+            ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize) & (ROW_CAP - 1)
         });
-        let t = s - (y - Vec4::splat(ROUND)).min(Vec4::splat(self.c.u_last_interval_f));
+        let t = s - (y - Vec4::splat(ROUND));
         let [p, q, rr, w] = transpose(j.map(|j| row[j]));
         let g = (p + t * q) + (t * t) * (rr + t * w);
         let z = (g * scale).max(Vec4::ZERO).min(Vec4::ONE);
