@@ -563,7 +563,7 @@ impl<'s> PreparedTable<'s> {
     /// below the shorter length. The albedo's patches are reduced once to one row of cubics
     /// (on the stack, rows of at most [`ROW_CAP`](crate::ROW_CAP) intervals; longer rows answer
     /// through `sample`), so each u costs its position, one cubic and a square root, four
-    /// numbers at a time in SIMD registers.
+    /// numbers at a time in SIMD registers, two such sets per step.
     pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
         let albedo = albedo.into();
         let n = self.c.u_intervals;
@@ -589,10 +589,16 @@ impl<'s> PreparedTable<'s> {
         // table reads per number; the cubics read are transposed so that each coefficient is
         // one register.
         let len = u.len().min(out.len());
-        let (us, u_rest) = u[..len].as_chunks::<4>();
-        let (os, o_rest) = out[..len].as_chunks_mut::<4>();
+        // Eight numbers per step, two independent sets of four: each set's chain (two
+        // dependent reads, the square root) then overlaps the other's (29.3× → 34.3× the
+        // peer; one set per step, or four in a loop, measured 28.7–29.4×).
+        let (us, u_rest) = u[..len].as_chunks::<8>();
+        let (os, o_rest) = out[..len].as_chunks_mut::<8>();
         for (o, u) in os.iter_mut().zip(us) {
-            *o = self.sample4(&row, a.r_end, Vec4::from_array(*u)).to_array();
+            let lo = self.sample4(&row, a.r_end, Vec4::new(u[0], u[1], u[2], u[3]));
+            let hi = self.sample4(&row, a.r_end, Vec4::new(u[4], u[5], u[6], u[7]));
+            o[..4].copy_from_slice(&lo.to_array());
+            o[4..].copy_from_slice(&hi.to_array());
         }
         for (o, &u) in o_rest.iter_mut().zip(u_rest) {
             *o = one(u);
