@@ -14,6 +14,7 @@ use crate::math::{clamp_or, floor_index, select, sqrt};
 use crate::table::radial;
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};
 use core::f32::consts::PI;
+use glam::Vec4;
 
 /// Most nodes per row a prepared channel holds (every default table has 72). Tables with longer
 /// rows answer through the general [`Table`] path instead (same results, slower).
@@ -62,6 +63,27 @@ impl CubicRow {
         let t = s - i as f32;
         let [a, b, c, d] = self.c[i];
         // Estrin's scheme (a + tb) + t²(c + td): shorter dependency chain than Horner.
+        (a + t * b) + (t * t) * (c + t * d)
+    }
+
+    /// [`at`](Self::at) of four positions in SIMD registers (glam's Vec4), lane for lane the
+    /// same operations, so the same bits: the index from the rounding of `floor_index`, the
+    /// fraction against that integer as a float (`i as f32` exactly), the four cubics read
+    /// and transposed so that each coefficient is one register.
+    #[inline(always)]
+    pub(crate) fn at4(&self, s: Vec4) -> Vec4 {
+        const ROUND: f32 = 12_582_912.0;
+        let s = s.max(Vec4::ZERO).min(Vec4::splat(self.last));
+        let y = (s - Vec4::splat(0.5)) + Vec4::splat(ROUND);
+        let i = y.to_array().map(|y| {
+            (((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000)) as usize)
+                .min(self.last_interval)
+                .min(ROW_CAP - 1)
+        });
+        // y − ROUND is floor_index's integer exactly; min with the last interval as at's.
+        let t = s - (y - Vec4::splat(ROUND)).min(Vec4::splat(self.last_interval as f32));
+        let m = glam::Mat4::from_cols_array_2d(&i.map(|i| self.c[i])).transpose();
+        let (a, b, c, d) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
         (a + t * b) + (t * t) * (c + t * d)
     }
 
@@ -271,7 +293,33 @@ impl Channel {
         let s: [f32; W] = core::array::from_fn(|k| {
             crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1
         });
-        core::array::from_fn(|k| self.radius_at(s[k]))
+        // The row reads four lanes at a time in SIMD registers, two such sets per step (each
+        // set's read and cubic overlap the other's): per lane, LLVM had left the gathered
+        // cubics scalar.
+        let mut out = [0.0f32; W];
+        let (so, s_rest) = s.as_chunks::<8>();
+        let (oo, o_rest) = out.as_chunks_mut::<8>();
+        for (o, s) in oo.iter_mut().zip(so) {
+            let lo = self.radius_at4(Vec4::new(s[0], s[1], s[2], s[3]));
+            let hi = self.radius_at4(Vec4::new(s[4], s[5], s[6], s[7]));
+            o[..4].copy_from_slice(&lo.to_array());
+            o[4..].copy_from_slice(&hi.to_array());
+        }
+        for (o, &s) in o_rest.iter_mut().zip(s_rest) {
+            *o = self.radius_at(s);
+        }
+        out
+    }
+
+    /// [`radius_at`](Self::radius_at) of four positions, lane for lane the same operations.
+    #[inline(always)]
+    fn radius_at4(&self, s: Vec4) -> Vec4 {
+        let node = Vec4::splat(self.radius.node(1));
+        let power = if self.c.order_one { s } else { s * s };
+        let first = node * power;
+        Vec4::select(s.cmpge(Vec4::ONE), self.radius.at4(s), first)
+            .max(Vec4::ZERO)
+            .min(Vec4::splat(self.c.r_end))
     }
 }
 
