@@ -10,7 +10,7 @@
 //! no exp, no f16 decode, no branch on the table's end intervals. Blending rows before columns
 //! rounds differently from the bicubic: results equal the table's to a few f32 ulps.
 
-use crate::math::{clamp_or, floor_index, select, sqrt};
+use crate::math::{by_two_fours, clamp_or, floor_index, select, split_interval4, sqrt, transpose};
 use crate::table::radial;
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};
 use core::f32::consts::PI;
@@ -66,24 +66,16 @@ impl CubicRow {
         (a + t * b) + (t * t) * (c + t * d)
     }
 
-    /// [`at`](Self::at) of four positions in SIMD registers (glam's Vec4), lane for lane the
-    /// same operations, so the same bits: the index from the rounding of `floor_index`, the
-    /// fraction against that integer as a float (`i as f32` exactly), the four cubics read
-    /// and transposed so that each coefficient is one register.
+    /// [`at`](Self::at) of four positions in SIMD registers (glam's Vec4), the same bits lane
+    /// for lane: the index and fraction of `split_interval4` (those of `at`), the four cubics
+    /// read and transposed so that each coefficient is one register.
     #[inline(always)]
     pub(crate) fn at4(&self, s: Vec4) -> Vec4 {
-        const ROUND: f32 = 12_582_912.0;
         let s = s.max(Vec4::ZERO).min(Vec4::splat(self.last));
-        let y = (s - Vec4::splat(0.5)) + Vec4::splat(ROUND);
-        let i = y.to_array().map(|y| {
-            (((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000)) as usize)
-                .min(self.last_interval)
-                .min(ROW_CAP - 1)
-        });
-        // y − ROUND is floor_index's integer exactly; min with the last interval as at's.
-        let t = s - (y - Vec4::splat(ROUND)).min(Vec4::splat(self.last_interval as f32));
-        let m = glam::Mat4::from_cols_array_2d(&i.map(|i| self.c[i])).transpose();
-        let (a, b, c, d) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
+        let (i, t) = split_interval4(s, self.last_interval as f32);
+        // (ROW_CAP is a power of two above last_interval: the mask changes nothing but drops
+        // a bounds check.)
+        let [a, b, c, d] = transpose(i.map(|i| self.c[i & (ROW_CAP - 1)]));
         (a + t * b) + (t * t) * (c + t * d)
     }
 
@@ -293,21 +285,10 @@ impl Channel {
         let s: [f32; W] = core::array::from_fn(|k| {
             crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1
         });
-        // The row reads four lanes at a time in SIMD registers, two such sets per step (each
-        // set's read and cubic overlap the other's): per lane, LLVM had left the gathered
-        // cubics scalar.
+        // The row reads four lanes at a time in SIMD registers, two such sets per step: per
+        // lane, LLVM had left the gathered cubics scalar.
         let mut out = [0.0f32; W];
-        let (so, s_rest) = s.as_chunks::<8>();
-        let (oo, o_rest) = out.as_chunks_mut::<8>();
-        for (o, s) in oo.iter_mut().zip(so) {
-            let lo = self.radius_at4(Vec4::new(s[0], s[1], s[2], s[3]));
-            let hi = self.radius_at4(Vec4::new(s[4], s[5], s[6], s[7]));
-            o[..4].copy_from_slice(&lo.to_array());
-            o[4..].copy_from_slice(&hi.to_array());
-        }
-        for (o, &s) in o_rest.iter_mut().zip(s_rest) {
-            *o = self.radius_at(s);
-        }
+        by_two_fours(&s, &mut out, |s| self.radius_at4(s), |s| self.radius_at(s));
         out
     }
 
@@ -368,5 +349,51 @@ mod tests {
         assert!((row.at(-3.0) - nodes[0]).abs() < 1e-6);
         assert!((row.at(1e30) - nodes[8]).abs() < 1e-6);
         assert_eq!(row.node(3), nodes[3]);
+    }
+
+    #[test]
+    fn four_lanes_are_the_scalar_calls() {
+        // at4 is at lane for lane, at every kind of position (exact nodes, just below them,
+        // both ends, beyond them, NaN, ±∞).
+        let nodes: [f32; 9] = core::array::from_fn(|i| 1.0 + libm::sinf(i as f32 * 0.7));
+        let row = CubicRow::from_nodes(&nodes);
+        let mut s: [f32; 4003] = core::array::from_fn(|k| k as f32 * 0.002 - 0.003);
+        let edges = [
+            8.0,
+            7.999_999_5,
+            7.5,
+            0.0,
+            -0.0,
+            1e30,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        s[..8].copy_from_slice(&edges);
+        s[8..11].copy_from_slice(&[f32::NEG_INFINITY, 0.5, 1.0]);
+        for c in s.as_chunks::<4>().0 {
+            let got = row.at4(Vec4::from_array(*c)).to_array();
+            for (g, &x) in got.iter().zip(c) {
+                assert_eq!(g.to_bits(), row.at(x).to_bits(), "s = {x}");
+            }
+        }
+        // sample_lanes at a width that is not a multiple of eight (lanes in sets and one by
+        // one) is sample, bit for bit.
+        static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+        let t = Table::from_bytes(BYTES).unwrap();
+        for a in [0.0f32, 0.7, 0.99, 0.9999, 1.0] {
+            let c = t.channel(a).unwrap();
+            for k in 0..300 {
+                let u: [f32; 13] = core::array::from_fn(|l| match (k * 13 + l) % 7 {
+                    0 => f32::NAN,
+                    1 => 1.0,
+                    2 => 1.0 - ((k * 13 + l) as f32 * 1e-3).min(1.0) * 1e-4,
+                    _ => (k * 13 + l) as f32 / 3900.0,
+                });
+                let got = c.sample_lanes(&u);
+                for (g, &u) in got.iter().zip(&u) {
+                    assert_eq!(g.to_bits(), c.sample(u).to_bits(), "α' = {a}, u = {u}");
+                }
+            }
+        }
     }
 }

@@ -1,6 +1,8 @@
 //! The few transcendental functions the queries need, from `libm` so that `no_std` builds and
 //! every platform computes the same bits.
 
+use glam::Vec4;
+
 #[inline(always)]
 pub(crate) fn exp_m1(x: f32) -> f32 {
     libm::expm1f(x)
@@ -79,6 +81,53 @@ pub(crate) fn split_interval(s: f32, last: usize, last_f: f32) -> (usize, f32) {
     let j = ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(last);
     // y − ROUND is the integer floor_index gives, exactly.
     (j, s - min_or_b(y - ROUND, last_f))
+}
+
+/// [`split_interval`] of four positions s ∈ [0, last_f + 1] (callers clamp) in SIMD
+/// registers, the same index and fraction lane for lane: s − ½ beyond the last interval's
+/// start rounds to that start or one past it, so clamping before the rounding replaces the
+/// index's integer min.
+#[inline(always)]
+pub(crate) fn split_interval4(s: Vec4, last_f: f32) -> ([usize; 4], Vec4) {
+    const ROUND: f32 = 12_582_912.0;
+    let y = (s - Vec4::splat(0.5)).min(Vec4::splat(last_f)) + Vec4::splat(ROUND);
+    let j = y
+        .to_array()
+        .map(|y| (y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize);
+    (j, s - (y - Vec4::splat(ROUND)))
+}
+
+/// Four cubics as their four coefficient vectors (so that a 4-lane cubic is one register per
+/// coefficient).
+#[inline(always)]
+pub(crate) fn transpose(c: [[f32; 4]; 4]) -> [Vec4; 4] {
+    let m = glam::Mat4::from_cols_array_2d(&c).transpose();
+    [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
+}
+
+/// `out[i] = one(x[i])` for i below the shorter length, eight numbers per step as two
+/// independent sets of `four` (each set's dependent reads overlap the other's: the slice
+/// calls' loops measured 1.2–2× faster than one set per step), the rest one at a time.
+/// `four` must be `one` lane for lane.
+#[inline(always)]
+pub(crate) fn by_two_fours(
+    x: &[f32],
+    out: &mut [f32],
+    four: impl Fn(Vec4) -> Vec4,
+    one: impl Fn(f32) -> f32,
+) {
+    let n = x.len().min(out.len());
+    let (xs, x_rest) = x[..n].as_chunks::<8>();
+    let (os, o_rest) = out[..n].as_chunks_mut::<8>();
+    for (o, x) in os.iter_mut().zip(xs) {
+        let lo = four(Vec4::new(x[0], x[1], x[2], x[3]));
+        let hi = four(Vec4::new(x[4], x[5], x[6], x[7]));
+        o[..4].copy_from_slice(&lo.to_array());
+        o[4..].copy_from_slice(&hi.to_array());
+    }
+    for (o, &x) in o_rest.iter_mut().zip(x_rest) {
+        *o = one(x);
+    }
 }
 
 /// x clamped into [0, 1] with NaN → 0, branch-free: `f32::max(NaN, 0)` is 0 (minss/maxss),

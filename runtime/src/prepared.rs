@@ -43,7 +43,9 @@ use crate::bit_warp::{self, WARP_LEN};
 use crate::channel::ROW_CAP;
 use crate::format::{Header, ROW_FIELDS};
 use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interval_cubic};
-use crate::math::{exp_m1, floor_index, select, split_interval, sqrt};
+use crate::math::{
+    by_two_fours, exp_m1, floor_index, select, split_interval, split_interval4, sqrt, transpose,
+};
 use crate::math::{max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use glam::Vec4;
@@ -588,21 +590,10 @@ impl<'s> PreparedTable<'s> {
         // The same steps four numbers at a time in SIMD registers (glam's Vec4), only the two
         // table reads per number; the cubics read are transposed so that each coefficient is
         // one register.
-        let len = u.len().min(out.len());
-        // Eight numbers per step, two independent sets of four: each set's chain (two
-        // dependent reads, the square root) then overlaps the other's (29.3× → 34.3× the
-        // peer; one set per step, or four in a loop, measured 28.7–29.4×).
-        let (us, u_rest) = u[..len].as_chunks::<8>();
-        let (os, o_rest) = out[..len].as_chunks_mut::<8>();
-        for (o, u) in os.iter_mut().zip(us) {
-            let lo = self.sample4(&row, a.r_end, Vec4::new(u[0], u[1], u[2], u[3]));
-            let hi = self.sample4(&row, a.r_end, Vec4::new(u[4], u[5], u[6], u[7]));
-            o[..4].copy_from_slice(&lo.to_array());
-            o[4..].copy_from_slice(&hi.to_array());
-        }
-        for (o, &u) in o_rest.iter_mut().zip(u_rest) {
-            *o = one(u);
-        }
+        // Two independent sets of four per step: each set's chain (two dependent reads, the
+        // square root) then overlaps the other's (29.3× → 34.3× the peer; one set per step,
+        // or four in a loop, measured 28.7–29.4×).
+        by_two_fours(u, out, |u| self.sample4(&row, a.r_end, u), one);
     }
 
     /// [`sample`](Self::sample) of four numbers on a reduced row (see
@@ -626,19 +617,10 @@ impl<'s> PreparedTable<'s> {
         let order = if self.c.order_one { Vec4::ONE } else { nu * nu };
         let scale = (power * order) * (1.0 / INVERSE_SCALE);
         let s = s.max(Vec4::ONE);
-        // split_interval.
-        const ROUND: f32 = 12_582_912.0;
-        // s ≤ N_u − 1, so s − ½ beyond the last interval's start rounds to that start or one
-        // past it: clamping before the rounding gives split_interval's index and fraction
-        // (the same bits) without its integer min.
-        let last = Vec4::splat(self.c.u_last_interval_f);
-        let y = (s - Vec4::splat(0.5)).min(last) + Vec4::splat(ROUND);
-        // (n ≤ ROW_CAP, a power of two: the mask changes nothing but drops a bounds check.)
-        let j = y.to_array().map(|y| {
-            ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize) & (ROW_CAP - 1)
-        });
-        let t = s - (y - Vec4::splat(ROUND));
-        let [p, q, rr, w] = transpose(j.map(|j| row[j]));
+        // split_interval (s ≤ N_u − 1, clamped above). (n ≤ ROW_CAP, a power of two: the
+        // mask changes nothing but drops a bounds check.)
+        let (j, t) = split_interval4(s, self.c.u_last_interval_f);
+        let [p, q, rr, w] = transpose(j.map(|j| row[j & (ROW_CAP - 1)]));
         let g = (p + t * q) + (t * t) * (rr + t * w);
         let z = (g * scale).max(Vec4::ZERO).min(Vec4::ONE);
         Vec4::from_array(z.to_array().map(sqrt)) * r_end
@@ -756,13 +738,6 @@ fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
         Some([c0, c1, c2, c3]) => (v4(c0) + (v4(c1) + (v4(c2) + v4(c3) * ta) * ta) * ta).to_array(),
         _ => [0.0; 4],
     }
-}
-
-/// Four cubics as their four coefficient vectors.
-#[inline(always)]
-fn transpose(c: [Cubic; 4]) -> [Vec4; 4] {
-    let m = glam::Mat4::from_cols_array_2d(&c).transpose();
-    [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
 }
 
 /// A stored cubic as one SIMD register (glam's Vec4: SSE2/NEON/simd128 where the target has
