@@ -553,8 +553,11 @@ const ORIGIN_K: u32 = 3;
 #[derive(Clone, Copy, Debug)]
 pub struct SampleLut {
     lut: Intervals<1, LUT_INTERVALS>,
-    /// 1 − u at the table's last quantile (smaller 1 − u reads there).
-    w_top: f32,
+    /// The smallest argument per side: [2⁻²⁴ (u ≤ ½), 1 − u at the table's last quantile
+    /// (u > ½; smaller 1 − u reads there)], read by the side as an index (as a select of
+    /// `w_top`, LLVM branched on the side to skip its load: 13.5 against 6.9 ns per call with
+    /// the channel varying per call).
+    floor: [f32; 2],
 }
 
 /// Octaves of u on the low side: u ∈ [2⁻²⁴, ½).
@@ -627,7 +630,10 @@ impl SampleLut {
                 (127 + e) as usize + if high { 256 } else { 0 }
             },
         )?;
-        Some(SampleLut { lut, w_top })
+        Some(SampleLut {
+            lut,
+            floor: [LOW_END, w_top],
+        })
     }
 
     /// The physical radius for random number `u` (clamped into [0, 1], NaN → 0; u beyond the
@@ -638,8 +644,9 @@ impl SampleLut {
         let u = min_or_b(max_or_b(u, 0.0), 1.0);
         let high = u > 0.5;
         // Both sides exact in f32: u itself (raised to 2⁻²⁴, where the first node is read:
-        // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz).
-        let w = select(high, max_or_b(1.0 - u, self.w_top), max_or_b(u, LOW_END));
+        // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz); the smaller of the two is the
+        // side's, with no select to become a branch.
+        let w = max_or_b(min_or_b(u, 1.0 - u), self.floor[usize::from(high)]);
         let (biased, m) = split(w);
         // w's exponent is the slot, the side adds 256 (w > 0, so its sign bit is free): no
         // branch on `high`, a coin flip for random u whose mispredicts cost more than this
@@ -668,10 +675,9 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
     let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
     let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
     let w: [f32; W] = core::array::from_fn(|k| {
-        select(
-            high[k],
-            max_or_b(1.0 - u[k], lut(k).w_top),
-            max_or_b(u[k], LOW_END),
+        max_or_b(
+            min_or_b(u[k], 1.0 - u[k]),
+            lut(k).floor[usize::from(high[k])],
         )
     });
     let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
