@@ -681,7 +681,12 @@ impl<'a> Material<'a> {
     #[inline]
     pub fn sample_radius(&self, u: f32) -> (usize, f32) {
         let (c, u) = Self::select_channel(u);
-        (c, self.sample(c, u))
+        // u ∈ [0, 1] already: the interval table's sampler without its clamp (same bits).
+        let r = match &self.sample_luts {
+            Some(l) => l[c.min(2)].sample_unit(u),
+            None => self.sample_exact(c, u),
+        };
+        (c, r)
     }
 
     /// The RGB step for many numbers (a wavefront of hits on this material):

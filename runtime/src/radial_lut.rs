@@ -641,7 +641,13 @@ impl SampleLut {
     #[inline(always)]
     pub(crate) fn sample(&self, u: f32) -> f32 {
         // NaN → 0, then into [0, 1], one maxss and one minss.
-        let u = min_or_b(max_or_b(u, 0.0), 1.0);
+        self.sample_unit(min_or_b(max_or_b(u, 0.0), 1.0))
+    }
+
+    /// [`sample`](Self::sample) of a `u` already in [0, 1] (the RGB step's rescaled number),
+    /// without the clamp's two operations on its dependency chain: the same bits there.
+    #[inline(always)]
+    pub(crate) fn sample_unit(&self, u: f32) -> f32 {
         let high = u > 0.5;
         // Both sides exact in f32: u itself (raised to 2⁻²⁴, where the first node is read:
         // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz); the smaller of the two is the
