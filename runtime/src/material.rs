@@ -647,8 +647,17 @@ impl<'a> Material<'a> {
     /// Radius for random number `u` in `channel` (0, 1, 2; larger reads 2): sample(α', u)/σ't.
     #[inline(always)]
     pub fn sample(&self, channel: usize, u: f32) -> f32 {
+        self.sample_by(channel, u, SampleLut::sample)
+    }
+
+    /// [`sample`](Self::sample), the interval table read by `lut` (`SampleLut::sample`, or
+    /// `sample_unit` for a `u` known to be in [0, 1]: `sample_radius`'s rescaled number skips
+    /// the clamp, two operations fewer on the RGB step's chain, the same bits). The clamp
+    /// stays inside the table's arm: ahead of the match it measured 8.5 against 7.5 ns.
+    #[inline(always)]
+    fn sample_by(&self, channel: usize, u: f32, lut: impl Fn(&SampleLut, f32) -> f32) -> f32 {
         match &self.sample_luts {
-            Some(l) => l[channel.min(2)].sample(u),
+            Some(l) => lut(&l[channel.min(2)], u),
             None => self.sample_exact(channel, u),
         }
     }
@@ -681,12 +690,7 @@ impl<'a> Material<'a> {
     #[inline]
     pub fn sample_radius(&self, u: f32) -> (usize, f32) {
         let (c, u) = Self::select_channel(u);
-        // u ∈ [0, 1] already: the interval table's sampler without its clamp (same bits).
-        let r = match &self.sample_luts {
-            Some(l) => l[c.min(2)].sample_unit(u),
-            None => self.sample_exact(c, u),
-        };
-        (c, r)
+        (c, self.sample_by(c, u, SampleLut::sample_unit))
     }
 
     /// The RGB step for many numbers (a wavefront of hits on this material):
