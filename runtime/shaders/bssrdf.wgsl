@@ -686,9 +686,51 @@ fn bssrdf_albedo_for_rho_eff(t: BssrdfTable, rho: f32) -> BssrdfAlbedo {
     if !(s < t.rho_last) {
         return BssrdfAlbedo(1.0, 0.0);
     }
-    let y = clamp(bssrdf_weighted(t.inverse_albedo, bssrdf_taps(s, t.rho_last, t.n_rho), 1u, 0u),
-        0.0, 1.0);
-    return bssrdf_albedo_from_absorption(y * y);
+    var y: f32;
+    if t.n_rho <= 128u {
+        y = bssrdf_inverse_albedo_cubic(t, s);
+    } else {
+        y = bssrdf_weighted(t.inverse_albedo, bssrdf_taps(s, t.rho_last, t.n_rho), 1u, 0u);
+    }
+    let yc = clamp(y, 0.0, 1.0);
+    return bssrdf_albedo_from_absorption(yc * yc);
+}
+
+/// Node j of the inverse-albedo section, j = −1 and n_rho being the quadratic end ghosts
+/// (the padded row of CubicRow::from_nodes; interp::end_ghost's form 3(p₀ − p₁) + p₂).
+fn bssrdf_inverse_albedo_node(t: BssrdfTable, j: i32) -> f32 {
+    let n = i32(t.n_rho);
+    let k = clamp(j, 0, n - 1);
+    let v = bssrdf_f32_at(t.inverse_albedo + u32(k));
+    if j < 0 {
+        let v1 = bssrdf_f32_at(t.inverse_albedo + 1u);
+        let v2 = bssrdf_f32_at(t.inverse_albedo + 2u);
+        return 3.0 * (v - v1) + v2;
+    }
+    if j >= n {
+        let v1 = bssrdf_f32_at(t.inverse_albedo + u32(n - 2));
+        let v2 = bssrdf_f32_at(t.inverse_albedo + u32(n - 3));
+        return 3.0 * (v - v1) + v2;
+    }
+    return v;
+}
+
+/// √(1 − α') at position s ∈ [0, n_rho − 1) as the CPU Table holds it for n_rho ≤ 128: the
+/// interval's Catmull-Rom cubic in power form (interp::interval_cubic of its four padded
+/// nodes), by Estrin's scheme (CubicRow::at_inside).
+fn bssrdf_inverse_albedo_cubic(t: BssrdfTable, s: f32) -> f32 {
+    let i = min(u32(round(s - 0.5)), t.n_rho - 2u);
+    let f = s - f32(i);
+    let j = i32(i);
+    let p0 = bssrdf_inverse_albedo_node(t, j - 1);
+    let p1 = bssrdf_inverse_albedo_node(t, j);
+    let p2 = bssrdf_inverse_albedo_node(t, j + 1);
+    let p3 = bssrdf_inverse_albedo_node(t, j + 2);
+    let a = p1;
+    let b = 0.5 * (p2 - p0);
+    let c = 0.5 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3);
+    let d = 0.5 * (-p0 + 3.0 * p1 - 3.0 * p2 + p3);
+    return (a + f * b) + (f * f) * (c + f * d);
 }
 
 /// α' whose ρ_eff is rho (Table::albedo_from_rho_eff).

@@ -10,7 +10,9 @@
 //! no exp, no f16 decode, no branch on the table's end intervals. Blending rows before columns
 //! rounds differently from the bicubic: results equal the table's to a few f32 ulps.
 
-use crate::math::{by_two_fours, clamp_or, floor_index, select, split_interval4, sqrt, transpose};
+use crate::math::{
+    by_two_fours, clamp_or, select, split_interval, split_interval4, sqrt, transpose,
+};
 use crate::table::radial;
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, Table};
 use core::f32::consts::PI;
@@ -33,6 +35,8 @@ pub(crate) struct CubicRow {
     last: f32,
     /// n − 2 (the last interval).
     last_interval: usize,
+    /// n − 2 as f32 (what the interval split clamps the fraction's base to).
+    last_interval_f: f32,
 }
 
 impl CubicRow {
@@ -51,6 +55,7 @@ impl CubicRow {
             c,
             last: (n - 1) as f32,
             last_interval: n - 2,
+            last_interval_f: (n - 2) as f32,
         }
     }
 
@@ -58,10 +63,17 @@ impl CubicRow {
     #[inline(always)]
     pub(crate) fn at(&self, s: f32) -> f32 {
         // max/min (not clamp) so NaN lands on 0.
-        let s = s.max(0.0).min(self.last);
-        let i = floor_index(s).min(self.last_interval).min(ROW_CAP - 1);
-        let t = s - i as f32;
-        let [a, b, c, d] = self.c[i];
+        self.at_inside(s.max(0.0).min(self.last))
+    }
+
+    /// [`at`](Self::at) of a position the caller has already put in [0, n − 1] (the same bits
+    /// there; elsewhere some value of the row's cubics, possibly not finite, never a panic).
+    #[inline(always)]
+    pub(crate) fn at_inside(&self, s: f32) -> f32 {
+        // The fraction in floats beside the index (no int → float conversion on the chain);
+        // the same i and t as ⌊s⌋ clamped to the last interval.
+        let (i, t) = split_interval(s, self.last_interval, self.last_interval_f);
+        let [a, b, c, d] = self.c[i.min(ROW_CAP - 1)];
         // Estrin's scheme (a + tb) + t²(c + td): shorter dependency chain than Horner.
         (a + t * b) + (t * t) * (c + t * d)
     }
@@ -72,7 +84,7 @@ impl CubicRow {
     #[inline(always)]
     pub(crate) fn at4(&self, s: Vec4) -> Vec4 {
         let s = s.max(Vec4::ZERO).min(Vec4::splat(self.last));
-        let (i, t) = split_interval4(s, self.last_interval as f32);
+        let (i, t) = split_interval4(s, self.last_interval_f);
         // (ROW_CAP is a power of two above last_interval: the mask changes nothing but drops
         // a bounds check.)
         let [a, b, c, d] = transpose(i.map(|i| self.c[i & (ROW_CAP - 1)]));

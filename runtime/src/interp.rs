@@ -54,10 +54,13 @@ pub(crate) fn catmull_rom_weights(t: f32) -> [f32; 4] {
 }
 
 /// The quadratic ghost beyond an end, p₋₁ = 3p₀ − 3p₁ + p₂ (`p0` the end node, `p1`, `p2`
-/// the next inwards): what [`taps`] folds into its end weights.
+/// the next inwards): what [`taps`] folds into its end weights. Computed as 3(p₀ − p₁) + p₂:
+/// one rounding fewer (p₀ − p₁ is exact for close nodes), and the form a GPU compiler keeps
+/// (the shader's copy of 3p₀ − 3p₁ was factored into this by lavapipe, which rounds
+/// differently, so 1 % of its inversions differed from the CPU's in the last bit).
 #[inline]
 pub(crate) fn end_ghost(p0: f32, p1: f32, p2: f32) -> f32 {
-    3.0 * p0 - 3.0 * p1 + p2
+    3.0 * (p0 - p1) + p2
 }
 
 /// The same taps as [`taps`], as four *consecutive* columns starting at the returned index

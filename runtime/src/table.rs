@@ -3,6 +3,7 @@
 use crate::Albedo;
 use crate::axis::UAxis;
 use crate::axis::plog2_with_derivative;
+use crate::channel::{CubicRow, ROW_CAP};
 use crate::encoding::{decode_forward, decode_inverse, decode_profile};
 use crate::format::{self, FormatError, Header, Precision, ROW_FIELDS};
 use crate::interp::{F32s, Grid, taps_on};
@@ -40,6 +41,10 @@ const INVERSE_MAX: f32 = INVERSE_SCALE * (1.0 + 1.0 / 512.0);
 
 /// A validated table borrowed from its bytes.
 ///
+/// Size: about 2.3 KB (`size_of::<Table>()`), nearly all of it the ρ_eff inverse decoded into
+/// interval cubics at [`from_bytes`](Self::from_bytes) (at most [`ROW_CAP`] nodes; a table with
+/// more reads its nodes in place). Everything else is read from the bytes in place.
+///
 /// ```
 /// static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
 /// let t = bssrdf_runtime::Table::from_bytes(BYTES)?;
@@ -59,6 +64,10 @@ pub struct Table<'a> {
     inverse: Grid<'a>,
     /// Reciprocals of header values, so the queries multiply instead of divide.
     recip: Reciprocals,
+    /// `inverse_albedo` as interval cubics (N_ρ ≤ [`ROW_CAP`]; `None` above, where the queries
+    /// take the Catmull-Rom taps on the nodes): one 16-byte read and a cubic instead of the
+    /// weights, their end folds and four reads, which halves `albedo_for_rho_eff`.
+    inverse_albedo_cubics: Option<CubicRow>,
 }
 
 /// 1/x of the header values the queries divide by (a division costs ~4× a multiply and sat on
@@ -90,7 +99,9 @@ struct RowParams {
 }
 
 impl<'a> Table<'a> {
-    /// Parses and validates `bytes` (any alignment) without copying or allocating.
+    /// Parses and validates `bytes` (any alignment) without allocating: the payload is read in
+    /// place; only the ρ_eff inverse's ≤ [`ROW_CAP`] nodes are decoded into the table's own
+    /// interval cubics (the same Catmull-Rom interpolation, 2 KB).
     ///
     /// Checks, in order: length, magic, version, header fields, section offsets, total length,
     /// checksum, then every value (finite; non-negative where it must be) and the monotonicity
@@ -140,9 +151,22 @@ impl<'a> Table<'a> {
             profile: Grid::new(&bytes[l.profile..l.forward], nr, p),
             forward: Grid::new(&bytes[l.forward..l.inverse], nr, p),
             inverse: Grid::new(&bytes[l.inverse..l.len], nu, p),
+            inverse_albedo_cubics: None,
         };
         t.validate()?;
-        Ok(t)
+        // After validation: the nodes are finite and in [0, 1], so the cubics are finite.
+        let n = t.inverse_albedo.len();
+        let inverse_albedo_cubics = (n <= ROW_CAP).then(|| {
+            let mut nodes = [0.0f32; ROW_CAP];
+            for (i, v) in nodes.iter_mut().enumerate().take(n) {
+                *v = t.inverse_albedo.get(i);
+            }
+            CubicRow::from_nodes(&nodes[..n])
+        });
+        Ok(Table {
+            inverse_albedo_cubics,
+            ..t
+        })
     }
 
     fn validate(&self) -> Result<(), FormatError> {
@@ -503,10 +527,14 @@ impl<'a> Table<'a> {
         if !(s < self.recip.rho_last) {
             return Albedo::ONE;
         }
-        let y = self
-            .inverse_albedo
-            .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0)
-            .clamp(0.0, 1.0);
+        let y = match &self.inverse_albedo_cubics {
+            // s ∈ [0, N_ρ − 1) here.
+            Some(c) => c.at_inside(s),
+            None => self
+                .inverse_albedo
+                .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0),
+        }
+        .clamp(0.0, 1.0);
         Albedo::from_absorption(y * y)
     }
 
@@ -612,4 +640,45 @@ pub(crate) fn radial(r: f32, inv_r0: f32, k: f32, inv_r_end: f32, inv_w_end: f32
     let w = l + k * r * inv_r_end;
     let dw = dl * inv_r0 + k * inv_r_end;
     (w * inv_w_end, dw * inv_w_end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The interval cubics `from_bytes` decodes the ρ_eff inverse into are the Catmull-Rom
+    /// interpolation of the nodes, end ghosts included: they agree with the weights-and-folds
+    /// form ([`taps_on`]) to rounding at 64 positions per interval, the end intervals
+    /// included, and equal the nodes at the interval starts.
+    #[test]
+    fn inverse_albedo_cubics_are_the_node_interpolation() {
+        static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+        let t = Table::from_bytes(BYTES).expect("shipped table");
+        let cubics = t.inverse_albedo_cubics.as_ref().expect("N_ρ ≤ ROW_CAP");
+        let n = usize::from(t.header.n_rho);
+        let last = t.recip.rho_last;
+        let steps = 64 * (n - 1);
+        let mut worst = 0.0f32;
+        for k in 0..steps {
+            let s = k as f32 / steps as f32 * last;
+            let taps = t.inverse_albedo.weighted(&taps_on(s, last, n), 1, 0);
+            let cubic = cubics.at_inside(s);
+            worst = worst.max((cubic - taps).abs());
+            // At a node both are the node (to rounding).
+            if k % 64 == 0 {
+                let node = t.inverse_albedo.get(k / 64);
+                assert!(
+                    (cubic - node).abs() <= 2e-7,
+                    "node {}: {cubic} vs {node}",
+                    k / 64
+                );
+            }
+        }
+        assert!(worst <= 4e-7, "cubic vs taps: {worst:e}");
+        // And the query reads them: its √(1 − α') is the cubic's, clamped.
+        let rho = 0.3;
+        let s = sqrt(rho * t.recip.rho_max) * last;
+        let y = cubics.at_inside(s).clamp(0.0, 1.0);
+        assert_eq!(t.albedo_for_rho_eff(rho).absorption(), y * y);
+    }
 }

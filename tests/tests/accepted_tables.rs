@@ -34,7 +34,8 @@ fn random_table(rng: &mut Rng) -> Vec<u8> {
         n_albedo: rng.pick(&[4u16, 5, 7, 16, 33]),
         n_radius: rng.pick(&[4u16, 6, 17, 80, 130]),
         n_u: rng.pick(&[4u16, 5, 19, 72, 129]),
-        n_rho: rng.pick(&[4u16, 9, 128]),
+        // 129 and 300: above ROW_CAP, where the ρ_eff inverse reads its nodes in place.
+        n_rho: rng.pick(&[4u16, 9, 128, 129, 300]),
         albedo_axis: AlbedoAxis {
             d: rng.edgy(1.0, 1e9, true) as f32,
             k: rng.edgy(0.0, 1e3, false) as f32,

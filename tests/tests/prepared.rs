@@ -164,9 +164,27 @@ fn prepared_answers_as_the_table() {
                 answers += 3;
             }
         }
-        for k in 0..=4000 {
-            let rho_in = k as f32 / 4000.0 * 1.05 * t.rho_eff(1.0f32);
+        // Uniform in ρ, then uniform in σ = √(ρ/ρ_max) (the nodes' spacing), so that every
+        // interval of the inverse is visited, the first ones (ρ ≲ 1e-4 ρ_max) included.
+        let rho_max = t.header().rho_max;
+        let cubic_inverse = usize::from(t.header().n_rho) <= bssrdf_runtime::ROW_CAP;
+        for k in 0..=8001 {
+            let rho_in = if k <= 4000 {
+                k as f32 / 4000.0 * 1.05 * t.rho_eff(1.0f32)
+            } else {
+                let sigma = (k - 4001) as f32 / 4000.0;
+                sigma * sigma * rho_max
+            };
             let (ap, at) = (p.albedo_for_rho_eff(rho_in), t.albedo_for_rho_eff(rho_in));
+            // Both hold the nodes' interval cubics (end ghosts folded in) and evaluate them the
+            // same way, so they agree to the bit (N_ρ ≤ ROW_CAP: every default table).
+            if cubic_inverse {
+                assert_eq!(
+                    ap.absorption().to_bits(),
+                    at.absorption().to_bits(),
+                    "{name}: ρ = {rho_in}"
+                );
+            }
             inv.see(f64::from((ap.albedo() - at.albedo()).abs()), || {
                 format!("ρ={rho_in}")
             });

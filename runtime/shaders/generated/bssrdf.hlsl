@@ -393,8 +393,8 @@ float bssrdf_one_minus_exp_neg(float t)
     float twopk = asfloat((uint(asint(asuint(int(127)) + asuint(_e104))) << 23u));
     float _e111 = x_4;
     float _e112 = e_1;
-    float y = (((_e111 - _e112) + 1.0) * twopk);
-    return -((y - 1.0));
+    float y_1 = (((_e111 - _e112) + 1.0) * twopk);
+    return -((y_1 - 1.0));
 }
 
 float bssrdf_estrin8_(float c0_, float c1_, float c2_, float c3_, float c4_, float c5_, float c6_, float c7_, float m)
@@ -812,12 +812,12 @@ BssrdfTaps bssrdf_taps(float s_in, float last_f, uint n)
     uint last = (n - 1u);
     const float _e7 = bssrdf_clamp_or(s_in, 0.0, last_f, 0.0);
     uint i_8 = min(naga_f2u32(round((_e7 - 0.5))), (last - 1u));
-    float t_29 = (_e7 - float(i_8));
-    float t2_ = (t_29 * t_29);
-    float t3_1 = ((t_29 * t_29) * t_29);
-    r.w.x = (0.5 * ((-(t_29) + (2.0 * t2_)) - t3_1));
+    float t_31 = (_e7 - float(i_8));
+    float t2_ = (t_31 * t_31);
+    float t3_1 = ((t_31 * t_31) * t_31);
+    r.w.x = (0.5 * ((-(t_31) + (2.0 * t2_)) - t3_1));
     r.w.y = (0.5 * ((2.0 - (5.0 * t2_)) + (3.0 * t3_1)));
-    r.w.z = (0.5 * ((t_29 + (4.0 * t2_)) - (3.0 * t3_1)));
+    r.w.z = (0.5 * ((t_31 + (4.0 * t2_)) - (3.0 * t3_1)));
     r.w.w = (0.5 * (-(t2_) + t3_1));
     r.idx.x = ((i_8 == 0u) ? 0u : (i_8 - 1u));
     r.idx.y = i_8;
@@ -1134,18 +1134,18 @@ float bssrdf_sample_row(BssrdfTable t_14, BssrdfRow p_3, float u_in)
     const float _e3 = bssrdf_unit(u_in);
     const float _e4 = bssrdf_tau(_e3);
     float nu2_ = min((_e4 * t_14.inv_tau_top), 1.0);
-    float s_2 = (sqrt(nu2_) * t_14.u_last);
-    if ((s_2 >= 1.0)) {
-        const float _e18 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_2);
+    float s_3 = (sqrt(nu2_) * t_14.u_last);
+    if ((s_3 >= 1.0)) {
+        const float _e18 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_3);
         stored = _e18;
     } else {
         const float _e23 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, 1.0);
-        stored = (_e23 * (s_2 * s_2));
+        stored = (_e23 * (s_3 * s_3));
     }
     float _e26 = stored;
     float _e28 = stored;
-    float y_1 = ((t_14.origin_order == 1u) ? _e28 : (_e26 * nu2_));
-    return (sqrt((clamp(y_1, 0.0, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE)) * p_3.r_end);
+    float y_2 = ((t_14.origin_order == 1u) ? _e28 : (_e26 * nu2_));
+    return (sqrt((clamp(y_2, 0.0, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE)) * p_3.r_end);
 }
 
 float bssrdf_sample(BssrdfTable t_15, BssrdfAlbedo a_8, float u_1)
@@ -1180,12 +1180,46 @@ float bssrdf_r_end(BssrdfTable t_17, BssrdfAlbedo a_10)
     return _e5.r_end;
 }
 
-BssrdfAlbedo bssrdf_albedo_for_rho_eff(BssrdfTable t_18, float rho)
+float bssrdf_inverse_albedo_node(BssrdfTable t_18, int j)
+{
+    int n_3 = int(t_18.n_rho);
+    int k_3 = clamp(j, int(0), asint(asuint(n_3) - asuint(int(1))));
+    const float _e11 = bssrdf_f32_at((t_18.inverse_albedo + uint(k_3)));
+    if ((j < int(0))) {
+        const float _e17 = bssrdf_f32_at((t_18.inverse_albedo + 1u));
+        const float _e21 = bssrdf_f32_at((t_18.inverse_albedo + 2u));
+        return ((3.0 * (_e11 - _e17)) + _e21);
+    }
+    if ((j >= n_3)) {
+        const float _e32 = bssrdf_f32_at((t_18.inverse_albedo + uint(asint(asuint(n_3) - asuint(int(2))))));
+        const float _e38 = bssrdf_f32_at((t_18.inverse_albedo + uint(asint(asuint(n_3) - asuint(int(3))))));
+        return ((3.0 * (_e11 - _e32)) + _e38);
+    }
+    return _e11;
+}
+
+float bssrdf_inverse_albedo_cubic(BssrdfTable t_19, float s_2)
+{
+    uint i_9 = min(naga_f2u32(round((s_2 - 0.5))), (t_19.n_rho - 2u));
+    float f_4 = (s_2 - float(i_9));
+    int j_1 = int(i_9);
+    const float _e15 = bssrdf_inverse_albedo_node(t_19, asint(asuint(j_1) - asuint(int(1))));
+    const float _e16 = bssrdf_inverse_albedo_node(t_19, j_1);
+    const float _e19 = bssrdf_inverse_albedo_node(t_19, asint(asuint(j_1) + asuint(int(1))));
+    const float _e22 = bssrdf_inverse_albedo_node(t_19, asint(asuint(j_1) + asuint(int(2))));
+    float b_5 = (0.5 * (_e19 - _e15));
+    float c_6 = (0.5 * ((((2.0 * _e15) - (5.0 * _e16)) + (4.0 * _e19)) - _e22));
+    float d_1 = (0.5 * (((-(_e15) + (3.0 * _e16)) - (3.0 * _e19)) + _e22));
+    return ((_e16 + (f_4 * b_5)) + ((f_4 * f_4) * (c_6 + (f_4 * d_1))));
+}
+
+BssrdfAlbedo bssrdf_albedo_for_rho_eff(BssrdfTable t_20, float rho)
 {
     bool local_34 = (bool)0;
     bool local_35 = (bool)0;
+    float y = (float)0;
 
-    if (!(!(t_18.ok))) {
+    if (!(!(t_20.ok))) {
         const bool _e7 = bssrdf_is_nan(rho);
         local_34 = _e7;
     } else {
@@ -1207,22 +1241,29 @@ BssrdfAlbedo bssrdf_albedo_for_rho_eff(BssrdfTable t_18, float rho)
         const BssrdfAlbedo bssrdfalbedo_3 = ConstructBssrdfAlbedo(1.0, 0.0);
         return bssrdfalbedo_3;
     }
-    float s_3 = (sqrt((rho * t_18.inv_rho_max)) * t_18.rho_last);
-    if (!((s_3 < t_18.rho_last))) {
+    float s_4 = (sqrt((rho * t_20.inv_rho_max)) * t_20.rho_last);
+    if (!((s_4 < t_20.rho_last))) {
         const BssrdfAlbedo bssrdfalbedo_4 = ConstructBssrdfAlbedo(1.0, 0.0);
         return bssrdfalbedo_4;
     }
-    const BssrdfTaps _e40 = bssrdf_taps(s_3, t_18.rho_last, t_18.n_rho);
-    const float _e43 = bssrdf_weighted(t_18.inverse_albedo, _e40, 1u, 0u);
-    float y_2 = clamp(_e43, 0.0, 1.0);
-    const BssrdfAlbedo _e48 = bssrdf_albedo_from_absorption((y_2 * y_2));
-    const BssrdfAlbedo bssrdfalbedo_5 = _e48;
+    if ((t_20.n_rho <= 128u)) {
+        const float _e41 = bssrdf_inverse_albedo_cubic(t_20, s_4);
+        y = _e41;
+    } else {
+        const BssrdfTaps _e45 = bssrdf_taps(s_4, t_20.rho_last, t_20.n_rho);
+        const float _e48 = bssrdf_weighted(t_20.inverse_albedo, _e45, 1u, 0u);
+        y = _e48;
+    }
+    float _e49 = y;
+    float yc = clamp(_e49, 0.0, 1.0);
+    const BssrdfAlbedo _e54 = bssrdf_albedo_from_absorption((yc * yc));
+    const BssrdfAlbedo bssrdfalbedo_5 = _e54;
     return bssrdfalbedo_5;
 }
 
-float bssrdf_albedo_from_rho_eff(BssrdfTable t_19, float rho_1)
+float bssrdf_albedo_from_rho_eff(BssrdfTable t_21, float rho_1)
 {
-    const BssrdfAlbedo _e2 = bssrdf_albedo_for_rho_eff(t_19, rho_1);
+    const BssrdfAlbedo _e2 = bssrdf_albedo_for_rho_eff(t_21, rho_1);
     return _e2.albedo;
 }
 
@@ -1284,8 +1325,8 @@ BssrdfChannelU bssrdf_select_channel(float u_2)
 {
     const float _e4 = bssrdf_clamp_or(u_2, 0.0, 1.0, 0.0);
     float u3_ = (_e4 * 3.0);
-    uint c_6 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
-    const BssrdfChannelU bssrdfchannelu = ConstructBssrdfChannelU(c_6, clamp((u3_ - float(c_6)), 0.0, 1.0));
+    uint c_7 = ((u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u));
+    const BssrdfChannelU bssrdfchannelu = ConstructBssrdfChannelU(c_7, clamp((u3_ - float(c_7)), 0.0, 1.0));
     return bssrdfchannelu;
 }
 
@@ -1296,17 +1337,17 @@ BssrdfChannelRadius ConstructBssrdfChannelRadius(uint arg0, float arg1) {
     return ret;
 }
 
-BssrdfChannelRadius bssrdf_sample_radius(BssrdfTable t_20, BssrdfMaterial m_4, float u_3)
+BssrdfChannelRadius bssrdf_sample_radius(BssrdfTable t_22, BssrdfMaterial m_4, float u_3)
 {
     const BssrdfChannelU _e3 = bssrdf_select_channel(u_3);
     const BssrdfAlbedo _e5 = bssrdf_material_albedo(m_4, _e3.channel);
-    const float _e7 = bssrdf_sample(t_20, _e5, _e3.u);
+    const float _e7 = bssrdf_sample(t_22, _e5, _e3.u);
     float r_10 = (_e7 * m_4.inv_sigma_t[min(uint(_e3.channel), 2u)]);
     const BssrdfChannelRadius bssrdfchannelradius = ConstructBssrdfChannelRadius(_e3.channel, r_10);
     return bssrdfchannelradius;
 }
 
-float3 bssrdf_pdf_rgb(BssrdfTable t_21, BssrdfMaterial m_5, float r_6)
+float3 bssrdf_pdf_rgb(BssrdfTable t_23, BssrdfMaterial m_5, float r_6)
 {
     float3 p_4 = (float3)0;
     uint c_3 = 0u;
@@ -1328,21 +1369,21 @@ float3 bssrdf_pdf_rgb(BssrdfTable t_21, BssrdfMaterial m_5, float r_6)
         }
         {
             uint _e10 = c_3;
-            float s_4 = m_5.sigma_t[min(uint(_e10), 2u)];
+            float s_5 = m_5.sigma_t[min(uint(_e10), 2u)];
             uint _e12 = c_3;
             uint _e14 = c_3;
             const BssrdfAlbedo _e15 = bssrdf_material_albedo(m_5, _e14);
-            const float _e17 = bssrdf_pdf(t_21, _e15, (r_6 * s_4));
-            p_4[min(uint(_e12), 2u)] = (s_4 * _e17);
+            const float _e17 = bssrdf_pdf(t_23, _e15, (r_6 * s_5));
+            p_4[min(uint(_e12), 2u)] = (s_5 * _e17);
         }
     }
     float3 _e22 = p_4;
     return _e22;
 }
 
-float bssrdf_pdf_radius(BssrdfTable t_22, BssrdfMaterial m_6, float r_7)
+float bssrdf_pdf_radius(BssrdfTable t_24, BssrdfMaterial m_6, float r_7)
 {
-    const float3 _e3 = bssrdf_pdf_rgb(t_22, m_6, r_7);
+    const float3 _e3 = bssrdf_pdf_rgb(t_24, m_6, r_7);
     return (((_e3.x + _e3.y) + _e3.z) / 3.0);
 }
 
@@ -1409,9 +1450,9 @@ BssrdfFrame bssrdf_frame(float3 normal)
     const float3 _e5 = bssrdf_unit_or(normal, float3(0.0, 0.0, 1.0));
     float sgn = (((asuint(_e5.z) >> 31u) == 0u) ? 1.0 : -1.0);
     const float _e18 = bssrdf_div(-1.0, (sgn + _e5.z));
-    float b_5 = ((_e5.x * _e5.y) * _e18);
-    f.tangent = float3((1.0 + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_5), (-(sgn) * _e5.x));
-    f.bitangent = float3(b_5, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
+    float b_6 = ((_e5.x * _e5.y) * _e18);
+    f.tangent = float3((1.0 + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_6), (-(sgn) * _e5.x));
+    f.bitangent = float3(b_6, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
     f.normal = _e5;
     BssrdfFrame _e47 = f;
     const BssrdfFrame bssrdfframe = _e47;
@@ -1428,23 +1469,23 @@ float3 bssrdf_to_local(BssrdfFrame f_1, float3 v_3)
 
 float2 bssrdf_sincos(float x_7)
 {
-    float k_3 = round((x_7 * 0.63661975));
-    float r_11 = (((x_7 - (k_3 * 1.5703125)) - (k_3 * 0.0004837513)) - (k_3 * 7.54979e-8));
+    float k_4 = round((x_7 * 0.63661975));
+    float r_11 = (((x_7 - (k_4 * 1.5703125)) - (k_4 * 0.0004837513)) - (k_4 * 7.54979e-8));
     float z = (r_11 * r_11);
-    float s_5 = (r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296))))));
-    float c_7 = ((1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 2.4433157e-5))))));
-    switch((naga_f2u32(k_3) & 3u)) {
+    float s_6 = (r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296))))));
+    float c_8 = ((1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 2.4433157e-5))))));
+    switch((naga_f2u32(k_4) & 3u)) {
         case 0u: {
-            return float2(s_5, c_7);
+            return float2(s_6, c_8);
         }
         case 1u: {
-            return float2(c_7, -(s_5));
+            return float2(c_8, -(s_6));
         }
         case 2u: {
-            return float2(-(s_5), -(c_7));
+            return float2(-(s_6), -(c_8));
         }
         default: {
-            return float2(-(c_7), s_5);
+            return float2(-(c_8), s_6);
         }
     }
 }
@@ -1476,7 +1517,7 @@ float bssrdf_axis_probability(uint i_5)
     return ((i_5 >= 2u) ? 0.5 : 0.25);
 }
 
-BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_23, BssrdfMaterial m_7)
+BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_25, BssrdfMaterial m_7)
 {
     BssrdfProbeMaterial pm = (BssrdfProbeMaterial)0;
     uint c_4 = 0u;
@@ -1500,13 +1541,13 @@ BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_23, BssrdfMaterial m_7)
         {
             uint _e9 = c_4;
             const BssrdfAlbedo _e10 = bssrdf_material_albedo(m_7, _e9);
-            const float _e12 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE);
+            const float _e12 = bssrdf_r_max(t_25, _e10, BSSRDF_R_MAX_QUANTILE);
             uint _e14 = c_4;
             uint _e17 = c_4;
             const float _e19 = bssrdf_div(_e12, m_7.sigma_t[min(uint(_e17), 2u)]);
             pm.r_max[min(uint(_e14), 2u)] = _e19;
             uint _e21 = c_4;
-            const float _e23 = bssrdf_cdf(t_23, _e10, _e12);
+            const float _e23 = bssrdf_cdf(t_25, _e10, _e12);
             pm.kept[min(uint(_e21), 2u)] = max(_e23, 0.5);
         }
     }
@@ -1515,7 +1556,7 @@ BssrdfProbeMaterial bssrdf_probe_material(BssrdfTable t_23, BssrdfMaterial m_7)
     return bssrdfprobematerial;
 }
 
-BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, BssrdfFrame f_2, float3 p_in, float u_axis, float2 u_disk)
+BssrdfProbe bssrdf_sample_probe(BssrdfTable t_26, BssrdfProbeMaterial pm_1, BssrdfFrame f_2, float3 p_in, float u_axis, float2 u_disk)
 {
     float3 a1_ = (float3)0;
     float3 a2_ = (float3)0;
@@ -1525,13 +1566,13 @@ BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, Bssr
     const BssrdfAxisU _e6 = bssrdf_select_axis(u_axis);
     uint axis_1 = _e6.axis;
     const BssrdfChannelU _e9 = bssrdf_select_channel(u_disk.x);
-    uint c_8 = _e9.channel;
+    uint c_9 = _e9.channel;
     const float _e15 = bssrdf_clamp_or(_e9.u, 0.0, 1.0, 0.0);
-    float u_4 = (_e15 * pm_1.kept[min(uint(c_8), 2u)]);
-    const BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_8);
-    const float _e21 = bssrdf_sample(t_24, _e20, u_4);
-    float r_12 = min((_e21 * pm_1.m.inv_sigma_t[min(uint(c_8), 2u)]), pm_1.r_max[min(uint(c_8), 2u)]);
-    float r_max = pm_1.r_max[min(uint(c_8), 2u)];
+    float u_4 = (_e15 * pm_1.kept[min(uint(c_9), 2u)]);
+    const BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_9);
+    const float _e21 = bssrdf_sample(t_26, _e20, u_4);
+    float r_12 = min((_e21 * pm_1.m.inv_sigma_t[min(uint(c_9), 2u)]), pm_1.r_max[min(uint(c_9), 2u)]);
+    float r_max = pm_1.r_max[min(uint(c_9), 2u)];
     const float _e36 = bssrdf_clamp_or(u_disk.y, 0.0, 1.0, 0.0);
     float phi = (BSSRDF_TWO_PI * _e36);
     const float2 _e38 = bssrdf_sincos(phi);
@@ -1559,7 +1600,7 @@ BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, Bssr
     float3 _e80 = a3_;
     probe.direction = _e80;
     probe.length_ = (2.0 * half_);
-    probe.channel = c_8;
+    probe.channel = c_9;
     probe.axis = axis_1;
     probe.radius = r_12;
     BssrdfProbe _e87 = probe;
@@ -1567,7 +1608,7 @@ BssrdfProbe bssrdf_sample_probe(BssrdfTable t_24, BssrdfProbeMaterial pm_1, Bssr
     return bssrdfprobe;
 }
 
-float3 bssrdf_disk_pdf(BssrdfTable t_25, BssrdfProbeMaterial pm_2, float r_8)
+float3 bssrdf_disk_pdf(BssrdfTable t_27, BssrdfProbeMaterial pm_2, float r_8)
 {
     float3 d = (0.0).xxx;
     uint c_5 = 0u;
@@ -1596,14 +1637,14 @@ float3 bssrdf_disk_pdf(BssrdfTable t_25, BssrdfProbeMaterial pm_2, float r_8)
             uint _e15 = c_5;
             if ((r_8 < pm_2.r_max[min(uint(_e15), 2u)])) {
                 uint _e20 = c_5;
-                float s_6 = pm_2.m.sigma_t[min(uint(_e20), 2u)];
-                const float _e26 = bssrdf_clamp_or((r_8 * s_6), BSSRDF_MIN_PROFILE_RADIUS, 3.4028235e38, BSSRDF_MIN_PROFILE_RADIUS);
+                float s_7 = pm_2.m.sigma_t[min(uint(_e20), 2u)];
+                const float _e26 = bssrdf_clamp_or((r_8 * s_7), BSSRDF_MIN_PROFILE_RADIUS, 3.4028235e38, BSSRDF_MIN_PROFILE_RADIUS);
                 uint _e29 = c_5;
                 float rr = (_e26 * pm_2.m.inv_sigma_t[min(uint(_e29), 2u)]);
                 uint _e33 = c_5;
                 const BssrdfAlbedo _e34 = bssrdf_material_albedo(pm_2.m, _e33);
-                const float _e36 = bssrdf_pdf(t_25, _e34, (rr * s_6));
-                float pdf_1 = (s_6 * _e36);
+                const float _e36 = bssrdf_pdf(t_27, _e34, (rr * s_7));
+                float pdf_1 = (s_7 * _e36);
                 float area = min((pdf_1 / (BSSRDF_TWO_PI * rr)), 3.4028235e38);
                 uint _e43 = c_5;
                 uint _e46 = c_5;
@@ -1615,7 +1656,7 @@ float3 bssrdf_disk_pdf(BssrdfTable t_25, BssrdfProbeMaterial pm_2, float r_8)
     return _e54;
 }
 
-float bssrdf_probe_pdf(BssrdfTable t_26, BssrdfProbeMaterial pm_3, BssrdfFrame f_3, float3 offset_1, float3 normal_1)
+float bssrdf_probe_pdf(BssrdfTable t_28, BssrdfProbeMaterial pm_3, BssrdfFrame f_3, float3 offset_1, float3 normal_1)
 {
     bool local_38 = (bool)0;
     float pdf = 0.0;
@@ -1658,7 +1699,7 @@ float bssrdf_probe_pdf(BssrdfTable t_26, BssrdfProbeMaterial pm_3, BssrdfFrame f
                 continue;
             }
             uint _e57 = axis;
-            const float3 _e59 = bssrdf_disk_pdf(t_26, pm_3, projected[min(uint(_e57), 2u)]);
+            const float3 _e59 = bssrdf_disk_pdf(t_28, pm_3, projected[min(uint(_e57), 2u)]);
             float _e60 = pdf;
             uint _e61 = axis;
             const float _e62 = bssrdf_axis_probability(_e61);
@@ -1679,9 +1720,9 @@ uint bssrdf_op(BssrdfQuery q_2)
 
 float bssrdf_arg(BssrdfQuery q_3, uint i_6)
 {
-    uint j = min((i_6 + 1u), 15u);
-    uint4 v_6 = ((j < 4u) ? q_3.w0_ : ((j < 8u) ? q_3.w1_ : ((j < 12u) ? q_3.w2_ : q_3.w3_)));
-    return asfloat(v_6[min(uint((j & 3u)), 3u)]);
+    uint j_2 = min((i_6 + 1u), 15u);
+    uint4 v_6 = ((j_2 < 4u) ? q_3.w0_ : ((j_2 < 8u) ? q_3.w1_ : ((j_2 < 12u) ? q_3.w2_ : q_3.w3_)));
+    return asfloat(v_6[min(uint((j_2 & 3u)), 3u)]);
 }
 
 float3 bssrdf_arg3_(BssrdfQuery q_4, uint i_7)
@@ -1699,7 +1740,7 @@ BssrdfOut ConstructBssrdfOut(float4 arg0, float4 arg1) {
     return ret;
 }
 
-BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5)
+BssrdfOut bssrdf_run_probe(BssrdfTable t_29, BssrdfQuery q_5)
 {
     BssrdfOut out_1 = ConstructBssrdfOut((0.0).xxxx, (0.0).xxxx);
 
@@ -1708,13 +1749,13 @@ BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5)
     const float3 _e12 = bssrdf_arg3_(q_5, 0u);
     const float3 _e14 = bssrdf_arg3_(q_5, 3u);
     const BssrdfMaterial _e15 = bssrdf_material(_e12, _e14);
-    const BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_27, _e15);
+    const BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_29, _e15);
     const float3 _e18 = bssrdf_arg3_(q_5, 6u);
     const BssrdfFrame _e19 = bssrdf_frame(_e18);
     if ((op == BSSRDF_OP_PROBE_PDF)) {
         const float3 _e25 = bssrdf_arg3_(q_5, 9u);
         const float3 _e27 = bssrdf_arg3_(q_5, 12u);
-        const float _e28 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27);
+        const float _e28 = bssrdf_probe_pdf(t_29, _e16, _e19, _e25, _e27);
         out_1.lo.x = _e28;
         BssrdfOut _e29 = out_1;
         const BssrdfOut bssrdfout = _e29;
@@ -1724,7 +1765,7 @@ BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5)
     const float _e33 = bssrdf_arg(q_5, 12u);
     const float _e35 = bssrdf_arg(q_5, 13u);
     const float _e37 = bssrdf_arg(q_5, 14u);
-    const BssrdfProbe _e39 = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, float2(_e35, _e37));
+    const BssrdfProbe _e39 = bssrdf_sample_probe(t_29, _e16, _e19, _e31, _e33, float2(_e35, _e37));
     if ((op == BSSRDF_OP_PROBE_INDICES)) {
         out_1.lo.x = float(_e39.channel);
         out_1.lo.y = float(_e39.axis);
@@ -1739,7 +1780,7 @@ BssrdfOut bssrdf_run_probe(BssrdfTable t_27, BssrdfQuery q_5)
     return bssrdfout_2;
 }
 
-float2 bssrdf_run(BssrdfTable t_28, BssrdfQuery q_6)
+float2 bssrdf_run(BssrdfTable t_30, BssrdfQuery q_6)
 {
     BssrdfAlbedo a_13 = (BssrdfAlbedo)0;
 
@@ -1757,41 +1798,41 @@ float2 bssrdf_run(BssrdfTable t_28, BssrdfQuery q_6)
     switch(op_1) {
         case 0u: {
             BssrdfAlbedo _e17 = a_13;
-            const float _e18 = bssrdf_rho_eff(t_28, _e17);
+            const float _e18 = bssrdf_rho_eff(t_30, _e17);
             return float2(_e18, 0.0);
         }
         case 1u: {
             BssrdfAlbedo _e21 = a_13;
-            const float _e22 = bssrdf_pdf(t_28, _e21, _e8);
+            const float _e22 = bssrdf_pdf(t_30, _e21, _e8);
             return float2(_e22, 0.0);
         }
         case 2u: {
             BssrdfAlbedo _e25 = a_13;
-            const float _e26 = bssrdf_profile(t_28, _e25, _e8);
+            const float _e26 = bssrdf_profile(t_30, _e25, _e8);
             return float2(_e26, 0.0);
         }
         case 3u: {
             BssrdfAlbedo _e29 = a_13;
-            const float _e30 = bssrdf_cdf(t_28, _e29, _e8);
+            const float _e30 = bssrdf_cdf(t_30, _e29, _e8);
             return float2(_e30, 0.0);
         }
         case 4u: {
             BssrdfAlbedo _e33 = a_13;
-            const float _e34 = bssrdf_sample(t_28, _e33, _e8);
+            const float _e34 = bssrdf_sample(t_30, _e33, _e8);
             return float2(_e34, 0.0);
         }
         case 5u: {
             BssrdfAlbedo _e37 = a_13;
-            const float _e38 = bssrdf_r_max(t_28, _e37, _e8);
+            const float _e38 = bssrdf_r_max(t_30, _e37, _e8);
             return float2(_e38, 0.0);
         }
         case 6u: {
-            const BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_28, _e6);
+            const BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_30, _e6);
             return float2(_e41.albedo, _e41.absorption);
         }
         case 7u: {
             BssrdfAlbedo _e45 = a_13;
-            const float _e46 = bssrdf_r_end(t_28, _e45);
+            const float _e46 = bssrdf_r_end(t_30, _e45);
             return float2(_e46, 0.0);
         }
         case 8u:
@@ -1801,11 +1842,11 @@ float2 bssrdf_run(BssrdfTable t_28, BssrdfQuery q_6)
             const BssrdfMaterial _e53 = bssrdf_material(_e50, _e52);
             if ((op_1 == 8u)) {
                 const float _e57 = bssrdf_arg(q_6, 6u);
-                const BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_28, _e53, _e57);
+                const BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_30, _e53, _e57);
                 return float2(_e58.radius, float(_e58.channel));
             }
             const float _e64 = bssrdf_arg(q_6, 6u);
-            const float _e65 = bssrdf_pdf_radius(t_28, _e53, _e64);
+            const float _e65 = bssrdf_pdf_radius(t_30, _e53, _e64);
             return float2(_e65, 0.0);
         }
         default: {
@@ -1845,7 +1886,7 @@ void bssrdf_batch(uint3 gid : SV_DispatchThreadID, uint3 groups : SV_GroupID)
     bool local = (bool)0;
 
     const BssrdfTable _e2 = bssrdf_load();
-    uint n_3 = min(((NagaBufferLength(bssrdf_queries) - 0) / 64), ((NagaBufferLengthRW(bssrdf_results) - 0) / 32));
+    uint n_4 = min(((NagaBufferLength(bssrdf_queries) - 0) / 64), ((NagaBufferLengthRW(bssrdf_results) - 0) / 32));
     uint stride_1 = (groups.x * 64u);
     i = gid.x;
     uint2 loop_bound_8 = uint2(4294967295u, 4294967295u);
@@ -1859,7 +1900,7 @@ void bssrdf_batch(uint3 gid : SV_DispatchThreadID, uint3 groups : SV_GroupID)
         }
         loop_init_8 = false;
         uint _e13 = i;
-        if ((_e13 < n_3)) {
+        if ((_e13 < n_4)) {
         } else {
             break;
         }

@@ -389,8 +389,8 @@ float bssrdf_one_minus_exp_neg(
     float twopk = as_type<float>(static_cast<uint>(as_type<int>(as_type<uint>(127) + as_type<uint>(_e104))) << 23u);
     float _e111 = x_4;
     float _e112 = e_1;
-    float y = ((_e111 - _e112) + 1.0) * twopk;
-    return -((y - 1.0));
+    float y_1 = ((_e111 - _e112) + 1.0) * twopk;
+    return -((y_1 - 1.0));
 }
 
 float bssrdf_estrin8_(
@@ -819,12 +819,12 @@ BssrdfTaps bssrdf_taps(
     uint last = n - 1u;
     float _e7 = bssrdf_clamp_or(s_in, 0.0, last_f, 0.0);
     uint i_8 = metal::min(naga_f2u32(metal::rint(_e7 - 0.5)), last - 1u);
-    float t_29 = _e7 - static_cast<float>(i_8);
-    float t2_ = t_29 * t_29;
-    float t3_1 = (t_29 * t_29) * t_29;
-    r.w.x = 0.5 * ((-(t_29) + (2.0 * t2_)) - t3_1);
+    float t_31 = _e7 - static_cast<float>(i_8);
+    float t2_ = t_31 * t_31;
+    float t3_1 = (t_31 * t_31) * t_31;
+    r.w.x = 0.5 * ((-(t_31) + (2.0 * t2_)) - t3_1);
     r.w.y = 0.5 * ((2.0 - (5.0 * t2_)) + (3.0 * t3_1));
-    r.w.z = 0.5 * ((t_29 + (4.0 * t2_)) - (3.0 * t3_1));
+    r.w.z = 0.5 * ((t_31 + (4.0 * t2_)) - (3.0 * t3_1));
     r.w.w = 0.5 * (-(t2_) + t3_1);
     r.idx.x = (i_8 == 0u) ? 0u : (i_8 - 1u);
     r.idx.y = i_8;
@@ -1194,18 +1194,18 @@ float bssrdf_sample_row(
     float _e3 = bssrdf_unit(u_in);
     float _e4 = bssrdf_tau(_e3);
     float nu2_ = metal::min(_e4 * t_14.inv_tau_top, 1.0);
-    float s_2 = metal::sqrt(nu2_) * t_14.u_last;
-    if (s_2 >= 1.0) {
-        float _e18 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_2, bssrdf_table_words, _buffer_sizes);
+    float s_3 = metal::sqrt(nu2_) * t_14.u_last;
+    if (s_3 >= 1.0) {
+        float _e18 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_3, bssrdf_table_words, _buffer_sizes);
         stored = _e18;
     } else {
         float _e23 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, 1.0, bssrdf_table_words, _buffer_sizes);
-        stored = _e23 * (s_2 * s_2);
+        stored = _e23 * (s_3 * s_3);
     }
     float _e26 = stored;
     float _e28 = stored;
-    float y_1 = (t_14.origin_order == 1u) ? _e28 : (_e26 * nu2_);
-    return metal::sqrt(metal::clamp(y_1, 0.0, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE) * p_3.r_end;
+    float y_2 = (t_14.origin_order == 1u) ? _e28 : (_e26 * nu2_);
+    return metal::sqrt(metal::clamp(y_2, 0.0, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE) * p_3.r_end;
 }
 
 float bssrdf_sample(
@@ -1254,15 +1254,57 @@ float bssrdf_r_end(
     return _e5.r_end;
 }
 
-BssrdfAlbedo bssrdf_albedo_for_rho_eff(
+float bssrdf_inverse_albedo_node(
     BssrdfTable t_18,
+    int j,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    int n_3 = static_cast<int>(t_18.n_rho);
+    int k_3 = metal::clamp(j, 0, as_type<int>(as_type<uint>(n_3) - as_type<uint>(1)));
+    float _e11 = bssrdf_f32_at(t_18.inverse_albedo + static_cast<uint>(k_3), bssrdf_table_words, _buffer_sizes);
+    if (j < 0) {
+        float _e17 = bssrdf_f32_at(t_18.inverse_albedo + 1u, bssrdf_table_words, _buffer_sizes);
+        float _e21 = bssrdf_f32_at(t_18.inverse_albedo + 2u, bssrdf_table_words, _buffer_sizes);
+        return (3.0 * (_e11 - _e17)) + _e21;
+    }
+    if (j >= n_3) {
+        float _e32 = bssrdf_f32_at(t_18.inverse_albedo + static_cast<uint>(as_type<int>(as_type<uint>(n_3) - as_type<uint>(2))), bssrdf_table_words, _buffer_sizes);
+        float _e38 = bssrdf_f32_at(t_18.inverse_albedo + static_cast<uint>(as_type<int>(as_type<uint>(n_3) - as_type<uint>(3))), bssrdf_table_words, _buffer_sizes);
+        return (3.0 * (_e11 - _e32)) + _e38;
+    }
+    return _e11;
+}
+
+float bssrdf_inverse_albedo_cubic(
+    BssrdfTable t_19,
+    float s_2,
+    device type_1 const& bssrdf_table_words,
+    constant _mslBufferSizes& _buffer_sizes
+) {
+    uint i_9 = metal::min(naga_f2u32(metal::rint(s_2 - 0.5)), t_19.n_rho - 2u);
+    float f_4 = s_2 - static_cast<float>(i_9);
+    int j_1 = static_cast<int>(i_9);
+    float _e15 = bssrdf_inverse_albedo_node(t_19, as_type<int>(as_type<uint>(j_1) - as_type<uint>(1)), bssrdf_table_words, _buffer_sizes);
+    float _e16 = bssrdf_inverse_albedo_node(t_19, j_1, bssrdf_table_words, _buffer_sizes);
+    float _e19 = bssrdf_inverse_albedo_node(t_19, as_type<int>(as_type<uint>(j_1) + as_type<uint>(1)), bssrdf_table_words, _buffer_sizes);
+    float _e22 = bssrdf_inverse_albedo_node(t_19, as_type<int>(as_type<uint>(j_1) + as_type<uint>(2)), bssrdf_table_words, _buffer_sizes);
+    float b_5 = 0.5 * (_e19 - _e15);
+    float c_6 = 0.5 * ((((2.0 * _e15) - (5.0 * _e16)) + (4.0 * _e19)) - _e22);
+    float d_1 = 0.5 * (((-(_e15) + (3.0 * _e16)) - (3.0 * _e19)) + _e22);
+    return (_e16 + (f_4 * b_5)) + ((f_4 * f_4) * (c_6 + (f_4 * d_1)));
+}
+
+BssrdfAlbedo bssrdf_albedo_for_rho_eff(
+    BssrdfTable t_20,
     float rho,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
 ) {
     bool local_34 = {};
     bool local_35 = {};
-    if (!(!(t_18.ok))) {
+    float y = {};
+    if (!(!(t_20.ok))) {
         bool _e7 = bssrdf_is_nan(rho);
         local_34 = _e7;
     } else {
@@ -1282,24 +1324,31 @@ BssrdfAlbedo bssrdf_albedo_for_rho_eff(
     if (!(_e21)) {
         return BssrdfAlbedo {1.0, 0.0};
     }
-    float s_3 = metal::sqrt(rho * t_18.inv_rho_max) * t_18.rho_last;
-    if (!((s_3 < t_18.rho_last))) {
+    float s_4 = metal::sqrt(rho * t_20.inv_rho_max) * t_20.rho_last;
+    if (!((s_4 < t_20.rho_last))) {
         return BssrdfAlbedo {1.0, 0.0};
     }
-    BssrdfTaps _e40 = bssrdf_taps(s_3, t_18.rho_last, t_18.n_rho);
-    float _e43 = bssrdf_weighted(t_18.inverse_albedo, _e40, 1u, 0u, bssrdf_table_words, _buffer_sizes);
-    float y_2 = metal::clamp(_e43, 0.0, 1.0);
-    BssrdfAlbedo _e48 = bssrdf_albedo_from_absorption(y_2 * y_2);
-    return _e48;
+    if (t_20.n_rho <= 128u) {
+        float _e41 = bssrdf_inverse_albedo_cubic(t_20, s_4, bssrdf_table_words, _buffer_sizes);
+        y = _e41;
+    } else {
+        BssrdfTaps _e45 = bssrdf_taps(s_4, t_20.rho_last, t_20.n_rho);
+        float _e48 = bssrdf_weighted(t_20.inverse_albedo, _e45, 1u, 0u, bssrdf_table_words, _buffer_sizes);
+        y = _e48;
+    }
+    float _e49 = y;
+    float yc = metal::clamp(_e49, 0.0, 1.0);
+    BssrdfAlbedo _e54 = bssrdf_albedo_from_absorption(yc * yc);
+    return _e54;
 }
 
 float bssrdf_albedo_from_rho_eff(
-    BssrdfTable t_19,
+    BssrdfTable t_21,
     float rho_1,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
 ) {
-    BssrdfAlbedo _e2 = bssrdf_albedo_for_rho_eff(t_19, rho_1, bssrdf_table_words, _buffer_sizes);
+    BssrdfAlbedo _e2 = bssrdf_albedo_for_rho_eff(t_21, rho_1, bssrdf_table_words, _buffer_sizes);
     return _e2.albedo;
 }
 
@@ -1356,12 +1405,12 @@ BssrdfChannelU bssrdf_select_channel(
 ) {
     float _e4 = bssrdf_clamp_or(u_2, 0.0, 1.0, 0.0);
     float u3_ = _e4 * 3.0;
-    uint c_6 = (u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u);
-    return BssrdfChannelU {c_6, metal::clamp(u3_ - static_cast<float>(c_6), 0.0, 1.0)};
+    uint c_7 = (u3_ < 1.0) ? 0u : ((u3_ < 2.0) ? 1u : 2u);
+    return BssrdfChannelU {c_7, metal::clamp(u3_ - static_cast<float>(c_7), 0.0, 1.0)};
 }
 
 BssrdfChannelRadius bssrdf_sample_radius(
-    BssrdfTable t_20,
+    BssrdfTable t_22,
     BssrdfMaterial m_4,
     float u_3,
     device type_1 const& bssrdf_table_words,
@@ -1369,13 +1418,13 @@ BssrdfChannelRadius bssrdf_sample_radius(
 ) {
     BssrdfChannelU _e3 = bssrdf_select_channel(u_3);
     BssrdfAlbedo _e5 = bssrdf_material_albedo(m_4, _e3.channel);
-    float _e7 = bssrdf_sample(t_20, _e5, _e3.u, bssrdf_table_words, _buffer_sizes);
+    float _e7 = bssrdf_sample(t_22, _e5, _e3.u, bssrdf_table_words, _buffer_sizes);
     float r_10 = _e7 * m_4.inv_sigma_t[_e3.channel];
     return BssrdfChannelRadius {_e3.channel, r_10};
 }
 
 metal::float3 bssrdf_pdf_rgb(
-    BssrdfTable t_21,
+    BssrdfTable t_23,
     BssrdfMaterial m_5,
     float r_6,
     device type_1 const& bssrdf_table_words,
@@ -1400,12 +1449,12 @@ metal::float3 bssrdf_pdf_rgb(
         }
         {
             uint _e10 = c_3;
-            float s_4 = m_5.sigma_t[_e10];
+            float s_5 = m_5.sigma_t[_e10];
             uint _e12 = c_3;
             uint _e14 = c_3;
             BssrdfAlbedo _e15 = bssrdf_material_albedo(m_5, _e14);
-            float _e17 = bssrdf_pdf(t_21, _e15, r_6 * s_4, bssrdf_table_words, _buffer_sizes);
-            p_4[_e12] = s_4 * _e17;
+            float _e17 = bssrdf_pdf(t_23, _e15, r_6 * s_5, bssrdf_table_words, _buffer_sizes);
+            p_4[_e12] = s_5 * _e17;
         }
     }
     metal::float3 _e22 = p_4;
@@ -1413,13 +1462,13 @@ metal::float3 bssrdf_pdf_rgb(
 }
 
 float bssrdf_pdf_radius(
-    BssrdfTable t_22,
+    BssrdfTable t_24,
     BssrdfMaterial m_6,
     float r_7,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
 ) {
-    metal::float3 _e3 = bssrdf_pdf_rgb(t_22, m_6, r_7, bssrdf_table_words, _buffer_sizes);
+    metal::float3 _e3 = bssrdf_pdf_rgb(t_24, m_6, r_7, bssrdf_table_words, _buffer_sizes);
     return ((_e3.x + _e3.y) + _e3.z) / 3.0;
 }
 
@@ -1492,9 +1541,9 @@ BssrdfFrame bssrdf_frame(
     metal::float3 _e5 = bssrdf_unit_or(normal, metal::float3(0.0, 0.0, 1.0));
     float sgn = ((as_type<uint>(_e5.z) >> 31u) == 0u) ? 1.0 : -1.0;
     float _e18 = bssrdf_div(-1.0, sgn + _e5.z);
-    float b_5 = (_e5.x * _e5.y) * _e18;
-    f.tangent = metal::float3(1.0 + (((sgn * _e5.x) * _e5.x) * _e18), sgn * b_5, -(sgn) * _e5.x);
-    f.bitangent = metal::float3(b_5, sgn + ((_e5.y * _e5.y) * _e18), -(_e5.y));
+    float b_6 = (_e5.x * _e5.y) * _e18;
+    f.tangent = metal::float3(1.0 + (((sgn * _e5.x) * _e5.x) * _e18), sgn * b_6, -(sgn) * _e5.x);
+    f.bitangent = metal::float3(b_6, sgn + ((_e5.y * _e5.y) * _e18), -(_e5.y));
     f.normal = _e5;
     BssrdfFrame _e47 = f;
     return _e47;
@@ -1513,23 +1562,23 @@ metal::float3 bssrdf_to_local(
 metal::float2 bssrdf_sincos(
     float x_7
 ) {
-    float k_3 = metal::rint(x_7 * 0.63661975);
-    float r_11 = ((x_7 - (k_3 * 1.5703125)) - (k_3 * 0.0004837513)) - (k_3 * 0.0000000754979);
+    float k_4 = metal::rint(x_7 * 0.63661975);
+    float r_11 = ((x_7 - (k_4 * 1.5703125)) - (k_4 * 0.0004837513)) - (k_4 * 0.0000000754979);
     float z = r_11 * r_11;
-    float s_5 = r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296)))));
-    float c_7 = (1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 0.000024433157)))));
-    switch(naga_f2u32(k_3) & 3u) {
+    float s_6 = r_11 + ((r_11 * z) * (-0.16666655 + (z * (0.008332161 + (z * -0.00019515296)))));
+    float c_8 = (1.0 - (0.5 * z)) + ((z * z) * (0.041666646 + (z * (-0.0013887316 + (z * 0.000024433157)))));
+    switch(naga_f2u32(k_4) & 3u) {
         case 0u: {
-            return metal::float2(s_5, c_7);
+            return metal::float2(s_6, c_8);
         }
         case 1u: {
-            return metal::float2(c_7, -(s_5));
+            return metal::float2(c_8, -(s_6));
         }
         case 2u: {
-            return metal::float2(-(s_5), -(c_7));
+            return metal::float2(-(s_6), -(c_8));
         }
         default: {
-            return metal::float2(-(c_7), s_5);
+            return metal::float2(-(c_8), s_6);
         }
     }
 }
@@ -1554,7 +1603,7 @@ float bssrdf_axis_probability(
 }
 
 BssrdfProbeMaterial bssrdf_probe_material(
-    BssrdfTable t_23,
+    BssrdfTable t_25,
     BssrdfMaterial m_7,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
@@ -1580,13 +1629,13 @@ BssrdfProbeMaterial bssrdf_probe_material(
         {
             uint _e9 = c_4;
             BssrdfAlbedo _e10 = bssrdf_material_albedo(m_7, _e9);
-            float _e12 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE, bssrdf_table_words, _buffer_sizes);
+            float _e12 = bssrdf_r_max(t_25, _e10, BSSRDF_R_MAX_QUANTILE, bssrdf_table_words, _buffer_sizes);
             uint _e14 = c_4;
             uint _e17 = c_4;
             float _e19 = bssrdf_div(_e12, m_7.sigma_t[_e17]);
             pm.r_max[_e14] = _e19;
             uint _e21 = c_4;
-            float _e23 = bssrdf_cdf(t_23, _e10, _e12, bssrdf_table_words, _buffer_sizes);
+            float _e23 = bssrdf_cdf(t_25, _e10, _e12, bssrdf_table_words, _buffer_sizes);
             pm.kept[_e21] = metal::max(_e23, 0.5);
         }
     }
@@ -1595,7 +1644,7 @@ BssrdfProbeMaterial bssrdf_probe_material(
 }
 
 BssrdfProbe bssrdf_sample_probe(
-    BssrdfTable t_24,
+    BssrdfTable t_26,
     BssrdfProbeMaterial pm_1,
     BssrdfFrame f_2,
     metal::float3 p_in,
@@ -1611,13 +1660,13 @@ BssrdfProbe bssrdf_sample_probe(
     BssrdfAxisU _e6 = bssrdf_select_axis(u_axis);
     uint axis_1 = _e6.axis;
     BssrdfChannelU _e9 = bssrdf_select_channel(u_disk.x);
-    uint c_8 = _e9.channel;
+    uint c_9 = _e9.channel;
     float _e15 = bssrdf_clamp_or(_e9.u, 0.0, 1.0, 0.0);
-    float u_4 = _e15 * pm_1.kept[c_8];
-    BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_8);
-    float _e21 = bssrdf_sample(t_24, _e20, u_4, bssrdf_table_words, _buffer_sizes);
-    float r_12 = metal::min(_e21 * pm_1.m.inv_sigma_t[c_8], pm_1.r_max[c_8]);
-    float r_max = pm_1.r_max[c_8];
+    float u_4 = _e15 * pm_1.kept[c_9];
+    BssrdfAlbedo _e20 = bssrdf_material_albedo(pm_1.m, c_9);
+    float _e21 = bssrdf_sample(t_26, _e20, u_4, bssrdf_table_words, _buffer_sizes);
+    float r_12 = metal::min(_e21 * pm_1.m.inv_sigma_t[c_9], pm_1.r_max[c_9]);
+    float r_max = pm_1.r_max[c_9];
     float _e36 = bssrdf_clamp_or(u_disk.y, 0.0, 1.0, 0.0);
     float phi = BSSRDF_TWO_PI * _e36;
     metal::float2 _e38 = bssrdf_sincos(phi);
@@ -1645,7 +1694,7 @@ BssrdfProbe bssrdf_sample_probe(
     metal::float3 _e80 = a3_;
     probe.direction = _e80;
     probe.length = 2.0 * half_;
-    probe.channel = c_8;
+    probe.channel = c_9;
     probe.axis = axis_1;
     probe.radius = r_12;
     BssrdfProbe _e87 = probe;
@@ -1653,7 +1702,7 @@ BssrdfProbe bssrdf_sample_probe(
 }
 
 metal::float3 bssrdf_disk_pdf(
-    BssrdfTable t_25,
+    BssrdfTable t_27,
     BssrdfProbeMaterial pm_2,
     float r_8,
     device type_1 const& bssrdf_table_words,
@@ -1685,14 +1734,14 @@ metal::float3 bssrdf_disk_pdf(
             uint _e15 = c_5;
             if (r_8 < pm_2.r_max[_e15]) {
                 uint _e20 = c_5;
-                float s_6 = pm_2.m.sigma_t[_e20];
-                float _e26 = bssrdf_clamp_or(r_8 * s_6, BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000.0, BSSRDF_MIN_PROFILE_RADIUS);
+                float s_7 = pm_2.m.sigma_t[_e20];
+                float _e26 = bssrdf_clamp_or(r_8 * s_7, BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000.0, BSSRDF_MIN_PROFILE_RADIUS);
                 uint _e29 = c_5;
                 float rr = _e26 * pm_2.m.inv_sigma_t[_e29];
                 uint _e33 = c_5;
                 BssrdfAlbedo _e34 = bssrdf_material_albedo(pm_2.m, _e33);
-                float _e36 = bssrdf_pdf(t_25, _e34, rr * s_6, bssrdf_table_words, _buffer_sizes);
-                float pdf_1 = s_6 * _e36;
+                float _e36 = bssrdf_pdf(t_27, _e34, rr * s_7, bssrdf_table_words, _buffer_sizes);
+                float pdf_1 = s_7 * _e36;
                 float area = metal::min(pdf_1 / (BSSRDF_TWO_PI * rr), 340282350000000000000000000000000000000.0);
                 uint _e43 = c_5;
                 uint _e46 = c_5;
@@ -1705,7 +1754,7 @@ metal::float3 bssrdf_disk_pdf(
 }
 
 float bssrdf_probe_pdf(
-    BssrdfTable t_26,
+    BssrdfTable t_28,
     BssrdfProbeMaterial pm_3,
     BssrdfFrame f_3,
     metal::float3 offset_1,
@@ -1753,7 +1802,7 @@ float bssrdf_probe_pdf(
                 continue;
             }
             uint _e57 = axis;
-            metal::float3 _e59 = bssrdf_disk_pdf(t_26, pm_3, projected[_e57], bssrdf_table_words, _buffer_sizes);
+            metal::float3 _e59 = bssrdf_disk_pdf(t_28, pm_3, projected[_e57], bssrdf_table_words, _buffer_sizes);
             float _e60 = pdf;
             uint _e61 = axis;
             float _e62 = bssrdf_axis_probability(_e61);
@@ -1777,9 +1826,9 @@ float bssrdf_arg(
     BssrdfQuery q_3,
     uint i_6
 ) {
-    uint j = metal::min(i_6 + 1u, 15u);
-    metal::uint4 v_6 = (j < 4u) ? q_3.w0_ : ((j < 8u) ? q_3.w1_ : ((j < 12u) ? q_3.w2_ : q_3.w3_));
-    return as_type<float>(v_6[j & 3u]);
+    uint j_2 = metal::min(i_6 + 1u, 15u);
+    metal::uint4 v_6 = (j_2 < 4u) ? q_3.w0_ : ((j_2 < 8u) ? q_3.w1_ : ((j_2 < 12u) ? q_3.w2_ : q_3.w3_));
+    return as_type<float>(v_6[j_2 & 3u]);
 }
 
 metal::float3 bssrdf_arg3_(
@@ -1793,7 +1842,7 @@ metal::float3 bssrdf_arg3_(
 }
 
 BssrdfOut bssrdf_run_probe(
-    BssrdfTable t_27,
+    BssrdfTable t_29,
     BssrdfQuery q_5,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
@@ -1804,13 +1853,13 @@ BssrdfOut bssrdf_run_probe(
     metal::float3 _e12 = bssrdf_arg3_(q_5, 0u);
     metal::float3 _e14 = bssrdf_arg3_(q_5, 3u);
     BssrdfMaterial _e15 = bssrdf_material(_e12, _e14);
-    BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_27, _e15, bssrdf_table_words, _buffer_sizes);
+    BssrdfProbeMaterial _e16 = bssrdf_probe_material(t_29, _e15, bssrdf_table_words, _buffer_sizes);
     metal::float3 _e18 = bssrdf_arg3_(q_5, 6u);
     BssrdfFrame _e19 = bssrdf_frame(_e18);
     if (op == BSSRDF_OP_PROBE_PDF) {
         metal::float3 _e25 = bssrdf_arg3_(q_5, 9u);
         metal::float3 _e27 = bssrdf_arg3_(q_5, 12u);
-        float _e28 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27, bssrdf_table_words, _buffer_sizes);
+        float _e28 = bssrdf_probe_pdf(t_29, _e16, _e19, _e25, _e27, bssrdf_table_words, _buffer_sizes);
         out_1.lo.x = _e28;
         BssrdfOut _e29 = out_1;
         return _e29;
@@ -1819,7 +1868,7 @@ BssrdfOut bssrdf_run_probe(
     float _e33 = bssrdf_arg(q_5, 12u);
     float _e35 = bssrdf_arg(q_5, 13u);
     float _e37 = bssrdf_arg(q_5, 14u);
-    BssrdfProbe _e39 = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, metal::float2(_e35, _e37), bssrdf_table_words, _buffer_sizes);
+    BssrdfProbe _e39 = bssrdf_sample_probe(t_29, _e16, _e19, _e31, _e33, metal::float2(_e35, _e37), bssrdf_table_words, _buffer_sizes);
     if (op == BSSRDF_OP_PROBE_INDICES) {
         out_1.lo.x = static_cast<float>(_e39.channel);
         out_1.lo.y = static_cast<float>(_e39.axis);
@@ -1833,7 +1882,7 @@ BssrdfOut bssrdf_run_probe(
 }
 
 metal::float2 bssrdf_run(
-    BssrdfTable t_28,
+    BssrdfTable t_30,
     BssrdfQuery q_6,
     device type_1 const& bssrdf_table_words,
     constant _mslBufferSizes& _buffer_sizes
@@ -1853,41 +1902,41 @@ metal::float2 bssrdf_run(
     switch(op_1) {
         case 0u: {
             BssrdfAlbedo _e17 = a_13;
-            float _e18 = bssrdf_rho_eff(t_28, _e17, bssrdf_table_words, _buffer_sizes);
+            float _e18 = bssrdf_rho_eff(t_30, _e17, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e18, 0.0);
         }
         case 1u: {
             BssrdfAlbedo _e21 = a_13;
-            float _e22 = bssrdf_pdf(t_28, _e21, _e8, bssrdf_table_words, _buffer_sizes);
+            float _e22 = bssrdf_pdf(t_30, _e21, _e8, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e22, 0.0);
         }
         case 2u: {
             BssrdfAlbedo _e25 = a_13;
-            float _e26 = bssrdf_profile(t_28, _e25, _e8, bssrdf_table_words, _buffer_sizes);
+            float _e26 = bssrdf_profile(t_30, _e25, _e8, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e26, 0.0);
         }
         case 3u: {
             BssrdfAlbedo _e29 = a_13;
-            float _e30 = bssrdf_cdf(t_28, _e29, _e8, bssrdf_table_words, _buffer_sizes);
+            float _e30 = bssrdf_cdf(t_30, _e29, _e8, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e30, 0.0);
         }
         case 4u: {
             BssrdfAlbedo _e33 = a_13;
-            float _e34 = bssrdf_sample(t_28, _e33, _e8, bssrdf_table_words, _buffer_sizes);
+            float _e34 = bssrdf_sample(t_30, _e33, _e8, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e34, 0.0);
         }
         case 5u: {
             BssrdfAlbedo _e37 = a_13;
-            float _e38 = bssrdf_r_max(t_28, _e37, _e8, bssrdf_table_words, _buffer_sizes);
+            float _e38 = bssrdf_r_max(t_30, _e37, _e8, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e38, 0.0);
         }
         case 6u: {
-            BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_28, _e6, bssrdf_table_words, _buffer_sizes);
+            BssrdfAlbedo _e41 = bssrdf_albedo_for_rho_eff(t_30, _e6, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e41.albedo, _e41.absorption);
         }
         case 7u: {
             BssrdfAlbedo _e45 = a_13;
-            float _e46 = bssrdf_r_end(t_28, _e45, bssrdf_table_words, _buffer_sizes);
+            float _e46 = bssrdf_r_end(t_30, _e45, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e46, 0.0);
         }
         case 8u:
@@ -1897,11 +1946,11 @@ metal::float2 bssrdf_run(
             BssrdfMaterial _e53 = bssrdf_material(_e50, _e52);
             if (op_1 == 8u) {
                 float _e57 = bssrdf_arg(q_6, 6u);
-                BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_28, _e53, _e57, bssrdf_table_words, _buffer_sizes);
+                BssrdfChannelRadius _e58 = bssrdf_sample_radius(t_30, _e53, _e57, bssrdf_table_words, _buffer_sizes);
                 return metal::float2(_e58.radius, static_cast<float>(_e58.channel));
             }
             float _e64 = bssrdf_arg(q_6, 6u);
-            float _e65 = bssrdf_pdf_radius(t_28, _e53, _e64, bssrdf_table_words, _buffer_sizes);
+            float _e65 = bssrdf_pdf_radius(t_30, _e53, _e64, bssrdf_table_words, _buffer_sizes);
             return metal::float2(_e65, 0.0);
         }
         default: {
@@ -1924,7 +1973,7 @@ kernel void bssrdf_batch(
     BssrdfOut out = {};
     bool local = {};
     BssrdfTable _e2 = bssrdf_load(bssrdf_table_words, _buffer_sizes);
-    uint n_3 = metal::min(1 + (_buffer_sizes.size1 - 0 - 64) / 64, 1 + (_buffer_sizes.size2 - 0 - 32) / 32);
+    uint n_4 = metal::min(1 + (_buffer_sizes.size1 - 0 - 64) / 64, 1 + (_buffer_sizes.size2 - 0 - 32) / 32);
     uint stride_1 = groups.x * 64u;
     i = gid.x;
     uint2 loop_bound_8 = uint2(4294967295u);
@@ -1938,7 +1987,7 @@ kernel void bssrdf_batch(
         }
         loop_init_8 = false;
         uint _e13 = i;
-        if (_e13 < n_3) {
+        if (_e13 < n_4) {
         } else {
             break;
         }

@@ -359,8 +359,8 @@ fn bssrdf_one_minus_exp_neg(t: f32) -> f32 {
     let twopk: f32 = bitcast<f32>((u32((127i + _e104)) << 23u));
     let _e111: f32 = x_4;
     let _e112: f32 = e_1;
-    let y: f32 = (((_e111 - _e112) + 1f) * twopk);
-    return -((y - 1f));
+    let y_1: f32 = (((_e111 - _e112) + 1f) * twopk);
+    return -((y_1 - 1f));
 }
 
 fn bssrdf_estrin8_(c0_: f32, c1_: f32, c2_: f32, c3_: f32, c4_: f32, c5_: f32, c6_: f32, c7_: f32, m: f32) -> f32 {
@@ -747,12 +747,12 @@ fn bssrdf_taps(s_in: f32, last_f: f32, n: u32) -> BssrdfTaps {
     let last: u32 = (n - 1u);
     let _e7: f32 = bssrdf_clamp_or(s_in, 0f, last_f, 0f);
     let i_8: u32 = min(u32(round((_e7 - 0.5f))), (last - 1u));
-    let t_29: f32 = (_e7 - f32(i_8));
-    let t2_: f32 = (t_29 * t_29);
-    let t3_1: f32 = ((t_29 * t_29) * t_29);
-    r.w.x = (0.5f * ((-(t_29) + (2f * t2_)) - t3_1));
+    let t_31: f32 = (_e7 - f32(i_8));
+    let t2_: f32 = (t_31 * t_31);
+    let t3_1: f32 = ((t_31 * t_31) * t_31);
+    r.w.x = (0.5f * ((-(t_31) + (2f * t2_)) - t3_1));
     r.w.y = (0.5f * ((2f - (5f * t2_)) + (3f * t3_1)));
-    r.w.z = (0.5f * ((t_29 + (4f * t2_)) - (3f * t3_1)));
+    r.w.z = (0.5f * ((t_31 + (4f * t2_)) - (3f * t3_1)));
     r.w.w = (0.5f * (-(t2_) + t3_1));
     r.idx.x = select((i_8 - 1u), 0u, (i_8 == 0u));
     r.idx.y = i_8;
@@ -1039,18 +1039,18 @@ fn bssrdf_sample_row(t_14: BssrdfTable, p_3: BssrdfRow, u_in: f32) -> f32 {
     let _e3: f32 = bssrdf_unit(u_in);
     let _e4: f32 = bssrdf_tau(_e3);
     let nu2_: f32 = min((_e4 * t_14.inv_tau_top), 1f);
-    let s_2: f32 = (sqrt(nu2_) * t_14.u_last);
-    if (s_2 >= 1f) {
-        let _e18: f32 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_2);
+    let s_3: f32 = (sqrt(nu2_) * t_14.u_last);
+    if (s_3 >= 1f) {
+        let _e18: f32 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, s_3);
         stored = _e18;
     } else {
         let _e23: f32 = bssrdf_bicubic(t_14, t_14.inverse, t_14.n_u, p_3.taps, 1f);
-        stored = (_e23 * (s_2 * s_2));
+        stored = (_e23 * (s_3 * s_3));
     }
     let _e26: f32 = stored;
     let _e28: f32 = stored;
-    let y_1: f32 = select((_e26 * nu2_), _e28, (t_14.origin_order == 1u));
-    return (sqrt((clamp(y_1, 0f, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE)) * p_3.r_end);
+    let y_2: f32 = select((_e26 * nu2_), _e28, (t_14.origin_order == 1u));
+    return (sqrt((clamp(y_2, 0f, BSSRDF_INVERSE_SCALE) * BSSRDF_INV_INVERSE_SCALE)) * p_3.r_end);
 }
 
 fn bssrdf_sample(t_15: BssrdfTable, a_8: BssrdfAlbedo, u_1: f32) -> f32 {
@@ -1082,11 +1082,43 @@ fn bssrdf_r_end(t_17: BssrdfTable, a_10: BssrdfAlbedo) -> f32 {
     return _e5.r_end;
 }
 
-fn bssrdf_albedo_for_rho_eff(t_18: BssrdfTable, rho: f32) -> BssrdfAlbedo {
+fn bssrdf_inverse_albedo_node(t_18: BssrdfTable, j: i32) -> f32 {
+    let n_3: i32 = i32(t_18.n_rho);
+    let k_3: i32 = clamp(j, 0i, (n_3 - 1i));
+    let _e11: f32 = bssrdf_f32_at((t_18.inverse_albedo + u32(k_3)));
+    if (j < 0i) {
+        let _e17: f32 = bssrdf_f32_at((t_18.inverse_albedo + 1u));
+        let _e21: f32 = bssrdf_f32_at((t_18.inverse_albedo + 2u));
+        return ((3f * (_e11 - _e17)) + _e21);
+    }
+    if (j >= n_3) {
+        let _e32: f32 = bssrdf_f32_at((t_18.inverse_albedo + u32((n_3 - 2i))));
+        let _e38: f32 = bssrdf_f32_at((t_18.inverse_albedo + u32((n_3 - 3i))));
+        return ((3f * (_e11 - _e32)) + _e38);
+    }
+    return _e11;
+}
+
+fn bssrdf_inverse_albedo_cubic(t_19: BssrdfTable, s_2: f32) -> f32 {
+    let i_9: u32 = min(u32(round((s_2 - 0.5f))), (t_19.n_rho - 2u));
+    let f_4: f32 = (s_2 - f32(i_9));
+    let j_1: i32 = i32(i_9);
+    let _e15: f32 = bssrdf_inverse_albedo_node(t_19, (j_1 - 1i));
+    let _e16: f32 = bssrdf_inverse_albedo_node(t_19, j_1);
+    let _e19: f32 = bssrdf_inverse_albedo_node(t_19, (j_1 + 1i));
+    let _e22: f32 = bssrdf_inverse_albedo_node(t_19, (j_1 + 2i));
+    let b_5: f32 = (0.5f * (_e19 - _e15));
+    let c_6: f32 = (0.5f * ((((2f * _e15) - (5f * _e16)) + (4f * _e19)) - _e22));
+    let d_1: f32 = (0.5f * (((-(_e15) + (3f * _e16)) - (3f * _e19)) + _e22));
+    return ((_e16 + (f_4 * b_5)) + ((f_4 * f_4) * (c_6 + (f_4 * d_1))));
+}
+
+fn bssrdf_albedo_for_rho_eff(t_20: BssrdfTable, rho: f32) -> BssrdfAlbedo {
     var local_34: bool;
     var local_35: bool;
+    var y: f32;
 
-    if !(!(t_18.ok)) {
+    if !(!(t_20.ok)) {
         let _e7: bool = bssrdf_is_nan(rho);
         local_34 = _e7;
     } else {
@@ -1106,19 +1138,26 @@ fn bssrdf_albedo_for_rho_eff(t_18: BssrdfTable, rho: f32) -> BssrdfAlbedo {
     if !(_e21) {
         return BssrdfAlbedo(1f, 0f);
     }
-    let s_3: f32 = (sqrt((rho * t_18.inv_rho_max)) * t_18.rho_last);
-    if !((s_3 < t_18.rho_last)) {
+    let s_4: f32 = (sqrt((rho * t_20.inv_rho_max)) * t_20.rho_last);
+    if !((s_4 < t_20.rho_last)) {
         return BssrdfAlbedo(1f, 0f);
     }
-    let _e40: BssrdfTaps = bssrdf_taps(s_3, t_18.rho_last, t_18.n_rho);
-    let _e43: f32 = bssrdf_weighted(t_18.inverse_albedo, _e40, 1u, 0u);
-    let y_2: f32 = clamp(_e43, 0f, 1f);
-    let _e48: BssrdfAlbedo = bssrdf_albedo_from_absorption((y_2 * y_2));
-    return _e48;
+    if (t_20.n_rho <= 128u) {
+        let _e41: f32 = bssrdf_inverse_albedo_cubic(t_20, s_4);
+        y = _e41;
+    } else {
+        let _e45: BssrdfTaps = bssrdf_taps(s_4, t_20.rho_last, t_20.n_rho);
+        let _e48: f32 = bssrdf_weighted(t_20.inverse_albedo, _e45, 1u, 0u);
+        y = _e48;
+    }
+    let _e49: f32 = y;
+    let yc: f32 = clamp(_e49, 0f, 1f);
+    let _e54: BssrdfAlbedo = bssrdf_albedo_from_absorption((yc * yc));
+    return _e54;
 }
 
-fn bssrdf_albedo_from_rho_eff(t_19: BssrdfTable, rho_1: f32) -> f32 {
-    let _e2: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_19, rho_1);
+fn bssrdf_albedo_from_rho_eff(t_21: BssrdfTable, rho_1: f32) -> f32 {
+    let _e2: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_21, rho_1);
     return _e2.albedo;
 }
 
@@ -1163,19 +1202,19 @@ fn bssrdf_material_albedo(m_3: BssrdfMaterial, c_2: u32) -> BssrdfAlbedo {
 fn bssrdf_select_channel(u_2: f32) -> BssrdfChannelU {
     let _e4: f32 = bssrdf_clamp_or(u_2, 0f, 1f, 0f);
     let u3_: f32 = (_e4 * 3f);
-    let c_6: u32 = select(select(2u, 1u, (u3_ < 2f)), 0u, (u3_ < 1f));
-    return BssrdfChannelU(c_6, clamp((u3_ - f32(c_6)), 0f, 1f));
+    let c_7: u32 = select(select(2u, 1u, (u3_ < 2f)), 0u, (u3_ < 1f));
+    return BssrdfChannelU(c_7, clamp((u3_ - f32(c_7)), 0f, 1f));
 }
 
-fn bssrdf_sample_radius(t_20: BssrdfTable, m_4: BssrdfMaterial, u_3: f32) -> BssrdfChannelRadius {
+fn bssrdf_sample_radius(t_22: BssrdfTable, m_4: BssrdfMaterial, u_3: f32) -> BssrdfChannelRadius {
     let _e3: BssrdfChannelU = bssrdf_select_channel(u_3);
     let _e5: BssrdfAlbedo = bssrdf_material_albedo(m_4, _e3.channel);
-    let _e7: f32 = bssrdf_sample(t_20, _e5, _e3.u);
+    let _e7: f32 = bssrdf_sample(t_22, _e5, _e3.u);
     let r_10: f32 = (_e7 * m_4.inv_sigma_t[_e3.channel]);
     return BssrdfChannelRadius(_e3.channel, r_10);
 }
 
-fn bssrdf_pdf_rgb(t_21: BssrdfTable, m_5: BssrdfMaterial, r_6: f32) -> vec3<f32> {
+fn bssrdf_pdf_rgb(t_23: BssrdfTable, m_5: BssrdfMaterial, r_6: f32) -> vec3<f32> {
     var p_4: vec3<f32>;
     var c_3: u32 = 0u;
 
@@ -1187,12 +1226,12 @@ fn bssrdf_pdf_rgb(t_21: BssrdfTable, m_5: BssrdfMaterial, r_6: f32) -> vec3<f32>
         }
         {
             let _e10: u32 = c_3;
-            let s_4: f32 = m_5.sigma_t[_e10];
+            let s_5: f32 = m_5.sigma_t[_e10];
             let _e12: u32 = c_3;
             let _e14: u32 = c_3;
             let _e15: BssrdfAlbedo = bssrdf_material_albedo(m_5, _e14);
-            let _e17: f32 = bssrdf_pdf(t_21, _e15, (r_6 * s_4));
-            p_4[_e12] = (s_4 * _e17);
+            let _e17: f32 = bssrdf_pdf(t_23, _e15, (r_6 * s_5));
+            p_4[_e12] = (s_5 * _e17);
         }
         continuing {
             let _e20: u32 = c_3;
@@ -1203,8 +1242,8 @@ fn bssrdf_pdf_rgb(t_21: BssrdfTable, m_5: BssrdfMaterial, r_6: f32) -> vec3<f32>
     return _e22;
 }
 
-fn bssrdf_pdf_radius(t_22: BssrdfTable, m_6: BssrdfMaterial, r_7: f32) -> f32 {
-    let _e3: vec3<f32> = bssrdf_pdf_rgb(t_22, m_6, r_7);
+fn bssrdf_pdf_radius(t_24: BssrdfTable, m_6: BssrdfMaterial, r_7: f32) -> f32 {
+    let _e3: vec3<f32> = bssrdf_pdf_rgb(t_24, m_6, r_7);
     return (((_e3.x + _e3.y) + _e3.z) / 3f);
 }
 
@@ -1266,9 +1305,9 @@ fn bssrdf_frame(normal: vec3<f32>) -> BssrdfFrame {
     let _e5: vec3<f32> = bssrdf_unit_or(normal, vec3<f32>(0f, 0f, 1f));
     let sgn: f32 = select(-1f, 1f, ((bitcast<u32>(_e5.z) >> 31u) == 0u));
     let _e18: f32 = bssrdf_div(-1f, (sgn + _e5.z));
-    let b_5: f32 = ((_e5.x * _e5.y) * _e18);
-    f.tangent = vec3<f32>((1f + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_5), (-(sgn) * _e5.x));
-    f.bitangent = vec3<f32>(b_5, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
+    let b_6: f32 = ((_e5.x * _e5.y) * _e18);
+    f.tangent = vec3<f32>((1f + (((sgn * _e5.x) * _e5.x) * _e18)), (sgn * b_6), (-(sgn) * _e5.x));
+    f.bitangent = vec3<f32>(b_6, (sgn + ((_e5.y * _e5.y) * _e18)), -(_e5.y));
     f.normal = _e5;
     let _e47: BssrdfFrame = f;
     return _e47;
@@ -1282,23 +1321,23 @@ fn bssrdf_to_local(f_1: BssrdfFrame, v_3: vec3<f32>) -> vec3<f32> {
 }
 
 fn bssrdf_sincos(x_7: f32) -> vec2<f32> {
-    let k_3: f32 = round((x_7 * 0.63661975f));
-    let r_11: f32 = (((x_7 - (k_3 * 1.5703125f)) - (k_3 * 0.0004837513f)) - (k_3 * 0.0000000754979f));
+    let k_4: f32 = round((x_7 * 0.63661975f));
+    let r_11: f32 = (((x_7 - (k_4 * 1.5703125f)) - (k_4 * 0.0004837513f)) - (k_4 * 0.0000000754979f));
     let z: f32 = (r_11 * r_11);
-    let s_5: f32 = (r_11 + ((r_11 * z) * (-0.16666655f + (z * (0.008332161f + (z * -0.00019515296f))))));
-    let c_7: f32 = ((1f - (0.5f * z)) + ((z * z) * (0.041666646f + (z * (-0.0013887316f + (z * 0.000024433157f))))));
-    switch (u32(k_3) & 3u) {
+    let s_6: f32 = (r_11 + ((r_11 * z) * (-0.16666655f + (z * (0.008332161f + (z * -0.00019515296f))))));
+    let c_8: f32 = ((1f - (0.5f * z)) + ((z * z) * (0.041666646f + (z * (-0.0013887316f + (z * 0.000024433157f))))));
+    switch (u32(k_4) & 3u) {
         case 0u: {
-            return vec2<f32>(s_5, c_7);
+            return vec2<f32>(s_6, c_8);
         }
         case 1u: {
-            return vec2<f32>(c_7, -(s_5));
+            return vec2<f32>(c_8, -(s_6));
         }
         case 2u: {
-            return vec2<f32>(-(s_5), -(c_7));
+            return vec2<f32>(-(s_6), -(c_8));
         }
         default: {
-            return vec2<f32>(-(c_7), s_5);
+            return vec2<f32>(-(c_8), s_6);
         }
     }
 }
@@ -1318,7 +1357,7 @@ fn bssrdf_axis_probability(i_5: u32) -> f32 {
     return select(0.25f, 0.5f, (i_5 >= 2u));
 }
 
-fn bssrdf_probe_material(t_23: BssrdfTable, m_7: BssrdfMaterial) -> BssrdfProbeMaterial {
+fn bssrdf_probe_material(t_25: BssrdfTable, m_7: BssrdfMaterial) -> BssrdfProbeMaterial {
     var pm: BssrdfProbeMaterial;
     var c_4: u32 = 0u;
 
@@ -1332,13 +1371,13 @@ fn bssrdf_probe_material(t_23: BssrdfTable, m_7: BssrdfMaterial) -> BssrdfProbeM
         {
             let _e9: u32 = c_4;
             let _e10: BssrdfAlbedo = bssrdf_material_albedo(m_7, _e9);
-            let _e12: f32 = bssrdf_r_max(t_23, _e10, BSSRDF_R_MAX_QUANTILE);
+            let _e12: f32 = bssrdf_r_max(t_25, _e10, BSSRDF_R_MAX_QUANTILE);
             let _e14: u32 = c_4;
             let _e17: u32 = c_4;
             let _e19: f32 = bssrdf_div(_e12, m_7.sigma_t[_e17]);
             pm.r_max[_e14] = _e19;
             let _e21: u32 = c_4;
-            let _e23: f32 = bssrdf_cdf(t_23, _e10, _e12);
+            let _e23: f32 = bssrdf_cdf(t_25, _e10, _e12);
             pm.kept[_e21] = max(_e23, 0.5f);
         }
         continuing {
@@ -1350,7 +1389,7 @@ fn bssrdf_probe_material(t_23: BssrdfTable, m_7: BssrdfMaterial) -> BssrdfProbeM
     return _e29;
 }
 
-fn bssrdf_sample_probe(t_24: BssrdfTable, pm_1: BssrdfProbeMaterial, f_2: BssrdfFrame, p_in: vec3<f32>, u_axis: f32, u_disk: vec2<f32>) -> BssrdfProbe {
+fn bssrdf_sample_probe(t_26: BssrdfTable, pm_1: BssrdfProbeMaterial, f_2: BssrdfFrame, p_in: vec3<f32>, u_axis: f32, u_disk: vec2<f32>) -> BssrdfProbe {
     var a1_: vec3<f32>;
     var a2_: vec3<f32>;
     var a3_: vec3<f32>;
@@ -1359,13 +1398,13 @@ fn bssrdf_sample_probe(t_24: BssrdfTable, pm_1: BssrdfProbeMaterial, f_2: Bssrdf
     let _e6: BssrdfAxisU = bssrdf_select_axis(u_axis);
     let axis_1: u32 = _e6.axis;
     let _e9: BssrdfChannelU = bssrdf_select_channel(u_disk.x);
-    let c_8: u32 = _e9.channel;
+    let c_9: u32 = _e9.channel;
     let _e15: f32 = bssrdf_clamp_or(_e9.u, 0f, 1f, 0f);
-    let u_4: f32 = (_e15 * pm_1.kept[c_8]);
-    let _e20: BssrdfAlbedo = bssrdf_material_albedo(pm_1.m, c_8);
-    let _e21: f32 = bssrdf_sample(t_24, _e20, u_4);
-    let r_12: f32 = min((_e21 * pm_1.m.inv_sigma_t[c_8]), pm_1.r_max[c_8]);
-    let r_max: f32 = pm_1.r_max[c_8];
+    let u_4: f32 = (_e15 * pm_1.kept[c_9]);
+    let _e20: BssrdfAlbedo = bssrdf_material_albedo(pm_1.m, c_9);
+    let _e21: f32 = bssrdf_sample(t_26, _e20, u_4);
+    let r_12: f32 = min((_e21 * pm_1.m.inv_sigma_t[c_9]), pm_1.r_max[c_9]);
+    let r_max: f32 = pm_1.r_max[c_9];
     let _e36: f32 = bssrdf_clamp_or(u_disk.y, 0f, 1f, 0f);
     let phi: f32 = (BSSRDF_TWO_PI * _e36);
     let _e38: vec2<f32> = bssrdf_sincos(phi);
@@ -1393,14 +1432,14 @@ fn bssrdf_sample_probe(t_24: BssrdfTable, pm_1: BssrdfProbeMaterial, f_2: Bssrdf
     let _e80: vec3<f32> = a3_;
     probe.direction = _e80;
     probe.length = (2f * half);
-    probe.channel = c_8;
+    probe.channel = c_9;
     probe.axis = axis_1;
     probe.radius = r_12;
     let _e87: BssrdfProbe = probe;
     return _e87;
 }
 
-fn bssrdf_disk_pdf(t_25: BssrdfTable, pm_2: BssrdfProbeMaterial, r_8: f32) -> vec3<f32> {
+fn bssrdf_disk_pdf(t_27: BssrdfTable, pm_2: BssrdfProbeMaterial, r_8: f32) -> vec3<f32> {
     var d: vec3<f32> = vec3(0f);
     var c_5: u32 = 0u;
 
@@ -1419,14 +1458,14 @@ fn bssrdf_disk_pdf(t_25: BssrdfTable, pm_2: BssrdfProbeMaterial, r_8: f32) -> ve
             let _e15: u32 = c_5;
             if (r_8 < pm_2.r_max[_e15]) {
                 let _e20: u32 = c_5;
-                let s_6: f32 = pm_2.m.sigma_t[_e20];
-                let _e26: f32 = bssrdf_clamp_or((r_8 * s_6), BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000f, BSSRDF_MIN_PROFILE_RADIUS);
+                let s_7: f32 = pm_2.m.sigma_t[_e20];
+                let _e26: f32 = bssrdf_clamp_or((r_8 * s_7), BSSRDF_MIN_PROFILE_RADIUS, 340282350000000000000000000000000000000f, BSSRDF_MIN_PROFILE_RADIUS);
                 let _e29: u32 = c_5;
                 let rr: f32 = (_e26 * pm_2.m.inv_sigma_t[_e29]);
                 let _e33: u32 = c_5;
                 let _e34: BssrdfAlbedo = bssrdf_material_albedo(pm_2.m, _e33);
-                let _e36: f32 = bssrdf_pdf(t_25, _e34, (rr * s_6));
-                let pdf_1: f32 = (s_6 * _e36);
+                let _e36: f32 = bssrdf_pdf(t_27, _e34, (rr * s_7));
+                let pdf_1: f32 = (s_7 * _e36);
                 let area: f32 = min((pdf_1 / (BSSRDF_TWO_PI * rr)), 340282350000000000000000000000000000000f);
                 let _e43: u32 = c_5;
                 let _e46: u32 = c_5;
@@ -1442,7 +1481,7 @@ fn bssrdf_disk_pdf(t_25: BssrdfTable, pm_2: BssrdfProbeMaterial, r_8: f32) -> ve
     return _e54;
 }
 
-fn bssrdf_probe_pdf(t_26: BssrdfTable, pm_3: BssrdfProbeMaterial, f_3: BssrdfFrame, offset_1: vec3<f32>, normal_1: vec3<f32>) -> f32 {
+fn bssrdf_probe_pdf(t_28: BssrdfTable, pm_3: BssrdfProbeMaterial, f_3: BssrdfFrame, offset_1: vec3<f32>, normal_1: vec3<f32>) -> f32 {
     var local_38: bool;
     var pdf: f32 = 0f;
     var axis: u32 = 0u;
@@ -1475,7 +1514,7 @@ fn bssrdf_probe_pdf(t_26: BssrdfTable, pm_3: BssrdfProbeMaterial, f_3: BssrdfFra
                 continue;
             }
             let _e57: u32 = axis;
-            let _e59: vec3<f32> = bssrdf_disk_pdf(t_26, pm_3, projected[_e57]);
+            let _e59: vec3<f32> = bssrdf_disk_pdf(t_28, pm_3, projected[_e57]);
             let _e60: f32 = pdf;
             let _e61: u32 = axis;
             let _e62: f32 = bssrdf_axis_probability(_e61);
@@ -1498,9 +1537,9 @@ fn bssrdf_op(q_2: BssrdfQuery) -> u32 {
 }
 
 fn bssrdf_arg(q_3: BssrdfQuery, i_6: u32) -> f32 {
-    let j: u32 = min((i_6 + 1u), 15u);
-    let v_6: vec4<u32> = select(select(select(q_3.w3_, q_3.w2_, (j < 12u)), q_3.w1_, (j < 8u)), q_3.w0_, (j < 4u));
-    return bitcast<f32>(v_6[(j & 3u)]);
+    let j_2: u32 = min((i_6 + 1u), 15u);
+    let v_6: vec4<u32> = select(select(select(q_3.w3_, q_3.w2_, (j_2 < 12u)), q_3.w1_, (j_2 < 8u)), q_3.w0_, (j_2 < 4u));
+    return bitcast<f32>(v_6[(j_2 & 3u)]);
 }
 
 fn bssrdf_arg3_(q_4: BssrdfQuery, i_7: u32) -> vec3<f32> {
@@ -1510,7 +1549,7 @@ fn bssrdf_arg3_(q_4: BssrdfQuery, i_7: u32) -> vec3<f32> {
     return vec3<f32>(_e2, _e5, _e8);
 }
 
-fn bssrdf_run_probe(t_27: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
+fn bssrdf_run_probe(t_29: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
     var out_1: BssrdfOut = BssrdfOut(vec4(0f), vec4(0f));
 
     let _e8: u32 = bssrdf_op(q_5);
@@ -1518,13 +1557,13 @@ fn bssrdf_run_probe(t_27: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
     let _e12: vec3<f32> = bssrdf_arg3_(q_5, 0u);
     let _e14: vec3<f32> = bssrdf_arg3_(q_5, 3u);
     let _e15: BssrdfMaterial = bssrdf_material(_e12, _e14);
-    let _e16: BssrdfProbeMaterial = bssrdf_probe_material(t_27, _e15);
+    let _e16: BssrdfProbeMaterial = bssrdf_probe_material(t_29, _e15);
     let _e18: vec3<f32> = bssrdf_arg3_(q_5, 6u);
     let _e19: BssrdfFrame = bssrdf_frame(_e18);
     if (op == BSSRDF_OP_PROBE_PDF) {
         let _e25: vec3<f32> = bssrdf_arg3_(q_5, 9u);
         let _e27: vec3<f32> = bssrdf_arg3_(q_5, 12u);
-        let _e28: f32 = bssrdf_probe_pdf(t_27, _e16, _e19, _e25, _e27);
+        let _e28: f32 = bssrdf_probe_pdf(t_29, _e16, _e19, _e25, _e27);
         out_1.lo.x = _e28;
         let _e29: BssrdfOut = out_1;
         return _e29;
@@ -1533,7 +1572,7 @@ fn bssrdf_run_probe(t_27: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
     let _e33: f32 = bssrdf_arg(q_5, 12u);
     let _e35: f32 = bssrdf_arg(q_5, 13u);
     let _e37: f32 = bssrdf_arg(q_5, 14u);
-    let _e39: BssrdfProbe = bssrdf_sample_probe(t_27, _e16, _e19, _e31, _e33, vec2<f32>(_e35, _e37));
+    let _e39: BssrdfProbe = bssrdf_sample_probe(t_29, _e16, _e19, _e31, _e33, vec2<f32>(_e35, _e37));
     if (op == BSSRDF_OP_PROBE_INDICES) {
         out_1.lo.x = f32(_e39.channel);
         out_1.lo.y = f32(_e39.axis);
@@ -1546,7 +1585,7 @@ fn bssrdf_run_probe(t_27: BssrdfTable, q_5: BssrdfQuery) -> BssrdfOut {
     return _e64;
 }
 
-fn bssrdf_run(t_28: BssrdfTable, q_6: BssrdfQuery) -> vec2<f32> {
+fn bssrdf_run(t_30: BssrdfTable, q_6: BssrdfQuery) -> vec2<f32> {
     var a_13: BssrdfAlbedo;
 
     let _e2: u32 = bssrdf_op(q_6);
@@ -1563,41 +1602,41 @@ fn bssrdf_run(t_28: BssrdfTable, q_6: BssrdfQuery) -> vec2<f32> {
     switch op_1 {
         case 0u: {
             let _e17: BssrdfAlbedo = a_13;
-            let _e18: f32 = bssrdf_rho_eff(t_28, _e17);
+            let _e18: f32 = bssrdf_rho_eff(t_30, _e17);
             return vec2<f32>(_e18, 0f);
         }
         case 1u: {
             let _e21: BssrdfAlbedo = a_13;
-            let _e22: f32 = bssrdf_pdf(t_28, _e21, _e8);
+            let _e22: f32 = bssrdf_pdf(t_30, _e21, _e8);
             return vec2<f32>(_e22, 0f);
         }
         case 2u: {
             let _e25: BssrdfAlbedo = a_13;
-            let _e26: f32 = bssrdf_profile(t_28, _e25, _e8);
+            let _e26: f32 = bssrdf_profile(t_30, _e25, _e8);
             return vec2<f32>(_e26, 0f);
         }
         case 3u: {
             let _e29: BssrdfAlbedo = a_13;
-            let _e30: f32 = bssrdf_cdf(t_28, _e29, _e8);
+            let _e30: f32 = bssrdf_cdf(t_30, _e29, _e8);
             return vec2<f32>(_e30, 0f);
         }
         case 4u: {
             let _e33: BssrdfAlbedo = a_13;
-            let _e34: f32 = bssrdf_sample(t_28, _e33, _e8);
+            let _e34: f32 = bssrdf_sample(t_30, _e33, _e8);
             return vec2<f32>(_e34, 0f);
         }
         case 5u: {
             let _e37: BssrdfAlbedo = a_13;
-            let _e38: f32 = bssrdf_r_max(t_28, _e37, _e8);
+            let _e38: f32 = bssrdf_r_max(t_30, _e37, _e8);
             return vec2<f32>(_e38, 0f);
         }
         case 6u: {
-            let _e41: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_28, _e6);
+            let _e41: BssrdfAlbedo = bssrdf_albedo_for_rho_eff(t_30, _e6);
             return vec2<f32>(_e41.albedo, _e41.absorption);
         }
         case 7u: {
             let _e45: BssrdfAlbedo = a_13;
-            let _e46: f32 = bssrdf_r_end(t_28, _e45);
+            let _e46: f32 = bssrdf_r_end(t_30, _e45);
             return vec2<f32>(_e46, 0f);
         }
         case 8u, 9u: {
@@ -1606,11 +1645,11 @@ fn bssrdf_run(t_28: BssrdfTable, q_6: BssrdfQuery) -> vec2<f32> {
             let _e53: BssrdfMaterial = bssrdf_material(_e50, _e52);
             if (op_1 == 8u) {
                 let _e57: f32 = bssrdf_arg(q_6, 6u);
-                let _e58: BssrdfChannelRadius = bssrdf_sample_radius(t_28, _e53, _e57);
+                let _e58: BssrdfChannelRadius = bssrdf_sample_radius(t_30, _e53, _e57);
                 return vec2<f32>(_e58.radius, f32(_e58.channel));
             }
             let _e64: f32 = bssrdf_arg(q_6, 6u);
-            let _e65: f32 = bssrdf_pdf_radius(t_28, _e53, _e64);
+            let _e65: f32 = bssrdf_pdf_radius(t_30, _e53, _e64);
             return vec2<f32>(_e65, 0f);
         }
         default: {
@@ -1626,12 +1665,12 @@ fn bssrdf_batch(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_work
     var local: bool;
 
     let _e2: BssrdfTable = bssrdf_load();
-    let n_3: u32 = min(arrayLength((&bssrdf_queries)), arrayLength((&bssrdf_results)));
+    let n_4: u32 = min(arrayLength((&bssrdf_queries)), arrayLength((&bssrdf_results)));
     let stride_1: u32 = (groups.x * 64u);
     i = gid.x;
     loop {
         let _e13: u32 = i;
-        if (_e13 < n_3) {
+        if (_e13 < n_4) {
         } else {
             break;
         }
