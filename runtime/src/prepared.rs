@@ -47,7 +47,7 @@ use crate::math::{
     by_two_fours, exp_m1, floor_index, select, split_interval, split_interval4, sqrt, transpose,
 };
 use crate::math::{max_or_b, min_or_b};
-use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
+use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table, invert_rho_eff};
 use glam::Vec4;
 
 /// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or four lanes of one
@@ -661,17 +661,11 @@ impl<'s> PreparedTable<'s> {
     /// The albedo whose ρ_eff is `rho`, as [`Table::albedo_for_rho_eff`].
     #[inline]
     pub fn albedo_for_rho_eff(&self, rho: f32) -> Albedo {
-        if !(rho > 0.0) {
-            return Albedo::ZERO;
-        }
-        let s = sqrt(rho * self.c.inv_rho_max) * self.c.rho_last;
-        if !(s < self.c.rho_last) {
-            return Albedo::ONE;
-        }
-        let j = floor_index(s).min(self.c.rho_intervals - 1);
-        let c = self.inverse_albedo.get(j).copied().unwrap_or_default();
-        let y = cubic(c, s - j as f32).clamp(0.0, 1.0);
-        Albedo::from_absorption(y * y)
+        invert_rho_eff(rho, self.c.inv_rho_max, self.c.rho_last, |s| {
+            let j = floor_index(s).min(self.c.rho_intervals - 1);
+            let c = self.inverse_albedo.get(j).copied().unwrap_or_default();
+            cubic(c, s - j as f32)
+        })
     }
 
     /// The albedo whose ρ_eff is `rho`, as [`Table::albedo_from_rho_eff`].

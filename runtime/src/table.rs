@@ -517,25 +517,18 @@ impl<'a> Table<'a> {
     /// [`albedo_from_rho_eff`](Self::albedo_from_rho_eff) as an [`Albedo`]: the inverse holds
     /// √(1 − α'), so 1 − α' keeps its relative precision as ρ approaches ρ_eff(1).
     pub fn albedo_for_rho_eff(&self, rho: f32) -> Albedo {
-        if !(rho > 0.0) {
-            return Albedo::ZERO;
-        }
         let n = usize::from(self.header.n_rho);
-        // Nodes are uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'): both ends then smooth
-        // (α' ∝ ρ at the bottom, ρ_max − ρ ∝ √(1 − α') at the top).
-        let s = sqrt(rho * self.recip.rho_max) * self.recip.rho_last;
-        if !(s < self.recip.rho_last) {
-            return Albedo::ONE;
-        }
-        let y = match &self.inverse_albedo_cubics {
-            // s ∈ [0, N_ρ − 1) here.
-            Some(c) => c.at_inside(s),
-            None => self
-                .inverse_albedo
-                .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0),
-        }
-        .clamp(0.0, 1.0);
-        Albedo::from_absorption(y * y)
+        invert_rho_eff(
+            rho,
+            self.recip.rho_max,
+            self.recip.rho_last,
+            |s| match &self.inverse_albedo_cubics {
+                Some(c) => c.at_inside(s),
+                None => self
+                    .inverse_albedo
+                    .weighted(&taps_on(s, self.recip.rho_last, n), 1, 0),
+            },
+        )
     }
 
     /// Field `i` of the row records (row · ROW_FIELDS + field), for [`PreparedTable`].
@@ -640,6 +633,30 @@ pub(crate) fn radial(r: f32, inv_r0: f32, k: f32, inv_r_end: f32, inv_w_end: f32
     let w = l + k * r * inv_r_end;
     let dw = dl * inv_r0 + k * inv_r_end;
     (w * inv_w_end, dw * inv_w_end)
+}
+
+/// The albedo inversion's frame, shared by [`Table`] and
+/// [`PreparedTable`](crate::PreparedTable) so the two stay bit for bit: the inverse's nodes are
+/// uniform in σ = √(ρ/ρ_max) and hold y = √(1 − α'), both ends then smooth (α' ∝ ρ at the
+/// bottom, ρ_max − ρ ∝ √(1 − α') at the top). `root(s)` interpolates y at node position
+/// s ∈ [0, `rho_last`) (`rho_last` = N_ρ − 1, `inv_rho_max` = 1/ρ_max); ρ ≤ 0 or NaN gives 0,
+/// s at or beyond the last node 1.
+#[inline(always)]
+pub(crate) fn invert_rho_eff(
+    rho: f32,
+    inv_rho_max: f32,
+    rho_last: f32,
+    root: impl FnOnce(f32) -> f32,
+) -> Albedo {
+    if !(rho > 0.0) {
+        return Albedo::ZERO;
+    }
+    let s = sqrt(rho * inv_rho_max) * rho_last;
+    if !(s < rho_last) {
+        return Albedo::ONE;
+    }
+    let y = root(s).clamp(0.0, 1.0);
+    Albedo::from_absorption(y * y)
 }
 
 #[cfg(test)]
