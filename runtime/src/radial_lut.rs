@@ -8,10 +8,12 @@
 //! its exponent picks an octave, its mantissa a position in it; octave e is cut into 2^Kₑ
 //! equal sub-intervals (Kₑ chosen per octave at construction: enough for the source's own node
 //! spacing and for a decaying tail), so the interval is the mantissa's top Kₑ bits and the
-//! fraction in it the bits below; each interval holds the cubic through four equally spaced
-//! values of the physical quantity. A lookup is a few integer bit operations on one packed
-//! per-octave word (first interval, Kₑ), one table read, four coefficients and three
-//! multiply-adds: no float scale, offset or float → integer conversion on the chain.
+//! fraction t in it the bits below; each interval holds the cubic through four equally spaced
+//! values of the physical quantity, as a cubic in u = 1 + t (the float whose mantissa is those
+//! bits, so not even a subtraction forms it). A lookup is a few integer bit operations on one
+//! packed per-octave word (the first interval's byte offset, biased by the slot, and Kₑ), one
+//! table read, four coefficients and three multiply-adds: no float scale, offset or float →
+//! integer conversion on the chain.
 //!
 //! - [`RadialLut`]: the three channels' physical pdfs, and on the same intervals their
 //!   profiles R, over octaves of x = r/r₀ + 2⁻²⁴ (r₀ the smallest channel's physical warp
@@ -163,7 +165,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     ) -> Option<Intervals<L, N>> {
         let mut out = Intervals {
             coef: [[[0.0; L]; 4]; N],
-            octave: slots(&octave, octaves, Self::ZERO, slot),
+            octave: slots(&octave, octaves, Self::ZERO, Self::SHIFT, slot),
         };
         fill_pieces(octave, octaves, range, f, |i, c| {
             if let Some(slot) = out.coef.get_mut(i) {
@@ -173,49 +175,55 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         all_finite(&out.coef).then_some(out)
     }
 
-    /// `i` kept inside the table (it always is, by construction): a mask when N is a power of
-    /// two, which the compiler sees is in bounds (one AND, no comparison), else a clamp.
+    /// log₂ of an interval's bytes (16·L): `locate` forms the interval's byte offset, which
+    /// the address needs, rather than its number.
+    const SHIFT: u32 = 4 + L.trailing_zeros();
+
+    /// The interval whose byte offset (mod 2¹⁶) is `x` plus bits below [`SHIFT`](Self::SHIFT):
+    /// a mask, which also keeps it in the table (the compiler sees no bounds check, and the
+    /// shifts back and forth fold into the address).
     #[inline(always)]
-    fn index(i: u32) -> usize {
-        if N.is_power_of_two() {
-            i as usize & (N - 1)
-        } else {
-            (i as usize).min(Self::ZERO)
-        }
+    fn index(x: u32) -> usize {
+        const { assert!(L.is_power_of_two() && N.is_power_of_two() && (N << Self::SHIFT) <= 1 << 16) };
+        ((x & ((N as u32 - 1) << Self::SHIFT)) >> Self::SHIFT) as usize
     }
 
-    /// Interval and fraction at mantissa bits `m` (< 2²³) in the octave of slot `e` (a
-    /// float's top nine bits, or another index below [`SLOTS`]; wrapped).
+    /// Interval and position u ∈ [1, 2) in it (the coefficients are cubics in u) of float bits
+    /// `b`: its top nine bits pick the slot (a float's sign and biased exponent, or a slot
+    /// number put there), the rest are the mantissa.
     #[inline(always)]
-    fn locate(&self, e: usize, m: u32) -> (usize, f32) {
-        let word = self.octave[e & (SLOTS - 1)];
-        // Kₑ ≤ K_MAX by construction; the masks keep every shift in range regardless.
-        let k = (word >> 16) & 15;
-        let m = m & MANTISSA;
-        let j = m >> ((word >> 24) & 31);
-        // The bits below the top Kₑ, as a fraction in [0, 1): exact.
-        let t = f32::from_bits(((m << k) & MANTISSA) | ONE_BITS) - 1.0;
-        (Self::index((word & 0xffff) + j), t)
+    fn locate(&self, b: u32) -> (usize, f32) {
+        let word = self.octave[(b >> 23) as usize & (SLOTS - 1)];
+        // b >> (23 − Kₑ − SHIFT) is the slot's bits times 2^(Kₑ + SHIFT), plus the mantissa's
+        // top Kₑ bits times 2^SHIFT, plus lower bits; the word holds the octave's first byte
+        // offset less the first term (`slots`), so the wrapping sum, masked, is the interval's
+        // byte offset: no mask of the mantissa, no multiply by the interval's size.
+        let j = b >> ((word >> 24) & 31);
+        // The bits below the top Kₑ as the mantissa of u = 1 + t, t ∈ [0, 1) the fraction in
+        // the interval: exact, and no subtraction (the cubics are stored in u). The shift
+        // wraps at 32, which takes the word's Kₑ field alone: no mask.
+        let u = f32::from_bits((b.wrapping_shl(word >> 16) & MANTISSA) | ONE_BITS);
+        (Self::index(word.wrapping_add(j)), u)
     }
 
-    /// Lane `l` (clamped) alone, in the octave of slot `e`: four scalar loads, no work on the
-    /// other lanes.
+    /// Lane `l` (clamped) alone at float bits `b` (as [`locate`](Self::locate)): four scalar
+    /// loads, no work on the other lanes.
     #[inline(always)]
-    fn at_lane(&self, e: usize, m: u32, l: usize) -> f32 {
-        let (i, t) = self.locate(e, m);
+    fn at_lane(&self, b: u32, l: usize) -> f32 {
+        let (i, u) = self.locate(b);
         let l = l.min(L - 1);
         let [a, b, c, d] = &self.coef[i];
-        (a[l] + t * b[l]) + (t * t) * (c[l] + t * d[l])
+        (a[l] + u * b[l]) + (u * u) * (c[l] + u * d[l])
     }
 
-    /// The lanes' cubics in the octave of slot `e` at mantissa bits `m`.
+    /// The lanes' cubics at float bits `b` (as [`locate`](Self::locate)).
     #[inline(always)]
-    fn at(&self, e: usize, m: u32) -> [f32; L] {
-        let (i, t) = self.locate(e, m);
+    fn at(&self, b: u32) -> [f32; L] {
+        let (i, u) = self.locate(b);
         let [a, b, c, d] = &self.coef[i];
-        let t2 = t * t;
+        let u2 = u * u;
         // Estrin's scheme, lane by lane (one SIMD register for L = 4).
-        core::array::from_fn(|l| (a[l] + t * b[l]) + t2 * (c[l] + t * d[l]))
+        core::array::from_fn(|l| (a[l] + u * b[l]) + u2 * (c[l] + u * d[l]))
     }
 }
 
@@ -261,7 +269,7 @@ fn fill_pieces<const F: usize>(
             } else {
                 [at(t0), [0.0; F], [0.0; F], [0.0; F]]
             };
-            store(first + j, c);
+            store(first + j, in_u(c));
         }
     }
 }
@@ -273,26 +281,46 @@ fn fill_pieces<const F: usize>(
 fn all_finite<const L: usize>(coef: &[[[f32; L]; 4]]) -> bool {
     coef.iter().all(|c| {
         (0..L).all(|l| {
-            let sum: f64 = c.iter().map(|ck| f64::from(ck[l]).abs()).sum();
+            // Every partial sum of the evaluation at u ∈ [1, 2) is at most Σ |c_k| 2^k.
+            let sum: f64 = (0..4)
+                .map(|k| f64::from(c[k][l]).abs() * f64::from(1u8 << k))
+                .sum();
             sum <= f64::from(f32::MAX) / 2.0
         })
     })
 }
 
+/// Coefficients of p(t), t ∈ [0, 1] (per power, per lane), as those of q(u) = p(u − 1),
+/// u ∈ [1, 2): `Intervals::locate` gives u = 1 + t as the float whose mantissa is t's bits,
+/// so no subtraction is on the lookup's chain. (Each interval's function keeps its sign and
+/// varies little across it, so the shifted power basis costs a few ulps at most.)
+fn in_u<const F: usize>([a, b, c, d]: [[f64; F]; 4]) -> [[f64; F]; 4] {
+    [
+        core::array::from_fn(|l| ((a[l] - b[l]) + c[l]) - d[l]),
+        core::array::from_fn(|l| (b[l] - 2.0 * c[l]) + 3.0 * d[l]),
+        core::array::from_fn(|l| c[l] - 3.0 * d[l]),
+        d,
+    ]
+}
+
 /// Slots of an octave table: every value of a float's sign and exponent bits.
 const SLOTS: usize = 512;
 
-/// An octave's word: its first interval, Kₑ and 23 − Kₑ (the shift to its interval bits).
+/// An octave's word in a layout: its first interval (bits 0–15) and Kₑ (16–19).
 const fn word(first: u32, k: u32) -> u32 {
-    first | (k << 16) | ((23 - k) << 24)
+    first | (k << 16)
 }
 
 /// The slot table of `octave`'s first `octaves` words, octave e at `slot(e)` (every other slot
-/// the zero interval; a slot out of range is dropped, which leaves its octave unread).
+/// the zero interval; a slot out of range is dropped, which leaves its octave unread), in the
+/// form [`Intervals::locate`] reads for intervals of 2^`shift` bytes: at slot s, the first
+/// interval's byte offset less s·2^(Kₑ + shift) (mod 2¹⁶; `locate`'s bits shifted down by
+/// 23 − Kₑ − shift (bits 24–28) add it back), and Kₑ (bits 16–19).
 fn slots(
     octave: &[u32; OCTAVES],
     octaves: usize,
     zero: usize,
+    shift: u32,
     slot: impl Fn(usize) -> usize,
 ) -> [u32; SLOTS] {
     let mut out = [word(zero as u32, 0); SLOTS];
@@ -300,6 +328,11 @@ fn slots(
         if let Some(s) = out.get_mut(slot(e)) {
             *s = w;
         }
+    }
+    for (s, w) in out.iter_mut().enumerate() {
+        let k = (*w >> 16) & 15;
+        let first = ((*w & 0xffff) << shift).wrapping_sub((s as u32) << (k + shift)) & 0xffff;
+        *w = first | (k << 16) | ((23 - k - shift) << 24);
     }
     out
 }
@@ -316,34 +349,26 @@ const ONE_BITS: u32 = 0x3f80_0000;
 #[inline(always)]
 fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     lut: impl Fn(usize) -> &'l Intervals<L, N>,
-    e: [usize; W],
-    m: [u32; W],
+    b: [u32; W],
     l: usize,
 ) -> [f32; W] {
     let l = l.min(L - 1);
-    let word: [u32; W] = core::array::from_fn(|k| lut(k).octave[e[k] & (SLOTS - 1)]);
-    let kk: [u32; W] = core::array::from_fn(|k| (word[k] >> 16) & 15);
-    let mm: [u32; W] = core::array::from_fn(|k| m[k] & MANTISSA);
-    let j: [u32; W] = core::array::from_fn(|k| mm[k] >> ((word[k] >> 24) & 31));
-    let t: [f32; W] =
-        core::array::from_fn(|k| f32::from_bits(((mm[k] << kk[k]) & MANTISSA) | ONE_BITS) - 1.0);
+    let word: [u32; W] =
+        core::array::from_fn(|k| lut(k).octave[(b[k] >> 23) as usize & (SLOTS - 1)]);
+    let j: [u32; W] = core::array::from_fn(|k| b[k] >> ((word[k] >> 24) & 31));
+    let u: [f32; W] = core::array::from_fn(|k| {
+        f32::from_bits((b[k].wrapping_shl(word[k] >> 16) & MANTISSA) | ONE_BITS)
+    });
     let i: [usize; W] =
-        core::array::from_fn(|k| Intervals::<L, N>::index((word[k] & 0xffff) + j[k]));
+        core::array::from_fn(|k| Intervals::<L, N>::index(word[k].wrapping_add(j[k])));
     let c: [[f32; 4]; W] = core::array::from_fn(|k| {
         let [a, b, c, d] = &lut(k).coef[i[k]];
         [a[l], b[l], c[l], d[l]]
     });
     core::array::from_fn(|k| {
         let [a, b, cc, d] = c[k];
-        (a + t[k] * b) + (t[k] * t[k]) * (cc + t[k] * d)
+        (a + u[k] * b) + (u[k] * u[k]) * (cc + u[k] * d)
     })
-}
-
-/// Sign and biased exponent (the top nine bits: a slot) and mantissa bits of a float.
-#[inline(always)]
-fn split(x: f32) -> (u32, u32) {
-    let b = x.to_bits();
-    (b >> 23, b & MANTISSA)
 }
 
 /// Ln-change of a positive function over probes (zeros and non-finite values skipped).
@@ -447,9 +472,13 @@ impl RadialLut {
         let mut out = RadialLut {
             lut: Intervals {
                 coef: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
-                octave: slots(&octave, octaves, RGB_LUT_INTERVALS - 1, |e| {
-                    RADIAL_FIRST_SLOT + e
-                }),
+                octave: slots(
+                    &octave,
+                    octaves,
+                    RGB_LUT_INTERVALS - 1,
+                    Intervals::<4, RGB_LUT_INTERVALS>::SHIFT,
+                    |e| RADIAL_FIRST_SLOT + e,
+                ),
             },
             profile: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
             x_per_r: 1.0 / r0,
@@ -489,11 +518,10 @@ impl RadialLut {
     /// has one): the same operations per lane as [`pdf`](Self::pdf), so the same bits.
     #[inline(always)]
     pub(crate) fn pdf3(&self, r: f32) -> Vec4 {
-        let (e, m) = self.position(r);
-        let (i, t) = self.lut.locate(e, m);
+        let (i, u) = self.lut.locate(self.position(r));
         let [a, b, c, d] = self.lut.coef[i].map(Vec4::from_array);
-        let t2 = t * t;
-        let v = (a + t * b) + t2 * (c + t * d);
+        let u2 = u * u;
+        let v = (a + u * b) + u2 * (c + u * d);
         let rv = Vec4::splat(r);
         // max_or_b(v, 0) as a compare and select: a cubic between wildly different nodes of a
         // hostile table may dip below 0.
@@ -507,8 +535,7 @@ impl RadialLut {
     #[inline(always)]
     pub(crate) fn pdf(&self, c: usize, r: f32) -> f32 {
         let c = c.min(2);
-        let (e, m) = self.position(r);
-        let v = self.lut.at_lane(e, m, c);
+        let v = self.lut.at_lane(self.position(r), c);
         select((r >= 0.0) & (r < self.r_end[c]), max_or_b(v, 0.0), 0.0)
     }
 
@@ -518,23 +545,21 @@ impl RadialLut {
     pub(crate) fn profile(&self, c: usize, r: f32) -> f32 {
         let c = c.min(2);
         let r = max_or_b(r, self.r_min[c]);
-        let (e, m) = self.position(r);
-        let (i, t) = self.lut.locate(e, m);
+        let (i, u) = self.lut.locate(self.position(r));
         let [a, b, cc, d] = &self.profile[i];
-        let v = (a[c] + t * b[c]) + (t * t) * (cc[c] + t * d[c]);
-        // Finite already (the fit bounds every interval's coefficient sum, `all_finite`); the
+        let v = (a[c] + u * b[c]) + (u * u) * (cc[c] + u * d[c]);
+        // Finite already (the fit bounds every interval's weighted coefficient sum, `all_finite`); the
         // min to f32::MAX measured faster than none (8.7 → 7.9 ns: LLVM schedules it better).
         select(r < self.r_end[c], min_or_b(max_or_b(v, 0.0), f32::MAX), 0.0)
     }
 
-    /// Octave and mantissa bits of physical radius `r`.
+    /// The bits [`Intervals::locate`] reads at physical radius `r`.
     #[inline(always)]
-    fn position(&self, r: f32) -> (usize, u32) {
+    fn position(&self, r: f32) -> u32 {
         // x = r/r₀ + 2^−X_LOW keeps the relative precision of tiny radii down to 2^−X_LOW r₀
         // and needs no case for the first octave. r < 0, NaN and ∞ give octaves past the end
         // (a negative x's sign bit lands in the exponent), which hold the zero interval.
-        let (slot, m) = split(r * self.x_per_r + X_LOW_VALUE);
-        (slot as usize, m)
+        (r * self.x_per_r + X_LOW_VALUE).to_bits()
     }
 }
 
@@ -653,14 +678,13 @@ impl SampleLut {
         // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz); the smaller of the two is the
         // side's, with no select to become a branch.
         let w = max_or_b(min_or_b(u, 1.0 - u), self.floor[usize::from(high)]);
-        let (biased, m) = split(w);
-        // w's exponent is the slot, the side adds 256 (w > 0, so its sign bit is free): no
-        // branch on `high`, a coin flip for random u whose mispredicts cost more than this
+        // w's exponent is the slot, the side adds 256 in w's sign bit (w > 0, so it is free):
+        // no branch on `high`, a coin flip for random u whose mispredicts cost more than this
         // whole lookup. (An earlier form zeroed m below 2⁻²⁴ with a select, which LLVM made a
         // branch on `high` again; raising u to 2⁻²⁴ gives the same answer with no select.)
-        let o = (biased | (u32::from(high) << 8)) as usize;
+        let b = w.to_bits() | (u32::from(high) << 31);
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
-        max_or_b(self.lut.at(o, m)[0], 0.0)
+        max_or_b(self.lut.at(b)[0], 0.0)
     }
 
     /// [`sample`](Self::sample) of `W` random numbers at once, bit for bit (the same
@@ -686,11 +710,8 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
             lut(k).floor[usize::from(high[k])],
         )
     });
-    let bits: [u32; W] = core::array::from_fn(|k| w[k].to_bits());
-    let biased: [u32; W] = core::array::from_fn(|k| bits[k] >> 23);
-    let m: [u32; W] = core::array::from_fn(|k| bits[k] & MANTISSA);
-    let o: [usize; W] = core::array::from_fn(|k| (biased[k] | (u32::from(high[k]) << 8)) as usize);
-    let v = at_lanes(|k| &lut(k).lut, o, m, 0);
+    let b: [u32; W] = core::array::from_fn(|k| w[k].to_bits() | (u32::from(high[k]) << 31));
+    let v = at_lanes(|k| &lut(k).lut, b, 0);
     core::array::from_fn(|k| max_or_b(v[k], 0.0))
 }
 
