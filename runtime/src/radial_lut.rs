@@ -63,9 +63,11 @@ const PER_SOURCE_INTERVAL: f32 = 3.0;
 struct Intervals<const L: usize, const N: usize> {
     coef: [[[f32; L]; 4]; N],
     /// Per value of a float's top nine bits (sign and biased exponent, [`SLOTS`]): its
-    /// octave's word — first interval (bits 0–15), Kₑ (16–19), 23 − Kₑ (24–28). Slots that
-    /// hold no octave hold the zero interval with Kₑ = 0. Indexed by the bits themselves, so
-    /// a lookup needs no subtraction and no clamp of the exponent.
+    /// octave's word — the first interval's byte offset less the slot's bits times
+    /// 2^(Kₑ + [`SHIFT`](Self::SHIFT)) (bits 0–15, mod 2¹⁶), Kₑ (16–19), 23 − Kₑ − SHIFT
+    /// (24–28); see [`slots`]. Slots that hold no octave hold the zero interval with Kₑ = 0.
+    /// Indexed by the bits themselves, so a lookup needs no subtraction and no clamp of the
+    /// exponent.
     octave: [u32; SLOTS],
 }
 
