@@ -65,7 +65,7 @@ struct Intervals<const L: usize, const N: usize> {
     /// Per value of a float's top nine bits (sign and biased exponent, [`SLOTS`]): its
     /// octave's word — the first interval's byte offset less the slot's bits times
     /// 2^(Kₑ + [`SHIFT`](Self::SHIFT)) (bits 0–15, mod 2¹⁶), Kₑ (16–19), 23 − Kₑ − SHIFT
-    /// (24–28); see [`slots`]. Slots that hold no octave hold the zero interval with Kₑ = 0.
+    /// (24–28); see [`slots`](Self::slots). Slots that hold no octave hold the zero interval with Kₑ = 0.
     /// Indexed by the bits themselves, so a lookup needs no subtraction and no clamp of the
     /// exponent.
     octave: [u32; SLOTS],
@@ -167,7 +167,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     ) -> Option<Intervals<L, N>> {
         let mut out = Intervals {
             coef: [[[0.0; L]; 4]; N],
-            octave: slots(&octave, octaves, Self::ZERO, Self::SHIFT, slot),
+            octave: Self::slots(&octave, octaves, slot),
         };
         fill_pieces(octave, octaves, range, f, |i, c| {
             if let Some(slot) = out.coef.get_mut(i) {
@@ -188,6 +188,31 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
     fn index(x: u32) -> usize {
         const { assert!(L.is_power_of_two() && N.is_power_of_two() && (N << Self::SHIFT) <= 1 << 16) };
         ((x & ((N as u32 - 1) << Self::SHIFT)) >> Self::SHIFT) as usize
+    }
+
+    /// The slot table of `octave`'s first `octaves` words, octave e at `slot(e)` (every other
+    /// slot the zero interval; a slot out of range is dropped, which leaves its octave
+    /// unread), in the form [`locate`](Self::locate) reads: at slot s, the first interval's
+    /// byte offset less s·2^(Kₑ + SHIFT) (mod 2¹⁶; `locate`'s bits shifted down by
+    /// 23 − Kₑ − SHIFT, bits 24–28, add it back), and Kₑ (bits 16–19).
+    fn slots(
+        octave: &[u32; OCTAVES],
+        octaves: usize,
+        slot: impl Fn(usize) -> usize,
+    ) -> [u32; SLOTS] {
+        let mut out = [word(Self::ZERO as u32, 0); SLOTS];
+        for (e, &w) in octave.iter().enumerate().take(octaves) {
+            if let Some(s) = out.get_mut(slot(e)) {
+                *s = w;
+            }
+        }
+        let shift = Self::SHIFT;
+        for (s, w) in out.iter_mut().enumerate() {
+            let k = (*w >> 16) & 15;
+            let first = ((*w & 0xffff) << shift).wrapping_sub((s as u32) << (k + shift)) & 0xffff;
+            *w = first | (k << 16) | ((23 - k - shift) << 24);
+        }
+        out
     }
 
     /// Interval and position u ∈ [1, 2) in it (the coefficients are cubics in u) of float bits
@@ -294,8 +319,12 @@ fn all_finite<const L: usize>(coef: &[[[f32; L]; 4]]) -> bool {
 
 /// Coefficients of p(t), t ∈ [0, 1] (per power, per lane), as those of q(u) = p(u − 1),
 /// u ∈ [1, 2): `Intervals::locate` gives u = 1 + t as the float whose mantissa is t's bits,
-/// so no subtraction is on the lookup's chain. (Each interval's function keeps its sign and
-/// varies little across it, so the shifted power basis costs a few ulps at most.)
+/// so no subtraction is on the lookup's chain. Each interval's function keeps its sign and
+/// varies little across it, so the shifted basis costs a few ulps; only where a pdf falls to
+/// 0 at r = 0 (origin order 1, the first interval) does its relative error grow, as ulp/t,
+/// which stays below that interval's own quantisation of r (2⁻²⁴ r₀): worst 2.0 % over
+/// r ∈ [1e-14, 1e-6] on a dipole material, against 1.99 % with cubics in t; the engine tests'
+/// errors are unchanged.
 fn in_u<const F: usize>([a, b, c, d]: [[f64; F]; 4]) -> [[f64; F]; 4] {
     [
         core::array::from_fn(|l| ((a[l] - b[l]) + c[l]) - d[l]),
@@ -311,32 +340,6 @@ const SLOTS: usize = 512;
 /// An octave's word in a layout: its first interval (bits 0–15) and Kₑ (16–19).
 const fn word(first: u32, k: u32) -> u32 {
     first | (k << 16)
-}
-
-/// The slot table of `octave`'s first `octaves` words, octave e at `slot(e)` (every other slot
-/// the zero interval; a slot out of range is dropped, which leaves its octave unread), in the
-/// form [`Intervals::locate`] reads for intervals of 2^`shift` bytes: at slot s, the first
-/// interval's byte offset less s·2^(Kₑ + shift) (mod 2¹⁶; `locate`'s bits shifted down by
-/// 23 − Kₑ − shift (bits 24–28) add it back), and Kₑ (bits 16–19).
-fn slots(
-    octave: &[u32; OCTAVES],
-    octaves: usize,
-    zero: usize,
-    shift: u32,
-    slot: impl Fn(usize) -> usize,
-) -> [u32; SLOTS] {
-    let mut out = [word(zero as u32, 0); SLOTS];
-    for (e, &w) in octave.iter().enumerate().take(octaves) {
-        if let Some(s) = out.get_mut(slot(e)) {
-            *s = w;
-        }
-    }
-    for (s, w) in out.iter_mut().enumerate() {
-        let k = (*w >> 16) & 15;
-        let first = ((*w & 0xffff) << shift).wrapping_sub((s as u32) << (k + shift)) & 0xffff;
-        *w = first | (k << 16) | ((23 - k - shift) << 24);
-    }
-    out
 }
 
 /// The mantissa bits of an f32.
@@ -474,13 +477,9 @@ impl RadialLut {
         let mut out = RadialLut {
             lut: Intervals {
                 coef: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
-                octave: slots(
-                    &octave,
-                    octaves,
-                    RGB_LUT_INTERVALS - 1,
-                    Intervals::<4, RGB_LUT_INTERVALS>::SHIFT,
-                    |e| RADIAL_FIRST_SLOT + e,
-                ),
+                octave: Intervals::<4, RGB_LUT_INTERVALS>::slots(&octave, octaves, |e| {
+                    RADIAL_FIRST_SLOT + e
+                }),
             },
             profile: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
             x_per_r: 1.0 / r0,
@@ -550,8 +549,9 @@ impl RadialLut {
         let (i, u) = self.lut.locate(self.position(r));
         let [a, b, cc, d] = &self.profile[i];
         let v = (a[c] + u * b[c]) + (u * u) * (cc[c] + u * d[c]);
-        // Finite already (the fit bounds every interval's weighted coefficient sum, `all_finite`); the
-        // min to f32::MAX measured faster than none (8.7 → 7.9 ns: LLVM schedules it better).
+        // Finite already (the fit bounds every interval's weighted coefficient sum,
+        // `all_finite`); the min to f32::MAX measured faster than none (8.7 → 7.9 ns: LLVM
+        // schedules it better).
         select(r < self.r_end[c], min_or_b(max_or_b(v, 0.0), f32::MAX), 0.0)
     }
 
