@@ -141,13 +141,11 @@ pub(crate) struct RowConsts {
 pub struct Channel {
     profile: CubicRow,
     forward: CubicRow,
-    radius: CubicRow,
+    sampler: RadiusRow,
     c: RowConsts,
     inv_r0: f32,
     /// N_r − 1.
     r_nodes: f32,
-    /// N_u − 1.
-    u_nodes: f32,
 }
 
 /// Bytes of one [`Channel`].
@@ -156,21 +154,12 @@ pub const CHANNEL_BYTES: usize = core::mem::size_of::<Channel>();
 impl Channel {
     /// From blended node rows (Y of the inverse grid, as stored) and their constants.
     pub(crate) fn new(profile: &[f32], forward: &[f32], inverse: &[f32], c: RowConsts) -> Channel {
-        let n_u = inverse.len().min(ROW_CAP);
-        let scale = c.r_end / sqrt(INVERSE_SCALE);
-        let mut radius = [0.0f32; ROW_CAP];
-        for (j, (r, &g)) in radius.iter_mut().zip(inverse).enumerate() {
-            let nu = j as f32 / (n_u - 1) as f32;
-            let y = if c.order_one { g } else { g * nu * nu };
-            *r = sqrt(y.clamp(0.0, INVERSE_SCALE)) * scale;
-        }
         Channel {
             profile: CubicRow::from_nodes(profile),
             forward: CubicRow::from_nodes(forward),
-            radius: CubicRow::from_nodes(&radius[..n_u]),
+            sampler: RadiusRow::new(inverse, c.r_end, c.order_one, c.inv_tau_top),
             inv_r0: 1.0 / c.r0,
             r_nodes: (c.n_r - 1) as f32,
-            u_nodes: (n_u - 1) as f32,
             c,
         }
     }
@@ -203,24 +192,12 @@ impl Channel {
     /// The sampled radius at ν ∈ [0, 1] (what [`sample`](Self::sample) returns for the u
     /// whose ν it is), and ν in inverse-CDF node units.
     pub(crate) fn radius_at_nu(&self, nu: f32) -> f32 {
-        self.radius_at(nu * self.u_nodes)
-    }
-
-    /// The sampled radius at inverse-CDF position `s` = ν (N_u − 1). First interval: r ∝ s
-    /// for origin order 1 (Y ∝ ν²), ∝ s² for order 0 (Y/ν² ∝ ν²), as the table's power-law
-    /// first interval (see Table::sample).
-    #[inline(always)]
-    fn radius_at(&self, s: f32) -> f32 {
-        let first = self.radius.node(1) * select(self.c.order_one, s, s * s);
-        // Radii are interpolated directly: keep them in [0, r_end] as the table's are.
-        select(s >= 1.0, self.radius.at(s), first)
-            .max(0.0)
-            .min(self.c.r_end)
+        self.sampler.at_nu(nu)
     }
 
     /// ν in inverse-CDF node units.
     pub(crate) fn u_nodes(&self) -> f32 {
-        self.u_nodes
+        self.sampler.u_nodes
     }
 
     /// 1/τ_top.
@@ -281,12 +258,9 @@ impl Channel {
     /// (interpolating the radius rather than Y; see the type's docs).
     #[inline(always)]
     pub fn sample(&self, u: f32) -> f32 {
-        let (_, s) = crate::table::u_position(u, self.c.inv_tau_top, self.u_nodes);
-        self.radius_at(s)
+        self.sampler.sample(u)
     }
-}
 
-impl Channel {
     /// [`sample`](Self::sample) for `W` numbers at once (the loop body of
     /// [`Table::sample_many`], W = [`LANES`](crate::material::LANES)): the u → position
     /// arithmetic is written across the lanes, which the compiler runs as SIMD (SSE2, NEON,
@@ -294,25 +268,91 @@ impl Channel {
     /// arithmetic per lane as `sample`, so the same results, bit for bit.
     #[inline(always)]
     pub fn sample_lanes<const W: usize>(&self, u: &[f32; W]) -> [f32; W] {
+        self.sampler.sample_lanes(u)
+    }
+}
+
+/// One albedo's inverse CDF as a row of radii (r_end·√(Y/2¹⁵) at the table's inverse-CDF
+/// nodes, interpolated as cubics) with what the u → position step needs: a [`Channel`]'s
+/// sampler, and all [`Table::sample_many`] builds (a third of a channel's blending).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RadiusRow {
+    radius: CubicRow,
+    r_end: f32,
+    /// Origin order m is 1.
+    order_one: bool,
+    /// N_u − 1.
+    u_nodes: f32,
+    inv_tau_top: f32,
+}
+
+impl RadiusRow {
+    /// From the blended inverse-CDF row (Y as stored, at most [`ROW_CAP`] nodes) and its
+    /// row's constants.
+    pub(crate) fn new(inverse: &[f32], r_end: f32, order_one: bool, inv_tau_top: f32) -> Self {
+        let n_u = inverse.len().min(ROW_CAP);
+        let scale = r_end / sqrt(INVERSE_SCALE);
+        let mut radius = [0.0f32; ROW_CAP];
+        for (j, (r, &g)) in radius.iter_mut().zip(inverse).enumerate() {
+            let nu = j as f32 / (n_u - 1) as f32;
+            let y = if order_one { g } else { g * nu * nu };
+            *r = sqrt(y.clamp(0.0, INVERSE_SCALE)) * scale;
+        }
+        RadiusRow {
+            radius: CubicRow::from_nodes(&radius[..n_u]),
+            r_end,
+            order_one,
+            u_nodes: (n_u - 1) as f32,
+            inv_tau_top,
+        }
+    }
+
+    /// The sampled radius at ν ∈ [0, 1].
+    pub(crate) fn at_nu(&self, nu: f32) -> f32 {
+        self.at(nu * self.u_nodes)
+    }
+
+    /// The sampled radius at inverse-CDF position `s` = ν (N_u − 1). First interval: r ∝ s
+    /// for origin order 1 (Y ∝ ν²), ∝ s² for order 0 (Y/ν² ∝ ν²), as the table's power-law
+    /// first interval (see Table::sample).
+    #[inline(always)]
+    fn at(&self, s: f32) -> f32 {
+        let first = self.radius.node(1) * select(self.order_one, s, s * s);
+        // Radii are interpolated directly: keep them in [0, r_end] as the table's are.
+        select(s >= 1.0, self.radius.at(s), first)
+            .max(0.0)
+            .min(self.r_end)
+    }
+
+    /// [`at`](Self::at) of four positions, lane for lane the same operations.
+    #[inline(always)]
+    fn at4(&self, s: Vec4) -> Vec4 {
+        let node = Vec4::splat(self.radius.node(1));
+        let power = if self.order_one { s } else { s * s };
+        let first = node * power;
+        Vec4::select(s.cmpge(Vec4::ONE), self.radius.at4(s), first)
+            .max(Vec4::ZERO)
+            .min(Vec4::splat(self.r_end))
+    }
+
+    /// [`Channel::sample`].
+    #[inline(always)]
+    pub(crate) fn sample(&self, u: f32) -> f32 {
+        let (_, s) = crate::table::u_position(u, self.inv_tau_top, self.u_nodes);
+        self.at(s)
+    }
+
+    /// [`Channel::sample_lanes`].
+    #[inline(always)]
+    pub(crate) fn sample_lanes<const W: usize>(&self, u: &[f32; W]) -> [f32; W] {
         let s: [f32; W] = core::array::from_fn(|k| {
-            crate::table::u_position(u[k], self.c.inv_tau_top, self.u_nodes).1
+            crate::table::u_position(u[k], self.inv_tau_top, self.u_nodes).1
         });
         // The row reads four lanes at a time in SIMD registers, two such sets per step: per
         // lane, LLVM had left the gathered cubics scalar.
         let mut out = [0.0f32; W];
-        by_two_fours(&s, &mut out, |s| self.radius_at4(s), |s| self.radius_at(s));
+        by_two_fours(&s, &mut out, |s| self.at4(s), |s| self.at(s));
         out
-    }
-
-    /// [`radius_at`](Self::radius_at) of four positions, lane for lane the same operations.
-    #[inline(always)]
-    fn radius_at4(&self, s: Vec4) -> Vec4 {
-        let node = Vec4::splat(self.radius.node(1));
-        let power = if self.c.order_one { s } else { s * s };
-        let first = node * power;
-        Vec4::select(s.cmpge(Vec4::ONE), self.radius.at4(s), first)
-            .max(Vec4::ZERO)
-            .min(Vec4::splat(self.c.r_end))
     }
 }
 

@@ -417,15 +417,18 @@ impl<'a> Table<'a> {
     /// Many radii for one albedo (a kernel, a batch of probe rays for one material):
     /// `out[i]` = [`Table::channel`]`(albedo).sample(u[i])` for i below the shorter length.
     ///
-    /// The albedo's rows are blended once into a [`Channel`](crate::Channel) (when rows have
-    /// at most [`ROW_CAP`](crate::ROW_CAP) nodes, as every default table's do; otherwise this
-    /// is [`sample`](Self::sample) in a loop), then four numbers at a time go through the same
-    /// 1-D lookup (the u → position part on four lanes). The channel interpolates the radius between the table's
-    /// inverse-CDF nodes, so results equal [`sample`](Self::sample) at the nodes and within
-    /// its interpolation error between them (tested: |cdf(r) − u| within 1e-4 of the table's).
+    /// The albedo's inverse-CDF row alone is blended once into a channel's sampler (when rows
+    /// have at most [`ROW_CAP`](crate::ROW_CAP) nodes, as every default table's do; otherwise
+    /// this is [`sample`](Self::sample) in a loop), then four numbers at a time go through
+    /// the same 1-D lookup (the u → position part on four lanes). The channel interpolates
+    /// the radius between the table's inverse-CDF nodes, so results equal
+    /// [`sample`](Self::sample) at the nodes and within its interpolation error between them
+    /// (tested: |cdf(r) − u| within 1e-4 of the table's).
     pub fn sample_many(&self, albedo: impl Into<Albedo>, u: &[f32], out: &mut [f32]) {
         let albedo = albedo.into();
-        match self.channel(albedo) {
+        // The sampler alone: blending the profile and CDF rows too was 15 % of a 4096-number
+        // call.
+        match self.radius_row(albedo) {
             Some(c) => {
                 crate::material::many(u, out, |u| c.sample_lanes(u), |u| c.sample(u));
             }
@@ -459,18 +462,11 @@ impl<'a> Table<'a> {
         }
         let a = albedo;
         let p = self.row_params(a);
-        let mut rows = ([0.0f32; CAP], [0.0f32; CAP], [0.0f32; CAP]);
-        for (k, &w) in p.taps.0.iter().zip(&p.taps.1) {
-            if w != 0.0 {
-                for j in 0..nr {
-                    rows.0[j] += w * self.profile.at(*k, j);
-                    rows.1[j] += w * self.forward.at(*k, j);
-                }
-                for j in 0..nu {
-                    rows.2[j] += w * self.inverse.at(*k, j);
-                }
-            }
-        }
+        let rows = (
+            blend_grid(&self.profile, &p.taps, nr),
+            blend_grid(&self.forward, &p.taps, nr),
+            blend_grid(&self.inverse, &p.taps, nu),
+        );
         let c = crate::channel::RowConsts {
             albedo: a,
             rho_eff: self.rho_eff_at(a, &p.taps),
@@ -486,6 +482,29 @@ impl<'a> Table<'a> {
             inv_tau_top: self.recip.tau_top,
         };
         Some((rows.0, rows.1, rows.2, c))
+    }
+
+    /// The inverse-CDF row of `albedo` alone, as [`Channel`](crate::Channel)'s sampler (the
+    /// same bits as `channel(albedo)`'s), for [`sample_many`](Self::sample_many): a third of
+    /// [`blend`](Self::blend)'s work. `None` where `channel` is `None` (a row longer than
+    /// ROW_CAP nodes).
+    pub(crate) fn radius_row(&self, albedo: Albedo) -> Option<crate::channel::RadiusRow> {
+        let cap = crate::channel::ROW_CAP;
+        let (nr, nu) = (
+            usize::from(self.header.n_radius),
+            usize::from(self.header.n_u),
+        );
+        if nr > cap || nu > cap {
+            return None;
+        }
+        let p = self.row_params(albedo);
+        let inverse = blend_grid(&self.inverse, &p.taps, nu);
+        Some(crate::channel::RadiusRow::new(
+            &inverse[..nu],
+            p.r_end,
+            self.header.origin_order == 1,
+            self.recip.tau_top,
+        ))
     }
 
     /// The radius holding fraction `q` of the energy (probe-ray length, kernel size).
@@ -613,6 +632,24 @@ pub enum Section {
     Forward,
     /// INVERSE: the encoded inverse CDF.
     Inverse,
+}
+
+/// Grid `g`'s rows blended with the albedo taps `taps` into the first `n` (≤ ROW_CAP) nodes.
+fn blend_grid(
+    g: &Grid<'_>,
+    taps: &([usize; 4], [f32; 4]),
+    n: usize,
+) -> [f32; crate::channel::ROW_CAP] {
+    let mut row = [0.0f32; crate::channel::ROW_CAP];
+    for (k, &w) in taps.0.iter().zip(&taps.1) {
+        // Zero weights (the ends of the albedo axis) skip their row's decodes.
+        if w != 0.0 {
+            for (j, v) in row.iter_mut().enumerate().take(n) {
+                *v += w * g.at(*k, j);
+            }
+        }
+    }
+    row
 }
 
 /// u → (ν², column position s = ν·`nodes`) on the inverse-CDF axis, u clamped into [0, 1]

@@ -27,8 +27,8 @@ fn sample_into_is_the_scalar_call() {
 
 #[test]
 fn sample_many_is_the_prepared_channel() {
-    // sample_many blends the albedo's rows once (Table::channel) and answers every u from that
-    // channel: bit for bit the channel's scalar sample, and as good an inverse
+    // sample_many blends the albedo's inverse-CDF row once (Table::channel's sampler alone)
+    // and answers every u from it: bit for bit the channel's scalar sample, and as good an inverse
     // of the table's cdf as the table's own sample (within 1e-4 of its error).
     for bytes in TABLES {
         let t = Table::from_bytes(bytes).unwrap();
