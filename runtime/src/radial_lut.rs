@@ -215,21 +215,41 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         out
     }
 
+    /// For float bits `b` and their octave's `word`: j = b >> (23 − Kₑ − SHIFT), the slot's
+    /// bits times 2^(Kₑ + SHIFT) plus the mantissa's top Kₑ bits times 2^SHIFT plus lower bits
+    /// (the word holds the octave's first byte offset less the first term, [`slots`], so the
+    /// wrapping sum, masked, is the interval's byte offset: no mask of the mantissa, no
+    /// multiply by the interval's size); and b shifted up by Kₑ, whose low 23 bits are the
+    /// fraction's. Both shifts wrap (at 64 or 32), which takes the word's Kₑ field alone.
+    ///
+    /// [`slots`]: Self::slots
+    #[inline(always)]
+    fn interval_bits(b: u32, word: u32) -> (u32, u32) {
+        // Where 64-bit shifts are single instructions one variable shift serves both: b·2^Kₑ
+        // in 64 bits loses no bit, and shifted down by the constant 23 − SHIFT it is j
+        // (`Material`'s pdf, profile and sample 2–4 % faster on x86-64, its RGB step 7 %,
+        // than with the two variable shifts below, each count moved into `cl`).
+        #[cfg(target_pointer_width = "64")]
+        {
+            let shifted = u64::from(b).wrapping_shl(word >> 16);
+            ((shifted >> (23 - Self::SHIFT)) as u32, shifted as u32)
+        }
+        #[cfg(not(target_pointer_width = "64"))]
+        {
+            (b >> ((word >> 24) & 31), b.wrapping_shl(word >> 16))
+        }
+    }
+
     /// Interval and position u ∈ [1, 2) in it (the coefficients are cubics in u) of float bits
     /// `b`: its top nine bits pick the slot (a float's sign and biased exponent, or a slot
     /// number put there), the rest are the mantissa.
     #[inline(always)]
     fn locate(&self, b: u32) -> (usize, f32) {
         let word = self.octave[(b >> 23) as usize & (SLOTS - 1)];
-        // b >> (23 − Kₑ − SHIFT) is the slot's bits times 2^(Kₑ + SHIFT), plus the mantissa's
-        // top Kₑ bits times 2^SHIFT, plus lower bits; the word holds the octave's first byte
-        // offset less the first term (`slots`), so the wrapping sum, masked, is the interval's
-        // byte offset: no mask of the mantissa, no multiply by the interval's size.
-        let j = b >> ((word >> 24) & 31);
+        let (j, t_bits) = Self::interval_bits(b, word);
         // The bits below the top Kₑ as the mantissa of u = 1 + t, t ∈ [0, 1) the fraction in
-        // the interval: exact, and no subtraction (the cubics are stored in u). The shift
-        // wraps at 32, which takes the word's Kₑ field alone: no mask.
-        let u = f32::from_bits((b.wrapping_shl(word >> 16) & MANTISSA) | ONE_BITS);
+        // the interval: exact, and no subtraction (the cubics are stored in u).
+        let u = f32::from_bits((t_bits & MANTISSA) | ONE_BITS);
         (Self::index(word.wrapping_add(j)), u)
     }
 
