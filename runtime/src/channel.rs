@@ -261,8 +261,8 @@ impl Channel {
         self.sampler.sample(u)
     }
 
-    /// [`sample`](Self::sample) for `W` numbers at once (the loop body of
-    /// [`Table::sample_many`], W = [`LANES`](crate::material::LANES)): the u → position
+    /// [`sample`](Self::sample) for `W` numbers at once (what [`Table::sample_many`] runs per
+    /// step, W = [`LANES`](crate::material::LANES), on the same sampler): the u → position
     /// arithmetic is written across the lanes, which the compiler runs as SIMD (SSE2, NEON,
     /// simd128: no `unsafe`, no target features), then each lane reads its row. The same
     /// arithmetic per lane as `sample`, so the same results, bit for bit.

@@ -236,7 +236,7 @@ impl<const L: usize, const N: usize> Intervals<L, N> {
         }
         #[cfg(not(target_pointer_width = "64"))]
         {
-            (b >> ((word >> 24) & 31), b.wrapping_shl(word >> 16))
+            two_shifts(b, word)
         }
     }
 
@@ -362,6 +362,15 @@ const fn word(first: u32, k: u32) -> u32 {
     first | (k << 16)
 }
 
+/// [`Intervals::interval_bits`] by two 32-bit variable shifts, the right shift's count from the
+/// word's top field (bits 24–28): the 32-bit targets' form, and `at_lanes`' on every target
+/// (there the 64-bit form's constant shift let LLVM vectorise the index arithmetic and take the
+/// indices out lane by lane, slower).
+#[inline(always)]
+fn two_shifts(b: u32, word: u32) -> (u32, u32) {
+    (b >> ((word >> 24) & 31), b.wrapping_shl(word >> 16))
+}
+
 /// The mantissa bits of an f32.
 const MANTISSA: u32 = 0x007f_ffff;
 /// The bits of 1.0.
@@ -380,10 +389,9 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     let l = l.min(L - 1);
     let word: [u32; W] =
         core::array::from_fn(|k| lut(k).octave[(b[k] >> 23) as usize & (SLOTS - 1)]);
-    let j: [u32; W] = core::array::from_fn(|k| b[k] >> ((word[k] >> 24) & 31));
-    let u: [f32; W] = core::array::from_fn(|k| {
-        f32::from_bits((b[k].wrapping_shl(word[k] >> 16) & MANTISSA) | ONE_BITS)
-    });
+    let bits: [(u32, u32); W] = core::array::from_fn(|k| two_shifts(b[k], word[k]));
+    let j: [u32; W] = core::array::from_fn(|k| bits[k].0);
+    let u: [f32; W] = core::array::from_fn(|k| f32::from_bits((bits[k].1 & MANTISSA) | ONE_BITS));
     let i: [usize; W] =
         core::array::from_fn(|k| Intervals::<L, N>::index(word[k].wrapping_add(j[k])));
     let c: [[f32; 4]; W] = core::array::from_fn(|k| {

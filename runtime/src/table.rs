@@ -440,6 +440,17 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// Nodes per radial and per inverse-CDF row, `None` when either is above ROW_CAP (no
+    /// channel then: [`blend`](Self::blend) and [`radius_row`](Self::radius_row) agree).
+    fn row_lengths(&self) -> Option<(usize, usize)> {
+        let (nr, nu) = (
+            usize::from(self.header.n_radius),
+            usize::from(self.header.n_u),
+        );
+        let cap = crate::channel::ROW_CAP;
+        (nr <= cap && nu <= cap).then_some((nr, nu))
+    }
+
     /// The grids' rows at `albedo` blended into node arrays (first `n_r` / `n_u` values used)
     /// with the row constants; `None` when a row has more than ROW_CAP nodes.
     #[allow(clippy::type_complexity)]
@@ -452,14 +463,7 @@ impl<'a> Table<'a> {
         [f32; crate::channel::ROW_CAP],
         crate::channel::RowConsts,
     )> {
-        const CAP: usize = crate::channel::ROW_CAP;
-        let (nr, nu) = (
-            usize::from(self.header.n_radius),
-            usize::from(self.header.n_u),
-        );
-        if nr > CAP || nu > CAP {
-            return None;
-        }
+        let (nr, nu) = self.row_lengths()?;
         let a = albedo;
         let p = self.row_params(a);
         let rows = (
@@ -489,14 +493,7 @@ impl<'a> Table<'a> {
     /// [`blend`](Self::blend)'s work. `None` where `channel` is `None` (a row longer than
     /// ROW_CAP nodes).
     pub(crate) fn radius_row(&self, albedo: Albedo) -> Option<crate::channel::RadiusRow> {
-        let cap = crate::channel::ROW_CAP;
-        let (nr, nu) = (
-            usize::from(self.header.n_radius),
-            usize::from(self.header.n_u),
-        );
-        if nr > cap || nu > cap {
-            return None;
-        }
+        let (_, nu) = self.row_lengths()?;
         let p = self.row_params(albedo);
         let inverse = blend_grid(&self.inverse, &p.taps, nu);
         Some(crate::channel::RadiusRow::new(
