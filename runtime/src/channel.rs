@@ -33,8 +33,6 @@ pub(crate) struct CubicRow {
     c: [[f32; 4]; ROW_CAP],
     /// n − 1 as f32 (the last position).
     last: f32,
-    /// n − 2 (the last interval).
-    last_interval: usize,
     /// n − 2 as f32 (what the interval split clamps the fraction's base to).
     last_interval_f: f32,
 }
@@ -54,7 +52,6 @@ impl CubicRow {
         CubicRow {
             c,
             last: (n - 1) as f32,
-            last_interval: n - 2,
             last_interval_f: (n - 2) as f32,
         }
     }
@@ -72,8 +69,9 @@ impl CubicRow {
     pub(crate) fn at_inside(&self, s: f32) -> f32 {
         // The fraction in floats beside the index (no int → float conversion on the chain);
         // the same i and t as ⌊s⌋ clamped to the last interval.
-        let (i, t) = split_interval(s, self.last_interval, self.last_interval_f);
-        let [a, b, c, d] = self.c[i.min(ROW_CAP - 1)];
+        let (i, t) = split_interval(s, self.last_interval_f);
+        // (A mask, as in at4: it changes nothing for s in the row.)
+        let [a, b, c, d] = self.c[i & (ROW_CAP - 1)];
         // Estrin's scheme (a + tb) + t²(c + td): shorter dependency chain than Horner.
         (a + t * b) + (t * t) * (c + t * d)
     }
@@ -85,8 +83,8 @@ impl CubicRow {
     pub(crate) fn at4(&self, s: Vec4) -> Vec4 {
         let s = s.max(Vec4::ZERO).min(Vec4::splat(self.last));
         let (i, t) = split_interval4(s, self.last_interval_f);
-        // (ROW_CAP is a power of two above last_interval: the mask changes nothing but drops
-        // a bounds check.)
+        // (ROW_CAP is a power of two above the last interval: the mask changes nothing but
+        // drops a bounds check.)
         let [a, b, c, d] = transpose(i.map(|i| self.c[i & (ROW_CAP - 1)]));
         (a + t * b) + (t * t) * (c + t * d)
     }

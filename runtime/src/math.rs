@@ -72,15 +72,19 @@ pub(crate) fn floor_index(s: f32) -> usize {
 }
 
 /// The interval of position `s` ∈ [0, 2²¹) and the fraction in it: j = [`floor_index`]`(s)`
-/// clamped to `last` (the last interval, `last_f` as f32) and s − j, the fraction computed
-/// in floats beside the integer index, so no integer → float conversion sits on the chain.
+/// clamped to the last interval `last_f` and s − j, the fraction computed in floats beside
+/// the integer index, so no integer → float conversion sits on the chain. The clamp is a
+/// float min before the rounding (s − ½ beyond the last interval's start rounds to that start
+/// or past it), not an integer min after it: no compare on the index. For s < −½ the index
+/// is out of any row (callers clamp s, or mask the index, or read out of range as zeros).
 #[inline(always)]
-pub(crate) fn split_interval(s: f32, last: usize, last_f: f32) -> (usize, f32) {
+pub(crate) fn split_interval(s: f32, last_f: f32) -> (usize, f32) {
     const ROUND: f32 = 12_582_912.0;
-    let y = (s - 0.5) + ROUND;
-    let j = ((y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize).min(last);
-    // y − ROUND is the integer floor_index gives, exactly.
-    (j, s - min_or_b(y - ROUND, last_f))
+    // min_or_b: NaN reads the last interval.
+    let y = min_or_b(s - 0.5, last_f) + ROUND;
+    let j = (y.to_bits() & 0x007f_ffff).wrapping_sub(0x0040_0000) as usize;
+    // y − ROUND is the integer floor_index gives (clamped), exactly.
+    (j, s - (y - ROUND))
 }
 
 /// [`split_interval`] of four positions s ∈ [0, last_f + 1] (callers clamp) in SIMD
@@ -178,11 +182,20 @@ mod tests {
     fn split_interval_is_floor_index_clamped() {
         for k in 0..200_000u32 {
             let s = k as f32 * 0.000_731;
-            let (j, t) = split_interval(s, 100, 100.0);
+            let (j, t) = split_interval(s, 100.0);
             let i = floor_index(s).min(100);
             assert_eq!(j, i, "{s}");
             assert_eq!(t.to_bits(), (s - i as f32).to_bits(), "{s}");
         }
+        // Far beyond the last interval (where s − ½ + 1.5·2²³ alone would no longer round to
+        // an integer index) and NaN: the last interval.
+        for s in [1.0e5f32, 2.0e6, 3.0e7, f32::MAX, f32::INFINITY] {
+            let (j, t) = split_interval(s, 100.0);
+            assert_eq!((j, t.to_bits()), (100, (s - 100.0).to_bits()), "{s}");
+        }
+        let (j, t) = split_interval(f32::NAN, 100.0);
+        assert_eq!(j, 100);
+        assert!(t.is_nan());
     }
 
     #[test]

@@ -442,7 +442,7 @@ impl<'s> PreparedTable<'s> {
     fn profile_at(&self, a: &At, s: f32) -> f32 {
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
         let n = self.c.radius_intervals;
-        let (j, tb) = split_interval(s, n - 1, self.c.radius_last_interval_f);
+        let (j, tb) = split_interval(s, self.c.radius_last_interval_f);
         cubic(patch_row(self.profile, a.row * n + j, a.t), tb)
     }
 
@@ -451,7 +451,7 @@ impl<'s> PreparedTable<'s> {
     #[inline(always)]
     fn inverse_at(&self, a: &At, s: f32) -> f32 {
         let n = self.c.u_intervals;
-        let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+        let (j, t) = split_interval(s, self.c.u_last_interval_f);
         cubic(patch_row(self.inverse, a.row * n + j, a.t), t)
     }
 
@@ -540,11 +540,7 @@ impl<'s> PreparedTable<'s> {
         }
         let (s, _) = self.radial_terms(&a, max_or_b(r, R_LOW), false);
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
-        let (j, t) = split_interval(
-            s,
-            self.c.radius_intervals - 1,
-            self.c.radius_last_interval_f,
-        );
+        let (j, t) = split_interval(s, self.c.radius_last_interval_f);
         let w = catmull_rom_weights(a.t);
         // Padded rows row … row + 3 are table rows row − 1 … row + 2.
         let c = blend(self.forward, j * self.c.padded + a.row, &w);
@@ -582,7 +578,7 @@ impl<'s> PreparedTable<'s> {
         }
         // patch_in's arithmetic on the reduced row, from a column position and scale.
         let at = |(s, scale): (f32, f32)| {
-            let (j, t) = split_interval(s, n - 1, self.c.u_last_interval_f);
+            let (j, t) = split_interval(s, self.c.u_last_interval_f);
             let g = cubic(row[j & (ROW_CAP - 1)], t);
             radius(g, scale, a.r_end)
         };
