@@ -63,6 +63,15 @@ pub(crate) fn select(c: bool, a: f32, b: f32) -> f32 {
     ))
 }
 
+/// Marks the branch that calls it as unlikely (the form of `core::hint::cold_path` that
+/// builds at the crate's MSRV: a call to a `#[cold]` function, inlined away). For the
+/// out-of-range arms of lookups that validation or construction rules out: without it LLVM
+/// laid out `PreparedTable`'s queries for the zero patch, shuffling a dozen registers across
+/// the branch on every call (`prepared_sample` 6.05–6.1× → 6.6–6.7× the peer).
+#[cold]
+#[inline(always)]
+pub(crate) fn cold_path() {}
+
 /// ⌊s⌋ (or ⌊s⌋ − 1 at an exact integer, equally valid for interpolation) for s ∈ [0, 2²¹),
 /// from the bits of s − ½ + 1.5·2²³ (in [2²³, 2²⁴), where the ulp is 1, so the addition rounds
 /// to an integer): no saturating float → int conversion. Ties round to even, so s = 0 gives 0.

@@ -46,7 +46,7 @@ use crate::interp::{catmull_rom_weights, cubic_through_thirds, end_ghost, interv
 use crate::math::{
     by_two_fours, exp_m1, floor_index, select, split_interval, split_interval4, sqrt, transpose,
 };
-use crate::math::{max_or_b, min_or_b};
+use crate::math::{cold_path, max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table, invert_rho_eff};
 use glam::Vec4;
 
@@ -726,7 +726,10 @@ fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
 fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
     match grid.get(index) {
         Some([c0, c1, c2, c3]) => (v4(c0) + (v4(c1) + (v4(c2) + v4(c3) * ta) * ta) * ta).to_array(),
-        _ => [0.0; 4],
+        _ => {
+            cold_path();
+            [0.0; 4]
+        }
     }
 }
 
