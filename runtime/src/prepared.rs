@@ -26,7 +26,8 @@
 //! - **the radial warp on the bits of r** (16 cubic intervals per octave, fitted to the exact
 //!   f64 functions): λ(1 + r/r₀), r, and the warp's derivative times the origin factor split
 //!   as F·A + G·B (over 2πr in a second table for the profile), so the grid position
-//!   λ·A + r·B and the density factor are one 4-wide product with [A, B, A, B];
+//!   λ·A + r·B and the density factor are one 4-wide product with [A, A, B, B] and one
+//!   4-wide sum of its halves;
 //! - the inverse-CDF column position from the bits of u (or 1 − u), the side picked with min,
 //!   not a branch; the inverse of ρ_eff as per-interval cubics.
 //!
@@ -48,7 +49,7 @@ use crate::math::{
 };
 use crate::math::{cold_path, max_or_b, min_or_b};
 use crate::table::{INVERSE_SCALE, MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table, invert_rho_eff};
-use glam::Vec4;
+use glam::{Vec4, Vec4Swizzles};
 
 /// Coefficients [a, b, c, d] of a + t(b + t(c + t d)) on one interval, or four lanes of one
 /// coefficient of a vector polynomial.
@@ -135,11 +136,12 @@ pub struct PreparedTable<'s> {
     inverse_albedo: &'s [Cubic],
     /// Column position s(u) on the bits of u (u ≤ ½), then of 1 − u (u > ½).
     u_warp: &'s [Cubic; 2 * WARP_LEN],
-    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀), r,
-    /// F, G], F = g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), G = g(r)/(N_r − 1), g(r) the origin factor
+    /// On the bits of r: per entry 4 cubics (coefficient-major) of the lanes [λ(1 + r/r₀), F,
+    /// r, G], F = g(r)·λ′(1 + r/r₀)/(r₀(N_r − 1)), G = g(r)/(N_r − 1), g(r) the origin factor
     /// (r + r₀)/(r + r₁) · (r/(r + r₀))^m: the grid position is λ·A + r·B and the density
-    /// per unit radius the stored value times F·A + G·B, one 4-wide product with [A, B, A, B]
-    /// and two sums. (The r lane is linear in the bits' fraction, so its cubic is exact.)
+    /// per unit radius the stored value times F·A + G·B, one 4-wide product with [A, A, B, B]
+    /// and one sum of its two halves (lanes 0 and 1). (The r lane is linear in the bits'
+    /// fraction, so its cubic is exact.)
     radial: &'s [[Cubic; 4]; RADIAL_LEN],
     /// The same with F and G over 2πr, for the profile (R per unit area).
     radial_area: &'s [[Cubic; 4]; RADIAL_LEN],
@@ -419,13 +421,14 @@ impl<'s> PreparedTable<'s> {
         let b = x.to_bits();
         let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
         let t = bit_warp::fraction(b);
-        let [knot, i0, i1, _] = e[2 * 5];
+        let knot = e[2 * 5][0];
         // The piece (0 below the knot, 1 above) and its variable |t − t*|.
         let piece = usize::from(t >= knot);
         let v = (t - knot).abs();
         let c = |q: usize| v4(&e[5 * piece + q]);
         let [ta, a, b, r_end] = ((c(0) + c(1) * v) + (c(2) + c(3) * v) * (v * v)).to_array();
-        let row = select_bits(piece == 1, i1, i0) as usize;
+        // Lane 1 + piece (an indexed load, not a select of two addresses).
+        let row = e[2 * 5][1 + piece].to_bits() as usize;
         At {
             row,
             t: min_or_b(max_or_b(ta, 0.0), 1.0),
@@ -478,8 +481,10 @@ impl<'s> PreparedTable<'s> {
         } else {
             self.radial
         };
-        let p = Self::radial_at(lut, r) * Vec4::new(a.a, a.b, a.a, a.b);
-        (p.x + p.y, p.z + p.w)
+        // [λA, FA, rB, GB]: its two halves summed are [λA + rB, FA + GB] in one addition.
+        let p = Self::radial_at(lut, r) * Vec4::new(a.a, a.a, a.b, a.b);
+        let q = p + p.zwzw();
+        (q.x, q.y)
     }
 
     /// Effective albedo ρ_eff(α'), as [`Table::rho_eff`].
@@ -740,13 +745,6 @@ fn v4(c: &Cubic) -> Vec4 {
     Vec4::from_array(*c)
 }
 
-/// The bits of `a` if `c`, else of `b` (an interval index stored as float bits), as
-/// [`select`].
-#[inline(always)]
-fn select_bits(c: bool, a: f32, b: f32) -> u32 {
-    select(c, a, b).to_bits()
-}
-
 /// Fills the albedo entries (see `PreparedTable::albedo`): `position(side, x)` is the exact
 /// albedo position of bit argument x on side 0 (x = 1 − α') or 1 (x = α'), `row` the exact
 /// lanes [A, B, r_end, ρ_eff/α'] at a position, `last` the last albedo interval.
@@ -932,8 +930,8 @@ fn fit_radial(h: &Header, out: &mut [Cubic], per_area: bool) {
         };
         [
             plog2_f64(1.0 + r / r0),
-            r,
             g * plog2_derivative_f64(1.0 + r / r0) / (r0 * last) * h,
+            r,
             g / last * h,
         ]
     };
