@@ -55,7 +55,7 @@ use glam::{Vec4, Vec4Swizzles};
 /// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
 
-/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five
+/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five, interleaved
 /// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), then the knot.
 const ALBEDO_ENTRY: usize = 11;
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
@@ -120,10 +120,11 @@ pub struct PreparedTable<'s> {
     /// interval, A = (N_r − 1)/w(r_end) and B = A·k/r_end (the radial grid position is
     /// λ(1 + r/r₀)·A + r·B). A bit interval may straddle one table row (a knot of the
     /// Catmull-Rom interpolation, where it is only C¹): it is then two pieces, below and above
-    /// the knot's fraction t*, each a cubic in |t − t*|, fitted (Chebyshev points) to the exact
-    /// f64 interpolation at the exact albedo. Entry: piece 0 (t < t*), piece 1 (t ≥ t*; the
-    /// whole interval, t* = 0, when there is no knot), each four coefficient vectors and the ρ
-    /// cubic, then [t*, interval of piece 0, of piece 1 (as bits), 0].
+    /// the knot's fraction t*, each a cubic in w = t − t*, fitted (Chebyshev points) to the
+    /// exact f64 interpolation at the exact albedo. Piece 0 is t < t*, piece 1 t ≥ t* (the
+    /// whole interval, t* = 0, when there is no knot). Entry: the four coefficient vectors
+    /// (powers of w) and the ρ cubic, each piece 0's then piece 1's (so a piece is an offset of
+    /// one cubic), then [t*, interval of piece 0, of piece 1 (as bits), 0].
     albedo: &'s [[Cubic; ALBEDO_ENTRY]; 2 * WARP_LEN],
     /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
     /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
@@ -422,11 +423,11 @@ impl<'s> PreparedTable<'s> {
         let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
         let t = bit_warp::fraction(b);
         let knot = e[2 * 5][0];
-        // The piece (0 below the knot, 1 above) and its variable |t − t*|.
+        // The piece (0 below the knot, 1 above) and its variable t − t*.
         let piece = usize::from(t >= knot);
-        let v = (t - knot).abs();
-        let c = |q: usize| v4(&e[5 * piece + q]);
-        let [ta, a, b, r_end] = ((c(0) + c(1) * v) + (c(2) + c(3) * v) * (v * v)).to_array();
+        let w = t - knot;
+        let c = |q: usize| v4(&e[2 * q + piece]);
+        let [ta, a, b, r_end] = ((c(0) + c(1) * w) + (c(2) + c(3) * w) * (w * w)).to_array();
         // Lane 1 + piece (an indexed load, not a select of two addresses).
         let row = e[2 * 5][1 + piece].to_bits() as usize;
         At {
@@ -435,7 +436,7 @@ impl<'s> PreparedTable<'s> {
             r_end: max_or_b(r_end, R_END_MIN),
             a,
             b,
-            rho: cubic(e[5 * piece + 4], v),
+            rho: cubic(e[2 * 4 + piece], w),
         }
     }
 
@@ -783,12 +784,16 @@ fn fit_albedo(
         if !(1e-4..=1.0 - 1e-4).contains(&knot) {
             knot = 0.0;
         }
-        // Piece 0 covers t ∈ [0, t*] (v = t* − t), piece 1 [t*, 1] (v = t − t*).
+        // Piece 0 covers t ∈ [0, t*] (fitted in v = t* − t), piece 1 [t*, 1] (v = t − t*);
+        // piece 0's odd powers are negated when stored, so both read w = t − t* (the query
+        // needs no |t − t*|; the same rounding, as (−c)(−v) = cv exactly).
         let mut interval = [0usize; 2];
         for (p, span) in [knot, 1.0 - knot].into_iter().enumerate() {
             let t_of = |v: f64| if p == 0 { knot - v } else { knot + v };
             if !(span > 0.0) {
-                e[5 * p..5 * p + 5].fill([0.0; 4]);
+                for q in 0..5 {
+                    e[2 * q + p] = [0.0; 4];
+                }
                 continue;
             }
             let i = (libm::floor(s_of(t_of(0.5 * span))).max(0.0) as usize).min(last);
@@ -813,10 +818,12 @@ fn fit_albedo(
                     }
                 })
             });
+            // Powers of w: piece 0's odd ones negated.
+            let sign = |q: usize| if p == 0 && q % 2 == 1 { -1.0 } else { 1.0 };
             for q in 0..4 {
-                e[5 * p + q] = core::array::from_fn(|l| fits[l][q] as f32);
+                e[2 * q + p] = core::array::from_fn(|l| (sign(q) * fits[l][q]) as f32);
             }
-            e[5 * p + 4] = fits[4].map(|c| c as f32);
+            e[2 * 4 + p] = core::array::from_fn(|q| (sign(q) * fits[4][q]) as f32);
         }
         e[10] = [
             knot as f32,
