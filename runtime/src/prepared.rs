@@ -21,8 +21,9 @@
 //!   Catmull-Rom interpolation across the four rows (the albedo weights are cubics in ta) of
 //!   the rows' Catmull-Rom cubics along the radius (or u), multiplied out into 4 × 4
 //!   power-basis coefficients (in f64, rounded once), the quadratic end ghosts folded in. A
-//!   lookup is one 64-byte read, a 4-wide Horner step in ta and one cubic: no weights, no
-//!   blending of rows;
+//!   lookup is one 64-byte read, a 4-wide cubic in ta and one in the grid fraction (for pdf
+//!   and profile a dot product with its powers, which are ready before the read is): no
+//!   weights, no blending of rows;
 //! - **the radial warp on the bits of r** (16 cubic intervals per octave, fitted to the exact
 //!   f64 functions): λ(1 + r/r₀), r, and the warp's derivative times the origin factor split
 //!   as F·A + G·B (over 2πr in a second table for the profile), so the grid position
@@ -447,7 +448,7 @@ impl<'s> PreparedTable<'s> {
         let s = min_or_b(max_or_b(s, 0.0), self.c.radius_last);
         let n = self.c.radius_intervals;
         let (j, tb) = split_interval(s, self.c.radius_last_interval_f);
-        cubic(patch_row(self.profile, a.row * n + j, a.t), tb)
+        patch_value(self.profile, a.row * n + j, a.t, tb)
     }
 
     /// Value of the inverse-CDF patches at position `s` ∈ [0, N_u − 1], at the albedo of `a`
@@ -725,9 +726,10 @@ fn cubic([a, b, c, d]: Cubic, t: f32) -> f32 {
     (a + t * b) + (t * t) * (c + t * d)
 }
 
-/// The cubic along the grid of patch `index` at albedo fraction `ta`: the patch's four
-/// coefficient vectors in Horner form (one 4-wide multiply-add each); a patch beyond the grid
-/// (never for a storage built by `new`) reads zeros.
+/// The cubic along the grid of patch `index` at albedo fraction `ta` (the sample's and
+/// `sample_many`'s reduced row): the patch's four coefficient vectors in Horner form (one
+/// 4-wide multiply-add each); a patch beyond the grid (never for a storage built by `new`)
+/// reads zeros.
 #[inline(always)]
 fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
     match grid.get(index) {
@@ -737,6 +739,25 @@ fn patch_row(grid: &[[Cubic; 4]], index: usize, ta: f32) -> Cubic {
             [0.0; 4]
         }
     }
+}
+
+/// Patch `index` at albedo fraction `ta` and grid fraction `tb` (for the radial queries, whose
+/// chain runs through the patch read): Estrin's scheme in ta, then the dot product with
+/// [1, tb, tb², tb³], whose powers are ready before the patch is (the chain after the read is
+/// two multiply-adds and a pairwise sum, against Horner's three and a cubic of the lanes); a
+/// patch beyond the grid reads 0.
+#[inline(always)]
+fn patch_value(grid: &[[Cubic; 4]], index: usize, ta: f32, tb: f32) -> f32 {
+    let Some([c0, c1, c2, c3]) = grid.get(index) else {
+        cold_path();
+        return 0.0;
+    };
+    let (t, t2) = (Vec4::splat(ta), Vec4::splat(ta * ta));
+    let v = (v4(c0) + v4(c1) * t) + (v4(c2) + v4(c3) * t) * t2;
+    let tb2 = tb * tb;
+    let h = v * Vec4::new(1.0, tb, tb2, tb2 * tb);
+    let h = h + h.zwzw();
+    h.x + h.y
 }
 
 /// A stored cubic as one SIMD register (glam's Vec4: SSE2/NEON/simd128 where the target has
