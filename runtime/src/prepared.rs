@@ -56,8 +56,9 @@ use glam::{Vec4, Vec4Swizzles};
 /// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
 
-/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five, interleaved
-/// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), then the knot.
+/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five
+/// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), interleaved, then
+/// the knot.
 const ALBEDO_ENTRY: usize = 11;
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
 const RADIAL_SUB_BITS: u32 = 4;
