@@ -60,6 +60,14 @@ pub type Cubic = [f32; 4];
 /// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), interleaved, then
 /// the knot.
 const ALBEDO_ENTRY: usize = 11;
+/// Where an albedo entry holds cubic `q` (0–3 the coefficient vectors, 4 the ρ cubic) of
+/// `piece`: the pieces interleaved, so a piece is an offset of one cubic.
+#[inline(always)]
+const fn albedo_slot(q: usize, piece: usize) -> usize {
+    2 * q + piece
+}
+/// Where an albedo entry holds [t*, interval of piece 0, of piece 1 (as bits), 0].
+const ALBEDO_KNOT: usize = ALBEDO_ENTRY - 1;
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
 const RADIAL_SUB_BITS: u32 = 4;
 /// Biased exponent of the radial table's first octave: r = 2⁻⁶³ (queries clamp smaller radii to it).
@@ -424,21 +432,21 @@ impl<'s> PreparedTable<'s> {
         let b = x.to_bits();
         let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
         let t = bit_warp::fraction(b);
-        let knot = e[2 * 5][0];
+        let knot = e[ALBEDO_KNOT][0];
         // The piece (0 below the knot, 1 above) and its variable t − t*.
         let piece = usize::from(t >= knot);
         let w = t - knot;
-        let c = |q: usize| v4(&e[2 * q + piece]);
+        let c = |q: usize| v4(&e[albedo_slot(q, piece)]);
         let [ta, a, b, r_end] = ((c(0) + c(1) * w) + (c(2) + c(3) * w) * (w * w)).to_array();
         // Lane 1 + piece (an indexed load, not a select of two addresses).
-        let row = e[2 * 5][1 + piece].to_bits() as usize;
+        let row = e[ALBEDO_KNOT][1 + piece].to_bits() as usize;
         At {
             row,
             t: min_or_b(max_or_b(ta, 0.0), 1.0),
             r_end: max_or_b(r_end, R_END_MIN),
             a,
             b,
-            rho: cubic(e[2 * 4 + piece], w),
+            rho: cubic(e[albedo_slot(4, piece)], w),
         }
     }
 
@@ -814,7 +822,7 @@ fn fit_albedo(
             let t_of = |v: f64| if p == 0 { knot - v } else { knot + v };
             if !(span > 0.0) {
                 for q in 0..5 {
-                    e[2 * q + p] = [0.0; 4];
+                    e[albedo_slot(q, p)] = [0.0; 4];
                 }
                 continue;
             }
@@ -843,11 +851,11 @@ fn fit_albedo(
             // Powers of w: piece 0's odd ones negated.
             let sign = |q: usize| if p == 0 && q % 2 == 1 { -1.0 } else { 1.0 };
             for q in 0..4 {
-                e[2 * q + p] = core::array::from_fn(|l| (sign(q) * fits[l][q]) as f32);
+                e[albedo_slot(q, p)] = core::array::from_fn(|l| (sign(q) * fits[l][q]) as f32);
             }
-            e[2 * 4 + p] = core::array::from_fn(|q| (sign(q) * fits[4][q]) as f32);
+            e[albedo_slot(4, p)] = core::array::from_fn(|q| (sign(q) * fits[4][q]) as f32);
         }
-        e[10] = [
+        e[ALBEDO_KNOT] = [
             knot as f32,
             f32::from_bits(interval[0] as u32),
             f32::from_bits(interval[1] as u32),
