@@ -72,7 +72,9 @@ const ALBEDO_KNOT: usize = ALBEDO_ENTRY - 1;
 const RADIAL_SUB_BITS: u32 = 4;
 /// Biased exponent of the radial table's first octave: r = 2⁻⁶³ (queries clamp smaller radii to it).
 const RADIAL_FIRST_OCTAVE: u32 = 127 - 63;
-/// Octaves of the radial table: 2⁻⁶³ up to 2⁶⁵ (a power of two of entries, beyond [`R_END_MAX`]).
+/// Octaves of the radial table: 2⁻⁶³ up to 2⁶⁵ (a power of two of entries, far beyond any
+/// r_end a table can interpolate to, e²⁰ and Catmull-Rom's overshoot, so the queries need no
+/// clamp above: larger radii, outside, wrap to finite entries and are masked).
 const RADIAL_OCTAVES: usize = 128;
 /// Entries of the radial table (four cubics each).
 const RADIAL_LEN: usize = RADIAL_OCTAVES << RADIAL_SUB_BITS;
@@ -81,8 +83,6 @@ const R_LOW: f32 = 1.084_202_2e-19;
 /// r_end as the queries use it is at least 2⁻¹⁶ (the format's rows hold ln r_end ∈ [−10, 20];
 /// this only bounds what interpolation of a hostile table can reach).
 const R_END_MIN: f32 = 1.525_878_9e-5;
-/// Radii beyond 2³² (far beyond any table's r_end, e²⁰) are looked up at 2³².
-const R_END_MAX: f32 = 4_294_967_296.0;
 
 /// The storage given to [`Table::prepare`] is shorter than the table needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -469,8 +469,8 @@ impl<'s> PreparedTable<'s> {
         cubic(patch_row(self.inverse, a.row * n + j, a.t), t)
     }
 
-    /// The radial lanes at radius `r` ∈ [2⁻⁶³, 2³²] (callers clamp; the mask only keeps any
-    /// other value in the table).
+    /// The radial lanes at radius `r` ≥ 2⁻⁶³ (callers clamp below; up to 2⁶⁵ the lanes are
+    /// the fitted ones, and the mask keeps any larger radius, ∞ included, in the table).
     #[inline(always)]
     fn radial_at(lut: &[[Cubic; 4]; RADIAL_LEN], r: f32) -> Vec4 {
         let b = r.to_bits();
@@ -484,7 +484,7 @@ impl<'s> PreparedTable<'s> {
 
     /// Grid position along a radial row and the factor that turns the stored ŵ-density into
     /// the density per unit radius (or, with `per_area`, per unit area over 2π), at a sanitised
-    /// radius (in [2⁻⁶³, 2³²]).
+    /// radius (≥ 2⁻⁶³, see [`radial_at`](Self::radial_at)).
     #[inline(always)]
     fn radial_terms(&self, a: &At, r: f32, per_area: bool) -> (f32, f32) {
         let lut = if per_area {
@@ -517,11 +517,15 @@ impl<'s> PreparedTable<'s> {
         let a = self.at(albedo.into());
         let inside = (r >= self.c.r_lo) & (r < a.r_end);
         // Sanitised into the radial table (NaN → 2⁻⁶³) without waiting for r_end: the radial
-        // lookup runs beside the albedo's; the answer is masked at the end.
-        let r = min_or_b(max_or_b(r, R_LOW), R_END_MAX);
+        // lookup runs beside the albedo's; the answer is masked at the end (so radii beyond
+        // the table's 2⁶⁵, which wrap to finite entries, need no clamp: r_end is far below).
+        let r = max_or_b(r, R_LOW);
         let (s, d) = self.radial_terms(&a, r, false);
         let stored = self.profile_at(&a, s);
-        select(inside, max_or_b(max_or_b(stored, 0.0) * d, 0.0), 0.0)
+        // One max, on the product: the stored value is bounded (ta and s are clamped into the
+        // patch) and d finite, and a negative either (a cubic's dip below 0, or a hostile
+        // table's factor) reads 0, as a density must.
+        select(inside, max_or_b(stored * d, 0.0), 0.0)
     }
 
     /// Diffuse reflectance R(r) per unit area, as [`Table::profile`] (r below 1e-6 or NaN
@@ -529,19 +533,15 @@ impl<'s> PreparedTable<'s> {
     #[inline]
     pub fn profile(&self, albedo: impl Into<Albedo>, r: f32) -> f32 {
         let albedo = albedo.into();
-        // NaN → 1e-6 (max_or_b), +∞ stays (outside below).
+        // NaN → 1e-6 (max_or_b), +∞ stays (outside below; see `pdf`).
         let r = max_or_b(r, MIN_PROFILE_RADIUS);
         let a = self.at(albedo);
-        let rho = max_or_b(albedo.albedo() * a.rho, 0.0);
+        // Not clamped at 0 on its own: the product's max (as `pdf`'s) covers it.
+        let rho = albedo.albedo() * a.rho;
         let inside = r < a.r_end;
-        let r = min_or_b(r, R_END_MAX);
         let (s, d) = self.radial_terms(&a, r, true);
         let stored = self.profile_at(&a, s);
-        select(
-            inside,
-            max_or_b(max_or_b(stored, 0.0) * (rho * d), 0.0),
-            0.0,
-        )
+        select(inside, max_or_b(stored * (rho * d), 0.0), 0.0)
     }
 
     /// ∫₀^r pdf, as [`Table::cdf`].
