@@ -27,7 +27,7 @@
 // prepare (no default table), it answers through the table at the same albedo.
 typedef struct BssrdfChannel BssrdfChannel;
 
-// A prepared material (opaque, ≈ 185 KB; free with [`bssrdf_material_free`]). It borrows the
+// A prepared material (opaque, ≈ 187 KB; free with [`bssrdf_material_free`]). It borrows the
 // table's bytes, not the table handle.
 typedef struct BssrdfMaterial BssrdfMaterial;
 

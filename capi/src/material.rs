@@ -9,7 +9,7 @@ use crate::types::{BssrdfMaterialInfo, BssrdfRgbStep, BssrdfVec3};
 use bssrdf_runtime::{Material, Preset, Table, fresnel};
 use core::ffi::{CStr, c_char};
 
-/// A prepared material (opaque, ≈ 185 KB; free with [`bssrdf_material_free`]). It borrows the
+/// A prepared material (opaque, ≈ 187 KB; free with [`bssrdf_material_free`]). It borrows the
 /// table's bytes, not the table handle.
 pub struct BssrdfMaterial {
     pub(crate) material: Material<'static>,

@@ -121,8 +121,9 @@ fn extinction_of_mean_free_path(l: f32) -> f32 {
 /// operations on the argument's bits, one table read and a cubic (13–16× the pbrt-style table
 /// here; README, "Performance"); the three channels' pdfs share one set of intervals, so
 /// [`pdf`](Self::pdf) and [`pdf_radius`](Self::pdf_radius) are one 4-wide lookup, and their
-/// profiles sit on the same intervals, so [`profile`](Self::profile) needs no division. The
-/// price: construction takes ≈ 1.4 ms here and the value is ≈ 185 KB, so build one per scene
+/// profiles sit on intervals of the radius's own bits, so [`profile`](Self::profile) needs no
+/// division and no scaling of r. The price: construction takes ≈ 1.3 ms here and the value is
+/// ≈ 187 KB, so build one per scene
 /// material, not per shading point (textured parameters: a
 /// [`PreparedTable`](crate::PreparedTable)). The resampling agrees with the table to ≤ 5e-5
 /// relative where the pdf is ≥ 1e-3 of its peak (tested); tables with rows longer than

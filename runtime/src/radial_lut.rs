@@ -15,13 +15,16 @@
 //! table read, four coefficients and three multiply-adds: no float scale, offset or float →
 //! integer conversion on the chain.
 //!
-//! - [`RadialLut`]: the three channels' physical pdfs, and on the same intervals their
-//!   profiles R, over octaves of x = r/r₀ + 2⁻²⁴ (r₀ the smallest channel's physical warp
-//!   scale; the offset keeps the relative precision of radii down to 2⁻²⁴ r₀ with no special
-//!   first octave), four lanes per interval. Negative radii, NaN and radii beyond r_end land
-//!   in an all-zero interval; each lane is also masked beyond its own channel's r_end. The
-//!   profile is read at r ≥ the channel's [`MIN_PROFILE_RADIUS`](crate::MIN_PROFILE_RADIUS)/σ't,
-//!   where R is smooth even for the 1/r models, so it needs no division by r.
+//! - [`RadialLut`]: the three channels' physical pdfs over octaves of x = r/r₀ + 2⁻²⁴ (r₀ the
+//!   smallest channel's physical warp scale; the offset keeps the relative precision of radii
+//!   down to 2⁻²⁴ r₀ with no special first octave), four lanes per interval. Negative radii,
+//!   NaN and radii beyond r_end land in an all-zero interval; each lane is also masked beyond
+//!   its own channel's r_end. The profiles R on intervals of their own, over octaves of r
+//!   itself: R is read at r ≥ the channel's
+//!   [`MIN_PROFILE_RADIUS`](crate::MIN_PROFILE_RADIUS)/σ't > 0, where it is smooth even for
+//!   the 1/r models (so no division by r), and no offset is needed there, so the lookup reads
+//!   the radius's own bits (no multiply and add before the index: `Material::profile` 8 %
+//!   faster than on the pdf's intervals).
 //! - [`SampleLut`]: the physical radius over octaves of u below ½ (2⁻²⁴ … ½) and of 1 − u
 //!   above (½ … the table's last quantile), both exact in f32, so the lookup needs no τ
 //!   polynomial; u below 2⁻²⁴ reads the first node, u beyond the last quantile the last.
@@ -50,6 +53,10 @@ const K_MAX: u32 = 8;
 /// Most change of ln pdf one interval may span (e-folds): keeps the cubic's relative error
 /// near 1e-5 on an exponential tail.
 const EFOLDS_PER_INTERVAL: f32 = 0.15;
+/// [`EFOLDS_PER_INTERVAL`] for the profiles' own intervals: they start at r_min/2, not at
+/// 2⁻²⁴ r₀, so the budget has room for finer tails (worst profile error in the engine tests
+/// 5.1e-5 with 0.15, 3.1e-5 with this).
+const PROFILE_EFOLDS_PER_INTERVAL: f32 = 0.12;
 /// Intervals per interval of the source's own grid (its cubics are only C¹ at its nodes).
 const PER_SOURCE_INTERVAL: f32 = 3.0;
 
@@ -420,16 +427,17 @@ fn efolds(values: impl Iterator<Item = f32>) -> f32 {
     sum
 }
 
-/// The three channels' physical pdfs and profiles on shared bit-indexed intervals of
-/// x = r/r₀ + 2⁻²⁴ (module docs), r₀ the smallest of the channels' physical warp scales: one
-/// index computation and one 4-wide cubic answer all three pdfs (the RGB step's three-channel
-/// pdf in one lookup).
+/// The three channels' physical pdfs on shared bit-indexed intervals of x = r/r₀ + 2⁻²⁴
+/// (module docs), r₀ the smallest of the channels' physical warp scales: one index
+/// computation and one 4-wide cubic answer all three pdfs (the RGB step's three-channel pdf in
+/// one lookup); and their profiles on intervals of r's own bits.
 #[derive(Clone, Copy, Debug)]
 pub struct RadialLut {
     lut: Intervals<4, RGB_LUT_INTERVALS>,
-    /// The channels' profiles R(r) on the same intervals (read at r ≥ the channel's r_min,
-    /// where they are smooth: the 1/r models' R diverges only at 0).
-    profile: [[[f32; 4]; 4]; RGB_LUT_INTERVALS],
+    /// The channels' profiles R(r) on octaves of r itself, from half the smallest channel's
+    /// r_min (read at r ≥ the channel's r_min, where they are smooth: the 1/r models' R
+    /// diverges only at 0) to the largest r_end.
+    profile: Intervals<4, RGB_LUT_INTERVALS>,
     /// 1/r₀: physical radius → x − 2^−X_LOW.
     x_per_r: f32,
     /// Each channel's physical r_end (its pdf is 0 from there on); lane 3 unused (−1).
@@ -479,67 +487,17 @@ impl RadialLut {
                 (0.0, 1.0)
             }
         };
-        let need = |e: usize| {
-            let (lo, hi) = range(e);
-            (0..3)
-                .map(|c| {
-                    let m = |j: u32| lo + (hi - lo) * f64::from(j) / 16.0;
-                    let tail = efolds((0..=16).map(|j| pdf(c, at(c, e, m(j)))));
-                    let source = (nodes(c, at(c, e, hi)) - nodes(c, at(c, e, lo))).abs();
-                    (tail / EFOLDS_PER_INTERVAL).max(PER_SOURCE_INTERVAL * source)
-                })
-                .fold(0.0f32, f32::max)
-        };
-        // The origin's structure (the factor r/(r + r₀) of origin order 1, the 1/r models'
-        // r ln r) is smooth in ln r, which the octaves follow: eight intervals per octave
-        // everywhere keep a cubic's error there far below the source's.
-        let floor = |_| ORIGIN_K;
-        let octave = Intervals::<4, RGB_LUT_INTERVALS>::layout(
-            RGB_LUT_INTERVALS,
-            octaves,
-            &range,
-            need,
-            floor,
-        )?;
-        let held = r_min.map(|r| 0.5 * r);
-        let mut out = RadialLut {
-            lut: Intervals {
-                coef: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
-                octave: Intervals::<4, RGB_LUT_INTERVALS>::slots(&octave, octaves, |e| {
-                    RADIAL_FIRST_SLOT + e
-                }),
-            },
-            profile: [[[0.0; 4]; 4]; RGB_LUT_INTERVALS],
+        let lut = fit_channels(octaves, range, at, &pdf, &nodes, EFOLDS_PER_INTERVAL, |e| {
+            RADIAL_FIRST_SLOT + e
+        })?;
+        let profile = profile_intervals(&pdf, profile_scale, &nodes, r_end, r_min)?;
+        Some(RadialLut {
+            lut,
+            profile,
             x_per_r: 1.0 / r0,
             r_end: [r_end[0], r_end[1], r_end[2], -1.0],
             r_min: [r_min[0], r_min[1], r_min[2], 0.0],
-        };
-        // Both lane sets in one pass: lanes 0–3 the pdfs, 4–7 the profiles.
-        let lanes = |e: usize, m: f64| -> [f64; 8] {
-            let mut v = [0.0; 8];
-            for c in 0..3 {
-                let r = at(c, e, m);
-                let p = pdf(c, r);
-                v[c] = f64::from(p);
-                // R = scale · pdf/r, in f32 as the material's own definition; the pdf is
-                // evaluated again only below the held radius.
-                let (rr, pp) = if r >= held[c] {
-                    (r, p)
-                } else {
-                    (held[c], pdf(c, held[c]))
-                };
-                v[4 + c] = f64::from(profile_scale[c] * pp / rr);
-            }
-            v
-        };
-        fill_pieces(octave, octaves, range, lanes, |i, c| {
-            let half = |lo: usize| c.map(|ck| core::array::from_fn(|l| ck[lo + l] as f32));
-            if let (Some(p), Some(q)) = (out.lut.coef.get_mut(i), out.profile.get_mut(i)) {
-                *p = half(0);
-                *q = half(4);
-            }
-        });
-        (all_finite(&out.lut.coef) && all_finite(&out.profile)).then_some(out)
+        })
     }
 
     /// The three physical pdfs (lanes 0–2; lane 3 is 0) at physical radius `r`: 0 for r < 0,
@@ -573,9 +531,10 @@ impl RadialLut {
     #[inline(always)]
     pub(crate) fn profile(&self, c: usize, r: f32) -> f32 {
         let c = c.min(2);
+        // r ≥ r_min > 0 (NaN → r_min): its own bits index the profile's octaves.
         let r = max_or_b(r, self.r_min[c]);
-        let (i, u) = self.lut.locate(self.position(r));
-        let [a, b, cc, d] = &self.profile[i];
+        let (i, u) = self.profile.locate(r.to_bits());
+        let [a, b, cc, d] = &self.profile.coef[i];
         let v = (a[c] + u * b[c]) + (u * u) * (cc[c] + u * d[c]);
         // Finite already (the fit bounds every interval's weighted coefficient sum,
         // `all_finite`); the min to f32::MAX measured faster than none (8.7 → 7.9 ns: LLVM
@@ -591,6 +550,102 @@ impl RadialLut {
         // (a negative x's sign bit lands in the exponent), which hold the zero interval.
         (r * self.x_per_r + X_LOW_VALUE).to_bits()
     }
+}
+
+/// The profiles R_c = `profile_scale[c]` · pdf(c, r)/r on octaves of r itself (see
+/// [`RadialLut::profile`]): from the octave of half the smallest r_min (each channel held
+/// constant below half its own r_min, as it is read at r ≥ r_min) to the largest r_end (each
+/// held constant beyond just inside its own, where the lookup masks it); `None` when the
+/// radii span more octaves or intervals than the table holds, or leave the normal floats.
+fn profile_intervals(
+    pdf: &impl Fn(usize, f32) -> f32,
+    profile_scale: [f32; 3],
+    nodes: &impl Fn(usize, f32) -> f32,
+    r_end: [f32; 3],
+    r_min: [f32; 3],
+) -> Option<Intervals<4, RGB_LUT_INTERVALS>> {
+    let held = r_min.map(|r| 0.5 * r);
+    let r_lo = held.iter().fold(f32::INFINITY, |a, &b| a.min(b));
+    let r_max = r_end.iter().fold(0.0f32, |a, &b| a.max(b));
+    if !(r_lo >= f32::MIN_POSITIVE && r_max.is_finite() && r_max > r_lo) {
+        return None;
+    }
+    // Octave e holds r ∈ [2^(E₀ + e), 2^(E₀ + e + 1)), E₀ the exponent of r_lo; its slot is
+    // that octave's biased exponent.
+    let biased = |r: f32| (r.to_bits() >> 23) as usize;
+    let first = biased(r_lo);
+    let octaves = biased(r_max) - first + 1;
+    let base = libm::exp2(first as f64 - 127.0);
+    let end = r_end.map(|r| f64::from(r) * (1.0 - 1e-6));
+    let r_of = |e: usize, m: f64| base * libm::exp2(e as f64) * (1.0 + m);
+    let at = |c: usize, e: usize, m: f64| r_of(e, m).min(end[c]).max(f64::from(held[c])) as f32;
+    let m_end = f64::from(r_max) / r_of(octaves - 1, 0.0) - 1.0;
+    let range = |e: usize| {
+        if e + 1 == octaves {
+            (0.0, m_end.clamp(0.0, 1.0))
+        } else {
+            (0.0, 1.0)
+        }
+    };
+    // R = scale · pdf/r in f32, as the material's own definition.
+    let value = |c: usize, r: f32| profile_scale[c] * pdf(c, r) / r;
+    fit_channels(
+        octaves,
+        range,
+        at,
+        value,
+        nodes,
+        PROFILE_EFOLDS_PER_INTERVAL,
+        |e| first + e,
+    )
+}
+
+/// Three channels' `value(c, r)` (lanes 0–2; lane 3 is 0) on `octaves` octaves, octave e at
+/// slot `slot(e)`, its fraction m ∈ `range(e)` at channel c's radius `at(c, e, m)`: 2^Kₑ
+/// intervals per octave for the finest of the channels' needs, each the more of its tail's
+/// (`efolds_per_interval` e-folds of `value` per interval, over 16 probes) and its source
+/// grid's ([`PER_SOURCE_INTERVAL`] per interval of `nodes(c, r)`, r's position there in node
+/// units), at least 2^[`ORIGIN_K`] (the origin's structure — the factor r/(r + r₀) of origin
+/// order 1, the 1/r models' r ln r — is smooth in ln r, which the octaves follow: eight
+/// intervals per octave everywhere keep a cubic's error there far below the source's).
+fn fit_channels(
+    octaves: usize,
+    range: impl Fn(usize) -> (f64, f64),
+    at: impl Fn(usize, usize, f64) -> f32,
+    value: impl Fn(usize, f32) -> f32,
+    nodes: impl Fn(usize, f32) -> f32,
+    efolds_per_interval: f32,
+    slot: impl Fn(usize) -> usize,
+) -> Option<Intervals<4, RGB_LUT_INTERVALS>> {
+    let need = |e: usize| {
+        let (lo, hi) = range(e);
+        (0..3)
+            .map(|c| {
+                let m = |j: u32| lo + (hi - lo) * f64::from(j) / 16.0;
+                let tail = efolds((0..=16).map(|j| value(c, at(c, e, m(j)))));
+                let source = (nodes(c, at(c, e, hi)) - nodes(c, at(c, e, lo))).abs();
+                (tail / efolds_per_interval).max(PER_SOURCE_INTERVAL * source)
+            })
+            .fold(0.0f32, f32::max)
+    };
+    let lanes = |e: usize, m: f64| -> [f64; 4] {
+        core::array::from_fn(|c| {
+            if c < 3 {
+                f64::from(value(c, at(c, e, m)))
+            } else {
+                0.0
+            }
+        })
+    };
+    Intervals::fit(
+        RGB_LUT_INTERVALS,
+        octaves,
+        &range,
+        need,
+        |_| ORIGIN_K,
+        lanes,
+        slot,
+    )
 }
 
 /// The radial octaves start at x = 2^−X_LOW (r = 0).
