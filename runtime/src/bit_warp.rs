@@ -25,7 +25,12 @@ pub(crate) const WARP_LEN: usize = 128 << SUB_BITS;
 
 /// The x of octave `o` (biased exponent), interval `j`, fraction `t` (f64, for fitting).
 pub(crate) fn x_of(o: usize, j: usize, t: f64) -> f64 {
-    let m = (j as f64 + t) / f64::from(1u32 << SUB_BITS);
+    x_of_in::<SUB_BITS>(o, j, t)
+}
+
+/// [`x_of`] on a warp of 2^S intervals per octave.
+pub(crate) fn x_of_in<const S: u32>(o: usize, j: usize, t: f64) -> f64 {
+    let m = (j as f64 + t) / f64::from(1u32 << S);
     if o == 0 {
         m * libm::exp2(-126.0)
     } else {
@@ -65,7 +70,13 @@ pub(crate) fn eval_at(lut: &[Cubic; 2 * WARP_LEN], first: usize, x: f32) -> f32 
 /// table (it changes nothing for x ∈ [0, 1] and first ≤ WARP_LEN) without a bounds check.
 #[inline(always)]
 pub(crate) fn index(first: usize, b: u32) -> usize {
-    (first + (b >> (23 - SUB_BITS)) as usize) & (2 * WARP_LEN - 1)
+    index_in::<SUB_BITS>(first, b)
+}
+
+/// [`index`] in a two-sided table of 2^S intervals per octave (2 · 128 · 2^S entries).
+#[inline(always)]
+pub(crate) fn index_in<const S: u32>(first: usize, b: u32) -> usize {
+    (first + (b >> (23 - S)) as usize) & ((256usize << S) - 1)
 }
 
 /// The interval cubic `c` at the fraction the low mantissa bits of `b` give.
@@ -78,7 +89,13 @@ pub(crate) fn at_bits([p, q, r, u]: Cubic, b: u32) -> f32 {
 /// The mantissa bits of `b` below the sub-interval's, as a fraction t ∈ [0, 1).
 #[inline(always)]
 pub(crate) fn fraction(b: u32) -> f32 {
-    f32::from_bits(((b << SUB_BITS) & 0x007f_ffff) | 0x3f80_0000) - 1.0
+    fraction_in::<SUB_BITS>(b)
+}
+
+/// [`fraction`] below 2^S intervals per octave.
+#[inline(always)]
+pub(crate) fn fraction_in<const S: u32>(b: u32) -> f32 {
+    f32::from_bits(((b << S) & 0x007f_ffff) | 0x3f80_0000) - 1.0
 }
 
 #[cfg(test)]

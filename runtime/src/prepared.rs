@@ -10,13 +10,14 @@
 //! so that no query takes an exp, a logarithm or a division (other than
 //! `albedo_for_rho_eff`'s square root and `cdf`'s final expm1):
 //!
-//! - **the albedo**, on the bits of 1 − α' (up to ½) or of α' (`bit_warp`'s octaves, 8
-//!   sub-intervals each): per bit interval the grid row interval, the fraction ta in it,
-//!   A = (N_r − 1)/w(r_end), B = A·k/r_end, r_end itself and ρ_eff/α', each a cubic in the
-//!   bits' fraction, fitted to the table's exact (f64) interpolation at the exact albedo, and
-//!   split in two pieces where the bit interval straddles a table row (where the Catmull-Rom
-//!   interpolation is only C¹). One 16-byte read, a comparison and one 4-wide cubic replace
-//!   the albedo warp, the row weights and the exp;
+//! - **the albedo**, on the bits of 1 − α' (up to ½) or of α' (octaves of 64
+//!   sub-intervals): per bit interval the grid row interval, the fraction ta in it,
+//!   A = (N_r − 1)/w(r_end), B = A·k/r_end, r_end itself and ρ_eff/α', each a quadratic in
+//!   the bits' fraction, fitted to the table's exact (f64) interpolation at the exact albedo;
+//!   where a bit interval straddles a table row, the row interval of its midpoint serves all
+//!   of it (its cubics read a little beyond their interval), so there is no knot to test.
+//!   One 64-byte entry, read at an address that depends on the albedo's bits alone, and one
+//!   4-wide quadratic replace the albedo warp, the row weights and the exp;
 //! - **every grid as bicubic patches**, one per albedo interval × grid interval: the table's
 //!   Catmull-Rom interpolation across the four rows (the albedo weights are cubics in ta) of
 //!   the rows' Catmull-Rom cubics along the radius (or u), multiplied out into 4 × 4
@@ -36,8 +37,9 @@
 //! error), so every query agrees with [`Table`]'s (tested over random and edge inputs on every
 //! default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
 //!
-//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, 1.32 MB for the default
-//! 62 × 80 × 72 grid (0.77 MB of it the patches); about 3 ms to build.
+//! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, 2.01 MB for the default
+//! 62 × 80 × 72 grid (1.05 MB of it the albedo entries, 0.77 MB the patches); about 5 ms to
+//! build.
 
 use crate::Albedo;
 use crate::axis::{UAxis, plog2_derivative_f64, plog2_f64};
@@ -56,18 +58,20 @@ use glam::{Vec4, Vec4Swizzles};
 /// coefficient of a vector polynomial.
 pub type Cubic = [f32; 4];
 
-/// Cubics per bit interval of the albedo (see `PreparedTable::albedo`): two pieces of five
-/// (four coefficient vectors of [ta, A, B, r_end], one cubic of ρ_eff/α'), interleaved, then
-/// the knot.
-const ALBEDO_ENTRY: usize = 11;
-/// Where an albedo entry holds cubic `q` (0–3 the coefficient vectors, 4 the ρ cubic) of
-/// `piece`: the pieces interleaved, so a piece is an offset of one cubic.
-#[inline(always)]
-const fn albedo_slot(q: usize, piece: usize) -> usize {
-    2 * q + piece
-}
-/// Where an albedo entry holds [t*, interval of piece 0, of piece 1 (as bits), 0].
-const ALBEDO_KNOT: usize = ALBEDO_ENTRY - 1;
+/// Vectors per bit interval of the albedo (see `PreparedTable::albedo`), 64 bytes: three
+/// coefficient vectors of [ta, A, B, r_end] (quadratics), then [the ρ_eff/α' quadratic, the
+/// albedo interval (as bits)].
+const ALBEDO_ENTRY: usize = 4;
+/// Mantissa bits that pick the sub-interval of an octave of 1 − α' or α' (64 per octave: fine
+/// enough that the albedo interval of an entry's midpoint serves all of it and a quadratic
+/// fits each lane, see `PreparedTable::albedo`; at 32 the agreement with `Table` in the pdf's
+/// far tail was 4.4e-5 relative, at 64 it is the 1.7e-5 of the other steps).
+const ALBEDO_SUB_BITS: u32 = 6;
+/// Entries of one side of the albedo table (octaves 0 … 127).
+const ALBEDO_SIDE: usize = 128 << ALBEDO_SUB_BITS;
+/// The range ta is clamped to: the entries read an interval's cubics a little beyond it (see
+/// `PreparedTable::albedo`; a bounded range keeps a hostile table's patches finite).
+const TA_RANGE: (f32, f32) = (-0.5, 1.5);
 /// Mantissa bits that pick the sub-interval of an octave of r in the radial table.
 const RADIAL_SUB_BITS: u32 = 4;
 /// Biased exponent of the radial table's first octave: r = 2⁻⁶³ (queries clamp smaller radii to it).
@@ -125,17 +129,21 @@ impl core::error::Error for StorageTooSmall {}
 pub struct PreparedTable<'s> {
     header: Header,
     /// Everything a query needs of the albedo, on the bits of 1 − α' (up to ½), then of α'
-    /// (`bit_warp`'s octaves and sub-intervals): per bit interval, the albedo interval of the
-    /// patches and the lanes [ta, A, B, r_end] and ρ_eff/α' as cubics, ta the fraction in that
-    /// interval, A = (N_r − 1)/w(r_end) and B = A·k/r_end (the radial grid position is
-    /// λ(1 + r/r₀)·A + r·B). A bit interval may straddle one table row (a knot of the
-    /// Catmull-Rom interpolation, where it is only C¹): it is then two pieces, below and above
-    /// the knot's fraction t*, each a cubic in w = t − t*, fitted (Chebyshev points) to the
-    /// exact f64 interpolation at the exact albedo. Piece 0 is t < t*, piece 1 t ≥ t* (the
-    /// whole interval, t* = 0, when there is no knot). Entry: the four coefficient vectors
-    /// (powers of w) and the ρ cubic, each piece 0's then piece 1's (so a piece is an offset of
-    /// one cubic), then [t*, interval of piece 0, of piece 1 (as bits), 0].
-    albedo: &'s [[Cubic; ALBEDO_ENTRY]; 2 * WARP_LEN],
+    /// (octaves of 64 sub-intervals, [`ALBEDO_SUB_BITS`]): per bit interval, the albedo
+    /// interval i of the patches and the lanes [ta, A, B, r_end] and ρ_eff/α' as quadratics in
+    /// the bits' fraction, ta = s − i the grid position s less i, A = (N_r − 1)/w(r_end) and
+    /// B = A·k/r_end (the radial grid position is λ(1 + r/r₀)·A + r·B), fitted (Chebyshev
+    /// points) to the exact f64 interpolation at the exact albedo. i is the interval of the bit
+    /// interval's midpoint, for all of it: where the bit interval straddles a table row (a knot
+    /// of the Catmull-Rom interpolation, only C¹ there), its other side reads interval i's
+    /// cubics a little beyond their interval (ta slightly below 0 or above 1) rather than the
+    /// next interval's, so every lane is one smooth function, with no knot to test and no
+    /// load waiting on one. The two cubics agree at the knot in value and slope and part by
+    /// the jump of the second derivative times the square of the overhang, at most half a
+    /// bit interval, a small part of a row (`tests/tests/prepared.rs` bounds the agreement
+    /// with [`Table`]). Entry (64 bytes): the three coefficient vectors, then [the ρ quadratic,
+    /// i as bits].
+    albedo: &'s [[Cubic; ALBEDO_ENTRY]; 2 * ALBEDO_SIDE],
     /// Bicubic patches (4 cubics: the coefficients of ta⁰ … ta³, each a cubic in the grid
     /// fraction), albedo-interval-major: N_a − 1 rows of N_r − 1 (N_u − 1) patches.
     profile: &'s [[Cubic; 4]],
@@ -183,7 +191,8 @@ struct Consts {
 /// Per-albedo values every query needs first.
 #[derive(Clone, Copy, Debug)]
 struct At {
-    /// Albedo interval and the fraction in it.
+    /// Albedo interval and the fraction in it (within [`TA_RANGE`]: a little outside [0, 1]
+    /// where the albedo's bit interval overhangs the row interval, see `PreparedTable::albedo`).
     row: usize,
     t: f32,
     r_end: f32,
@@ -211,8 +220,8 @@ impl Table<'_> {
 
 impl<'s> PreparedTable<'s> {
     /// Cubics a prepared `table` needs: 4(N_a − 1)(N_r + N_u − 2) + (N_a + 2)(N_r − 1) +
-    /// N_ρ − 1 + 2 · 1024 + 11 · 2048 + 8 · 2048, which is 82 743 for the default
-    /// 62 × 80 × 72 × 128 grid (1 323 888 bytes).
+    /// N_ρ − 1 + 2 · 1024 + 4 · 16 384 + 8 · 2048, which is 125 751 for the default
+    /// 62 × 80 × 72 × 128 grid (2 012 016 bytes).
     pub fn storage_len(table: &Table<'_>) -> usize {
         let h = table.header();
         let (padded, r, u, rho) = dims(h);
@@ -221,7 +230,7 @@ impl<'s> PreparedTable<'s> {
             + padded * (r - 1)
             + (rho - 1)
             + 2 * WARP_LEN
-            + ALBEDO_ENTRY * 2 * WARP_LEN
+            + ALBEDO_ENTRY * 2 * ALBEDO_SIDE
             + 8 * RADIAL_LEN
     }
 
@@ -248,7 +257,8 @@ impl<'s> PreparedTable<'s> {
             needed,
             found: storage_len,
         };
-        let Some((albedo, rest)) = rest.split_first_chunk_mut::<{ ALBEDO_ENTRY * 2 * WARP_LEN }>()
+        let Some((albedo, rest)) =
+            rest.split_first_chunk_mut::<{ ALBEDO_ENTRY * 2 * ALBEDO_SIDE }>()
         else {
             return Err(too_small);
         };
@@ -274,9 +284,10 @@ impl<'s> PreparedTable<'s> {
 
         // The albedo entries, from the exact f64 row interpolation at the exact albedo.
         let (last_r, k_r) = ((nr - 1) as f64, f64::from(h.radius_warp.k));
-        let row_f64 = |s: f64| -> [f64; 4] {
+        // Interval i's cubics at position s (clamped to the axis), t = s − i possibly a little
+        // outside [0, 1] (see `PreparedTable::albedo`).
+        let row_f64 = |i: usize, s: f64| -> [f64; 4] {
             let s = s.clamp(0.0, (na - 1) as f64);
-            let i = (libm::floor(s) as usize).min(na - 2);
             let t = s - i as f64;
             let lane = |field: usize| -> f64 {
                 let v = |p: usize| f64::from(ghost(&|r| record(r, field), p));
@@ -375,7 +386,7 @@ impl<'s> PreparedTable<'s> {
         );
         fit_radial(&h, radial, false);
         fit_radial(&h, radial_area, true);
-        let Some(albedo) = albedo.as_chunks().0.first_chunk::<{ 2 * WARP_LEN }>() else {
+        let Some(albedo) = albedo.as_chunks().0.first_chunk::<{ 2 * ALBEDO_SIDE }>() else {
             return Err(too_small);
         };
         let (Some(radial), Some(radial_area)) = (
@@ -430,23 +441,18 @@ impl<'s> PreparedTable<'s> {
         let high = absorption > albedo;
         let x = min_or_b(absorption, albedo);
         let b = x.to_bits();
-        let e = &self.albedo[bit_warp::index(usize::from(high) * WARP_LEN, b)];
-        let t = bit_warp::fraction(b);
-        let knot = e[ALBEDO_KNOT][0];
-        // The piece (0 below the knot, 1 above) and its variable t − t*.
-        let piece = usize::from(t >= knot);
-        let w = t - knot;
-        let c = |q: usize| v4(&e[albedo_slot(q, piece)]);
-        let [ta, a, b, r_end] = ((c(0) + c(1) * w) + (c(2) + c(3) * w) * (w * w)).to_array();
-        // Lane 1 + piece (an indexed load, not a select of two addresses).
-        let row = e[ALBEDO_KNOT][1 + piece].to_bits() as usize;
+        let e =
+            &self.albedo[bit_warp::index_in::<ALBEDO_SUB_BITS>(usize::from(high) * ALBEDO_SIDE, b)];
+        let t = bit_warp::fraction_in::<ALBEDO_SUB_BITS>(b);
+        let [ta, a, b, r_end] = (v4(&e[0]) + v4(&e[1]) * t + v4(&e[2]) * (t * t)).to_array();
+        let [r0, r1, r2, row] = e[3];
         At {
-            row,
-            t: min_or_b(max_or_b(ta, 0.0), 1.0),
+            row: row.to_bits() as usize,
+            t: min_or_b(max_or_b(ta, TA_RANGE.0), TA_RANGE.1),
             r_end: max_or_b(r_end, R_END_MIN),
             a,
             b,
-            rho: cubic(e[albedo_slot(4, piece)], w),
+            rho: r0 + r1 * t + r2 * (t * t),
         }
     }
 
@@ -777,89 +783,48 @@ fn v4(c: &Cubic) -> Vec4 {
 }
 
 /// Fills the albedo entries (see `PreparedTable::albedo`): `position(side, x)` is the exact
-/// albedo position of bit argument x on side 0 (x = 1 − α') or 1 (x = α'), `row` the exact
-/// lanes [A, B, r_end, ρ_eff/α'] at a position, `last` the last albedo interval.
+/// albedo position of bit argument x on side 0 (x = 1 − α') or 1 (x = α'), `row(i, s)` the
+/// exact lanes [A, B, r_end, ρ_eff/α'] of interval i's cubics at position s, `last` the last
+/// albedo interval.
 fn fit_albedo(
     out: &mut [Cubic],
     position: &dyn Fn(usize, f64) -> f64,
-    row: &dyn Fn(f64) -> [f64; 4],
+    row: &dyn Fn(usize, f64) -> [f64; 4],
     last: usize,
 ) {
-    let per = 1usize << bit_warp::SUB_BITS;
+    let per = 1usize << ALBEDO_SUB_BITS;
     for (k, e) in out
         .chunks_exact_mut(ALBEDO_ENTRY)
         .enumerate()
-        .take(2 * WARP_LEN)
+        .take(2 * ALBEDO_SIDE)
     {
-        let (side, o, j) = (k / WARP_LEN, (k % WARP_LEN) / per, k % per);
-        let s_of = |t: f64| position(side, bit_warp::x_of(o, j, t));
-        let (s0, s1) = (s_of(0.0), s_of(1.0));
-        let (lo, hi) = (s0.min(s1), s0.max(s1));
-        // The first row strictly inside the interval, by bisection on t (s is monotone); a
-        // knot within 1e-4 of an end moves the fit by far less than f32 rounds.
-        let n = libm::floor(lo) + 1.0;
-        let mut knot = 0.0;
-        if n < hi && s0.is_finite() && s1.is_finite() {
-            let (mut a, mut b) = (0.0f64, 1.0f64);
-            for _ in 0..48 {
-                let m = 0.5 * (a + b);
-                if (s_of(m) < n) == (s0 < n) {
-                    a = m;
+        let (side, o, j) = (k / ALBEDO_SIDE, (k % ALBEDO_SIDE) / per, k % per);
+        let s_of = |t: f64| position(side, bit_warp::x_of_in::<ALBEDO_SUB_BITS>(o, j, t));
+        // The interval of the midpoint serves the whole bit interval.
+        let i = (libm::floor(s_of(0.5)).max(0.0) as usize).min(last);
+        // The five lanes at the Chebyshev points of degree 2, each evaluated once.
+        let at: [[f64; 5]; 3] = CHEBYSHEV_3.map(|t| {
+            let s = s_of(t);
+            let [a, b, r_end, rho] = row(i, s);
+            [s - i as f64, a, b, r_end, rho]
+        });
+        let fits: [[f64; 3]; 5] = core::array::from_fn(|q| {
+            quadratic_through(at.map(|v| v[q])).map(|c| {
+                if c.is_finite() {
+                    c.clamp(-1e30, 1e30)
                 } else {
-                    b = m;
+                    0.0
                 }
-            }
-            knot = 0.5 * (a + b);
+            })
+        });
+        for q in 0..3 {
+            e[q] = core::array::from_fn(|l| fits[l][q] as f32);
         }
-        if !(1e-4..=1.0 - 1e-4).contains(&knot) {
-            knot = 0.0;
-        }
-        // Piece 0 covers t ∈ [0, t*] (fitted in v = t* − t), piece 1 [t*, 1] (v = t − t*);
-        // piece 0's odd powers are negated when stored, so both read w = t − t* (the query
-        // needs no |t − t*|; the same rounding, as (−c)(−v) = cv exactly).
-        let mut interval = [0usize; 2];
-        for (p, span) in [knot, 1.0 - knot].into_iter().enumerate() {
-            let t_of = |v: f64| if p == 0 { knot - v } else { knot + v };
-            if !(span > 0.0) {
-                for q in 0..5 {
-                    e[albedo_slot(q, p)] = [0.0; 4];
-                }
-                continue;
-            }
-            let i = (libm::floor(s_of(t_of(0.5 * span))).max(0.0) as usize).min(last);
-            interval[p] = i;
-            // The five lanes at the Chebyshev points of the piece, each evaluated once.
-            let at: [[f64; 5]; 4] = CHEBYSHEV_4.map(|tau| {
-                let s = s_of(t_of(span * tau));
-                let [a, b, r_end, rho] = row(s);
-                [s - i as f64, a, b, r_end, rho]
-            });
-            let fits: [[f64; 4]; 5] = core::array::from_fn(|q| {
-                let c = chebyshev_coefficients(at.map(|v| v[q]));
-                // In units of v rather than of the piece.
-                let mut scale = 1.0;
-                c.map(|c| {
-                    let out = c * scale;
-                    scale /= span;
-                    if out.is_finite() {
-                        out.clamp(-1e30, 1e30)
-                    } else {
-                        0.0
-                    }
-                })
-            });
-            // Powers of w: piece 0's odd ones negated.
-            let sign = |q: usize| if p == 0 && q % 2 == 1 { -1.0 } else { 1.0 };
-            for q in 0..4 {
-                e[albedo_slot(q, p)] = core::array::from_fn(|l| (sign(q) * fits[l][q]) as f32);
-            }
-            e[albedo_slot(4, p)] = core::array::from_fn(|q| (sign(q) * fits[4][q]) as f32);
-        }
-        e[ALBEDO_KNOT] = [
-            knot as f32,
-            f32::from_bits(interval[0] as u32),
-            f32::from_bits(interval[1] as u32),
-            0.0,
+        e[3] = [
+            fits[4][0] as f32,
+            fits[4][1] as f32,
+            fits[4][2] as f32,
+            f32::from_bits(i as u32),
         ];
     }
 }
@@ -905,49 +870,20 @@ fn interval_cubic_f64(p0: f64, p1: f64, p2: f64, p3: f64) -> [f64; 4] {
     ]
 }
 
-/// The four Chebyshev points of [0, 1], ½(1 − cos((2k + 1)π/8)).
-const CHEBYSHEV_4: [f64; 4] = [
-    0.038_060_233_744_356_62,
-    0.308_658_283_817_455_1,
-    0.691_341_716_182_544_9,
-    0.961_939_766_255_643_4,
-];
+/// The three Chebyshev points of [0, 1], ½(1 − cos((2k + 1)π/6)).
+const CHEBYSHEV_3: [f64; 3] = [0.066_987_298_107_780_68, 0.5, 0.933_012_701_892_219_3];
 
-/// Power-basis coefficients (constant first) of the cubic through `values` at
-/// [`CHEBYSHEV_4`]: the Vandermonde system by Gaussian elimination with partial pivoting
-/// (4 × 4, well conditioned on [0, 1]).
-fn chebyshev_coefficients(values: [f64; 4]) -> [f64; 4] {
-    const N: usize = 4;
-    let mut m = [[0.0f64; N]; N];
-    let mut rhs = values;
-    for (row, &x) in m.iter_mut().zip(&CHEBYSHEV_4) {
-        let mut p = 1.0;
-        for v in row.iter_mut() {
-            *v = p;
-            p *= x;
-        }
-    }
-    for col in 0..N {
-        let pivot = (col..N)
-            .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
-            .unwrap_or(col);
-        m.swap(col, pivot);
-        rhs.swap(col, pivot);
-        let (pivot_row, pivot_rhs) = (m[col], rhs[col]);
-        for (row, rhs) in m.iter_mut().zip(rhs.iter_mut()).skip(col + 1) {
-            let q = row[col] / pivot_row[col];
-            for (v, p) in row.iter_mut().zip(&pivot_row).skip(col) {
-                *v -= q * p;
-            }
-            *rhs -= q * pivot_rhs;
-        }
-    }
-    let mut x = [0.0f64; N];
-    for r in (0..N).rev() {
-        let s: f64 = (r + 1..N).map(|c| m[r][c] * x[c]).sum();
-        x[r] = (rhs[r] - s) / m[r][r];
-    }
-    x
+/// Power-basis coefficients (constant first) of the quadratic through `values` at
+/// [`CHEBYSHEV_3`] (Newton's divided differences).
+fn quadratic_through([v0, v1, v2]: [f64; 3]) -> [f64; 3] {
+    let [x0, x1, x2] = CHEBYSHEV_3;
+    let d01 = (v1 - v0) / (x1 - x0);
+    let d12 = (v2 - v1) / (x2 - x1);
+    let c2 = (d12 - d01) / (x2 - x0);
+    // v0 + d01 (t − x0) + c2 (t − x0)(t − x1), multiplied out.
+    let c1 = d01 - c2 * (x0 + x1);
+    let c0 = v0 - d01 * x0 + c2 * x0 * x1;
+    [c0, c1, c2]
 }
 
 /// A radial table of a header (`per_area`: F and G over 2πr): entry k covers
@@ -993,5 +929,35 @@ fn blend(grid: &[Cubic], first: usize, w: &[f32; 4]) -> Cubic {
             core::array::from_fn(|q| (w[0] * r0[q] + w[1] * r1[q]) + (w[2] * r2[q] + w[3] * r3[q]))
         }
         _ => [0.0; 4],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quadratic_through_reproduces_a_quadratic() {
+        for [a, b, c] in [
+            [1.0, -2.0, 0.5],
+            [3e-7, 1e5, -4.0],
+            [0.0, 0.0, 1.0],
+            [-7.0, 0.0, 0.0],
+        ] {
+            let f = |t: f64| a + b * t + c * t * t;
+            let q = quadratic_through(CHEBYSHEV_3.map(f));
+            let scale = 1e-13 * (a.abs() + b.abs() + c.abs());
+            for (got, want) in q.into_iter().zip([a, b, c]) {
+                assert!((got - want).abs() <= scale, "{q:?} vs {:?}", [a, b, c]);
+            }
+        }
+    }
+
+    #[test]
+    fn chebyshev_3_are_the_chebyshev_points() {
+        for (k, x) in CHEBYSHEV_3.into_iter().enumerate() {
+            let want = 0.5 * (1.0 - libm::cos((2 * k + 1) as f64 * core::f64::consts::PI / 6.0));
+            assert!((x - want).abs() < 1e-15, "{k}: {x} vs {want}");
+        }
     }
 }
