@@ -74,6 +74,10 @@ fn main() {
     println!("skin1.sample_radius(0.42).channel {c}");
     p("skin1.sample_radius(0.42).radius", radius);
     p("skin1.pdf_radius(0.5)", m.pdf_radius(0.5));
+    p(
+        "skin1.sample_radius_pdf(0.42).pdf",
+        m.sample_radius_pdf(0.42).2,
+    );
     p("skin1.directional(0.7)", m.directional().eval(0.7));
 
     let frame = Frame::from_normal(Vec3::Z);

@@ -27,7 +27,7 @@
 // prepare (no default table), it answers through the table at the same albedo.
 typedef struct BssrdfChannel BssrdfChannel;
 
-// A prepared material (opaque, ≈ 187 KB; free with [`bssrdf_material_free`]). It borrows the
+// A prepared material (opaque, ≈ 212 KB; free with [`bssrdf_material_free`]). It borrows the
 // table's bytes, not the table handle.
 typedef struct BssrdfMaterial BssrdfMaterial;
 
@@ -491,6 +491,22 @@ BssrdfStatus bssrdf_material_sample_radius(const struct BssrdfMaterial *material
                                            float u,
                                            uint32_t *channel,
                                            float *radius);
+
+// [`bssrdf_material_sample_radius`] and the density of the radius it returns, from one
+// lookup (the runtime's `Material::sample_radius_pdf`): the channel and radius are
+// `bssrdf_material_sample_radius`'s, bit for bit; `pdf` is the one-sample MIS density there,
+// within the interval tables' resampling error (≤ 1e-4 relative where the density is ≥ 1e-3
+// of its peak) of [`bssrdf_material_pdf_radius`] at that radius, at about half the cost of
+// the two calls.
+//
+// # Safety
+//
+// `material` NULL or a live handle; `channel`, `radius` and `pdf` NULL or valid for writing.
+BssrdfStatus bssrdf_material_sample_radius_pdf(const struct BssrdfMaterial *material,
+                                               float u,
+                                               uint32_t *channel,
+                                               float *radius,
+                                               float *pdf);
 
 // Density of [`bssrdf_material_sample_radius`]: the mean of the channels' pdfs at `r`.
 //

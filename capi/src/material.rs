@@ -9,7 +9,7 @@ use crate::types::{BssrdfMaterialInfo, BssrdfRgbStep, BssrdfVec3};
 use bssrdf_runtime::{Material, Preset, Table, fresnel};
 use core::ffi::{CStr, c_char};
 
-/// A prepared material (opaque, ≈ 187 KB; free with [`bssrdf_material_free`]). It borrows the
+/// A prepared material (opaque, ≈ 212 KB; free with [`bssrdf_material_free`]). It borrows the
 /// table's bytes, not the table handle.
 pub struct BssrdfMaterial {
     pub(crate) material: Material<'static>,
@@ -496,6 +496,40 @@ pub unsafe extern "C" fn bssrdf_material_sample_radius(
         unsafe {
             put(channel, c as u32, "channel")?;
             put(radius, r, "radius")
+        }
+    })
+}
+
+/// [`bssrdf_material_sample_radius`] and the density of the radius it returns, from one
+/// lookup (the runtime's `Material::sample_radius_pdf`): the channel and radius are
+/// `bssrdf_material_sample_radius`'s, bit for bit; `pdf` is the one-sample MIS density there,
+/// within the interval tables' resampling error (≤ 1e-4 relative where the density is ≥ 1e-3
+/// of its peak) of [`bssrdf_material_pdf_radius`] at that radius, at about half the cost of
+/// the two calls.
+///
+/// # Safety
+///
+/// `material` NULL or a live handle; `channel`, `radius` and `pdf` NULL or valid for writing.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn bssrdf_material_sample_radius_pdf(
+    material: *const BssrdfMaterial,
+    u: f32,
+    channel: *mut u32,
+    radius: *mut f32,
+    pdf: *mut f32,
+) -> BssrdfStatus {
+    guard(|| {
+        // SAFETY: the caller's contract; every pointer is checked for NULL and alignment.
+        let m = unsafe { self::material(material) }?;
+        check(channel, "channel")?;
+        check(radius, "radius")?;
+        check(pdf, "pdf")?;
+        let (c, r, p) = m.sample_radius_pdf(u);
+        // SAFETY: all three checked above, writable by contract.
+        unsafe {
+            put(channel, c as u32, "channel")?;
+            put(radius, r, "radius")?;
+            put(pdf, p, "pdf")
         }
     })
 }

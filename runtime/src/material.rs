@@ -118,13 +118,14 @@ fn extinction_of_mean_free_path(l: f32) -> f32 {
 /// **Prepared for the inner loop.** Construction blends each channel's table rows once
 /// ([`Table::channel`]) and resamples them onto bit-indexed cubic intervals ([`RadialLut`] for
 /// pdf and profile, [`SampleLut`] for sampling), so a per-channel query is a few integer
-/// operations on the argument's bits, one table read and a cubic (13–16× the pbrt-style table
+/// operations on the argument's bits, one table read and a cubic (15–26× the pbrt-style table
 /// here; README, "Performance"); the three channels' pdfs share one set of intervals, so
-/// [`pdf`](Self::pdf) and [`pdf_radius`](Self::pdf_radius) are one 4-wide lookup, and their
+/// [`pdf`](Self::pdf) and [`pdf_radius`](Self::pdf_radius) are one 4-wide lookup, their
 /// profiles sit on intervals of the radius's own bits, so [`profile`](Self::profile) needs no
-/// division and no scaling of r. The price: construction takes ≈ 1.3 ms here and the value is
-/// ≈ 187 KB, so build one per scene
-/// material, not per shading point (textured parameters: a
+/// division and no scaling of r, and each sampler's intervals also hold the MIS density at
+/// the radius they return, so the RGB step ([`sample_radius_pdf`](Self::sample_radius_pdf)) is
+/// one lookup. The price: construction takes ≈ 1.5 ms here and the value is ≈ 212 KB, so
+/// build one per scene material, not per shading point (textured parameters: a
 /// [`PreparedTable`](crate::PreparedTable)). The resampling agrees with the table to ≤ 5e-5
 /// relative where the pdf is ≥ 1e-3 of its peak (tested); tables with rows longer than
 /// [`ROW_CAP`](crate::ROW_CAP) nodes, or ranges beyond the interval tables' octaves, answer
@@ -233,12 +234,19 @@ impl<'a> Material<'a> {
                 )
             }),
             sample_luts: channels.and_then(|ch| {
+                // The density of `sample_radius`: the mean of the channels' pdfs (as
+                // `pdf_radius` answers without interval tables).
+                let mixture = |r: f32| {
+                    let p = |c: usize| component(sigma_t, c) * ch[c].pdf(r * component(sigma_t, c));
+                    (p(0) + p(1) + p(2)) / 3.0
+                };
                 all_channels(|c| {
-                    let (inv, ch) = (1.0 / component(sigma_t, c), &ch[c]);
+                    let (inv, one) = (1.0 / component(sigma_t, c), &ch[c]);
                     SampleLut::fit(
-                        |nu| ch.radius_at_nu(nu) * inv,
-                        |nu| nu * ch.u_nodes(),
-                        ch.tau_top(),
+                        |nu| one.radius_at_nu(nu) * inv,
+                        |nu| nu * one.u_nodes(),
+                        one.tau_top(),
+                        mixture,
                     )
                 })
             }),
@@ -692,6 +700,40 @@ impl<'a> Material<'a> {
     pub fn sample_radius(&self, u: f32) -> (usize, f32) {
         let (c, u) = Self::select_channel(u);
         (c, self.sample_by(c, u, SampleLut::sample_unit))
+    }
+
+    /// [`sample_radius`](Self::sample_radius) and the density of the radius it returns, from
+    /// one lookup: `(channel, radius, pdf)`, the channel and radius bit for bit
+    /// `sample_radius(u)`'s and `pdf` the one-sample MIS density there, read from the
+    /// radius's own interval (fitted at the radius that interval returns), where
+    /// [`pdf_radius`](Self::pdf_radius) would take a second lookup in the pdf's table, on
+    /// the first one's answer. The two agree to the tables' resampling error (≤ 1e-4
+    /// relative where the density is ≥ 1e-3 of its peak, `tests/tests/engine.rs`); each is a
+    /// fit of the same mean of the channels' pdfs.
+    ///
+    /// ```
+    /// # static BYTES: &[u8] = include_bytes!("../data/pbd-eta1.3.bssrdf");
+    /// use bssrdf_runtime::{Material, Table, glam::Vec3};
+    /// let t = Table::from_bytes(BYTES)?;
+    /// let m = Material::from_color(t, Vec3::new(0.8, 0.4, 0.3), Vec3::ONE, 1.3);
+    /// let (channel, r, pdf) = m.sample_radius_pdf(0.37);
+    /// assert_eq!((channel, r), m.sample_radius(0.37));
+    /// assert!((pdf / m.pdf_radius(r) - 1.0).abs() < 1e-4);
+    /// # Ok::<(), bssrdf_runtime::FormatError>(())
+    /// ```
+    #[inline]
+    pub fn sample_radius_pdf(&self, u: f32) -> (usize, f32, f32) {
+        let (c, u) = Self::select_channel(u);
+        match &self.sample_luts {
+            Some(l) => {
+                let (r, pdf) = l[c.min(2)].sample_unit_with_pdf(u);
+                (c, r, pdf)
+            }
+            None => {
+                let r = self.sample_exact(c, u);
+                (c, r, self.pdf_radius(r))
+            }
+        }
     }
 
     /// The RGB step for many numbers (a wavefront of hits on this material):

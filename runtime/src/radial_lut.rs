@@ -28,6 +28,9 @@
 //! - [`SampleLut`]: the physical radius over octaves of u below ½ (2⁻²⁴ … ½) and of 1 − u
 //!   above (½ … the table's last quantile), both exact in f32, so the lookup needs no τ
 //!   polynomial; u below 2⁻²⁴ reads the first node, u beyond the last quantile the last.
+//!   On the same intervals, the one-sample MIS density (the mean of the three channels'
+//!   pdfs) at the radius the table returns there, so the RGB step's radius and pdf are one
+//!   lookup (`Material::sample_radius_pdf`).
 //!
 //! Both are fits of the channel's own functions, so they agree with them to the resampling
 //! error, measured in the engine tests (`tests/tests/engine.rs`: pdf and profile ≤ 5e-5
@@ -663,6 +666,10 @@ const ORIGIN_K: u32 = 3;
 #[derive(Clone, Copy, Debug)]
 pub struct SampleLut {
     lut: Intervals<1, LUT_INTERVALS>,
+    /// On the same intervals, the density of the one-sample MIS over channels at the radius
+    /// this table returns (`Material::sample_radius_pdf`): the RGB step's radius and pdf from
+    /// one lookup, rather than a second lookup in the pdf table at the radius the first gave.
+    mixture: [[[f32; 1]; 4]; LUT_INTERVALS],
     /// The smallest argument per side: [2⁻²⁴ (u ≤ ½), 1 − u at the table's last quantile
     /// (u > ½; smaller 1 − u reads there)], read by the side as an index (as a select of
     /// `w_top`, LLVM branched on the side to skip its load: 13.5 against 6.9 ns per call with
@@ -677,11 +684,14 @@ const LOW_END: f32 = 1.0 / 16_777_216.0;
 
 impl SampleLut {
     /// Fits `radius(ν)` (physical radius at ν = √(τ/τ_top), ν ∈ [0, 1]) over u; `nodes(ν)` is
-    /// ν's position on the source's grid in node units.
+    /// ν's position on the source's grid in node units; `mixture(r)` is the density of the
+    /// one-sample MIS over channels at physical radius r, fitted on the same intervals at the
+    /// radius the fitted table returns (so the pair answers as one).
     pub(crate) fn fit(
         radius: impl Fn(f32) -> f32,
         nodes: impl Fn(f32) -> f32,
         tau_top: f32,
+        mixture: impl Fn(f32) -> f32,
     ) -> Option<SampleLut> {
         if !(tau_top > 0.0 && tau_top.is_finite()) {
             return None;
@@ -725,25 +735,43 @@ impl SampleLut {
             let (lo, hi) = range(o);
             PER_SOURCE_INTERVAL * (nodes(nu_of(o, hi)) - nodes(nu_of(o, lo))).abs()
         };
+        // Octave o's slot: w's biased exponent, plus 256 on the 1 − u side.
+        let slot = |o: usize| {
+            let (e, high) = side(o);
+            (127 + e) as usize + if high { 256 } else { 0 }
+        };
         // Eight intervals per octave at least: the source's first interval (a power law in
         // ν) meets its cubics with a kink in the second derivative at ν = 1/(N_u − 1).
-        let lut = Intervals::fit(
-            SAMPLE_BUDGET,
+        let layout =
+            Intervals::<1, LUT_INTERVALS>::layout(SAMPLE_BUDGET, octaves, &range, need, |o| {
+                if o + 1 == LOW_OCTAVES { 0 } else { 3 }
+            })?;
+        let lut = Intervals::fill(
+            layout,
             octaves,
             range,
-            need,
-            |o| if o + 1 == LOW_OCTAVES { 0 } else { 3 },
             |o, m| [f64::from(radius(nu_of(o, m)))],
-            // Octave o's slot: w's biased exponent, plus 256 on the 1 − u side.
-            |o| {
-                let (e, high) = side(o);
-                (127 + e) as usize + if high { 256 } else { 0 }
-            },
+            slot,
         )?;
-        Some(SampleLut {
+        let mut out = SampleLut {
             lut,
+            mixture: [[[0.0; 1]; 4]; LUT_INTERVALS],
             floor: [LOW_END, w_top],
-        })
+        };
+        // The mixture density at the radius the table returns at (o, m): read on the bits of
+        // w = u or 1 − u as the lookup forms them (w in f32 keeps its relative precision,
+        // where u = 1 − w near 1 would round to a sixteenth of an interval).
+        let at_w = |o: usize, m: f64| {
+            let (e, high) = side(o);
+            // At m = 1 the octave's top, as the float below it: 2^(e+1) itself is the next
+            // octave's, which on the 1 − u side above ¼ is no octave of this table.
+            let top = f32::from_bits(((127 + e + 1) as u32) << 23);
+            let w = ((libm::exp2(f64::from(e)) * (1.0 + m)) as f32).min(top.next_down());
+            let r = max_or_b(out.lut.at(w.to_bits() | (u32::from(high) << 31))[0], 0.0);
+            [f64::from(mixture(r))]
+        };
+        out.mixture = Intervals::<1, LUT_INTERVALS>::fill(layout, octaves, range, at_w, slot)?.coef;
+        Some(out)
     }
 
     /// The physical radius for random number `u` (clamped into [0, 1], NaN → 0; u beyond the
@@ -770,6 +798,21 @@ impl SampleLut {
         let b = w.to_bits() | (u32::from(high) << 31);
         // max: a cubic between wildly different nodes of a hostile table may dip below 0.
         max_or_b(self.lut.at(b)[0], 0.0)
+    }
+
+    /// [`sample_unit`](Self::sample_unit) (the same bits) and the mixture density there, from
+    /// the same interval: one lookup for the RGB step's radius and pdf.
+    #[inline(always)]
+    pub(crate) fn sample_unit_with_pdf(&self, u: f32) -> (f32, f32) {
+        let high = u > 0.5;
+        let w = max_or_b(min_or_b(u, 1.0 - u), self.floor[usize::from(high)]);
+        let b = w.to_bits() | (u32::from(high) << 31);
+        let (i, x) = self.lut.locate(b);
+        let cubic = |[[a], [b], [c], [d]]: [[f32; 1]; 4]| (a + x * b) + (x * x) * (c + x * d);
+        (
+            max_or_b(cubic(self.lut.coef[i]), 0.0),
+            max_or_b(cubic(self.mixture[i]), 0.0),
+        )
     }
 
     /// [`sample`](Self::sample) of `W` random numbers at once, bit for bit (the same

@@ -213,6 +213,14 @@ fn material_vs_peer(c: &mut Criterion) {
     g.bench_function("pbrt-style profile at the channel's albedo", |b| {
         b.iter(|| sum(|i| pbrt.profile(albedo[black_box(ch[i])], black_box(r[i]))))
     });
+    g.bench_function("sample_radius_pdf (MIS, RGB, one lookup)", |b| {
+        b.iter(|| {
+            sum(|i| {
+                let (_, r, pdf) = m.sample_radius_pdf(black_box(x.u[i]));
+                pdf + r * 0.0
+            })
+        })
+    });
     g.bench_function("sample_radius + pdf_radius (MIS, RGB)", |b| {
         b.iter(|| {
             sum(|i| {

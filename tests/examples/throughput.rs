@@ -245,9 +245,24 @@ fn main() {
         |i| m.profile_channel(black_box(ch[i]), black_box(r[i])),
         |i| pbrt.profile(albedo[black_box(ch[i])], black_box(r[i])),
     );
-    // One channel-MIS sample and the three-channel pdf of the radius it returns.
+    // One channel-MIS sample and the three-channel pdf of the radius it returns: from one
+    // lookup (`sample_radius_pdf`), and as two (the sample, then `pdf_radius` at its radius).
     vs_pbrt(
         "material_rgb_step",
+        |i| {
+            let (_, r, pdf) = m.sample_radius_pdf(black_box(x.u[i]));
+            // Both outputs observed (the radius's bits folded in add one operation).
+            pdf + r * 0.0
+        },
+        |i| {
+            let u3 = black_box(x.u[i]) * 3.0;
+            let c = (u3 as usize).min(2);
+            let r = pbrt.sample(albedo[c], u3 - c as f32);
+            (pbrt.pdf(albedo[0], r) + pbrt.pdf(albedo[1], r) + pbrt.pdf(albedo[2], r)) / 3.0
+        },
+    );
+    vs_pbrt(
+        "material_rgb_step_two_lookups",
         |i| {
             let (_, r) = m.sample_radius(black_box(x.u[i]));
             m.pdf_radius(r)

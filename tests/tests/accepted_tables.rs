@@ -248,8 +248,15 @@ fn check(
     for _ in 0..queries / 4 {
         let (r, u) = (random_f32(rng), random_f32(rng));
         let (ch, radius) = m.sample_radius(u);
+        let (ch_one, radius_one, pdf_one) = m.sample_radius_pdf(u);
+        if (ch_one, radius_one.to_bits()) != (ch, radius.to_bits()) {
+            return Err(format!(
+                "material: sample_radius_pdf({u:e}) is not sample_radius's"
+            ));
+        }
         let vals = [
             m.pdf_radius(r),
+            pdf_one,
             radius,
             m.sample(ch, u),
             m.pdf(r).max_element(),

@@ -58,6 +58,27 @@ fn log_simpson(lo: f64, hi: f64, n: usize, f: impl Fn(f64) -> f64) -> f64 {
 /// ≥ 1e-3 of its peak (and for every u ≥ 1e-7).
 const RESAMPLED: f32 = 1e-4;
 
+/// Random albedos (uniform, or with `uniform` false spread toward 1 down to absorption
+/// fractions of 1e-5) and σ't (1e-2 … 1e2, the channels up to 100× apart) for three channels.
+fn random_channels(rng: &mut Rng, uniform: bool) -> ([f32; 3], [f32; 3]) {
+    let mut albedo = || {
+        let a = if uniform {
+            rng.next()
+        } else {
+            1.0 - 1e-5 * rng.next() - rng.next().powi(4)
+        };
+        a.clamp(0.0, 1.0)
+    };
+    let a3 = [albedo(), albedo(), albedo()];
+    let s = 10f32.powf(-2.0 + 4.0 * rng.next());
+    let s3 = [
+        s,
+        s * 10f32.powf(2.0 * rng.next() - 1.0),
+        s * 10f32.powf(-rng.next()),
+    ];
+    (a3, s3)
+}
+
 #[test]
 fn material_pdf_is_the_channel_resampled() {
     // Dense log-radius scans (64 per decade from 1e-6 to r_end) at random albedos and σ't,
@@ -69,21 +90,7 @@ fn material_pdf_is_the_channel_resampled() {
         let (mut worst_core, mut worst_tail, mut worst_sample) = (0.0f32, 0.0f32, 0.0f32);
         let mut worst_profile = 0.0f32;
         for k in 0..120 {
-            let albedo = |rng: &mut Rng| {
-                let a = if k < 60 {
-                    rng.next()
-                } else {
-                    1.0 - 1e-5 * rng.next() - rng.next().powi(4)
-                };
-                a.clamp(0.0, 1.0)
-            };
-            let a3 = [albedo(&mut rng), albedo(&mut rng), albedo(&mut rng)];
-            let s = 10f32.powf(-2.0 + 4.0 * rng.next());
-            let s3 = [
-                s,
-                s * 10f32.powf(2.0 * rng.next() - 1.0),
-                s * 10f32.powf(-rng.next()),
-            ];
+            let (a3, s3) = random_channels(&mut rng, k < 60);
             let m = Material::from_albedo(t, Vec3::from_array(a3), Vec3::from_array(s3), 1.33);
             for c in 0..3 {
                 let (a, s) = (a3[c], s3[c]);
@@ -275,6 +282,56 @@ fn channel_selection_reuses_the_random_number() {
         assert_eq!(r, m.sample(c, u * 3.0 - c as f32), "u={u}");
     }
     assert_eq!(Material::select_channel(1.0), (2, 1.0));
+}
+
+#[test]
+fn sample_radius_pdf_is_the_sample_and_its_mixture_density() {
+    // The RGB step from one lookup: the channel and radius bit for bit `sample_radius`'s, the
+    // density the one-sample MIS density at that radius, the mean of the three channels' pdfs,
+    // against the table's own channels (not the material's interval tables), at random albedos
+    // and σ't up to 100× apart per channel, u dense near both ends.
+    let mut rng = Rng::new(31);
+    for (name, t) in tables() {
+        let (mut worst, mut worst_vs_lookup) = (0.0f32, 0.0f32);
+        for k in 0..60 {
+            let (a3, s3) = random_channels(&mut rng, k < 30);
+            let m = Material::from_albedo(t, Vec3::from_array(a3), Vec3::from_array(s3), 1.33);
+            let ch = a3.map(|a| t.channel(a).unwrap());
+            let density = |r: f32| (0..3).map(|c| s3[c] * ch[c].pdf(r * s3[c])).sum::<f32>() / 3.0;
+            let mut steps = Vec::new();
+            for i in 0..=3000 {
+                let v = i as f32 / 3000.0;
+                for u in [
+                    v,
+                    v * v * v * 1e-3,
+                    1.0 - 1e-5 * v,
+                    (2.0 + v) / 3.0 - 1e-6 * v,
+                ] {
+                    let (c, r, pdf) = m.sample_radius_pdf(u);
+                    assert_eq!((c, r.to_bits()), {
+                        let (c, r) = m.sample_radius(u);
+                        (c, r.to_bits())
+                    });
+                    assert!(pdf.is_finite() && pdf >= 0.0, "{name} u={u}: {pdf}");
+                    steps.push((u, r, pdf, density(r), m.pdf_radius(r)));
+                }
+            }
+            let peak = steps.iter().fold(0.0f32, |p, s| p.max(s.3));
+            for &(u, r, pdf, want, lookup) in &steps {
+                if want >= 1e-3 * peak {
+                    worst = worst.max((pdf - want).abs() / want);
+                    worst_vs_lookup = worst_vs_lookup.max((pdf - lookup).abs() / lookup);
+                }
+                assert!(
+                    (pdf - want).abs() <= RESAMPLED * want.max(1e-3 * peak) || want < 1e-6 * peak,
+                    "{name} α'={a3:?} σ't={s3:?} u={u} r={r}: {pdf} vs {want}"
+                );
+            }
+        }
+        eprintln!(
+            "{name}: sample_radius_pdf's density vs the channels' mean {worst:.2e}, vs pdf_radius {worst_vs_lookup:.2e} (where ≥ 1e-3 of the peak)"
+        );
+    }
 }
 
 #[test]

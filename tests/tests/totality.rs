@@ -105,6 +105,8 @@ proptest! {
         prop_assert!(finite_nonneg3(m.disk_pdf(r)));
         let (c, rr) = m.sample_radius(u);
         prop_assert!(c < 3 && finite_nonneg(rr));
+        let (c1, r1, p1) = m.sample_radius_pdf(u);
+        prop_assert!((c1, r1.to_bits()) == (c, rr.to_bits()) && finite_nonneg(p1));
         prop_assert!(finite_nonneg(m.sample(k as usize, u)));
         prop_assert!(finite_nonneg(m.pdf_radius(r)));
         let (c, v) = Material::select_channel(u);

@@ -248,6 +248,14 @@ int main(int argc, char **argv) {
     expect_status(bssrdf_material_sample_radius(skin, 0.42f, &ch, &f), BSSRDF_OK, "sample_radius");
     same("skin1.sample_radius(0.42).channel", ch);
     same("skin1.sample_radius(0.42).radius", f);
+    float q = -1;
+    expect_status(bssrdf_material_sample_radius_pdf(skin, 0.42f, &ch, &f, &q), BSSRDF_OK, "sample_radius_pdf");
+    same("skin1.sample_radius(0.42).channel", ch);
+    same("skin1.sample_radius(0.42).radius", f);
+    same("skin1.sample_radius_pdf(0.42).pdf", q);
+    bssrdf_material_pdf_radius(skin, f, &g);
+    check(fabsf(q - g) <= 1e-4f * g, "sample_radius_pdf's pdf = pdf_radius at its radius (resampled)");
+    expect_status(bssrdf_material_sample_radius_pdf(skin, 0.5f, &ch, &f, NULL), BSSRDF_NULL_POINTER, "NULL pdf out");
     bssrdf_material_pdf_radius(skin, 0.5f, &f); same("skin1.pdf_radius(0.5)", f);
     bssrdf_material_directional(skin, 0.7f, &f); same("skin1.directional(0.7)", f);
     /* Per-channel forms agree with the RGB ones; pdf_area = pdf / (2πr). */
