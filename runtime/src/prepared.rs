@@ -38,8 +38,8 @@
 //! default table, `tests/tests/prepared.rs`): the table's accuracy figures hold for it.
 //!
 //! Size: [`PreparedTable::storage_len`] cubics of 16 bytes, 2.01 MB for the default
-//! 62 × 80 × 72 grid (1.05 MB of it the albedo entries, 0.77 MB the patches); about 5 ms to
-//! build.
+//! 62 × 80 × 72 grid (1.05 MB of it the albedo entries, 0.77 MB the patches); 6–9 ms to
+//! build (most of it the albedo entries' fits, 49 152 exact row evaluations).
 
 use crate::Albedo;
 use crate::axis::{UAxis, plog2_derivative_f64, plog2_f64};
@@ -205,7 +205,7 @@ struct At {
 impl Table<'_> {
     /// Decodes this table into `storage` (at least [`PreparedTable::storage_len`] cubics; the
     /// rest is left as is) and returns the [`PreparedTable`] reading it. Cost: one pass over
-    /// the table and the fits (3–5 ms for a default table).
+    /// the table and the fits (6–9 ms for a default table).
     ///
     /// # Errors
     ///
