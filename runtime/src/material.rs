@@ -35,7 +35,7 @@ use crate::channel::Channel;
 use crate::fresnel::Directional;
 use crate::math::{clamp_or, max_or_b};
 use crate::presets::Preset;
-use crate::radial_lut::{RadialLut, SampleLut, sample_lanes_of};
+use crate::radial_lut::{RadialLut, SampleLut, sample_with_pdf_lanes_of};
 use crate::table::{MIN_PROFILE_RADIUS, R_MAX_QUANTILE, Table};
 use core::f32::consts::PI;
 use glam::Vec3;
@@ -736,26 +736,31 @@ impl<'a> Material<'a> {
         }
     }
 
-    /// The RGB step for many numbers (a wavefront of hits on this material):
-    /// `radius[i]`, `pdf[i]` = [`sample_radius`](Self::sample_radius)`(u[i]).1` and its
-    /// [`pdf_radius`](Self::pdf_radius), bit for bit, for i below the shortest length;
-    /// [`LANES`] at a time, each step across them.
+    /// The RGB step for many numbers (a wavefront of hits on this material): `radius[i]`,
+    /// `pdf[i]` = [`sample_radius_pdf`](Self::sample_radius_pdf)`(u[i])`'s radius and density,
+    /// bit for bit, for i below the shortest length; [`LANES`] at a time, each step across
+    /// them.
     pub fn sample_radius_many(&self, u: &[f32], radius: &mut [f32], pdf: &mut [f32]) {
         let n = u.len().min(radius.len()).min(pdf.len());
         let (u, radius, pdf) = (&u[..n], &mut radius[..n], &mut pdf[..n]);
-        let one = |u: f32| self.sample_radius(u).1;
-        match &self.sample_luts {
-            Some(luts) => {
-                let lanes = |u: &[f32; LANES]| {
-                    let pick = u.map(Self::select_channel);
-                    sample_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1))
-                };
-                many(u, radius, lanes, one);
+        let (us, u_rest) = u.as_chunks::<LANES>();
+        let (rs, r_rest) = radius.as_chunks_mut::<LANES>();
+        let (ps, p_rest) = pdf.as_chunks_mut::<LANES>();
+        if let Some(luts) = &self.sample_luts {
+            for ((u, r), p) in us.iter().zip(rs.iter_mut()).zip(ps.iter_mut()) {
+                let pick = u.map(Self::select_channel);
+                (*r, *p) =
+                    sample_with_pdf_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1));
             }
-            None => many(u, radius, |u| u.map(one), one),
+        } else {
+            for ((u, r), p) in us.iter().zip(rs.iter_mut()).zip(ps.iter_mut()) {
+                for k in 0..LANES {
+                    (_, r[k], p[k]) = self.sample_radius_pdf(u[k]);
+                }
+            }
         }
-        for (p, &r) in pdf.iter_mut().zip(radius.iter()) {
-            *p = self.pdf_radius(r);
+        for ((&u, r), p) in u_rest.iter().zip(r_rest).zip(p_rest) {
+            (_, *r, *p) = self.sample_radius_pdf(u);
         }
     }
 

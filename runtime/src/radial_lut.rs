@@ -397,6 +397,21 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     l: usize,
 ) -> [f32; W] {
     let l = l.min(L - 1);
+    let (i, u) = locate_lanes(&lut, b);
+    let c: [[f32; 4]; W] = core::array::from_fn(|k| {
+        let [a, b, c, d] = &lut(k).coef[i[k]];
+        [a[l], b[l], c[l], d[l]]
+    });
+    cubic_lanes(c, u)
+}
+
+/// [`Intervals::locate`] at `W` independent points, point k in `lut(k)`, step by step across
+/// the points: the same integers and the same u.
+#[inline(always)]
+fn locate_lanes<'l, const L: usize, const N: usize, const W: usize>(
+    lut: &impl Fn(usize) -> &'l Intervals<L, N>,
+    b: [u32; W],
+) -> ([usize; W], [f32; W]) {
     let word: [u32; W] =
         core::array::from_fn(|k| lut(k).octave[(b[k] >> 23) as usize & (SLOTS - 1)]);
     let bits: [(u32, u32); W] = core::array::from_fn(|k| two_shifts(b[k], word[k]));
@@ -404,10 +419,12 @@ fn at_lanes<'l, const L: usize, const N: usize, const W: usize>(
     let u: [f32; W] = core::array::from_fn(|k| f32::from_bits((bits[k].1 & MANTISSA) | ONE_BITS));
     let i: [usize; W] =
         core::array::from_fn(|k| Intervals::<L, N>::index(word[k].wrapping_add(j[k])));
-    let c: [[f32; 4]; W] = core::array::from_fn(|k| {
-        let [a, b, c, d] = &lut(k).coef[i[k]];
-        [a[l], b[l], c[l], d[l]]
-    });
+    (i, u)
+}
+
+/// Cubic k of `c` at `u[k]`, for every k (Estrin's scheme, as [`Intervals::at`]).
+#[inline(always)]
+fn cubic_lanes<const W: usize>(c: [[f32; 4]; W], u: [f32; W]) -> [f32; W] {
     core::array::from_fn(|k| {
         let [a, b, cc, d] = c[k];
         (a + u[k] * b) + (u[k] * u[k]) * (cc + u[k] * d)
@@ -830,6 +847,37 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
     lut: impl Fn(usize) -> &'l SampleLut,
     u: &[f32; W],
 ) -> [f32; W] {
+    let b = sample_bits_lanes(&lut, u);
+    let v = at_lanes(|k| &lut(k).lut, b, 0);
+    core::array::from_fn(|k| max_or_b(v[k], 0.0))
+}
+
+/// [`SampleLut::sample_unit_with_pdf`] of `W` random numbers (clamped into [0, 1] first, as
+/// [`sample_lanes_of`]), number k from `lut(k)`, bit for bit: the radii and the mixture
+/// densities from one locate per number.
+#[inline(always)]
+pub(crate) fn sample_with_pdf_lanes_of<'l, const W: usize>(
+    lut: impl Fn(usize) -> &'l SampleLut,
+    u: &[f32; W],
+) -> ([f32; W], [f32; W]) {
+    let b = sample_bits_lanes(&lut, u);
+    let (i, x) = locate_lanes(&|k| &lut(k).lut, b);
+    let coef = |c: &[[f32; 1]; 4]| c.map(|[v]| v);
+    let r = cubic_lanes(core::array::from_fn(|k| coef(&lut(k).lut.coef[i[k]])), x);
+    let p = cubic_lanes(core::array::from_fn(|k| coef(&lut(k).mixture[i[k]])), x);
+    (
+        core::array::from_fn(|k| max_or_b(r[k], 0.0)),
+        core::array::from_fn(|k| max_or_b(p[k], 0.0)),
+    )
+}
+
+/// The bits [`SampleLut::sample`] reads for `W` random numbers, number k with `lut(k)`'s floor:
+/// u clamped into [0, 1], w = min(u, 1 − u) raised to the side's floor, the side in the sign.
+#[inline(always)]
+fn sample_bits_lanes<'l, const W: usize>(
+    lut: &impl Fn(usize) -> &'l SampleLut,
+    u: &[f32; W],
+) -> [u32; W] {
     let u: [f32; W] = core::array::from_fn(|k| min_or_b(max_or_b(u[k], 0.0), 1.0));
     let high: [bool; W] = core::array::from_fn(|k| u[k] > 0.5);
     let w: [f32; W] = core::array::from_fn(|k| {
@@ -838,9 +886,7 @@ pub(crate) fn sample_lanes_of<'l, const W: usize>(
             lut(k).floor[usize::from(high[k])],
         )
     });
-    let b: [u32; W] = core::array::from_fn(|k| w[k].to_bits() | (u32::from(high[k]) << 31));
-    let v = at_lanes(|k| &lut(k).lut, b, 0);
-    core::array::from_fn(|k| max_or_b(v[k], 0.0))
+    core::array::from_fn(|k| w[k].to_bits() | (u32::from(high[k]) << 31))
 }
 
 #[cfg(test)]

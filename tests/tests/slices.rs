@@ -153,9 +153,10 @@ fn rgb_step_slice_is_the_scalar_calls() {
         let (mut r, mut p) = (vec![-1.0f32; u.len()], vec![-1.0f32; u.len() + 2]);
         m.sample_radius_many(&u, &mut r, &mut p);
         for (i, &ui) in u.iter().enumerate() {
-            let (_, want) = m.sample_radius(ui);
+            let (_, want, want_pdf) = m.sample_radius_pdf(ui);
             assert_eq!(r[i].to_bits(), want.to_bits(), "u={ui}");
-            assert_eq!(p[i].to_bits(), m.pdf_radius(want).to_bits(), "u={ui}");
+            assert_eq!(r[i].to_bits(), m.sample_radius(ui).1.to_bits(), "u={ui}");
+            assert_eq!(p[i].to_bits(), want_pdf.to_bits(), "u={ui}");
             assert!(p[i].is_finite() && p[i] >= 0.0);
         }
         assert!(p[u.len()..].iter().all(|&x| x == -1.0));
