@@ -743,23 +743,24 @@ impl<'a> Material<'a> {
     pub fn sample_radius_many(&self, u: &[f32], radius: &mut [f32], pdf: &mut [f32]) {
         let n = u.len().min(radius.len()).min(pdf.len());
         let (u, radius, pdf) = (&u[..n], &mut radius[..n], &mut pdf[..n]);
-        let (us, u_rest) = u.as_chunks::<LANES>();
-        let (rs, r_rest) = radius.as_chunks_mut::<LANES>();
-        let (ps, p_rest) = pdf.as_chunks_mut::<LANES>();
+        // Whole chunks of LANES in lanes where the interval tables exist; the rest per call.
+        let mut done = 0;
         if let Some(luts) = &self.sample_luts {
+            let us = u.as_chunks::<LANES>().0;
+            let rs = radius.as_chunks_mut::<LANES>().0;
+            let ps = pdf.as_chunks_mut::<LANES>().0;
             for ((u, r), p) in us.iter().zip(rs.iter_mut()).zip(ps.iter_mut()) {
                 let pick = u.map(Self::select_channel);
                 (*r, *p) =
                     sample_with_pdf_lanes_of(|k| &luts[pick[k].0.min(2)], &pick.map(|p| p.1));
             }
-        } else {
-            for ((u, r), p) in us.iter().zip(rs.iter_mut()).zip(ps.iter_mut()) {
-                for k in 0..LANES {
-                    (_, r[k], p[k]) = self.sample_radius_pdf(u[k]);
-                }
-            }
+            done = us.len() * LANES;
         }
-        for ((&u, r), p) in u_rest.iter().zip(r_rest).zip(p_rest) {
+        for ((&u, r), p) in u[done..]
+            .iter()
+            .zip(&mut radius[done..])
+            .zip(&mut pdf[done..])
+        {
             (_, *r, *p) = self.sample_radius_pdf(u);
         }
     }

@@ -784,7 +784,7 @@ impl SampleLut {
             // octave's, which on the 1 − u side above ¼ is no octave of this table.
             let top = f32::from_bits(((127 + e + 1) as u32) << 23);
             let w = ((libm::exp2(f64::from(e)) * (1.0 + m)) as f32).min(top.next_down());
-            let r = max_or_b(out.lut.at(w.to_bits() | (u32::from(high) << 31))[0], 0.0);
+            let r = out.radius_at(w.to_bits() | (u32::from(high) << 31));
             [f64::from(mixture(r))]
         };
         out.mixture = Intervals::<1, LUT_INTERVALS>::fill(layout, octaves, range, at_w, slot)?.coef;
@@ -803,6 +803,25 @@ impl SampleLut {
     /// without the clamp's two operations on its dependency chain: the same bits there.
     #[inline(always)]
     pub(crate) fn sample_unit(&self, u: f32) -> f32 {
+        self.radius_at(self.bits(u))
+    }
+
+    /// [`sample_unit`](Self::sample_unit) (the same bits) and the mixture density there, from
+    /// the same interval: one lookup for the RGB step's radius and pdf.
+    #[inline(always)]
+    pub(crate) fn sample_unit_with_pdf(&self, u: f32) -> (f32, f32) {
+        let (i, x) = self.lut.locate(self.bits(u));
+        let cubic = |[[a], [b], [c], [d]]: [[f32; 1]; 4]| (a + x * b) + (x * x) * (c + x * d);
+        (
+            max_or_b(cubic(self.lut.coef[i]), 0.0),
+            max_or_b(cubic(self.mixture[i]), 0.0),
+        )
+    }
+
+    /// The bits the table is read at for a `u` in [0, 1]: w = min(u, 1 − u) raised to its
+    /// side's floor, the side in the sign bit.
+    #[inline(always)]
+    fn bits(&self, u: f32) -> u32 {
         let high = u > 0.5;
         // Both sides exact in f32: u itself (raised to 2⁻²⁴, where the first node is read:
         // octave 0 at m = 0), and 1 − u for u > ½ (Sterbenz); the smaller of the two is the
@@ -812,24 +831,14 @@ impl SampleLut {
         // no branch on `high`, a coin flip for random u whose mispredicts cost more than this
         // whole lookup. (An earlier form zeroed m below 2⁻²⁴ with a select, which LLVM made a
         // branch on `high` again; raising u to 2⁻²⁴ gives the same answer with no select.)
-        let b = w.to_bits() | (u32::from(high) << 31);
-        // max: a cubic between wildly different nodes of a hostile table may dip below 0.
-        max_or_b(self.lut.at(b)[0], 0.0)
+        w.to_bits() | (u32::from(high) << 31)
     }
 
-    /// [`sample_unit`](Self::sample_unit) (the same bits) and the mixture density there, from
-    /// the same interval: one lookup for the RGB step's radius and pdf.
+    /// The radius at table bits `b` (as [`bits`](Self::bits) forms them).
     #[inline(always)]
-    pub(crate) fn sample_unit_with_pdf(&self, u: f32) -> (f32, f32) {
-        let high = u > 0.5;
-        let w = max_or_b(min_or_b(u, 1.0 - u), self.floor[usize::from(high)]);
-        let b = w.to_bits() | (u32::from(high) << 31);
-        let (i, x) = self.lut.locate(b);
-        let cubic = |[[a], [b], [c], [d]]: [[f32; 1]; 4]| (a + x * b) + (x * x) * (c + x * d);
-        (
-            max_or_b(cubic(self.lut.coef[i]), 0.0),
-            max_or_b(cubic(self.mixture[i]), 0.0),
-        )
+    fn radius_at(&self, b: u32) -> f32 {
+        // max: a cubic between wildly different nodes of a hostile table may dip below 0.
+        max_or_b(self.lut.at(b)[0], 0.0)
     }
 
     /// [`sample`](Self::sample) of `W` random numbers at once, bit for bit (the same
